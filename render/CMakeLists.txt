@@ -1,0 +1,1 @@
+# Off-screen OSMesa renderer (issue 4).

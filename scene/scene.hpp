@@ -1,0 +1,117 @@
+// A parsed and validated scene: plain host data, independent of Kokkos.
+// The TOML format is documented in docs/scene-file.md (a public contract).
+#pragma once
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rolldem::scene {
+
+using Vec3d = std::array<double, 3>;
+
+enum class RollingModel { None, Cdt, Epsd };
+
+struct Material {
+  std::string name;
+  double density = 0;          // kg/m^3
+  double youngs_modulus = 0;   // Pa
+  double poisson_ratio = 0;    // -
+  double restitution = 1;      // (0, 1]
+  double friction_angle_deg = 0;  // [0, 90)
+  double rolling_angle_deg = 0;   // [0, 90)
+  RollingModel rolling_model = RollingModel::None;
+  double rolling_damping_ratio = 0.3;  // EPSD only: eta_r, fraction of critical rolling damping
+};
+
+// Overrides the mixing rule for one unordered pair of materials.
+struct Interaction {
+  std::array<std::string, 2> materials;
+  std::optional<double> friction_angle_deg;
+  std::optional<double> rolling_angle_deg;
+  std::optional<double> restitution;
+  std::optional<RollingModel> rolling_model;
+};
+
+struct Wall {
+  std::string name;
+  std::string type = "plane";
+  Vec3d point{0, 0, 0};
+  Vec3d normal{0, 0, 1};  // unit, points into the material
+  std::string material;
+  Vec3d velocity{0, 0, 0};
+};
+
+struct Particle {
+  std::string name;  // optional; needed only to be named by a probe
+  double radius = 0;
+  Vec3d position{0, 0, 0};
+  Vec3d velocity{0, 0, 0};
+  Vec3d angular_velocity{0, 0, 0};
+  std::string material;
+};
+
+struct Probe {
+  std::string name;
+  std::string particle;             // name of a [[particles]] entry
+  std::vector<std::string> fields;  // x y z vx vy vz wx wy wz fx fy fz
+};
+
+struct Simulation {
+  double duration = 0;                  // s
+  std::optional<double> dt;             // s; empty = "auto"
+  double dt_rayleigh_fraction = 0.2;    // dt = fraction * Rayleigh time of the smallest particle
+  Vec3d gravity{0, 0, -9.81};
+  double skin_fraction = 0.25;          // Verlet skin as a fraction of the smallest radius
+};
+
+struct Output {
+  double every = 0;  // s between rows of series.csv
+};
+
+// [render]: PNG frames written during a run (see render/). Present = enabled.
+struct RenderSection {
+  bool enabled = false;
+  double every = 0;                 // s of simulated time between frames
+  std::string field = "uz";         // layers ux uy uz u speed omega material
+  std::string colormap = "viridis"; // gray viridis
+  std::optional<std::array<double, 2>> range;  // empty = "auto" (per frame)
+  int width = 1600;                 // px
+  int height = 0;                   // px; 0 = from the fitted view's aspect ratio
+  int layers = 8;                   // number of horizontal bands for field "layers"
+  std::string projection = "orthographic";  // or "perspective"
+  Vec3d view_direction{0, 1, 0};    // camera looks along this (default: side view from -y)
+  Vec3d up{0, 0, 1};
+  std::optional<Vec3d> target;      // look-at point; empty = centre of the fitted box
+  double fov_deg = 30;              // perspective only
+  double margin = 0.05;             // fraction of the box added on each side
+  std::array<double, 3> background{1, 1, 1};  // RGB in [0, 1]
+  bool draw_walls = true;
+};
+
+struct Scene {
+  std::string name;    // from the file name (stem) unless [simulation].name is set
+  std::string source;  // file path, for messages
+  Simulation simulation;
+  Output output;
+  std::vector<Material> materials;
+  std::vector<Interaction> interactions;
+  std::vector<Wall> walls;
+  std::vector<Particle> particles;
+  std::vector<Probe> probes;
+  RenderSection render;
+
+  int material_index(const std::string& material_name) const;  // -1 if absent
+};
+
+// Every problem in a scene file: message names the key path and, where known, line:column.
+class SceneError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+Scene parse_scene_file(const std::string& path);
+Scene parse_scene_string(const std::string& text, const std::string& source_name);
+
+}  // namespace rolldem::scene

@@ -1,0 +1,21 @@
+# Kernel tests are GoogleTest typed tests over every Kokkos backend enabled in the linked
+# Kokkos (tests/backends.hpp); host tests need no Kokkos.
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(rolldem_test_main STATIC kokkos_test_main.cpp)
+target_link_libraries(rolldem_test_main PUBLIC rolldem_core GTest::gtest)
+
+function(rolldem_add_kernel_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rolldem_test_main rolldem_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+function(rolldem_add_host_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main rolldem_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+# One line per test program (append yours):
