@@ -1,0 +1,88 @@
+// rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]`.
+#include "kokkos_session.hpp"
+#include "run_driver.hpp"
+#include "scene/scene.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+namespace {
+
+std::vector<std::string> available_backends() {
+  std::vector<std::string> b;
+#ifdef KOKKOS_ENABLE_OPENMP
+  b.push_back("openmp");
+#endif
+  b.push_back("serial");
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rolldem: discrete element method for granular media with rolling friction\n"
+               "(Kokkos kernels; see docs/scene-file.md for the scene format)"};
+  app.require_subcommand(1);
+
+  std::string scene_path, out_dir, backend;
+  int threads = 0;
+  bool quiet = false;
+  const auto backends = available_backends();
+  auto* run = app.add_subcommand("run", "Run a scene file and write series.csv and summary.json");
+  run->add_option("scene", scene_path, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "Output folder (default out/<scene name>/)");
+  run->add_option("--backend", backend,
+                  "Kokkos backend: " + CLI::detail::join(backends, ", ") +
+                      " (default: the first, i.e. the fastest available)")
+      ->check(CLI::IsMember(backends));
+  run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--quiet", quiet, "No progress line");
+
+  auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  if (*info) {
+    for (const auto& b : backends) std::printf("%s\n", b.c_str());
+    return 0;
+  }
+
+  rolldem::scene::Scene scene;
+  try {
+    scene = rolldem::scene::parse_scene_file(scene_path);
+  } catch (const rolldem::scene::SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  if (backend.empty()) backend = backends.front();
+  if (backend == "serial") threads = 1;
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (out_dir.empty()) out_dir = "out/" + scene.name;
+
+  rolldem::KokkosSession kokkos(threads);
+  rolldem::RunOptions options{out_dir, backend, threads, !quiet};
+  try {
+#ifdef KOKKOS_ENABLE_OPENMP
+    if (backend == "openmp") {
+      options.threads = Kokkos::OpenMP::impl_thread_pool_size();
+      rolldem::run_scene<Kokkos::OpenMP>(scene, options);
+    } else
+#endif
+      rolldem::run_scene<Kokkos::Serial>(scene, options);
+  } catch (const rolldem::scene::SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,127 @@
+// The contact law of one contact: Hertz normal force with restitution-calibrated damping,
+// Mindlin-type tangential history spring capped by Coulomb friction, and rolling resistance
+// (none / CDT = paper eq. (5) / EPSD = Ai et al. 2011 model C). Compile-time switches remove
+// the code a scene does not need; the same function serves particle pairs and walls.
+#pragma once
+#include "contact_table.hpp"
+#include "types.hpp"
+
+namespace rolldem {
+
+// Rolling policy chosen once on the host: kRollingNone/Cdt/Epsd, or Mixed (per-pair switch).
+enum RollingPolicy : int { kPolicyNone = 0, kPolicyCdt = 1, kPolicyEpsd = 2, kPolicyMixed = 3 };
+
+// Geometry and kinematics of one contact seen from body i.
+struct ContactKinematics {
+  Vec3 n;             // unit normal from i's centre toward the other body
+  real delta;         // overlap, > 0
+  real lever;         // distance from i's centre to the contact point (its radius)
+  real r_eff;         // R* = r_i r_j / (r_i + r_j) (wall: r_i); also the rolling radius r_ij
+  real m_eff;         // m* (wall: m_i)
+  real inertia_eff;   // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT step limiter
+  real inertia_roll;  // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
+  Vec3 dv;            // v_i - v_j
+  Vec3 w_lever;       // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
+  Vec3 w_rel;         // w_i - w_j (wall: w_i)
+};
+
+struct ContactResult {
+  Vec3 force;   // on i
+  Vec3 torque;  // on i
+  real fn;      // magnitude of the normal force (>= 0)
+};
+
+// Removes the normal component of a stored tangential vector and restores its length, so
+// history follows the contact plane as the pair rotates.
+KOKKOS_INLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
+  const real m0 = dot(h, h);
+  if (m0 == 0) return h;
+  h = h - dot(h, n) * n;
+  const real m1 = dot(h, h);
+  return m1 > 0 ? math::sqrt(m0 / m1) * h : Vec3{0, 0, 0};
+}
+
+// CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n|. Regularised so it never reverses
+// w_rel within one step: its magnitude is capped by the torque that would just stop the
+// relative rotation in this step, I_eff |w_rel| / dt. Hence M . w_rel <= 0 always (it can
+// only dissipate), M -> 0 smoothly as w_rel -> 0, and a particle at rest gets no torque.
+KOKKOS_INLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
+                                       real dt) {
+  const real w = norm(c.w_rel);
+  if (w == 0) return {0, 0, 0};
+  const real m_plastic = p.mu_r * c.r_eff * fn;
+  const real m_stop = c.inertia_eff * w / dt;
+  return (-math::fmin(m_plastic, m_stop) / w) * c.w_rel;
+}
+
+// EPSD (Ai et al. 2011, model C; stiffness of Iwashita & Oda form k_r = 2.25 S_n mu_r^2 r_ij^2):
+// an incremental rolling spring on the rolling part of w_rel (twist excluded), capped at
+// mu_r r_ij |F_n|, plus a dashpot eta_r * 2 sqrt(I_r k_r) that is off while the spring is at
+// its limit (f = 0 in Ai et al.).
+KOKKOS_INLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c, real fn,
+                                        real s_n, real dt, Vec3& spring) {
+  const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
+  const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
+  spring = rotate_into_plane(spring, c.n);
+  spring += (-k_r * dt) * w_roll;
+  const real m_plastic = p.mu_r * c.r_eff * fn;
+  const real m = norm(spring);
+  if (m > m_plastic) {
+    spring = (m_plastic / m) * spring;
+    return spring;
+  }
+  const real c_r = p.rolling_damping * 2 * math::sqrt(c.inertia_roll * k_r);
+  return spring + (-c_r) * w_roll;
+}
+
+// shear: tangential spring displacement of this contact (history, updated in place);
+// spring: EPSD rolling spring moment (history, updated in place; unused otherwise).
+template <bool Friction, bool Damping, int Rolling>
+KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
+                                                   real dt, Vec3& shear, Vec3& spring) {
+  ContactResult out;
+  const real sqrt_rd = math::sqrt(c.r_eff * c.delta);
+  const real s_n = 2 * p.e_star * sqrt_rd;  // normal tangent stiffness dF_n/d(delta)
+  real fn = real(2.0 / 3.0) * s_n * c.delta;  // 4/3 E* sqrt(R*) delta^{3/2}
+  if constexpr (Damping) fn += p.gamma_n * math::sqrt(c.m_eff * s_n) * dot(c.dv, c.n);
+  fn = math::fmax(fn, real(0));  // no attraction
+  out.fn = fn;
+  out.force = (-fn) * c.n;
+  out.torque = {0, 0, 0};
+
+  if constexpr (Friction) {
+    const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
+    const Vec3 v_t = v_c - dot(v_c, c.n) * c.n;
+    shear = rotate_into_plane(shear, c.n);
+    shear += dt * v_t;
+    const real s_t = 8 * p.g_star * sqrt_rd;
+    Vec3 f_damp{0, 0, 0};
+    if constexpr (Damping) f_damp = (-p.gamma_n * math::sqrt(c.m_eff * s_t)) * v_t;
+    Vec3 f_t = (-s_t) * shear + f_damp;
+    const real f_max = p.mu * fn;
+    const real f_mag2 = dot(f_t, f_t);
+    if (f_mag2 > f_max * f_max) {
+      // Sliding: cap at Coulomb and reset the spring so it holds the capped force.
+      f_t = (f_max / math::sqrt(f_mag2)) * f_t;
+      shear = (real(-1) / s_t) * (f_t - f_damp);
+    }
+    out.force += f_t;
+    out.torque = cross(c.lever * c.n, f_t);
+  } else {
+    (void)shear;
+  }
+
+  if constexpr (Rolling == kPolicyCdt) {
+    out.torque += cdt_moment(p, c, fn, dt);
+  } else if constexpr (Rolling == kPolicyEpsd) {
+    out.torque += epsd_moment(p, c, fn, s_n, dt, spring);
+  } else if constexpr (Rolling == kPolicyMixed) {
+    if (p.rolling == kRollingCdt) out.torque += cdt_moment(p, c, fn, dt);
+    else if (p.rolling == kRollingEpsd) out.torque += epsd_moment(p, c, fn, s_n, dt, spring);
+  } else {
+    (void)spring;
+  }
+  return out;
+}
+
+}  // namespace rolldem

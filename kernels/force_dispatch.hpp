@@ -1,0 +1,66 @@
+// Picks, once on the host, the ForceKernel instantiation a scene's features need: no branch
+// on friction, damping, rolling model, moving walls or recording is left in device code.
+#pragma once
+#include "force_kernel.hpp"
+
+#include <string>
+
+namespace rolldem {
+
+template <class ExecSpace, bool F, bool D, int R, bool M, bool Rec>
+void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
+  Kokkos::parallel_for("rolldem::contact_forces", Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n),
+                       ForceKernel<ExecSpace, F, D, R, M, Rec>{v});
+}
+
+template <class ExecSpace>
+using ForceFnPtr = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
+
+namespace detail {
+template <class E, bool F, bool D, int R, bool M>
+ForceFnPtr<E> pick_record(bool rec) {
+  return rec ? &run_force_kernel<E, F, D, R, M, true> : &run_force_kernel<E, F, D, R, M, false>;
+}
+template <class E, bool F, bool D, int R>
+ForceFnPtr<E> pick_moving(bool moving, bool rec) {
+  return moving ? pick_record<E, F, D, R, true>(rec) : pick_record<E, F, D, R, false>(rec);
+}
+template <class E, bool F, bool D>
+ForceFnPtr<E> pick_rolling(int policy, bool moving, bool rec) {
+  switch (policy) {
+  case kPolicyCdt: return pick_moving<E, F, D, kPolicyCdt>(moving, rec);
+  case kPolicyEpsd: return pick_moving<E, F, D, kPolicyEpsd>(moving, rec);
+  case kPolicyMixed: return pick_moving<E, F, D, kPolicyMixed>(moving, rec);
+  default: return pick_moving<E, F, D, kPolicyNone>(moving, rec);
+  }
+}
+template <class E, bool F>
+ForceFnPtr<E> pick_damping(bool damping, int policy, bool moving, bool rec) {
+  return damping ? pick_rolling<E, F, true>(policy, moving, rec)
+                 : pick_rolling<E, F, false>(policy, moving, rec);
+}
+}  // namespace detail
+
+inline int rolling_policy(const SceneFeatures& f) {
+  if (f.cdt && f.epsd) return kPolicyMixed;
+  if (f.cdt) return kPolicyCdt;
+  if (f.epsd) return kPolicyEpsd;
+  return kPolicyNone;
+}
+
+template <class ExecSpace>
+ForceFnPtr<ExecSpace> pick_force_kernel(const SceneFeatures& f, bool record) {
+  const int policy = rolling_policy(f);
+  return f.friction ? detail::pick_damping<ExecSpace, true>(f.damping, policy, f.moving_walls, record)
+                    : detail::pick_damping<ExecSpace, false>(f.damping, policy, f.moving_walls, record);
+}
+
+// Human-readable name of the instantiation, printed by runs and benchmarks.
+inline std::string force_kernel_name(const SceneFeatures& f) {
+  static const char* policies[] = {"none", "cdt", "epsd", "mixed"};
+  return std::string("contact<friction=") + (f.friction ? "on" : "off") +
+         ",damping=" + (f.damping ? "on" : "off") + ",rolling=" + policies[rolling_policy(f)] +
+         ",walls=" + (f.moving_walls ? "moving" : "fixed") + ">";
+}
+
+}  // namespace rolldem

@@ -1,0 +1,145 @@
+// The force kernel: one thread per particle loops over its Verlet row and the walls and
+// writes that particle's total force and torque (gravity included). Friction, damping, the
+// rolling policy, moving walls and wall-load recording are template parameters, fixed per
+// scene/stage on the host (force_dispatch.hpp), so the compiled loop holds only what is used.
+#pragma once
+#include "contact_law.hpp"
+#include "neighbor_list.hpp"
+#include "particles.hpp"
+#include "walls.hpp"
+
+namespace rolldem {
+
+// wall_load(i, w, 3) when particle i does not touch wall w.
+constexpr real kNoContactZ = -1e300;
+
+template <class ExecSpace>
+struct ForceViews {
+  using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
+  ParticleViews<device_type> p;
+  typename NeighborList<ExecSpace>::Buffers nb;
+  Kokkos::View<real** [3], device_type> wall_shear;   // (n, n_walls)
+  Kokkos::View<real** [3], device_type> wall_spring;  // (n, n_walls) or empty
+  Kokkos::View<real** [4], device_type> wall_load;    // (n, n_walls): force on the wall, contact z
+  Kokkos::View<const PairParams*, device_type> pairs;
+  int n_materials;
+  WallSet walls;
+  Vec3 gravity;
+  real dt;
+};
+
+template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record>
+struct ForceKernel {
+  static constexpr bool kSpring = Rolling == kPolicyEpsd || Rolling == kPolicyMixed;
+  ForceViews<ExecSpace> s;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    const auto& p = s.p;
+    const Vec3 xi = load3(p.x, i);
+    const Vec3 vi = load3(p.v, i);
+    const Vec3 wi = load3(p.omega, i);
+    const real ri = p.radius(i);
+    const real mi = p.mass(i);
+    const real ii = 1 / p.inv_inertia(i);
+    const int mat_i = p.material(i);
+    Vec3 f = mi * s.gravity;
+    Vec3 t{0, 0, 0};
+    Vec3 none{0, 0, 0};
+
+    const int count = s.nb.count(i);
+    for (int k = 0; k < count; ++k) {
+      const int j = s.nb.neighbors(i, k);
+      const Vec3 d = load3(p.x, j) - xi;
+      const real rj = p.radius(j);
+      const real rsum = ri + rj;
+      const real d2 = dot(d, d);
+      if (d2 >= rsum * rsum) {
+        if constexpr (Friction) store3_hist(s.nb.shear, i, k, none);
+        if constexpr (kSpring) store3_hist(s.nb.spring, i, k, none);
+        continue;
+      }
+      const real dist = math::sqrt(d2);
+      const real mj = p.mass(j);
+      const real ij = 1 / p.inv_inertia(j);
+      ContactKinematics c{};
+      c.n = (1 / dist) * d;
+      c.delta = rsum - dist;
+      c.lever = ri;
+      c.r_eff = ri * rj / rsum;
+      c.m_eff = mi * mj / (mi + mj);
+      c.inertia_eff = ii * ij / (ii + ij);
+      if constexpr (kSpring) {
+        const real ai = ii + mi * ri * ri, aj = ij + mj * rj * rj;
+        c.inertia_roll = ai * aj / (ai + aj);
+      }
+      const Vec3 vj = load3(p.v, j);
+      const Vec3 wj = load3(p.omega, j);
+      c.dv = vi - vj;
+      c.w_lever = ri * wi + rj * wj;
+      c.w_rel = wi - wj;
+      const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
+      Vec3 shear = Friction ? load3_hist(s.nb.shear, i, k) : none;
+      Vec3 spring = kSpring ? load3_hist(s.nb.spring, i, k) : none;
+      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, shear, spring);
+      if constexpr (Friction) store3_hist(s.nb.shear, i, k, shear);
+      if constexpr (kSpring)
+        store3_hist(s.nb.spring, i, k, spring);
+      f += r.force;
+      t += r.torque;
+    }
+
+    for (int w = 0; w < s.walls.n; ++w) {
+      const WallParams& wall = s.walls.w[w];
+      const real dist = dot(xi - wall.point, wall.normal);
+      if (dist >= ri) {  // the bound check: all a wall costs when nothing touches it
+        if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
+        if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        if constexpr (Record) record(i, w, none, kNoContactZ);
+        continue;
+      }
+      ContactKinematics c{};
+      c.n = -wall.normal;
+      c.delta = ri - dist;
+      c.lever = ri;
+      c.r_eff = ri;
+      c.m_eff = mi;
+      c.inertia_eff = ii;
+      c.inertia_roll = ii + mi * ri * ri;
+      c.dv = MovingWalls ? vi - wall.velocity : vi;
+      c.w_lever = ri * wi;
+      c.w_rel = wi;
+      const PairParams& pp = s.pairs(mat_i * s.n_materials + wall.material);
+      Vec3 shear = Friction ? load3_hist(s.wall_shear, i, w) : none;
+      Vec3 spring = kSpring ? load3_hist(s.wall_spring, i, w) : none;
+      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, shear, spring);
+      if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
+      if constexpr (kSpring)
+        store3_hist(s.wall_spring, i, w, spring);
+      f += r.force;
+      t += r.torque;
+      if constexpr (Record) record(i, w, -r.force, xi.z + ri * c.n.z);
+    }
+    store3(p.force, i, f);
+    store3(p.torque, i, t);
+  }
+
+private:
+  template <class H>
+  KOKKOS_INLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
+    return {h(i, k, 0), h(i, k, 1), h(i, k, 2)};
+  }
+  template <class H>
+  KOKKOS_INLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
+    h(i, k, 0) = a.x;
+    h(i, k, 1) = a.y;
+    h(i, k, 2) = a.z;
+  }
+  KOKKOS_INLINE_FUNCTION void record(int i, int w, Vec3 f_on_wall, real z) const {
+    s.wall_load(i, w, 0) = f_on_wall.x;
+    s.wall_load(i, w, 1) = f_on_wall.y;
+    s.wall_load(i, w, 2) = f_on_wall.z;
+    s.wall_load(i, w, 3) = z;
+  }
+};
+
+}  // namespace rolldem

@@ -1,0 +1,91 @@
+// One DEM system on one Kokkos execution space: the particle Views, the neighbour list with
+// its contact history, the walls and the contact table, advanced by velocity Verlet.
+// Explicitly instantiated for every enabled backend (simulation_<backend>.cpp).
+#pragma once
+#include "contact_table.hpp"
+#include "force_kernel.hpp"
+#include "neighbor_list.hpp"
+#include "particles.hpp"
+#include "scene/scene.hpp"
+#include "walls.hpp"
+
+#include <string>
+#include <vector>
+
+namespace rolldem {
+
+// Loads on one wall, from the last step that recorded them.
+struct WallLoad {
+  Vec3 force{0, 0, 0};  // sum of the contact forces the particles exert on the wall [N]
+  real max_contact_z = 0;  // highest contact point's z [m] (0 if no contact)
+  int contacts = 0;
+};
+
+// Rayleigh wave time pi r sqrt(rho/G) / (0.1631 nu + 0.8766) for a sphere of radius r.
+double rayleigh_time(double radius, double density, double youngs_modulus, double poisson_ratio);
+
+template <class ExecSpace>
+class Simulation {
+public:
+  using execution_space = ExecSpace;
+  using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
+
+  explicit Simulation(const scene::Scene& scene, ExecSpace space = ExecSpace());
+
+  // Advances one step. With record_loads, the step also fills the per-wall loads.
+  void step(bool record_loads = false);
+
+  // Replaces the contact table (e.g. a stage switches friction on) and re-picks the kernel.
+  void set_contact_table(const ContactTable& table);
+  void set_wall_velocity(int wall, const Vec3& velocity);
+  // Removes every particle whose centre has z > z_max; returns how many were removed.
+  int remove_above(real z_max);
+  // Sets the displacement reference x_ref = x.
+  void reset_reference();
+
+  double kinetic_energy() const;            // translational + rotational [J]
+  std::vector<WallLoad> wall_loads() const;  // per wall, from the last recording step
+
+  ParticleViews<device_type>& particles() { return particles_; }
+  const ParticleViews<device_type>& particles() const { return particles_; }
+  const NeighborList<ExecSpace>& neighbors() const { return neighbors_; }
+  const WallSet& walls() const { return walls_; }
+  const ContactTable& contact_table() const { return table_; }
+  const SceneFeatures& features() const { return features_; }
+  const std::string& kernel_name() const { return kernel_name_; }
+  const scene::Scene& scene() const { return scene_; }
+
+  double dt() const { return dt_; }
+  double rayleigh_dt() const { return rayleigh_; }  // Rayleigh time of the smallest particle
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  int n() const { return particles_.n; }
+  double max_radius() const { return r_max_; }
+
+  using ForceFn = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
+
+private:
+  void pick_kernels();
+  void compute_forces(bool record, real history_dt);
+  void upload_particles(const std::vector<scene::Particle>& list);
+  void allocate_wall_history();
+
+  ExecSpace space_;
+  scene::Scene scene_;
+  ParticleViews<device_type> particles_;
+  NeighborList<ExecSpace> neighbors_;
+  ContactTable table_;
+  SceneFeatures features_;
+  Kokkos::View<PairParams*, device_type> pairs_;
+  WallSet walls_;
+  Kokkos::View<real** [3], device_type> wall_shear_, wall_spring_;
+  Kokkos::View<real** [4], device_type> wall_load_;
+  ForceFn force_fn_[2] = {nullptr, nullptr};  // [record]
+  std::string kernel_name_;
+  Vec3 gravity_{0, 0, 0};
+  double dt_ = 0, rayleigh_ = 0, time_ = 0, r_max_ = 0, r_min_ = 0;
+  long steps_ = 0;
+  bool loads_valid_ = false;
+};
+
+}  // namespace rolldem

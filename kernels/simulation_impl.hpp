@@ -1,0 +1,260 @@
+// Member definitions of Simulation<ExecSpace>; included only by the per-backend
+// instantiation files so each backend compiles in its own translation unit.
+#pragma once
+#include "force_dispatch.hpp"
+#include "integrator.hpp"
+#include "simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace rolldem {
+
+inline double rayleigh_time(double radius, double density, double youngs_modulus,
+                            double poisson_ratio) {
+  const double shear_modulus = youngs_modulus / (2 * (1 + poisson_ratio));
+  return M_PI * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
+}
+
+template <class ExecSpace>
+Simulation<ExecSpace>::Simulation(const scene::Scene& scene, ExecSpace space)
+    : space_(space), scene_(scene) {
+  if (scene.walls.size() > static_cast<size_t>(kMaxWalls))
+    throw scene::SceneError(scene.source + ": at most " + std::to_string(kMaxWalls) + " walls");
+  gravity_ = {scene.simulation.gravity[0], scene.simulation.gravity[1], scene.simulation.gravity[2]};
+  walls_.n = static_cast<int>(scene.walls.size());
+  for (int w = 0; w < walls_.n; ++w) {
+    const auto& sw = scene.walls[w];
+    walls_.w[w].point = {sw.point[0], sw.point[1], sw.point[2]};
+    walls_.w[w].normal = {sw.normal[0], sw.normal[1], sw.normal[2]};
+    walls_.w[w].velocity = {sw.velocity[0], sw.velocity[1], sw.velocity[2]};
+    walls_.w[w].material = scene.material_index(sw.material);
+  }
+  upload_particles(scene.particles);
+  // dt: explicit, or a fraction of the smallest Rayleigh time over all particles.
+  rayleigh_ = std::numeric_limits<double>::infinity();
+  for (const auto& sp : scene.particles) {
+    const auto& m = scene.materials[scene.material_index(sp.material)];
+    rayleigh_ = std::min(rayleigh_, rayleigh_time(sp.radius, m.density, m.youngs_modulus,
+                                                   m.poisson_ratio));
+  }
+  dt_ = scene.simulation.dt ? *scene.simulation.dt : scene.simulation.dt_rayleigh_fraction * rayleigh_;
+  neighbors_.skin = scene.simulation.skin_fraction * r_min_;
+  set_contact_table(build_contact_table(scene));
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::upload_particles(const std::vector<scene::Particle>& list) {
+  const int n = static_cast<int>(list.size());
+  particles_.allocate(n);
+  auto x = Kokkos::create_mirror_view(particles_.x);
+  auto v = Kokkos::create_mirror_view(particles_.v);
+  auto w = Kokkos::create_mirror_view(particles_.omega);
+  auto r = Kokkos::create_mirror_view(particles_.radius);
+  auto m = Kokkos::create_mirror_view(particles_.mass);
+  auto im = Kokkos::create_mirror_view(particles_.inv_mass);
+  auto ii = Kokkos::create_mirror_view(particles_.inv_inertia);
+  auto mat = Kokkos::create_mirror_view(particles_.material);
+  auto id = Kokkos::create_mirror_view(particles_.id);
+  r_max_ = 0;
+  r_min_ = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const auto& sp = list[i];
+    const int mi = scene_.material_index(sp.material);
+    const double rho = scene_.materials[mi].density;
+    const double mass = rho * 4.0 / 3.0 * M_PI * sp.radius * sp.radius * sp.radius;
+    for (int d = 0; d < 3; ++d) {
+      x(i, d) = sp.position[d];
+      v(i, d) = sp.velocity[d];
+      w(i, d) = sp.angular_velocity[d];
+    }
+    r(i) = sp.radius;
+    m(i) = mass;
+    im(i) = 1 / mass;
+    ii(i) = 1 / (0.4 * mass * sp.radius * sp.radius);
+    mat(i) = mi;
+    id(i) = i;
+    r_max_ = std::max(r_max_, sp.radius);
+    r_min_ = std::min(r_min_, sp.radius);
+  }
+  Kokkos::deep_copy(particles_.x, x);
+  Kokkos::deep_copy(particles_.x_ref, x);
+  Kokkos::deep_copy(particles_.v, v);
+  Kokkos::deep_copy(particles_.omega, w);
+  Kokkos::deep_copy(particles_.radius, r);
+  Kokkos::deep_copy(particles_.mass, m);
+  Kokkos::deep_copy(particles_.inv_mass, im);
+  Kokkos::deep_copy(particles_.inv_inertia, ii);
+  Kokkos::deep_copy(particles_.material, mat);
+  Kokkos::deep_copy(particles_.id, id);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::allocate_wall_history() {
+  const int n = particles_.n, nw = walls_.n;
+  if (wall_shear_.extent(0) != static_cast<size_t>(n) || wall_shear_.extent(1) != static_cast<size_t>(nw)) {
+    wall_shear_ = decltype(wall_shear_)("wall_shear", n, nw);
+    wall_load_ = decltype(wall_load_)("wall_load", n, nw);
+  }
+  const int rn = neighbors_.rolling_history ? n : 0;
+  if (wall_spring_.extent(0) != static_cast<size_t>(rn) || wall_spring_.extent(1) != static_cast<size_t>(nw))
+    wall_spring_ = decltype(wall_spring_)("wall_spring", rn, nw);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
+  table_ = table;
+  features_ = features_of(table_);
+  for (int w = 0; w < walls_.n; ++w) {
+    const Vec3 v = walls_.w[w].velocity;
+    features_.moving_walls |= v.x != 0 || v.y != 0 || v.z != 0;
+  }
+  pairs_ = Kokkos::View<PairParams*, device_type>("pair_params", table_.pairs.size());
+  auto host = Kokkos::create_mirror_view(pairs_);
+  for (size_t k = 0; k < table_.pairs.size(); ++k) host(k) = table_.pairs[k];
+  Kokkos::deep_copy(pairs_, host);
+  const bool spring = features_.epsd;
+  if (spring != neighbors_.rolling_history) {
+    neighbors_.rolling_history = spring;
+    neighbors_.invalidate();  // the next build allocates (or drops) the rolling springs
+  }
+  pick_kernels();
+  allocate_wall_history();
+  if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
+    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  compute_forces(false, 0);  // forces at the current state; history untouched (dt = 0)
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::pick_kernels() {
+  force_fn_[0] = pick_force_kernel<ExecSpace>(features_, false);
+  force_fn_[1] = pick_force_kernel<ExecSpace>(features_, true);
+  kernel_name_ = force_kernel_name(features_);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
+  walls_.w[wall].velocity = velocity;
+  const bool moving = velocity.x != 0 || velocity.y != 0 || velocity.z != 0;
+  if (moving && !features_.moving_walls) {
+    features_.moving_walls = true;
+    pick_kernels();
+  }
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::compute_forces(bool record, real history_dt) {
+  ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
+                          pairs_, table_.n_materials, walls_, gravity_, history_dt};
+  force_fn_[record ? 1 : 0](v, space_);
+  loads_valid_ = record;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::step(bool record_loads) {
+  kick_drift<ExecSpace>(particles_, dt_, space_);
+  for (int w = 0; w < walls_.n; ++w) walls_.w[w].point += dt_ * walls_.w[w].velocity;
+  if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
+    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  compute_forces(record_loads, dt_);
+  kick<ExecSpace>(particles_, dt_, space_);
+  time_ += dt_;
+  ++steps_;
+}
+
+template <class ExecSpace>
+double Simulation<ExecSpace>::kinetic_energy() const {
+  const auto p = particles_;
+  double ke = 0;
+  Kokkos::parallel_reduce(
+      "rolldem::kinetic_energy", Kokkos::RangePolicy<ExecSpace>(space_, 0, p.n),
+      KOKKOS_LAMBDA(const int i, double& sum) {
+        const Vec3 v = load3(p.v, i), w = load3(p.omega, i);
+        sum += 0.5 * p.mass(i) * dot(v, v) + 0.5 / p.inv_inertia(i) * dot(w, w);
+      },
+      ke);
+  return ke;
+}
+
+template <class ExecSpace>
+std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
+  if (!loads_valid_) throw std::logic_error("wall_loads(): the last step did not record loads");
+  std::vector<WallLoad> out(walls_.n);
+  const auto load = wall_load_;
+  // Runs on recording steps only; one scalar reduction per quantity keeps it portable.
+  for (int w = 0; w < walls_.n; ++w) {
+    double f[3] = {0, 0, 0};
+    for (int d = 0; d < 3; ++d)
+      Kokkos::parallel_reduce(
+          "rolldem::wall_load_sum", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
+          KOKKOS_LAMBDA(const int i, double& a) { a += load(i, w, d); }, f[d]);
+    int contacts = 0;
+    Kokkos::parallel_reduce(
+        "rolldem::wall_load_count", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
+        KOKKOS_LAMBDA(const int i, int& k) { k += load(i, w, 3) > kNoContactZ ? 1 : 0; },
+        contacts);
+    double zmax = 0;
+    if (contacts > 0)
+      Kokkos::parallel_reduce(
+          "rolldem::wall_load_height", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
+          KOKKOS_LAMBDA(const int i, double& m) { m = load(i, w, 3) > m ? load(i, w, 3) : m; },
+          Kokkos::Max<double>(zmax));
+    out[w].force = {f[0], f[1], f[2]};
+    out[w].max_contact_z = contacts > 0 ? zmax : 0;
+    out[w].contacts = contacts;
+  }
+  return out;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::reset_reference() {
+  Kokkos::deep_copy(space_, particles_.x_ref, particles_.x);
+}
+
+template <class ExecSpace>
+int Simulation<ExecSpace>::remove_above(real z_max) {
+  // Compact on the host: done once per stage, not per step.
+  const int n = particles_.n;
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.x);
+  std::vector<int> keep;
+  keep.reserve(n);
+  for (int i = 0; i < n; ++i)
+    if (!(x(i, 2) > z_max)) keep.push_back(i);
+  const int removed = n - static_cast<int>(keep.size());
+  if (removed == 0) return 0;
+  ParticleViews<device_type> next(static_cast<int>(keep.size()));
+  Kokkos::View<int*, device_type> map("keep", keep.size());
+  auto map_h = Kokkos::create_mirror_view(map);
+  for (size_t k = 0; k < keep.size(); ++k) map_h(k) = keep[k];
+  Kokkos::deep_copy(map, map_h);
+  const auto a = particles_;
+  Kokkos::parallel_for(
+      "rolldem::compact", Kokkos::RangePolicy<ExecSpace>(space_, 0, next.n),
+      KOKKOS_LAMBDA(const int k) {
+        const int i = map(k);
+        for (int d = 0; d < 3; ++d) {
+          next.x(k, d) = a.x(i, d);
+          next.v(k, d) = a.v(i, d);
+          next.omega(k, d) = a.omega(i, d);
+          next.force(k, d) = a.force(i, d);
+          next.torque(k, d) = a.torque(i, d);
+          next.x_ref(k, d) = a.x_ref(i, d);
+        }
+        next.radius(k) = a.radius(i);
+        next.mass(k) = a.mass(i);
+        next.inv_mass(k) = a.inv_mass(i);
+        next.inv_inertia(k) = a.inv_inertia(i);
+        next.material(k) = a.material(i);
+        next.id(k) = a.id(i);
+      });
+  particles_ = next;
+  neighbors_.invalidate();  // indices changed: history restarts from zero
+  allocate_wall_history();
+  neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  compute_forces(false, 0);
+  return removed;
+}
+
+}  // namespace rolldem

@@ -1,0 +1,3 @@
+#include "simulation_impl.hpp"
+
+template class rolldem::Simulation<Kokkos::Serial>;
