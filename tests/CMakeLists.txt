@@ -19,3 +19,6 @@ function(rolldem_add_host_test name)
 endfunction()
 
 # One line per test program (append yours):
+rolldem_add_host_test(test_scene test_scene.cpp)
+target_link_libraries(test_scene PRIVATE rolldem_scene)
+target_compile_definitions(test_scene PRIVATE ROLLDEM_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")

@@ -1,0 +1,747 @@
+// Scene-file parser: TOML (toml++) -> validated Scene. The format is a public contract documented
+// in docs/scene-file.md; every rejection is a SceneError "<source>:<line>:<col>: <key path>:
+// <why>".
+#include "scene/scene.hpp"
+#include "scene/validate_geometry.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+
+namespace rolldem::scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string fmt(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+// Computed lengths in messages: 4 significant digits, not 17.
+std::string fmt_short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// Names come from the file and may hold anything; keep messages on one line.
+std::string quote(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+  case toml::node_type::string:
+    return "string";
+  case toml::node_type::integer:
+    return "integer";
+  case toml::node_type::floating_point:
+    return "float";
+  case toml::node_type::boolean:
+    return "boolean";
+  case toml::node_type::array:
+    return "array";
+  case toml::node_type::table:
+    return "table";
+  case toml::node_type::date:
+    return "date";
+  case toml::node_type::time:
+    return "time";
+  case toml::node_type::date_time:
+    return "date-time";
+  default:
+    return "nothing";
+  }
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean "x"?)" for the closest candidate within a typo's reach, else "".
+template <class Range>
+std::string suggestion(std::string_view given, const Range& candidates) {
+  std::string_view best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (std::string_view c : candidates) {
+    std::size_t d = edit_distance(given, c);
+    // A truncated or extended key ("friction_angle" for "friction_angle_deg") counts as close.
+    if (given.size() >= 3 && (c.substr(0, given.size()) == given || given.substr(0, c.size()) == c))
+      d = std::min<std::size_t>(d, 1);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const std::size_t reach = std::max<std::size_t>(1, std::min<std::size_t>(3, given.size() / 3));
+  if (best.empty() || best_d > reach)
+    return "";
+  return " (did you mean " + quote(best) + "?)";
+}
+
+// Half-open / closed interval of accepted numbers, with its own wording for messages.
+struct Interval {
+  double lo, hi;
+  bool lo_closed, hi_closed;
+
+  bool contains(double x) const {
+    return (lo_closed ? x >= lo : x > lo) && (hi_closed ? x <= hi : x < hi);
+  }
+  std::string describe() const {
+    if (hi == kInf)
+      return (lo_closed ? ">= " : "> ") + fmt(lo);
+    return std::string("in ") + (lo_closed ? "[" : "(") + fmt(lo) + ", " + fmt(hi) +
+           (hi_closed ? "]" : ")");
+  }
+};
+
+constexpr Interval kAny{-kInf, kInf, false, false};
+constexpr Interval kPositive{0, kInf, false, false};
+constexpr Interval kNonNegative{0, kInf, true, false};
+constexpr Interval kFraction{0, 1, false, true}; // (0, 1]
+constexpr Interval kAngle{0, 90, true, false};   // [0, 90) degrees
+constexpr Interval kPoisson{-1, 0.5, false, false};
+constexpr Interval kSkin{0, 2, false, true};
+constexpr Interval kFov{0, 180, false, false};
+constexpr Interval kUnit{0, 1, true, true};
+
+class Reporter {
+public:
+  explicit Reporter(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const toml::source_region* where, std::string_view path,
+                         std::string_view what) const {
+    std::string msg = source_;
+    if (where && where->begin.line > 0)
+      msg += ":" + std::to_string(where->begin.line) + ":" + std::to_string(where->begin.column);
+    msg += ": ";
+    if (!path.empty()) {
+      msg += path;
+      msg += ": ";
+    }
+    msg += what;
+    throw SceneError(msg);
+  }
+  [[noreturn]] void fail(const toml::node& n, std::string_view path, std::string_view what) const {
+    fail(&n.source(), path, what);
+  }
+  [[noreturn]] void fail(std::string_view path, std::string_view what) const {
+    fail(nullptr, path, what);
+  }
+
+private:
+  std::string source_;
+};
+
+// One value in the file together with its key path, so that readers can complain precisely.
+struct Val {
+  const Reporter& rep;
+  const toml::node& node;
+  std::string path;
+
+  [[noreturn]] void fail(std::string_view what) const { rep.fail(node, path, what); }
+  Val at(std::size_t i, const toml::node& child) const {
+    return Val{rep, child, path + "[" + std::to_string(i) + "]"};
+  }
+};
+
+// --- readers: Val -> C++ value, or a SceneError -------------------------------------------------
+
+struct Number {
+  Interval range = kAny;
+  double operator()(const Val& v) const {
+    double x = 0;
+    if (const auto* i = v.node.as_integer())
+      x = static_cast<double>(i->get());
+    else if (const auto* f = v.node.as_floating_point())
+      x = f->get();
+    else
+      v.fail("expected a number, got " + type_name(v.node));
+    if (!std::isfinite(x))
+      v.fail("must be a finite number (got " + fmt(x) + ")");
+    if (!range.contains(x))
+      v.fail("must be " + range.describe() + " (got " + fmt(x) + ")");
+    return x;
+  }
+};
+
+struct Integer {
+  std::int64_t lo, hi;
+  int operator()(const Val& v) const {
+    const auto* i = v.node.as_integer();
+    if (!i)
+      v.fail("expected an integer, got " + type_name(v.node));
+    const std::int64_t x = i->get();
+    if (x < lo || x > hi) {
+      const std::string range = hi == std::numeric_limits<int>::max()
+                                    ? ">= " + std::to_string(lo)
+                                    : "in " + std::to_string(lo) + ".." + std::to_string(hi);
+      v.fail("must be " + range + " (got " + std::to_string(x) + ")");
+    }
+    return static_cast<int>(x);
+  }
+};
+
+struct String {
+  bool non_empty = false;
+  std::string operator()(const Val& v) const {
+    const auto* s = v.node.as_string();
+    if (!s)
+      v.fail("expected a string, got " + type_name(v.node));
+    if (non_empty && s->get().empty())
+      v.fail("must not be empty");
+    return s->get();
+  }
+};
+const String kName{true};
+
+struct Bool {
+  bool operator()(const Val& v) const {
+    const auto* b = v.node.as_boolean();
+    if (!b)
+      v.fail("expected true or false, got " + type_name(v.node));
+    return b->get();
+  }
+};
+
+// A string from a fixed set of spellings.
+struct Choice {
+  std::vector<std::string_view> options;
+  std::string operator()(const Val& v) const {
+    const std::string s = String{}(v);
+    if (std::find(options.begin(), options.end(), s) != options.end())
+      return s;
+    std::string list;
+    for (std::string_view o : options)
+      list += (list.empty() ? "" : ", ") + quote(o);
+    const char* intro = options.size() == 1 ? "must be " : "must be one of ";
+    v.fail(intro + list + " (got " + quote(s) + ")" + suggestion(s, options));
+  }
+};
+
+struct RollingModelReader {
+  RollingModel operator()(const Val& v) const {
+    const std::string s = Choice{{"none", "cdt", "epsd"}}(v);
+    return s == "cdt" ? RollingModel::Cdt : s == "epsd" ? RollingModel::Epsd : RollingModel::None;
+  }
+};
+
+const toml::array& array_of(const Val& v, std::size_t length, std::string_view what) {
+  const auto* a = v.node.as_array();
+  if (!a)
+    v.fail("expected an array of " + std::to_string(length) + " " + std::string(what) + ", got " +
+           type_name(v.node));
+  if (a->size() != length)
+    v.fail("expected an array of " + std::to_string(length) + " " + std::string(what) + ", got " +
+           std::to_string(a->size()) + " element" + (a->size() == 1 ? "" : "s"));
+  return *a;
+}
+
+struct Vec3 {
+  Interval range = kAny;
+  bool non_zero = false;
+  Vec3d operator()(const Val& v) const {
+    const toml::array& a = array_of(v, 3, "numbers");
+    Vec3d out{};
+    for (std::size_t k = 0; k < 3; ++k)
+      out[k] = Number{range}(v.at(k, *a.get(k)));
+    if (non_zero && out[0] == 0 && out[1] == 0 && out[2] == 0)
+      v.fail("must be a non-zero vector");
+    return out;
+  }
+};
+
+// Unit vector along v, computed without overflow or underflow for any finite non-zero v.
+Vec3d normalised(const Vec3d& v) {
+  const double m = std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])});
+  const Vec3d s{v[0] / m, v[1] / m, v[2] / m};
+  const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  return {s[0] / len, s[1] / len, s[2] / len};
+}
+
+bool parallel(const Vec3d& u, const Vec3d& v) {
+  const Vec3d a = normalised(u), b = normalised(v);
+  const Vec3d c{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  return std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) < 1e-6;
+}
+
+// --- tables --------------------------------------------------------------------------------------
+
+// A TOML table with a fixed set of allowed keys; unknown keys are rejected on construction.
+class Fields {
+public:
+  Fields(const Reporter& rep, const toml::table& table, std::string path,
+         std::initializer_list<std::string_view> known)
+      : rep_(rep), table_(table), path_(std::move(path)) {
+    // Report the unknown key that comes first in the file, not first in toml++'s map order.
+    const toml::key* first = nullptr;
+    for (auto&& [key, value] : table) {
+      if (std::find(known.begin(), known.end(), key.str()) != known.end())
+        continue;
+      if (!first || key.source().begin < first->source().begin)
+        first = &key;
+    }
+    if (first)
+      rep.fail(&first->source(), sub(first->str()),
+               "unknown key" + suggestion(first->str(), known));
+  }
+
+  std::string sub(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  const toml::table& table() const { return table_; }
+  const std::string& path() const { return path_; }
+  const Reporter& reporter() const { return rep_; }
+
+  bool has(std::string_view key) const { return table_.get(key) != nullptr; }
+  Val need(std::string_view key) const {
+    const toml::node* n = table_.get(key);
+    // Points at the table's header (or inline table) when it has one: "particles[8123]" alone
+    // is hard to find in a big file.
+    if (!n)
+      rep_.fail(&table_.source(), sub(key), "required key missing");
+    return Val{rep_, *n, sub(key)};
+  }
+  std::optional<Val> maybe(std::string_view key) const {
+    if (const toml::node* n = table_.get(key))
+      return Val{rep_, *n, sub(key)};
+    return std::nullopt;
+  }
+
+  template <class Reader>
+  auto req(std::string_view key, const Reader& read) const {
+    return read(need(key));
+  }
+  // Assigns only when the key is present, so `out` keeps its documented default otherwise.
+  template <class T, class Reader>
+  void opt(std::string_view key, T& out, const Reader& read) const {
+    if (auto v = maybe(key))
+      out = read(*v);
+  }
+
+private:
+  const Reporter& rep_;
+  const toml::table& table_;
+  std::string path_;
+};
+
+const toml::table& table_of(const Val& v) {
+  const auto* t = v.node.as_table();
+  if (!t)
+    v.fail("expected a table, got " + type_name(v.node));
+  return *t;
+}
+
+// Entries of an array of tables ([[key]] or key = [{...}, ...]); empty when the key is absent.
+std::vector<std::pair<const toml::table*, std::string>> table_array(const Fields& parent,
+                                                                    std::string_view key) {
+  std::vector<std::pair<const toml::table*, std::string>> out;
+  const auto v = parent.maybe(key);
+  if (!v)
+    return out;
+  const auto* a = v->node.as_array();
+  if (!a)
+    v->fail("expected an array of tables ([[" + std::string(key) + "]]), got " +
+            type_name(v->node));
+  out.reserve(a->size());
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const Val e = v->at(i, *a->get(i));
+    out.emplace_back(&table_of(e), e.path);
+  }
+  return out;
+}
+
+// Remembers where each name was defined so duplicates and dangling references can be reported.
+class NameIndex {
+public:
+  explicit NameIndex(std::string kind) : kind_(std::move(kind)) {}
+
+  void add(const Val& name_val, const std::string& name, std::size_t index,
+           const std::string& owner_path) {
+    const auto [it, inserted] = index_.emplace(name, Def{index, owner_path});
+    if (!inserted)
+      name_val.fail("duplicate name " + quote(name) + " (already used by " + it->second.path + ")");
+  }
+  std::size_t resolve(const Val& ref, const std::string& name) const {
+    const auto it = index_.find(name);
+    if (it == index_.end()) {
+      std::vector<std::string_view> names;
+      names.reserve(index_.size());
+      for (const auto& [n, def] : index_)
+        names.push_back(n);
+      ref.fail("unknown " + kind_ + " " + quote(name) + suggestion(name, names));
+    }
+    return it->second.index;
+  }
+
+private:
+  struct Def {
+    std::size_t index;
+    std::string path;
+  };
+  std::string kind_;
+  std::unordered_map<std::string, Def> index_;
+};
+
+// --- the scene -----------------------------------------------------------------------------------
+
+class SceneParser {
+public:
+  SceneParser(const toml::table& root, std::string source)
+      : rep_(source), root_(root), source_(std::move(source)) {}
+
+  Scene parse() {
+    const Fields top(rep_, root_, "",
+                     {"simulation", "output", "materials", "interactions", "walls", "particles",
+                      "probes", "render"});
+    scene_.source = source_;
+    scene_.name = std::filesystem::path(source_).stem().string();
+    simulation(top);
+    output(top);
+    materials(top);
+    interactions(top);
+    walls(top);
+    particles(top);
+    probes(top);
+    render(top);
+    geometry();
+    return std::move(scene_);
+  }
+
+private:
+  // A missing section reads as an empty table, so its first required key is what gets reported.
+  const toml::table& section(const Fields& top, std::string_view key) {
+    if (auto v = top.maybe(key))
+      return table_of(*v);
+    return empty_;
+  }
+
+  void simulation(const Fields& top) {
+    const Fields f(rep_, section(top, "simulation"), "simulation",
+                   {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction"});
+    Simulation& s = scene_.simulation;
+    f.opt("name", scene_.name, kName);
+    s.duration = f.req("duration", Number{kPositive});
+    if (auto v = f.maybe("dt")) {
+      if (v->node.is_string()) {
+        if (const std::string s = String{}(*v); s != "auto")
+          v->fail("expected \"auto\" or a number of seconds (got " + quote(s) + ")");
+      } else {
+        s.dt = Number{kPositive}(*v);
+      }
+    }
+    f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});
+    f.opt("gravity", s.gravity, Vec3{});
+    f.opt("skin_fraction", s.skin_fraction, Number{kSkin});
+  }
+
+  void output(const Fields& top) {
+    if (!top.has("output")) {
+      scene_.output.every = scene_.simulation.duration / 1000;
+      return;
+    }
+    const Fields f(rep_, section(top, "output"), "output", {"every"});
+    scene_.output.every = f.req("every", Number{kPositive});
+  }
+
+  void materials(const Fields& top) {
+    const auto entries = table_array(top, "materials");
+    if (entries.empty()) {
+      if (auto v = top.maybe("materials"))
+        v->fail("at least one [[materials]] entry is required");
+      rep_.fail("materials", "at least one [[materials]] entry is required");
+    }
+    for (const auto& [table, path] : entries) {
+      const Fields f(rep_, *table, path,
+                     {"name", "density", "youngs_modulus", "poisson_ratio", "restitution",
+                      "friction_angle_deg", "rolling_angle_deg", "rolling_model",
+                      "rolling_damping_ratio"});
+      Material m;
+      const Val name = f.need("name");
+      m.name = kName(name);
+      material_names_.add(name, m.name, scene_.materials.size(), path);
+      m.density = f.req("density", Number{kPositive});
+      m.youngs_modulus = f.req("youngs_modulus", Number{kPositive});
+      m.poisson_ratio = f.req("poisson_ratio", Number{kPoisson});
+      m.restitution = f.req("restitution", Number{kFraction});
+      m.friction_angle_deg = f.req("friction_angle_deg", Number{kAngle});
+      f.opt("rolling_angle_deg", m.rolling_angle_deg, Number{kAngle});
+      f.opt("rolling_model", m.rolling_model, RollingModelReader{});
+      f.opt("rolling_damping_ratio", m.rolling_damping_ratio, Number{kNonNegative});
+      scene_.materials.push_back(std::move(m));
+    }
+  }
+
+  void interactions(const Fields& top) {
+    std::map<std::pair<std::size_t, std::size_t>, std::string> seen; // pair -> first entry's path
+    for (const auto& [table, path] : table_array(top, "interactions")) {
+      const Fields f(
+          rep_, *table, path,
+          {"materials", "friction_angle_deg", "rolling_angle_deg", "restitution", "rolling_model"});
+      Interaction in;
+      const Val mats = f.need("materials");
+      const toml::array& a = array_of(mats, 2, "material names");
+      std::size_t idx[2];
+      for (std::size_t k = 0; k < 2; ++k) {
+        const Val e = mats.at(k, *a.get(k));
+        in.materials[k] = kName(e);
+        idx[k] = material_names_.resolve(e, in.materials[k]);
+      }
+      const auto key = std::minmax(idx[0], idx[1]);
+      const auto [it, inserted] = seen.emplace(key, path);
+      if (!inserted)
+        mats.fail("pair (" + quote(in.materials[0]) + ", " + quote(in.materials[1]) +
+                  ") is already given in " + it->second);
+      f.opt("friction_angle_deg", in.friction_angle_deg, Number{kAngle});
+      f.opt("rolling_angle_deg", in.rolling_angle_deg, Number{kAngle});
+      f.opt("restitution", in.restitution, Number{kFraction});
+      f.opt("rolling_model", in.rolling_model, RollingModelReader{});
+      scene_.interactions.push_back(std::move(in));
+    }
+  }
+
+  void walls(const Fields& top) {
+    NameIndex names("wall");
+    for (const auto& [table, path] : table_array(top, "walls")) {
+      const Fields f(rep_, *table, path,
+                     {"name", "type", "point", "normal", "material", "velocity"});
+      Wall w;
+      const Val name = f.need("name");
+      w.name = kName(name);
+      names.add(name, w.name, scene_.walls.size(), path);
+      w.type = f.req("type", Choice{{"plane"}});
+      w.point = f.req("point", Vec3{});
+      w.normal = normalised(f.req("normal", Vec3{kAny, true}));
+      const Val mat = f.need("material");
+      w.material = kName(mat);
+      material_names_.resolve(mat, w.material);
+      f.opt("velocity", w.velocity, Vec3{});
+      scene_.walls.push_back(std::move(w));
+    }
+  }
+
+  void particles(const Fields& top) {
+    const auto entries = table_array(top, "particles");
+    if (entries.empty()) {
+      if (auto v = top.maybe("particles"))
+        v->fail("scene has no particles");
+      rep_.fail("particles", "scene has no particles");
+    }
+    scene_.particles.reserve(entries.size());
+    position_nodes_.reserve(entries.size());
+    for (const auto& [table, path] : entries) {
+      const Fields f(rep_, *table, path,
+                     {"name", "radius", "position", "velocity", "angular_velocity", "material"});
+      Particle p;
+      if (auto name = f.maybe("name")) {
+        p.name = kName(*name);
+        particle_names_.add(*name, p.name, scene_.particles.size(), path);
+      }
+      p.radius = f.req("radius", Number{kPositive});
+      const Val pos = f.need("position");
+      p.position = Vec3{}(pos);
+      position_nodes_.push_back(&pos.node);
+      f.opt("velocity", p.velocity, Vec3{});
+      f.opt("angular_velocity", p.angular_velocity, Vec3{});
+      const Val mat = f.need("material");
+      p.material = kName(mat);
+      material_names_.resolve(mat, p.material);
+      scene_.particles.push_back(std::move(p));
+    }
+  }
+
+  void probes(const Fields& top) {
+    const Choice field_name{{"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"}};
+    NameIndex names("probe");
+    for (const auto& [table, path] : table_array(top, "probes")) {
+      const Fields f(rep_, *table, path, {"name", "particle", "fields"});
+      Probe pr;
+      const Val name = f.need("name");
+      pr.name = kName(name);
+      // The name becomes a series.csv column prefix: keep the CSV header parseable.
+      if (pr.name.find_first_of(",\"\r\n") != std::string::npos)
+        name.fail("must not contain commas, quotes or line breaks");
+      names.add(name, pr.name, scene_.probes.size(), path);
+      const Val particle = f.need("particle");
+      pr.particle = kName(particle);
+      particle_names_.resolve(particle, pr.particle);
+      const Val fields = f.need("fields");
+      const auto* a = fields.node.as_array();
+      if (!a)
+        fields.fail("expected an array of field names, got " + type_name(fields.node));
+      if (a->empty())
+        fields.fail("must list at least one field");
+      for (std::size_t k = 0; k < a->size(); ++k) {
+        const Val e = fields.at(k, *a->get(k));
+        std::string field = field_name(e);
+        if (std::find(pr.fields.begin(), pr.fields.end(), field) != pr.fields.end())
+          e.fail("duplicate field " + quote(field));
+        pr.fields.push_back(std::move(field));
+      }
+      scene_.probes.push_back(std::move(pr));
+    }
+  }
+
+  void render(const Fields& top) {
+    if (!top.has("render"))
+      return;
+    const Fields f(rep_, section(top, "render"), "render",
+                   {"every", "field", "colormap", "range", "width", "height", "layers",
+                    "projection", "view_direction", "up", "target", "fov_deg", "margin",
+                    "background", "draw_walls"});
+    RenderSection& r = scene_.render;
+    r.enabled = true;
+    r.every = f.req("every", Number{kPositive});
+    f.opt("field", r.field,
+          Choice{{"ux", "uy", "uz", "u", "speed", "omega", "material", "layers"}});
+    f.opt("colormap", r.colormap, Choice{{"gray", "viridis"}});
+    if (auto v = f.maybe("range")) {
+      if (v->node.is_string()) {
+        if (const std::string s = String{}(*v); s != "auto")
+          v->fail("expected \"auto\" or [lo, hi] (got " + quote(s) + ")");
+      } else {
+        if (!v->node.is_array())
+          v->fail("expected \"auto\" or [lo, hi], got " + type_name(v->node));
+        const toml::array& a = array_of(*v, 2, "numbers");
+        const std::array<double, 2> lh{Number{}(v->at(0, *a.get(0))),
+                                       Number{}(v->at(1, *a.get(1)))};
+        if (!(lh[0] < lh[1]))
+          v->fail("lo must be < hi (got [" + fmt(lh[0]) + ", " + fmt(lh[1]) + "])");
+        r.range = lh;
+      }
+    }
+    f.opt("width", r.width, Integer{16, 8192});
+    if (auto v = f.maybe("height")) {
+      r.height = Integer{0, 8192}(*v);
+      if (r.height != 0 && r.height < 16)
+        v->fail("must be 0 (auto) or in 16..8192 (got " + std::to_string(r.height) + ")");
+    }
+    f.opt("layers", r.layers, Integer{1, std::numeric_limits<int>::max()});
+    f.opt("projection", r.projection, Choice{{"orthographic", "perspective"}});
+    f.opt("view_direction", r.view_direction, Vec3{kAny, true});
+    f.opt("up", r.up, Vec3{kAny, true});
+    if (parallel(r.view_direction, r.up)) {
+      if (auto v = f.maybe("up"))
+        v->fail("must not be parallel to render.view_direction");
+      f.need("view_direction").fail("must not be parallel to render.up");
+    }
+    f.opt("target", r.target, Vec3{});
+    f.opt("fov_deg", r.fov_deg, Number{kFov});
+    f.opt("margin", r.margin, Number{kNonNegative});
+    f.opt("background", r.background, Vec3{kUnit});
+    f.opt("draw_walls", r.draw_walls, Bool{});
+  }
+
+  std::string label(std::string_view kind, std::size_t i, const std::string& name) const {
+    std::string s = std::string(kind) + "[" + std::to_string(i) + "]";
+    return name.empty() ? s + " (unnamed)" : s + " " + quote(name);
+  }
+
+  void geometry() {
+    const auto& ps = scene_.particles;
+    if (const auto w = detail::find_wall_overlap(scene_)) {
+      const Particle& p = ps[w->particle];
+      rep_.fail(*position_nodes_[w->particle],
+                "particles[" + std::to_string(w->particle) + "].position",
+                label("particles", w->particle, p.name) + " overlaps wall " +
+                    label("walls", w->wall, scene_.walls[w->wall].name) + ": centre is " +
+                    fmt_short(w->distance) + " m from the plane, less than 0.99 * radius " +
+                    fmt_short(p.radius) + " m");
+    }
+    if (const auto o = detail::find_pair_overlap(ps)) {
+      const Particle &a = ps[o->first], &b = ps[o->second];
+      rep_.fail(*position_nodes_[o->second],
+                "particles[" + std::to_string(o->second) + "].position",
+                label("particles", o->second, b.name) + " overlaps " +
+                    label("particles", o->first, a.name) + " by " + fmt_short(o->overlap) +
+                    " m, more than 1% of the smaller radius " +
+                    fmt_short(std::min(a.radius, b.radius)) + " m");
+    }
+  }
+
+  Reporter rep_;
+  const toml::table& root_;
+  std::string source_;
+  Scene scene_;
+  toml::table empty_;
+  NameIndex material_names_{"material"};
+  NameIndex particle_names_{"particle"};
+  std::vector<const toml::node*> position_nodes_; // for geometry messages
+};
+
+} // namespace
+
+Scene parse_scene_string(const std::string& text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(std::string_view(text), std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    Reporter(source_name)
+        .fail(&e.source(), "", "TOML syntax error: " + std::string(e.description()));
+  }
+  return SceneParser(root, source_name).parse();
+}
+
+Scene parse_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw SceneError(path + ": cannot open scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad())
+    throw SceneError(path + ": cannot read scene file");
+  return parse_scene_string(text.str(), path);
+}
+
+int Scene::material_index(const std::string& material_name) const {
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == material_name)
+      return static_cast<int>(i);
+  return -1;
+}
+
+} // namespace rolldem::scene
