@@ -1,0 +1,200 @@
+#include "render/renderer.hpp"
+
+#include "render/gl_context.hpp"
+#include "render/legend.hpp"
+#include "render/text.hpp"
+#include "render/walls.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rolldem::render {
+
+struct Renderer::Impl {
+  scene::RenderSection settings;
+  RenderOptions options;
+  FieldInfo info;
+  ColorTable table;
+  std::optional<std::array<double, 2>> range;
+  scene::Vec3d lo, hi;
+  Camera camera;
+  int legend_px = 0;
+  std::unique_ptr<GlContext> gl;
+  std::unique_ptr<GlDrawer> drawer;
+  std::unique_ptr<Font> font;
+  std::vector<WallOutline> walls;
+  std::array<double, 2> last_range{0, 1};
+  FrameTimings timings;
+};
+
+namespace {
+CameraSettings camera_settings(const scene::RenderSection& s) {
+  CameraSettings c;
+  if (s.projection == "orthographic")
+    c.projection = Projection::Orthographic;
+  else if (s.projection == "perspective")
+    c.projection = Projection::Perspective;
+  else
+    throw RenderError("render: unknown projection \"" + s.projection +
+                      "\" (expected orthographic or perspective)");
+  c.view_direction = s.view_direction;
+  c.up = s.up;
+  c.target = s.target;
+  c.fov_deg = s.fov_deg;
+  c.margin = s.margin;
+  return c;
+}
+
+ColorTable table_for(const FieldInfo& info, const std::string& colormap) {
+  if (info.field == Field::Material) {
+    ColorTable::continuous(colormap);  // still validate the name
+    return ColorTable::categorical_materials();
+  }
+  if (info.field == Field::Layers) return ColorTable::categorical_layers(colormap);
+  return ColorTable::continuous(colormap);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+Renderer::Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo,
+                   const scene::Vec3d& hi, const std::vector<scene::Wall>& walls,
+                   const RenderOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.settings = settings;
+  m.options = options;
+  m.info = field_info(settings.field);
+  m.table = table_for(m.info, settings.colormap);
+  m.range = settings.range;
+  if (m.range && !((*m.range)[1] > (*m.range)[0]))
+    throw RenderError("render: range must be [lo, hi] with lo < hi");
+  if (m.info.field == Field::Layers && settings.layers < 1)
+    throw RenderError("render: layers must be >= 1");
+  for (double c : settings.background)
+    if (!(c >= 0 && c <= 1)) throw RenderError("render: background components must be in [0, 1]");
+  m.lo = lo;
+  m.hi = hi;
+  if (settings.width <= 0) throw RenderError("render: width must be > 0");
+  m.legend_px = options.legend ? legend_height(settings.width) : 0;
+  int view_h = 0;
+  if (settings.height > 0) {
+    view_h = settings.height - m.legend_px;
+    if (view_h < 1)
+      throw RenderError("render: height " + std::to_string(settings.height) +
+                        " leaves no room above the colour bar (" + std::to_string(m.legend_px) +
+                        " px)");
+  }
+  m.camera = Camera::fit(camera_settings(settings), lo, hi, settings.width, view_h);
+  if (options.legend) m.font = std::make_unique<Font>(options.font_path);
+  m.gl = std::make_unique<GlContext>(m.camera.width(), m.camera.height(), options.gl_major,
+                                     options.gl_minor);
+  m.drawer = std::make_unique<GlDrawer>(options.spheres, m.table);
+  set_walls(walls);
+}
+
+Renderer::~Renderer() {
+  if (impl_ && impl_->gl) {
+    try {
+      impl_->gl->make_current();
+    } catch (...) {
+    }
+    impl_->drawer.reset();
+  }
+}
+
+void Renderer::set_walls(const std::vector<scene::Wall>& walls) {
+  impl_->walls.clear();
+  if (!impl_->settings.draw_walls) return;
+  for (const auto& w : walls) {
+    WallOutline o;
+    o.polygon = clip_plane_to_box(w.point, w.normal, impl_->lo, impl_->hi);
+    if (o.polygon.size() >= 2) impl_->walls.push_back(std::move(o));
+  }
+}
+
+void Renderer::set_range(const std::optional<std::array<double, 2>>& range) {
+  if (range && !((*range)[1] > (*range)[0]))
+    throw RenderError("render: range must be [lo, hi] with lo < hi");
+  impl_->range = range;
+}
+
+int Renderer::width() const { return impl_->camera.width(); }
+int Renderer::height() const { return impl_->camera.height() + impl_->legend_px; }
+int Renderer::view_height() const { return impl_->camera.height(); }
+const Camera& Renderer::camera() const { return impl_->camera; }
+const FieldInfo& Renderer::field() const { return impl_->info; }
+const ColorTable& Renderer::colors() const { return impl_->table; }
+std::array<double, 2> Renderer::last_range() const { return impl_->last_range; }
+const FrameTimings& Renderer::last_timings() const { return impl_->timings; }
+const std::string& Renderer::gl_description() const { return impl_->gl->description(); }
+int Renderer::layers() const { return impl_->settings.layers; }
+
+Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double time,
+                     double field_ms) {
+  Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // Colour range: fixed, or this frame's min/max (widened when all values are equal).
+  double lo = 0, hi = 1;
+  if (m.info.categorical) {
+    lo = 0;
+    hi = m.table.size();
+  } else if (m.range) {
+    lo = (*m.range)[0];
+    hi = (*m.range)[1];
+  } else if (spheres.n > 0 && vmax >= vmin) {
+    lo = vmin;
+    hi = vmax;
+    if (!(hi > lo)) {
+      const double unit = 1 / m.info.display_scale;  // one display unit, e.g. 1 mm
+      const bool nonnegative = m.info.field == Field::U || m.info.field == Field::Speed ||
+                               m.info.field == Field::Omega;
+      if (nonnegative && lo <= 0.5 * unit) {
+        lo = 0;
+        hi = unit;
+      } else {
+        lo -= 0.5 * unit;
+        hi += 0.5 * unit;
+      }
+    }
+  }
+  m.last_range = {lo, hi};
+
+  m.gl->make_current();
+  m.drawer->draw(spheres, m.camera, static_cast<float>(lo), static_cast<float>(hi),
+                 m.settings.background, m.walls,
+                 static_cast<float>(std::max(1.0, std::round(m.camera.width() / 800.0))));
+  const double draw_ms = ms_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  auto to8 = [](double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255)); };
+  const Rgba bg = {to8(m.settings.background[0]), to8(m.settings.background[1]),
+                   to8(m.settings.background[2]), 255};
+  Image image(width(), height(), bg);
+  m.drawer->read_pixels(image, m.camera.width(), m.camera.height());
+  if (m.font) {
+    LegendSpec spec;
+    spec.title = m.info.label;
+    spec.table = &m.table;
+    spec.time_text = format_time(time);
+    if (m.info.field == Field::Layers) {
+      spec.kind = LegendSpec::Kind::Bands;
+      spec.count = m.settings.layers;
+    } else if (m.info.field == Field::Material) {
+      spec.kind = LegendSpec::Kind::Categorical;
+      spec.count = spheres.n > 0 ? std::max(1, static_cast<int>(std::floor(vmax)) + 1) : 1;
+    } else {
+      spec.kind = LegendSpec::Kind::Continuous;
+      spec.lo = lo * m.info.display_scale;
+      spec.hi = hi * m.info.display_scale;
+    }
+    draw_legend(image, m.camera.height(), spec, *m.font, m.settings.background);
+  }
+  m.timings = {field_ms, draw_ms, ms_since(t1)};
+  return image;
+}
+
+}  // namespace rolldem::render
