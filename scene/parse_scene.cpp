@@ -427,6 +427,12 @@ private:
   std::unordered_map<std::string, Def> index_;
 };
 
+// Wall and probe names prefix series.csv column names: keep the CSV header parseable.
+void check_column_prefix(const Val& v, const std::string& name) {
+  if (name.find_first_of(",\"\r\n") != std::string::npos)
+    v.fail("must not contain commas, quotes or line breaks (it names series.csv columns)");
+}
+
 // --- the scene -----------------------------------------------------------------------------------
 
 class SceneParser {
@@ -471,6 +477,8 @@ private:
         if (const std::string s = String{}(*v); s != "auto")
           v->fail("expected \"auto\" or a number of seconds (got " + quote(s) + ")");
       } else {
+        if (!v->node.is_number())
+          v->fail("expected \"auto\" or a number of seconds, got " + type_name(v->node));
         s.dt = Number{kPositive}(*v);
       }
     }
@@ -552,6 +560,7 @@ private:
       Wall w;
       const Val name = f.need("name");
       w.name = kName(name);
+      check_column_prefix(name, w.name);
       names.add(name, w.name, scene_.walls.size(), path);
       w.type = f.req("type", Choice{{"plane"}});
       w.point = f.req("point", Vec3{});
@@ -602,10 +611,12 @@ private:
       Probe pr;
       const Val name = f.need("name");
       pr.name = kName(name);
-      // The name becomes a series.csv column prefix: keep the CSV header parseable.
-      if (pr.name.find_first_of(",\"\r\n") != std::string::npos)
-        name.fail("must not contain commas, quotes or line breaks");
+      check_column_prefix(name, pr.name);
       names.add(name, pr.name, scene_.probes.size(), path);
+      // Wall loads are written as "<wall>.fx" etc., so a probe of the same name could clash.
+      for (const Wall& w : scene_.walls)
+        if (w.name == pr.name)
+          name.fail("name " + quote(pr.name) + " is also a wall's; series.csv columns would clash");
       const Val particle = f.need("particle");
       pr.particle = kName(particle);
       particle_names_.resolve(particle, pr.particle);
