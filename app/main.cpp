@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "Output folder (default out/<scene name>/)");
   run->add_option("--backend", backend,
                   "Kokkos backend: " + CLI::detail::join(backends, ", ") +
-                      " (default: the first, i.e. the fastest available)")
+                      " (default: openmp for scenes of 2000 particles or more, where it is"
+                      " the fastest; serial below, where thread start-up costs more than it saves)")
       ->check(CLI::IsMember(backends));
   run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
       ->check(CLI::PositiveNumber);
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
-  if (backend.empty()) backend = backends.front();
+  if (backend.empty()) backend = scene.particles.size() >= 2000 ? backends.front() : "serial";
   if (backend == "serial") threads = 1;
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (out_dir.empty()) out_dir = "out/" + scene.name;

@@ -97,8 +97,7 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
   auto step_of_output = [&](int k) {
     return static_cast<long>(std::ceil(k * every / sim.dt() - 1e-9));
   };
-  sim.step(true);  // the first step records loads so row 0 has them
-  write_row();
+  write_row();  // t = 0: the constructor computed forces and loads of the initial state
   output_index = 1;
   next_output_step = step_of_output(output_index);
 

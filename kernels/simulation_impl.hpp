@@ -124,7 +124,7 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
-  compute_forces(false, 0);  // forces at the current state; history untouched (dt = 0)
+  compute_forces(true, 0);  // forces and wall loads at the current state; history untouched (dt = 0)
 }
 
 template <class ExecSpace>
@@ -253,7 +253,7 @@ int Simulation<ExecSpace>::remove_above(real z_max) {
   neighbors_.invalidate();  // indices changed: history restarts from zero
   allocate_wall_history();
   neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
-  compute_forces(false, 0);
+  compute_forces(true, 0);
   return removed;
 }
 
