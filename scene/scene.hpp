@@ -90,6 +90,51 @@ struct RenderSection {
   bool draw_walls = true;
 };
 
+// Partial material settings applied by a stage or a variant (unset = unchanged).
+struct MaterialOverride {
+  std::string name;  // the material it changes
+  std::optional<double> friction_angle_deg;
+  std::optional<double> rolling_angle_deg;
+  std::optional<double> restitution;
+  std::optional<RollingModel> rolling_model;
+};
+
+// [generate]: a reproducible random cloud of non-overlapping spheres (appended to [[particles]]).
+struct Generate {
+  bool enabled = false;
+  std::string material;
+  int count = 0;
+  unsigned long long seed = 1;
+  double diameter_min = 0, diameter_max = 0;  // m; diameters uniform in [min, max]
+  Vec3d region_min{0, 0, 0}, region_max{0, 0, 0};  // centres are placed inside this box
+};
+
+// [[stages]]: run one after another; each may change the physics and ends on a condition.
+struct Stage {
+  enum class Until { Time, Settled, WallDisplacement };
+  std::string name;
+  Until until = Until::Time;
+  double duration = 0;          // s: length (Time) or upper limit (Settled, WallDisplacement)
+  double settle_ratio = 1e-6;   // Settled: kinetic energy < ratio * sum_i m_i g d_i
+  bool frictionless = false;    // friction and rolling off for every pair during the stage
+  double modulus_scale = 1;     // Young's moduli x scale during the stage (packing speed-up)
+  std::optional<double> remove_above;  // at the start: remove particles whose centre z > this
+  std::string save_pack;        // at the end: write the state to this file in the output folder
+  bool reset_reference = false; // at the start: displacement reference x_ref = x
+  std::string move_wall;        // wall moved during the stage (empty = none)
+  Vec3d wall_velocity{0, 0, 0}; // m/s, reached after ramp_time
+  double ramp_time = 0;         // s: velocity ramps as V (1 - cos(pi t / ramp_time)) / 2
+  double distance = 0;          // WallDisplacement: m travelled by move_wall
+  std::vector<MaterialOverride> materials;
+};
+
+// [[variants]]: the stages after the last one with save_pack run once per variant, each from
+// the saved pack, with these overrides; results go to <out>/<variant name>/.
+struct Variant {
+  std::string name;
+  std::vector<MaterialOverride> materials;
+};
+
 struct Scene {
   std::string name;    // from the file name (stem) unless [simulation].name is set
   std::string source;  // file path, for messages
@@ -101,6 +146,10 @@ struct Scene {
   std::vector<Particle> particles;
   std::vector<Probe> probes;
   RenderSection render;
+  Generate generate;
+  std::string pack_file;  // [pack] file: initial particles from a saved pack (resolved path)
+  std::vector<Stage> stages;
+  std::vector<Variant> variants;
 
   int material_index(const std::string& material_name) const;  // -1 if absent
 };
