@@ -333,9 +333,6 @@ public:
   std::string sub(std::string_view key) const {
     return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
   }
-  const toml::table& table() const { return table_; }
-  const std::string& path() const { return path_; }
-  const Reporter& reporter() const { return rep_; }
 
   bool has(std::string_view key) const { return table_.get(key) != nullptr; }
   Val need(std::string_view key) const {
@@ -474,8 +471,8 @@ private:
     s.duration = f.req("duration", Number{kPositive});
     if (auto v = f.maybe("dt")) {
       if (v->node.is_string()) {
-        if (const std::string s = String{}(*v); s != "auto")
-          v->fail("expected \"auto\" or a number of seconds (got " + quote(s) + ")");
+        if (const std::string word = String{}(*v); word != "auto")
+          v->fail("expected \"auto\" or a number of seconds (got " + quote(word) + ")");
       } else {
         if (!v->node.is_number())
           v->fail("expected \"auto\" or a number of seconds, got " + type_name(v->node));
@@ -652,8 +649,8 @@ private:
     f.opt("colormap", r.colormap, Choice{{"gray", "viridis"}});
     if (auto v = f.maybe("range")) {
       if (v->node.is_string()) {
-        if (const std::string s = String{}(*v); s != "auto")
-          v->fail("expected \"auto\" or [lo, hi] (got " + quote(s) + ")");
+        if (const std::string word = String{}(*v); word != "auto")
+          v->fail("expected \"auto\" or [lo, hi] (got " + quote(word) + ")");
       } else {
         if (!v->node.is_array())
           v->fail("expected \"auto\" or [lo, hi], got " + type_name(v->node));
