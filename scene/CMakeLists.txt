@@ -1,3 +1,3 @@
-add_library(rolldem_scene STATIC parse_scene.cpp validate_geometry.cpp)
+add_library(rolldem_scene STATIC parse_scene.cpp validate_geometry.cpp pack_io.cpp generate_particles.cpp)
 target_include_directories(rolldem_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rolldem_scene PUBLIC rolldem_warnings PRIVATE tomlplusplus::tomlplusplus)

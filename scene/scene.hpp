@@ -106,7 +106,7 @@ struct Generate {
   int count = 0;
   unsigned long long seed = 1;
   double diameter_min = 0, diameter_max = 0;  // m; diameters uniform in [min, max]
-  Vec3d region_min{0, 0, 0}, region_max{0, 0, 0};  // centres are placed inside this box
+  Vec3d region_min{0, 0, 0}, region_max{0, 0, 0};  // every sphere lies wholly inside this box
 };
 
 // [[stages]]: run one after another; each may change the physics and ends on a condition.
