@@ -467,7 +467,17 @@ private:
     const Fields f(rep_, section(top, "simulation"), "simulation",
                    {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction"});
     Simulation& s = scene_.simulation;
-    f.opt("name", scene_.name, kName);
+    if (auto v = f.maybe("name")) {
+      scene_.name = kName(*v);
+      // The app's default output folder is out/<name>/.
+      const bool control = std::any_of(scene_.name.begin(), scene_.name.end(),
+                                       [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+      if (scene_.name.find_first_of("/\\") != std::string::npos || control || scene_.name == "." ||
+          scene_.name == "..")
+        v->fail("must be usable as a folder name: no '/', '\\', control characters, \".\" or "
+                "\"..\" (got " +
+                quote(scene_.name) + ")");
+    }
     s.duration = f.req("duration", Number{kPositive});
     if (auto v = f.maybe("dt")) {
       if (v->node.is_string()) {
