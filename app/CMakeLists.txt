@@ -1,4 +1,4 @@
-add_library(rolldem_app STATIC run_driver.cpp series_writer.cpp atomic_file.cpp)
+add_library(rolldem_app STATIC run_driver.cpp stage_control.cpp series_writer.cpp atomic_file.cpp)
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rolldem_app PUBLIC rolldem_core PRIVATE rolldem_warnings)
 

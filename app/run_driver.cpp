@@ -2,8 +2,11 @@
 
 #include "atomic_file.hpp"
 #include "kernels/simulation.hpp"
+#include "scene/pack_io.hpp"
 #include "series_writer.hpp"
+#include "stage_control.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,139 +22,330 @@ namespace {
 template <class View>
 double element(const View& v, int i, int d) {
   auto one = Kokkos::subview(v, i, d);
-  typename decltype(one)::HostMirror h = Kokkos::create_mirror_view(one);
+  auto h = Kokkos::create_mirror_view(one);
   Kokkos::deep_copy(h, one);
   return h();
 }
 
 struct ProbeColumn {
-  int particle;
+  std::string particle_name;
   char quantity;  // 'x' position, 'v' velocity, 'w' angular velocity, 'f' force
   int component;
 };
 
-ProbeColumn parse_probe_field(int particle, const std::string& field) {
-  const int comp = field.back() - 'x';
-  return {particle, field.size() == 1 ? 'x' : field[0], comp};
-}
-
-std::string fmt(const char* f, double a) {
+std::string num(const char* f, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, a);
   return buf;
 }
 
+const char* until_name(scene::Stage::Until u) {
+  switch (u) {
+  case scene::Stage::Until::Settled: return "settled";
+  case scene::Stage::Until::WallDisplacement: return "wall_displacement";
+  default: return "time";
+  }
+}
+
+// Bulk properties of the current pack, for the inertial number and the Rankine reference.
+struct PackStats {
+  int particles = 0;
+  double mass = 0, height = 0, bulk_density = 0, mean_diameter = 0, sum_m_d = 0;
+};
+
+PackStats pack_stats(const std::vector<scene::Particle>& ps, const scene::Scene& scene) {
+  PackStats s;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const auto& p : ps) {
+    const auto& m = scene.materials[scene.material_index(p.material)];
+    const double mass = m.density * 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius;
+    s.mass += mass;
+    s.sum_m_d += mass * 2 * p.radius;
+    s.mean_diameter += 2 * p.radius;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], p.position[d] - p.radius);
+      hi[d] = std::max(hi[d], p.position[d] + p.radius);
+    }
+  }
+  s.particles = static_cast<int>(ps.size());
+  if (s.particles > 0) {
+    s.mean_diameter /= s.particles;
+    s.height = hi[2];
+    s.bulk_density = s.mass / ((hi[0] - lo[0]) * (hi[1] - lo[1]) * std::max(hi[2], 1e-300));
+  }
+  return s;
+}
+
+template <class ExecSpace>
+class StageRunner {
+public:
+  StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
+      : scene_(scene), dir_(dir), options_(options), sim_(scene) {
+    std::filesystem::create_directories(dir_);
+    start_points_.resize(scene.walls.size());
+    for (size_t w = 0; w < scene.walls.size(); ++w) start_points_[w] = sim_.walls().w[w].point;
+    std::vector<std::string> cols = {"t", "stage", "kinetic_energy"};
+    for (const auto& w : scene.walls)
+      for (const char* q : {"fx", "fy", "fz", "hc", "contacts", "disp", "P"})
+        cols.push_back(w.name + "." + q);
+    for (const auto& pr : scene.probes)
+      for (const auto& f : pr.fields) {
+        cols.push_back(pr.name + "." + f);
+        probes_.push_back({pr.particle, f.size() == 1 ? 'x' : f[0], f.back() - 'x'});
+      }
+    series_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", cols);
+  }
+
+  RunSummary run(const std::vector<scene::Stage>& stages) {
+    std::fprintf(stderr, "rolldem: scene %s -> %s: %d particles, backend %s, %d thread(s)\n",
+                 scene_.name.c_str(), dir_.c_str(), sim_.n(), options_.backend.c_str(),
+                 options_.threads);
+    const auto t0 = std::chrono::steady_clock::now();
+    long particle_steps = 0;
+    for (size_t k = 0; k < stages.size(); ++k) particle_steps += run_stage(stages[k], static_cast<int>(k));
+    Kokkos::fence();
+    summary_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary_.steps = sim_.steps();
+    summary_.particles = sim_.n();
+    summary_.dt = sim_.dt();
+    summary_.ns_per_particle_step =
+        particle_steps > 0 ? summary_.wall_seconds * 1e9 / static_cast<double>(particle_steps) : 0;
+    write_summary();
+    std::fprintf(stderr, "rolldem: %ld steps in %.1f s (%.1f ns per particle-step), wrote %s\n",
+                 summary_.steps, summary_.wall_seconds, summary_.ns_per_particle_step, dir_.c_str());
+    return summary_;
+  }
+
+private:
+  // Runs one stage; returns the particle-steps it took.
+  long run_stage(const scene::Stage& st, int index) {
+    if (st.remove_above) {
+      const int removed = sim_.remove_above(*st.remove_above);
+      std::fprintf(stderr, "[%s] removed %d particles with z > %g m, %d remain\n", st.name.c_str(),
+                   removed, *st.remove_above, sim_.n());
+      extra_["removed_particles"] = num("%.0f", removed);
+    }
+    if (st.reset_reference) sim_.reset_reference();
+    sim_.set_contact_table(stage_contact_table(scene_, st));
+    sim_.set_dt(stage_dt(scene_, st));
+    const double g = std::sqrt(scene_.simulation.gravity[0] * scene_.simulation.gravity[0] +
+                               scene_.simulation.gravity[1] * scene_.simulation.gravity[1] +
+                               scene_.simulation.gravity[2] * scene_.simulation.gravity[2]);
+    const PackStats stats = pack_stats(sim_.snapshot(), scene_);
+    const double settle_energy = st.settle_ratio * stats.sum_m_d * (g > 0 ? g : 1.0);
+
+    int wall = -1;
+    Vec3 velocity{st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]};
+    if (!st.move_wall.empty())
+      for (size_t w = 0; w < scene_.walls.size(); ++w)
+        if (scene_.walls[w].name == st.move_wall) wall = static_cast<int>(w);
+    const double speed = norm(velocity);
+    const Vec3 wall_start = wall >= 0 ? sim_.walls().w[wall].point : Vec3{0, 0, 0};
+
+    std::fprintf(stderr, "[%s] stage %d: until %s, dt = %.4g s, kernel %s\n", st.name.c_str(),
+                 index, until_name(st.until), sim_.dt(), sim_.kernel_name().c_str());
+    if (wall >= 0 && speed > 0) {
+      // Inertial number I = gamma_dot d / sqrt(p / rho_s): shear rate V / h, p = rho_bulk g h / 2.
+      const auto& m = scene_.materials[scene_.material_index(scene_.particles[0].material)];
+      const double p = stats.bulk_density * g * stats.height / 2;
+      const double inertial = speed / stats.height * stats.mean_diameter / std::sqrt(p / m.density);
+      const double tan_phi = std::tan(m.friction_angle_deg * M_PI / 180);
+      (void)tan_phi;
+      std::fprintf(stderr, "[%s] wall %s at %.4g m/s (ramp %.3g s): inertial number I = %.2e\n",
+                   st.name.c_str(), st.move_wall.c_str(), speed, st.ramp_time, inertial);
+      extra_["inertial_number"] = num("%.4e", inertial);
+      moved_wall_ = wall;
+      peak_pressure_ = 0;
+    }
+
+    const double stage_t0 = sim_.time();
+    const double end_time = stage_t0 + st.duration;
+    const long steps0 = sim_.steps();
+    if (next_output_ < 0) next_output_ = sim_.time();  // first row at the start
+    const auto c0 = std::chrono::steady_clock::now();
+    auto last_progress = c0;
+    const bool tty = isatty(STDERR_FILENO);
+    bool done = false, settled = false;
+    double displacement = 0;
+    if (sim_.time() >= next_output_ - 1e-12) write_row(index);  // row at the stage's start
+    while (!done) {
+      const double ts = sim_.time() - stage_t0;
+      if (wall >= 0) sim_.set_wall_velocity(wall, ramp_factor(ts + 0.5 * sim_.dt(), st.ramp_time) * velocity);
+      const bool out = sim_.time() + sim_.dt() >= next_output_ - 1e-12;
+      sim_.step(out);
+      if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - wall_start);
+      if (st.until == scene::Stage::Until::WallDisplacement && displacement >= st.distance) done = true;
+      if (sim_.time() >= end_time - 1e-12) done = true;
+      if (out || done) {
+        const double ke = write_row(index);
+        if (st.until == scene::Stage::Until::Settled && sim_.time() > stage_t0 && ke < settle_energy) {
+          settled = done = true;
+        }
+      }
+      if (options_.progress) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+          last_progress = now;
+          const double el = std::chrono::duration<double>(now - c0).count();
+          const double rate = (sim_.steps() - steps0) / el;
+          double remaining = (end_time - sim_.time()) / sim_.dt() / rate;
+          if (st.until == scene::Stage::Until::WallDisplacement && speed > 0)
+            remaining = std::min(remaining, (st.distance - displacement) / speed / sim_.dt() / rate);
+          std::fprintf(stderr, "%s[%s] t = %.4f s, %.0f steps/s, %.0f ns/particle-step, ETA %s%.0f s%s",
+                       tty ? "\r" : "", st.name.c_str(), sim_.time(), rate,
+                       1e9 / (rate * sim_.n()), st.until == scene::Stage::Until::Settled ? "<= " : "",
+                       remaining, tty ? "   " : "\n");
+        }
+      }
+    }
+    if (options_.progress && tty) std::fprintf(stderr, "\n");
+    if (wall >= 0) sim_.set_wall_velocity(wall, {0, 0, 0});
+    if (st.until == scene::Stage::Until::Settled)
+      std::fprintf(stderr, "[%s] %s at t = %.4f s (kinetic energy %.3e J, threshold %.3e J)\n",
+                   st.name.c_str(), settled ? "settled" : "WARNING: not settled within duration",
+                   sim_.time(), sim_.kinetic_energy(), settle_energy);
+    if (!st.save_pack.empty()) save_pack(st);
+    return (sim_.steps() - steps0) * static_cast<long>(sim_.n());
+  }
+
+  double write_row(int stage) {
+    const double ke = sim_.kinetic_energy();
+    std::vector<double> row = {sim_.time(), static_cast<double>(stage), ke};
+    const auto loads = sim_.wall_loads();
+    for (size_t w = 0; w < loads.size(); ++w) {
+      const auto& l = loads[w];
+      const Vec3 n = sim_.walls().w[w].normal;
+      const double disp = dot(sim_.walls().w[w].point - start_points_[w], n);
+      // Eq. (6): P = sum of the contact forces pushing the wall back (along -n) / h_c.
+      const double push = -dot(l.force, n);
+      const double pressure = l.max_contact_z > 0 ? push / l.max_contact_z : 0;
+      row.insert(row.end(), {l.force.x, l.force.y, l.force.z, l.max_contact_z,
+                             static_cast<double>(l.contacts), disp, pressure});
+      if (static_cast<int>(w) == moved_wall_ && pressure > peak_pressure_) {
+        peak_pressure_ = pressure;
+        summary_.peak_pressure = pressure;
+        summary_.peak_displacement = disp;
+      }
+    }
+    for (const auto& pc : probes_) {
+      const int i = index_of(pc.particle_name);
+      const auto& p = sim_.particles();
+      switch (pc.quantity) {
+      case 'v': row.push_back(element(p.v, i, pc.component)); break;
+      case 'w': row.push_back(element(p.omega, i, pc.component)); break;
+      case 'f': row.push_back(element(p.force, i, pc.component)); break;
+      default: row.push_back(element(p.x, i, pc.component)); break;
+      }
+    }
+    series_->write_row(row);
+    next_output_ = std::max(next_output_ + scene_.output.every, sim_.time() + 0.5 * sim_.dt());
+    return ke;
+  }
+
+  // Current index of a named particle (indices change when particles are removed).
+  int index_of(const std::string& name) {
+    if (sim_.n() != cached_n_) {
+      names_.clear();
+      const auto snap = sim_.snapshot();
+      for (int i = 0; i < static_cast<int>(snap.size()); ++i)
+        if (!snap[i].name.empty()) names_[snap[i].name] = i;
+      cached_n_ = sim_.n();
+    }
+    auto it = names_.find(name);
+    if (it == names_.end()) throw std::runtime_error("probe particle \"" + name + "\" was removed");
+    return it->second;
+  }
+
+  void save_pack(const scene::Stage& st) {
+    scene::Pack pack;
+    pack.scene_name = scene_.name;
+    pack.time = sim_.time();
+    pack.particles = sim_.snapshot();
+    const std::string path = dir_ + "/" + st.save_pack;
+    scene::write_pack(path, pack);
+    const PackStats s = pack_stats(pack.particles, scene_);
+    pack_path_ = path;
+    extra_["pack_particles"] = num("%.0f", s.particles);
+    extra_["pack_mass_kg"] = num("%.6g", s.mass);
+    extra_["pack_height_m"] = num("%.6g", s.height);
+    extra_["pack_bulk_density"] = num("%.6g", s.bulk_density);
+    // Rankine passive reference, eq. (2), for the particles' friction angle, and the same force
+    // expressed in eq. (6) units for a box of this width: P6 = (1/2 rho g H^2 Kp) * width / H.
+    const auto& m = scene_.materials[scene_.material_index(pack.particles.front().material)];
+    const double g = std::fabs(scene_.simulation.gravity[2]);
+    const double kp = std::pow(std::tan(M_PI / 4 + m.friction_angle_deg * M_PI / 360), 2);
+    const double rankine = 0.5 * s.bulk_density * g * s.height * s.height * kp;
+    extra_["rankine_friction_angle_deg"] = num("%.6g", m.friction_angle_deg);
+    extra_["rankine_passive_N_per_m_width"] = num("%.6g", rankine);
+    std::fprintf(stderr,
+                 "[%s] saved pack %s: %d particles, mass %.4f kg, height %.4f m, bulk density "
+                 "%.1f kg/m^3; Rankine passive (phi = %.0f deg): %.3f N per m of wall width\n",
+                 st.name.c_str(), path.c_str(), s.particles, s.mass, s.height, s.bulk_density,
+                 m.friction_angle_deg, rankine);
+  }
+
+  void write_summary() {
+    std::ostringstream js;
+    js << "{\n"
+       << "  \"scene\": \"" << scene_.name << "\",\n"
+       << "  \"steps\": " << summary_.steps << ",\n"
+       << "  \"particles\": " << summary_.particles << ",\n"
+       << "  \"dt\": " << num("%.17g", summary_.dt) << ",\n"
+       << "  \"rayleigh_time\": " << num("%.17g", sim_.rayleigh_dt()) << ",\n"
+       << "  \"simulated_time\": " << num("%.17g", sim_.time()) << ",\n"
+       << "  \"backend\": \"" << options_.backend << "\",\n"
+       << "  \"threads\": " << options_.threads << ",\n"
+       << "  \"kernel\": \"" << sim_.kernel_name() << "\",\n"
+       << "  \"neighbor_builds\": " << sim_.neighbors().builds << ",\n";
+    if (moved_wall_ >= 0)
+      js << "  \"peak_pressure\": " << num("%.6g", summary_.peak_pressure) << ",\n"
+         << "  \"peak_displacement\": " << num("%.6g", summary_.peak_displacement) << ",\n";
+    for (const auto& [k, v] : extra_) js << "  \"" << k << "\": " << v << ",\n";
+    js << "  \"wall_seconds\": " << num("%.6f", summary_.wall_seconds) << ",\n"
+       << "  \"ns_per_particle_step\": " << num("%.3f", summary_.ns_per_particle_step) << "\n"
+       << "}\n";
+    write_file_atomic(dir_ + "/summary.json", js.str());
+  }
+
+  const scene::Scene& scene_;
+  std::string dir_;
+  RunOptions options_;
+  Simulation<ExecSpace> sim_;
+  std::unique_ptr<SeriesWriter> series_;
+  std::vector<ProbeColumn> probes_;
+  std::vector<Vec3> start_points_;
+  std::map<std::string, int> names_;
+  int cached_n_ = -1;
+  double next_output_ = -1;
+  int moved_wall_ = -1;
+  double peak_pressure_ = 0;
+  std::string pack_path_;
+  std::map<std::string, std::string> extra_;
+  RunSummary summary_;
+};
+
 }  // namespace
 
 template <class ExecSpace>
 RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
-  namespace fs = std::filesystem;
-  fs::create_directories(options.out_dir);
-  Simulation<ExecSpace> sim(scene);
-  const auto& p = sim.particles();
+  const auto stages = effective_stages(scene);
+  if (scene.variants.empty()) return StageRunner<ExecSpace>(scene, options.out_dir, options).run(stages);
 
-  std::fprintf(stderr, "rolldem: scene %s, %d particles, backend %s, %d thread(s)\n",
-               scene.name.c_str(), sim.n(), options.backend.c_str(), options.threads);
-  std::fprintf(stderr, "rolldem: dt = %.4g s (%.3f x Rayleigh time %.4g s), kernel %s\n", sim.dt(),
-               sim.dt() / sim.rayleigh_dt(), sim.rayleigh_dt(), sim.kernel_name().c_str());
-
-  // Columns: t, kinetic energy, per-wall loads, then probe columns.
-  std::vector<std::string> cols = {"t", "kinetic_energy"};
-  for (const auto& w : scene.walls)
-    for (const char* q : {"fx", "fy", "fz", "hc", "contacts"}) cols.push_back(w.name + "." + q);
-  std::map<std::string, int> index_of;
-  for (size_t i = 0; i < scene.particles.size(); ++i)
-    if (!scene.particles[i].name.empty()) index_of[scene.particles[i].name] = static_cast<int>(i);
-  std::vector<ProbeColumn> probes;
-  for (const auto& pr : scene.probes)
-    for (const auto& f : pr.fields) {
-      cols.push_back(pr.name + "." + f);
-      probes.push_back(parse_probe_field(index_of.at(pr.particle), f));
-    }
-  SeriesWriter series(options.out_dir + "/series.csv", cols);
-
-  auto write_row = [&]() {
-    std::vector<double> row = {sim.time(), sim.kinetic_energy()};
-    const auto loads = sim.wall_loads();
-    for (const auto& l : loads) {
-      row.insert(row.end(), {l.force.x, l.force.y, l.force.z, l.max_contact_z,
-                             static_cast<double>(l.contacts)});
-    }
-    for (const auto& pc : probes) {
-      switch (pc.quantity) {
-      case 'v': row.push_back(element(p.v, pc.particle, pc.component)); break;
-      case 'w': row.push_back(element(p.omega, pc.particle, pc.component)); break;
-      case 'f': row.push_back(element(p.force, pc.particle, pc.component)); break;
-      default: row.push_back(element(p.x, pc.particle, pc.component)); break;
-      }
-    }
-    series.write_row(row);
-  };
-
-  const double duration = scene.simulation.duration;
-  const double every = scene.output.every;
-  const long total_steps = static_cast<long>(std::ceil(duration / sim.dt() - 1e-9));
-  // Output at the first step whose time reaches each multiple of `every`.
-  long next_output_step = 0;
-  int output_index = 0;
-  auto step_of_output = [&](int k) {
-    return static_cast<long>(std::ceil(k * every / sim.dt() - 1e-9));
-  };
-  write_row();  // t = 0: the constructor computed forces and loads of the initial state
-  output_index = 1;
-  next_output_step = step_of_output(output_index);
-
-  const bool tty = isatty(STDERR_FILENO);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last_progress = t0;
-  while (sim.steps() < total_steps) {
-    const bool out = sim.steps() + 1 >= next_output_step;
-    sim.step(out);
-    if (out) {
-      write_row();
-      next_output_step = std::max(step_of_output(++output_index), sim.steps() + 1);
-    }
-    if (options.progress) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_progress).count() > 2.0) {
-        last_progress = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        const double rate = sim.steps() / el;
-        std::fprintf(stderr, "%s[run] t = %.4f / %.4f s, %.0f steps/s, ETA %.0f s%s",
-                     tty ? "\r" : "", sim.time(), duration, rate,
-                     (total_steps - sim.steps()) / rate, tty ? "   " : "\n");
-      }
-    }
+  const int k = last_pack_stage(stages);
+  if (k < 0) throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
+  const std::vector<scene::Stage> shared(stages.begin(), stages.begin() + k + 1);
+  const std::vector<scene::Stage> rest(stages.begin() + k + 1, stages.end());
+  RunSummary total = StageRunner<ExecSpace>(scene, options.out_dir, options).run(shared);
+  const scene::Pack pack = scene::read_pack(options.out_dir + "/" + stages[k].save_pack);
+  for (const auto& v : scene.variants) {
+    scene::Scene sv = with_overrides(scene, v.materials);
+    sv.particles = pack.particles;
+    sv.name = scene.name + "/" + v.name;
+    const RunSummary s = StageRunner<ExecSpace>(sv, options.out_dir + "/" + v.name, options).run(rest);
+    total.steps += s.steps;
+    total.wall_seconds += s.wall_seconds;
   }
-  Kokkos::fence();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (options.progress && tty) std::fprintf(stderr, "\n");
-
-  RunSummary s;
-  s.steps = sim.steps();
-  s.particles = sim.n();
-  s.dt = sim.dt();
-  s.wall_seconds = wall;
-  s.ns_per_particle_step = wall * 1e9 / (static_cast<double>(s.steps) * s.particles);
-  std::ostringstream js;
-  js << "{\n"
-     << "  \"scene\": \"" << scene.name << "\",\n"
-     << "  \"steps\": " << s.steps << ",\n"
-     << "  \"particles\": " << s.particles << ",\n"
-     << "  \"dt\": " << fmt("%.17g", s.dt) << ",\n"
-     << "  \"rayleigh_time\": " << fmt("%.17g", sim.rayleigh_dt()) << ",\n"
-     << "  \"simulated_time\": " << fmt("%.17g", sim.time()) << ",\n"
-     << "  \"backend\": \"" << options.backend << "\",\n"
-     << "  \"threads\": " << options.threads << ",\n"
-     << "  \"kernel\": \"" << sim.kernel_name() << "\",\n"
-     << "  \"neighbor_builds\": " << sim.neighbors().builds << ",\n"
-     << "  \"wall_seconds\": " << fmt("%.6f", s.wall_seconds) << ",\n"
-     << "  \"ns_per_particle_step\": " << fmt("%.3f", s.ns_per_particle_step) << "\n"
-     << "}\n";
-  write_file_atomic(options.out_dir + "/summary.json", js.str());
-  std::fprintf(stderr, "rolldem: %ld steps in %.2f s (%.1f ns per particle-step), wrote %s\n",
-               s.steps, wall, s.ns_per_particle_step, options.out_dir.c_str());
-  return s;
+  return total;
 }
 
 template RunSummary run_scene<Kokkos::Serial>(const scene::Scene&, const RunOptions&);

@@ -1,4 +1,6 @@
-// Runs a scene on one backend: the time loop, series.csv, probes, progress and summary.json.
+// Runs a scene on one backend: its stages in order (or, with [[variants]], the shared stages
+// once and the rest per variant from the saved pack), writing series.csv, summary.json,
+// packs and progress.
 #pragma once
 #include "scene/scene.hpp"
 
@@ -19,6 +21,8 @@ struct RunSummary {
   double dt = 0;
   double wall_seconds = 0;
   double ns_per_particle_step = 0;
+  double peak_pressure = 0;      // eq. (6) on the last moved wall [N/m]
+  double peak_displacement = 0;  // that wall's displacement at the peak [m]
 };
 
 template <class ExecSpace>

@@ -7,6 +7,7 @@
 #include "neighbor_list.hpp"
 #include "particles.hpp"
 #include "scene/scene.hpp"
+#include "time_step.hpp"
 #include "walls.hpp"
 
 #include <string>
@@ -21,8 +22,6 @@ struct WallLoad {
   int contacts = 0;
 };
 
-// Rayleigh wave time pi r sqrt(rho/G) / (0.1631 nu + 0.8766) for a sphere of radius r.
-double rayleigh_time(double radius, double density, double youngs_modulus, double poisson_ratio);
 
 template <class ExecSpace>
 class Simulation {
@@ -42,6 +41,12 @@ public:
   int remove_above(real z_max);
   // Sets the displacement reference x_ref = x.
   void reset_reference();
+  void set_dt(double dt) { dt_ = dt; }
+
+  // Host copy of the current state as scene particles (names and materials by name), in the
+  // current order; for pack files and checkpoints.
+  std::vector<scene::Particle> snapshot() const;
+  double total_mass() const;  // [kg]
 
   double kinetic_energy() const;            // translational + rotational [J]
   std::vector<WallLoad> wall_loads() const;  // per wall, from the last recording step

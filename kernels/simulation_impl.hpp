@@ -12,12 +12,6 @@
 
 namespace rolldem {
 
-inline double rayleigh_time(double radius, double density, double youngs_modulus,
-                            double poisson_ratio) {
-  const double shear_modulus = youngs_modulus / (2 * (1 + poisson_ratio));
-  return M_PI * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
-}
-
 template <class ExecSpace>
 Simulation<ExecSpace>::Simulation(const scene::Scene& scene, ExecSpace space)
     : space_(space), scene_(scene) {
@@ -206,6 +200,39 @@ std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
     out[w].contacts = contacts;
   }
   return out;
+}
+
+template <class ExecSpace>
+std::vector<scene::Particle> Simulation<ExecSpace>::snapshot() const {
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.x);
+  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.v);
+  auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.omega);
+  auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.radius);
+  auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.material);
+  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
+  std::vector<scene::Particle> out(particles_.n);
+  for (int i = 0; i < particles_.n; ++i) {
+    auto& p = out[i];
+    p.name = scene_.particles[id(i)].name;
+    p.material = scene_.materials[mat(i)].name;
+    p.radius = r(i);
+    for (int d = 0; d < 3; ++d) {
+      p.position[d] = x(i, d);
+      p.velocity[d] = v(i, d);
+      p.angular_velocity[d] = w(i, d);
+    }
+  }
+  return out;
+}
+
+template <class ExecSpace>
+double Simulation<ExecSpace>::total_mass() const {
+  const auto m = particles_.mass;
+  double sum = 0;
+  Kokkos::parallel_reduce(
+      "rolldem::total_mass", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
+      KOKKOS_LAMBDA(const int i, double& a) { a += m(i); }, sum);
+  return sum;
 }
 
 template <class ExecSpace>

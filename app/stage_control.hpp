@@ -1,0 +1,35 @@
+// Host-side stage logic, independent of Kokkos so it can be unit-tested directly: the wall
+// velocity ramp, the physics a stage runs with, and its end condition.
+#pragma once
+#include "kernels/contact_table.hpp"
+#include "scene/scene.hpp"
+
+namespace rolldem {
+
+// Wall velocity factor of the start-up ramp: (1 - cos(pi t / T)) / 2 for t < T, then 1. Its
+// derivative is continuous and bounded (pi / 2T), so the wall never jerks the pack.
+double ramp_factor(double t, double ramp_time);
+// Distance travelled by a wall of final speed 1 under that ramp after time t (exact integral).
+double ramp_distance(double t, double ramp_time);
+// Time at which the ramped wall has travelled `distance` at final speed `speed`.
+double ramp_time_for_distance(double distance, double speed, double ramp_time);
+
+// The scene's materials with a stage's (or variant's) overrides applied; throws SceneError
+// for an override naming an unknown material.
+scene::Scene with_overrides(const scene::Scene& scene,
+                            const std::vector<scene::MaterialOverride>& overrides);
+
+// The contact table a stage runs with: its overrides, its modulus scale, and, if frictionless,
+// tan(phi) = tan(psi) = 0 for every pair.
+ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& stage);
+
+// dt for a stage: explicit dt as given; "auto" = fraction x Rayleigh time at the stage's moduli.
+double stage_dt(const scene::Scene& scene, const scene::Stage& stage);
+
+// The stages to run: the scene's [[stages]], or one implicit stage of simulation.duration.
+std::vector<scene::Stage> effective_stages(const scene::Scene& scene);
+
+// Index of the last stage that saves a pack, -1 if none (variants branch after it).
+int last_pack_stage(const std::vector<scene::Stage>& stages);
+
+}  // namespace rolldem
