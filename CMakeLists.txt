@@ -10,6 +10,7 @@ endif()
 
 option(ROLLDEM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(ROLLDEM_ENABLE_TESTS "Build the GoogleTest suite" ON)
+option(ROLLDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 
 # Kokkos: scripts/setup.sh installs one into .cache/kokkos; -DKokkos_ROOT=... picks any other (>= 3.4).
 list(APPEND CMAKE_PREFIX_PATH "${CMAKE_CURRENT_SOURCE_DIR}/.cache/kokkos")
@@ -24,6 +25,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(rolldem_warnings INTERFACE)
 target_compile_options(rolldem_warnings INTERFACE -Wall -Wextra)
+if(ROLLDEM_NATIVE)
+  target_compile_options(rolldem_warnings INTERFACE -march=native)
+endif()
 if(ROLLDEM_SANITIZE)
   target_compile_options(rolldem_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(rolldem_warnings INTERFACE -fsanitize=address,undefined)

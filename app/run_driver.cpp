@@ -50,7 +50,7 @@ const char* until_name(scene::Stage::Until u) {
 // Bulk properties of the current pack, for the inertial number and the Rankine reference.
 struct PackStats {
   int particles = 0;
-  double mass = 0, height = 0, bulk_density = 0, mean_diameter = 0, sum_m_d = 0;
+  double mass = 0, height = 0, width = 0, bulk_density = 0, mean_diameter = 0, sum_m_d = 0;
 };
 
 PackStats pack_stats(const std::vector<scene::Particle>& ps, const scene::Scene& scene) {
@@ -71,6 +71,7 @@ PackStats pack_stats(const std::vector<scene::Particle>& ps, const scene::Scene&
   if (s.particles > 0) {
     s.mean_diameter /= s.particles;
     s.height = hi[2];
+    s.width = hi[1] - lo[1];
     s.bulk_density = s.mass / ((hi[0] - lo[0]) * (hi[1] - lo[1]) * std::max(hi[2], 1e-300));
   }
   return s;
@@ -171,16 +172,19 @@ private:
     while (!done) {
       const double ts = sim_.time() - stage_t0;
       if (wall >= 0) sim_.set_wall_velocity(wall, ramp_factor(ts + 0.5 * sim_.dt(), st.ramp_time) * velocity);
-      const bool out = sim_.time() + sim_.dt() >= next_output_ - 1e-12;
+      // Decide before stepping whether this step ends the stage, so that it records loads.
+      bool last = sim_.time() + sim_.dt() >= end_time - 1e-12;
+      if (st.until == scene::Stage::Until::WallDisplacement && wall >= 0) {
+        const auto& w = sim_.walls().w[wall];
+        last |= norm(w.point + sim_.dt() * w.velocity - wall_start) >= st.distance;
+      }
+      const bool out = last || sim_.time() + sim_.dt() >= next_output_ - 1e-12;
       sim_.step(out);
       if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - wall_start);
-      if (st.until == scene::Stage::Until::WallDisplacement && displacement >= st.distance) done = true;
-      if (sim_.time() >= end_time - 1e-12) done = true;
-      if (out || done) {
+      done = last;
+      if (out) {
         const double ke = write_row(index);
-        if (st.until == scene::Stage::Until::Settled && sim_.time() > stage_t0 && ke < settle_energy) {
-          settled = done = true;
-        }
+        if (st.until == scene::Stage::Until::Settled && ke < settle_energy) settled = done = true;
       }
       if (options_.progress) {
         const auto now = std::chrono::steady_clock::now();
@@ -216,9 +220,7 @@ private:
       const auto& l = loads[w];
       const Vec3 n = sim_.walls().w[w].normal;
       const double disp = dot(sim_.walls().w[w].point - start_points_[w], n);
-      // Eq. (6): P = sum of the contact forces pushing the wall back (along -n) / h_c.
-      const double push = -dot(l.force, n);
-      const double pressure = l.max_contact_z > 0 ? push / l.max_contact_z : 0;
+      const double pressure = wall_pressure(l, n);
       row.insert(row.end(), {l.force.x, l.force.y, l.force.z, l.max_contact_z,
                              static_cast<double>(l.contacts), disp, pressure});
       if (static_cast<int>(w) == moved_wall_ && pressure > peak_pressure_) {
@@ -277,11 +279,14 @@ private:
     const double rankine = 0.5 * s.bulk_density * g * s.height * s.height * kp;
     extra_["rankine_friction_angle_deg"] = num("%.6g", m.friction_angle_deg);
     extra_["rankine_passive_N_per_m_width"] = num("%.6g", rankine);
+    extra_["rankine_passive_eq6"] = num("%.6g", rankine * s.width / s.height);
+    extra_["pack_width_m"] = num("%.6g", s.width);
     std::fprintf(stderr,
                  "[%s] saved pack %s: %d particles, mass %.4f kg, height %.4f m, bulk density "
-                 "%.1f kg/m^3; Rankine passive (phi = %.0f deg): %.3f N per m of wall width\n",
+                 "%.1f kg/m^3; Rankine passive (phi = %.0f deg): %.3f N per m of wall width = %.3f N/m "
+                 "in eq. (6) units for this %.4f m wide box\n",
                  st.name.c_str(), path.c_str(), s.particles, s.mass, s.height, s.bulk_density,
-                 m.friction_angle_deg, rankine);
+                 m.friction_angle_deg, rankine, rankine * s.width / s.height, s.width);
   }
 
   void write_summary() {

@@ -82,6 +82,11 @@ std::vector<scene::Stage> effective_stages(const scene::Scene& scene) {
   return {s};
 }
 
+double wall_pressure(const WallLoad& load, const Vec3& normal) {
+  if (load.contacts == 0 || !(load.max_contact_z > 0)) return 0;
+  return -dot(load.force, normal) / load.max_contact_z;
+}
+
 int last_pack_stage(const std::vector<scene::Stage>& stages) {
   int k = -1;
   for (int i = 0; i < static_cast<int>(stages.size()); ++i)

@@ -2,6 +2,7 @@
 // velocity ramp, the physics a stage runs with, and its end condition.
 #pragma once
 #include "kernels/contact_table.hpp"
+#include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
 
 namespace rolldem {
@@ -28,6 +29,10 @@ double stage_dt(const scene::Scene& scene, const scene::Stage& stage);
 
 // The stages to run: the scene's [[stages]], or one implicit stage of simulation.duration.
 std::vector<scene::Stage> effective_stages(const scene::Scene& scene);
+
+// Lateral pressure of eq. (6): P = (sum of contact forces pushing the wall back along -normal)
+// / h_c, h_c the highest contact point's z; 0 when nothing touches the wall.
+double wall_pressure(const WallLoad& load, const Vec3& normal);
 
 // Index of the last stage that saves a pack, -1 if none (variants branch after it).
 int last_pack_stage(const std::vector<scene::Stage>& stages);

@@ -51,7 +51,7 @@ KOKKOS_INLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinemat
   if (w == 0) return {0, 0, 0};
   const real m_plastic = p.mu_r * c.r_eff * fn;
   const real m_stop = c.inertia_eff * w / dt;
-  return (-math::fmin(m_plastic, m_stop) / w) * c.w_rel;
+  return (-math::min(m_plastic, m_stop) / w) * c.w_rel;
 }
 
 // EPSD (Ai et al. 2011, model C; stiffness of Iwashita & Oda form k_r = 2.25 S_n mu_r^2 r_ij^2):
@@ -84,7 +84,7 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
   const real s_n = 2 * p.e_star * sqrt_rd;  // normal tangent stiffness dF_n/d(delta)
   real fn = real(2.0 / 3.0) * s_n * c.delta;  // 4/3 E* sqrt(R*) delta^{3/2}
   if constexpr (Damping) fn += p.gamma_n * math::sqrt(c.m_eff * s_n) * dot(c.dv, c.n);
-  fn = math::fmax(fn, real(0));  // no attraction
+  fn = math::max(fn, real(0));  // no attraction
   out.fn = fn;
   out.force = (-fn) * c.n;
   out.torque = {0, 0, 0};

@@ -18,7 +18,8 @@ CollisionResult simulate_collision(double gamma_n) {
   const double c = gamma_n * std::sqrt(1.5);
   auto accel = [c](double x, double v) {
     if (x <= 0) return 0.0;
-    const double f = std::pow(x, 1.5) + c * std::pow(x, 0.25) * v;
+    const double q = std::sqrt(std::sqrt(x));  // x^{1/4}
+    const double f = x * q * q + c * q * v;
     return f > 0 ? -f : 0.0;
   };
   const double h = 1e-4;  // RK4 error at this step is below 1e-9 in e (checked against h/4)

@@ -10,18 +10,14 @@ using real = double;  // double precision by default (see docs/design.md)
 // Device-callable math: Kokkos moved these from Kokkos::Experimental to Kokkos in 3.7.
 namespace math {
 #if KOKKOS_VERSION >= 30700
-using Kokkos::fabs;
-using Kokkos::fmax;
-using Kokkos::fmin;
-using Kokkos::pow;
 using Kokkos::sqrt;
 #else
-using Kokkos::Experimental::fabs;
-using Kokkos::Experimental::fmax;
-using Kokkos::Experimental::fmin;
-using Kokkos::Experimental::pow;
 using Kokkos::Experimental::sqrt;
 #endif
+// Plain comparisons: the library fmin/fmax are not inlined without -ffast-math (and their NaN
+// handling is not wanted: a NaN must propagate to the run-time guard).
+KOKKOS_INLINE_FUNCTION real min(real a, real b) { return b < a ? b : a; }
+KOKKOS_INLINE_FUNCTION real max(real a, real b) { return a < b ? b : a; }
 }  // namespace math
 
 struct Vec3 {

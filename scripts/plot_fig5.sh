@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Paper Fig. 5: lateral pressure P of eq. (6) on the retaining wall against its displacement,
+# for every variant of a retaining-wall run, with the Rankine passive value of eq. (2) (in
+# eq. (6) units for this box, see docs/results.md) marked.
+# Usage: scripts/plot_fig5.sh OUT_DIR [WALL]   (OUT_DIR holds summary.json and one folder per variant)
+set -euo pipefail
+dir=${1:-out/retaining_wall}
+wall=${2:-gamma}
+json() { sed -n "s/.*\"$1\": \([-0-9.eE+]*\).*/\1/p" "$dir/summary.json"; }
+rankine=$(json rankine_passive_eq6)
+phi=$(json rankine_friction_angle_deg)
+plots=()
+i=0
+colors=("#1f77b4" "#d62728" "#2ca02c" "#9467bd")
+for v in "$dir"/*/series.csv; do
+  name=$(basename "$(dirname "$v")")
+  plots+=("\"$v\" using \"$wall.disp\":\"$wall.P\" with lines lw 2 lc rgb \"${colors[$((i % 4))]}\" title \"$name\"")
+  i=$((i + 1))
+done
+[ ${#plots[@]} -gt 0 ] || { echo "no variant series under $dir" >&2; exit 1; }
+plot_cmd=$(IFS=,; echo "${plots[*]}")
+gnuplot <<GP
+set terminal pngcairo size 1000,650 font "DejaVu Sans,12"
+set output "$dir/fig5_pressure.png"
+set datafile separator ","
+set key top left
+set grid
+set xlabel "wall displacement [m]"
+set ylabel "P = sum F_x / h_c  [N/m]  (eq. 6)"
+set title "Passive lateral pressure on the retaining wall"
+set arrow from graph 0, first $rankine to graph 1, first $rankine nohead dt 2 lw 2 lc rgb "#555555"
+set label sprintf("Rankine passive, phi = %g deg: %.2f N/m", $phi, $rankine) at graph 0.55, first $rankine offset 0,0.8 tc rgb "#555555"
+plot $plot_cmd
+GP
+echo "wrote $dir/fig5_pressure.png"
