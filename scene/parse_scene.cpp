@@ -1,6 +1,8 @@
 // Scene-file parser: TOML (toml++) -> validated Scene. The format is a public contract documented
 // in docs/scene-file.md; every rejection is a SceneError "<source>:<line>:<col>: <key path>:
 // <why>".
+#include "scene/generate_particles.hpp"
+#include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
 #include "scene/validate_geometry.hpp"
 
@@ -226,6 +228,19 @@ struct Integer {
   }
 };
 
+// Integers that need the full TOML range (seeds).
+struct Integer64 {
+  std::int64_t lo;
+  std::int64_t operator()(const Val& v) const {
+    const auto* i = v.node.as_integer();
+    if (!i)
+      v.fail("expected an integer, got " + type_name(v.node));
+    if (i->get() < lo)
+      v.fail("must be >= " + std::to_string(lo) + " (got " + std::to_string(i->get()) + ")");
+    return i->get();
+  }
+};
+
 struct String {
   bool non_empty = false;
   std::string operator()(const Val& v) const {
@@ -414,6 +429,18 @@ public:
     }
     return it->second.index;
   }
+  // Where `name` was defined, or nullptr.
+  const std::string* owner(const std::string& name) const {
+    const auto it = index_.find(name);
+    return it == index_.end() ? nullptr : &it->second.path;
+  }
+  std::vector<std::string_view> names() const {
+    std::vector<std::string_view> out;
+    out.reserve(index_.size());
+    for (const auto& [n, def] : index_)
+      out.push_back(n);
+    return out;
+  }
 
 private:
   struct Def {
@@ -430,6 +457,97 @@ void check_column_prefix(const Val& v, const std::string& name) {
     v.fail("must not contain commas, quotes or line breaks (it names series.csv columns)");
 }
 
+// Names that become folder or file names in the output folder (run, stage, variant, pack file).
+void check_path_safe(const Val& v, const std::string& name, std::string_view kind) {
+  const bool control = std::any_of(name.begin(), name.end(),
+                                   [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+  if (name.find_first_of("/\\") != std::string::npos || control || name == "." || name == "..")
+    v.fail("must be usable as a " + std::string(kind) +
+           " name: no '/', '\\', control characters, \".\" or \"..\" (got " + quote(name) + ")");
+}
+
+// --- the [quick] overlay -------------------------------------------------------------------------
+
+// Deep-merges [quick] onto the document. Values are moved, so they keep their place in the file and
+// later messages about them point into [quick].
+class QuickOverlay {
+public:
+  explicit QuickOverlay(const Reporter& rep) : rep_(rep) {}
+
+  // Removes [quick] from `root`; merges it first when `apply`.
+  void apply(toml::table& root, bool apply) const {
+    toml::node* q = root.get("quick");
+    if (!q)
+      return;
+    if (!q->is_table())
+      rep_.fail(*q, "quick", "expected a table, got " + type_name(*q));
+    toml::table overlay = std::move(*q->as_table());
+    root.erase("quick");
+    if (!apply)
+      return;
+    if (const toml::node* nested = overlay.get("quick"))
+      rep_.fail(*nested, "quick.quick", "[quick] cannot contain another [quick]");
+    merge_table(root, overlay, "quick");
+  }
+
+private:
+  static bool is_table_array(const toml::node& n) {
+    const auto* a = n.as_array();
+    return a && !a->empty() &&
+           std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_table(); });
+  }
+
+  // `path`: where the overlay's values are, for messages ("quick.stages[0]").
+  void merge_table(toml::table& dst, toml::table& src, const std::string& path) const {
+    for (auto&& [key, value] : src) {
+      const std::string sub = path + "." + std::string(key.str());
+      toml::node* d = dst.get(key.str());
+      if (d && d->is_table() && value.is_table()) {
+        merge_table(*d->as_table(), *value.as_table(), sub);
+      } else if (is_table_array(value) && (!d || d->is_array())) {
+        merge_by_name(d ? d->as_array() : nullptr, *value.as_array(), sub, std::string(key.str()));
+      } else {
+        dst.insert_or_assign(key, std::move(value));
+      }
+    }
+  }
+
+  // Each overlay entry changes the entry of `dst` with the same "name"; `what` names `dst`.
+  void merge_by_name(toml::array* dst, toml::array& src, const std::string& path,
+                     const std::string& what) const {
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      const std::string epath = path + "[" + std::to_string(i) + "]";
+      toml::table& entry = *src.get(i)->as_table();
+      const toml::node* name = entry.get("name");
+      if (!name)
+        rep_.fail(&entry.source(), epath + ".name",
+                  "required key missing (an array of tables under [quick] changes the entry of "
+                  "the same name)");
+      if (!name->is_string())
+        rep_.fail(*name, epath + ".name", "expected a string, got " + type_name(*name));
+      const std::string& wanted = name->as_string()->get();
+      toml::table* target = nullptr;
+      std::vector<std::string_view> names;
+      for (std::size_t k = 0; dst && k < dst->size() && !target; ++k) {
+        toml::table* t = dst->get(k)->as_table();
+        const toml::node* n = t ? t->get("name") : nullptr;
+        if (!n || !n->is_string())
+          continue;
+        if (n->as_string()->get() == wanted)
+          target = t;
+        else
+          names.push_back(n->as_string()->get());
+      }
+      if (!target)
+        rep_.fail(*name, epath + ".name",
+                  "no " + what + " entry is named " + quote(wanted) + suggestion(wanted, names));
+      merge_table(*target, entry, epath);
+    }
+  }
+
+  const Reporter& rep_;
+};
+
 // --- the scene -----------------------------------------------------------------------------------
 
 class SceneParser {
@@ -440,7 +558,7 @@ public:
   Scene parse() {
     const Fields top(rep_, root_, "",
                      {"simulation", "output", "materials", "interactions", "walls", "particles",
-                      "probes", "render"});
+                      "generate", "pack", "probes", "render", "stages", "variants", "quick"});
     scene_.source = source_;
     scene_.name = std::filesystem::path(source_).stem().string();
     simulation(top);
@@ -449,8 +567,19 @@ public:
     interactions(top);
     walls(top);
     particles(top);
+    generate(top);
+    pack(top);
+    if (scene_.particles.empty()) {
+      if (auto v = top.maybe("particles"))
+        v->fail("scene has no particles");
+      rep_.fail("particles", "scene has no particles");
+    }
     probes(top);
     render(top);
+    stages(top);
+    variants(top);
+    if (!top.has("output"))
+      scene_.output.every = scene_.simulation.duration / 1000;
     geometry();
     return std::move(scene_);
   }
@@ -469,16 +598,16 @@ private:
     Simulation& s = scene_.simulation;
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
-      // The app's default output folder is out/<name>/.
-      const bool control = std::any_of(scene_.name.begin(), scene_.name.end(),
-                                       [](char c) { return static_cast<unsigned char>(c) < 0x20; });
-      if (scene_.name.find_first_of("/\\") != std::string::npos || control || scene_.name == "." ||
-          scene_.name == "..")
-        v->fail("must be usable as a folder name: no '/', '\\', control characters, \".\" or "
-                "\"..\" (got " +
-                quote(scene_.name) + ")");
+      check_path_safe(*v, scene_.name, "folder"); // the app's default output folder is out/<name>/
     }
-    s.duration = f.req("duration", Number{kPositive});
+    // [[stages]] carry their own durations; without them the run is one stage of this length.
+    const auto stages = top.maybe("stages");
+    const bool has_stages = stages && !(stages->node.is_array() && stages->node.as_array()->empty());
+    duration_given_ = f.has("duration");
+    if (has_stages)
+      f.opt("duration", s.duration, Number{kPositive});
+    else
+      s.duration = f.req("duration", Number{kPositive});
     if (auto v = f.maybe("dt")) {
       if (v->node.is_string()) {
         if (const std::string word = String{}(*v); word != "auto")
@@ -494,11 +623,10 @@ private:
     f.opt("skin_fraction", s.skin_fraction, Number{kSkin});
   }
 
+  // Without [output], every = duration / 1000, set once stages() has fixed the duration.
   void output(const Fields& top) {
-    if (!top.has("output")) {
-      scene_.output.every = scene_.simulation.duration / 1000;
+    if (!top.has("output"))
       return;
-    }
     const Fields f(rep_, section(top, "output"), "output", {"every"});
     scene_.output.every = f.req("every", Number{kPositive});
   }
@@ -560,7 +688,7 @@ private:
   }
 
   void walls(const Fields& top) {
-    NameIndex names("wall");
+    NameIndex& names = wall_names_;
     for (const auto& [table, path] : table_array(top, "walls")) {
       const Fields f(rep_, *table, path,
                      {"name", "type", "point", "normal", "material", "velocity"});
@@ -582,11 +710,6 @@ private:
 
   void particles(const Fields& top) {
     const auto entries = table_array(top, "particles");
-    if (entries.empty()) {
-      if (auto v = top.maybe("particles"))
-        v->fail("scene has no particles");
-      rep_.fail("particles", "scene has no particles");
-    }
     scene_.particles.reserve(entries.size());
     position_nodes_.reserve(entries.size());
     for (const auto& [table, path] : entries) {
@@ -607,6 +730,214 @@ private:
       p.material = kName(mat);
       material_names_.resolve(mat, p.material);
       scene_.particles.push_back(std::move(p));
+    }
+  }
+
+  void generate(const Fields& top) {
+    if (!top.has("generate"))
+      return;
+    const toml::table& table = section(top, "generate");
+    const Fields f(rep_, table, "generate",
+                   {"material", "count", "seed", "diameter", "region_min", "region_max"});
+    Generate& g = scene_.generate;
+    g.enabled = true;
+    const Val mat = f.need("material");
+    g.material = kName(mat);
+    material_names_.resolve(mat, g.material);
+    g.count = f.req("count", Integer{1, std::numeric_limits<int>::max()});
+    if (auto v = f.maybe("seed"))
+      g.seed = static_cast<unsigned long long>(Integer64{0}(*v));
+    const Val d = f.need("diameter");
+    const toml::array& a = array_of(d, 2, "numbers");
+    g.diameter_min = Number{kPositive}(d.at(0, *a.get(0)));
+    g.diameter_max = Number{kPositive}(d.at(1, *a.get(1)));
+    if (!(g.diameter_min <= g.diameter_max))
+      d.fail("min must be <= max (got [" + fmt(g.diameter_min) + ", " + fmt(g.diameter_max) + "])");
+    g.region_min = f.req("region_min", Vec3{});
+    const Val rmax = f.need("region_max");
+    g.region_max = Vec3{}(rmax);
+    for (int k = 0; k < 3; ++k)
+      if (!(g.region_max[k] > g.region_min[k]))
+        rmax.fail("must be > region_min in every component (component " + std::to_string(k) +
+                  ": " + fmt(g.region_max[k]) + " <= " + fmt(g.region_min[k]) + ")");
+    std::vector<Particle> cloud;
+    try {
+      cloud = generate_particles(g);
+    } catch (const SceneError& e) {
+      std::string_view what = e.what();
+      if (what.rfind("generate: ", 0) == 0)
+        what.remove_prefix(10);
+      rep_.fail(&table.source(), "generate", what);
+    }
+    generate_source_ = &table.source();
+    n_generated_ = cloud.size();
+    scene_.particles.insert(scene_.particles.end(), std::make_move_iterator(cloud.begin()),
+                            std::make_move_iterator(cloud.end()));
+  }
+
+  void pack(const Fields& top) {
+    if (!top.has("pack"))
+      return;
+    const Fields f(rep_, section(top, "pack"), "pack", {"file"});
+    const Val file = f.need("file");
+    const std::string given = kName(file);
+    scene_.pack_file = (std::filesystem::path(source_).parent_path() / given).string();
+    Pack pk;
+    try {
+      pk = read_pack(scene_.pack_file);
+    } catch (const SceneError& e) {
+      file.fail(e.what()); // already "<pack file>:<line>: <what>"
+    }
+    pack_node_ = &file.node;
+    pack_first_ = scene_.particles.size();
+    const std::string in_file = " (pack file " + scene_.pack_file + ")";
+    for (std::size_t k = 0; k < pk.particles.size(); ++k) {
+      const Particle& p = pk.particles[k];
+      const std::string who = "pack particle " + std::to_string(k);
+      if (material_names_.owner(p.material) == nullptr)
+        file.fail(who + " has material " + quote(p.material) + ", which the scene does not define" +
+                  suggestion(p.material, material_names_.names()) + in_file);
+      bool finite = std::isfinite(p.radius);
+      for (int d = 0; d < 3; ++d)
+        finite = finite && std::isfinite(p.position[d]) && std::isfinite(p.velocity[d]) &&
+                 std::isfinite(p.angular_velocity[d]);
+      if (!finite)
+        file.fail(who + " has a value that is not a finite number" + in_file);
+      if (!p.name.empty()) {
+        if (const std::string* other = particle_names_.owner(p.name))
+          file.fail(who + " is named " + quote(p.name) + ", like " + *other +
+                    "; particle names must be unique" + in_file);
+        particle_names_.add(file, p.name, scene_.particles.size(), who);
+      }
+    }
+    scene_.particles.insert(scene_.particles.end(), std::make_move_iterator(pk.particles.begin()),
+                            std::make_move_iterator(pk.particles.end()));
+  }
+
+  // [[stages.materials]] / [[variants.materials]]: partial material settings.
+  std::vector<MaterialOverride> overrides(const Fields& parent) {
+    std::vector<MaterialOverride> out;
+    NameIndex seen("material");
+    for (const auto& [table, path] : table_array(parent, "materials")) {
+      const Fields f(
+          rep_, *table, path,
+          {"name", "friction_angle_deg", "rolling_angle_deg", "restitution", "rolling_model"});
+      MaterialOverride o;
+      const Val name = f.need("name");
+      o.name = kName(name);
+      material_names_.resolve(name, o.name);
+      seen.add(name, o.name, out.size(), path);
+      f.opt("friction_angle_deg", o.friction_angle_deg, Number{kAngle});
+      f.opt("rolling_angle_deg", o.rolling_angle_deg, Number{kAngle});
+      f.opt("restitution", o.restitution, Number{kFraction});
+      f.opt("rolling_model", o.rolling_model, RollingModelReader{});
+      if (!o.friction_angle_deg && !o.rolling_angle_deg && !o.restitution && !o.rolling_model)
+        rep_.fail(&table->source(), path,
+                  "changes nothing: give at least one of friction_angle_deg, rolling_angle_deg, "
+                  "restitution, rolling_model");
+      out.push_back(std::move(o));
+    }
+    return out;
+  }
+
+  void stages(const Fields& top) {
+    NameIndex names("stage");
+    std::map<std::string, std::string> packs; // save_pack -> the stage's path
+    for (const auto& [table, path] : table_array(top, "stages")) {
+      const Fields f(rep_, *table, path,
+                     {"name", "until", "duration", "settle_ratio", "frictionless", "modulus_scale",
+                      "remove_above", "save_pack", "reset_reference", "move_wall", "wall_velocity",
+                      "ramp_time", "distance", "materials"});
+      Stage st;
+      const Val name = f.need("name");
+      st.name = kName(name);
+      check_path_safe(name, st.name, "folder");
+      names.add(name, st.name, scene_.stages.size(), path);
+      const auto until = f.maybe("until");
+      if (until) {
+        const std::string u = Choice{{"time", "settled", "wall_displacement"}}(*until);
+        st.until = u == "settled"             ? Stage::Until::Settled
+                   : u == "wall_displacement" ? Stage::Until::WallDisplacement
+                                              : Stage::Until::Time;
+      }
+      st.duration = f.req("duration", Number{kPositive});
+      if (auto v = f.maybe("settle_ratio")) {
+        if (st.until != Stage::Until::Settled)
+          v->fail("only allowed with until = \"settled\"");
+        st.settle_ratio = Number{kPositive}(*v);
+      }
+      f.opt("frictionless", st.frictionless, Bool{});
+      f.opt("modulus_scale", st.modulus_scale, Number{kFraction});
+      f.opt("remove_above", st.remove_above, Number{});
+      if (auto v = f.maybe("save_pack")) {
+        st.save_pack = kName(*v);
+        check_path_safe(*v, st.save_pack, "file");
+        const auto [it, inserted] = packs.emplace(st.save_pack, path);
+        if (!inserted)
+          v->fail("file " + quote(st.save_pack) + " is already saved by " + it->second);
+      }
+      f.opt("reset_reference", st.reset_reference, Bool{});
+      if (auto v = f.maybe("move_wall")) {
+        st.move_wall = kName(*v);
+        wall_names_.resolve(*v, st.move_wall);
+        st.wall_velocity = f.req("wall_velocity", Vec3{kAny, true});
+        f.opt("ramp_time", st.ramp_time, Number{kNonNegative});
+      } else {
+        for (const char* key : {"wall_velocity", "ramp_time"})
+          if (auto w = f.maybe(key))
+            w->fail("only allowed with move_wall");
+      }
+      if (st.until == Stage::Until::WallDisplacement) {
+        if (st.move_wall.empty())
+          until->fail("until = \"wall_displacement\" needs move_wall (the wall whose travel ends "
+                      "the stage)");
+        st.distance = f.req("distance", Number{kPositive});
+      } else if (auto v = f.maybe("distance")) {
+        v->fail("only allowed with until = \"wall_displacement\"");
+      }
+      st.materials = overrides(f);
+      scene_.stages.push_back(std::move(st));
+    }
+    if (!duration_given_ && !scene_.stages.empty()) {
+      double total = 0;
+      for (const Stage& st : scene_.stages)
+        total += st.duration;
+      scene_.simulation.duration = total;
+    }
+  }
+
+  void variants(const Fields& top) {
+    const auto entries = table_array(top, "variants");
+    if (entries.empty())
+      return;
+    const toml::source_region* first = &entries.front().first->source();
+    int last = -1; // the last stage that saves a pack: variants branch after it
+    for (std::size_t i = 0; i < scene_.stages.size(); ++i)
+      if (!scene_.stages[i].save_pack.empty())
+        last = static_cast<int>(i);
+    if (last < 0)
+      rep_.fail(first, "variants",
+                "variants start from a pack saved by a stage, but no [[stages]] entry has "
+                "save_pack");
+    if (static_cast<std::size_t>(last) + 1 == scene_.stages.size())
+      rep_.fail(first, "variants",
+                "each variant runs the stages after " +
+                    label("stages", static_cast<std::size_t>(last), scene_.stages[last].name) +
+                    " (the last with save_pack), but there are none");
+    NameIndex names("variant");
+    for (const auto& [table, path] : entries) {
+      const Fields f(rep_, *table, path, {"name", "materials"});
+      Variant v;
+      const Val name = f.need("name");
+      v.name = kName(name);
+      check_path_safe(name, v.name, "folder"); // results go to <out>/<variant name>/
+      names.add(name, v.name, scene_.variants.size(), path);
+      for (std::size_t i = 0; i < scene_.stages.size(); ++i)
+        if (scene_.stages[i].save_pack == v.name)
+          name.fail("name " + quote(v.name) + " is also the save_pack file of " +
+                    label("stages", i, scene_.stages[i].name) + " (both live in the output folder)");
+      v.materials = overrides(f);
+      scene_.variants.push_back(std::move(v));
     }
   }
 
@@ -699,25 +1030,46 @@ private:
     return name.empty() ? s + " (unnamed)" : s + " " + quote(name);
   }
 
+  // Where particle i came from, for geometry messages: [[particles]], [generate] or [pack].
+  struct Origin {
+    const toml::source_region* where;
+    std::string path;  // key path of the message
+    std::string label; // how the message names the particle
+    std::string note;  // appended to the message
+  };
+  Origin origin(std::size_t i) const {
+    const std::size_t n_file = position_nodes_.size();
+    if (i < n_file)
+      return {&position_nodes_[i]->source(), "particles[" + std::to_string(i) + "].position",
+              label("particles", i, scene_.particles[i].name), ""};
+    if (i < n_file + n_generated_)
+      return {generate_source_, "generate", "generated particle " + std::to_string(i - n_file),
+              " (region_min and region_max must keep the cloud clear of walls and other "
+              "particles)"};
+    const Particle& p = scene_.particles[i];
+    return {&pack_node_->source(), "pack.file",
+            "pack particle " + std::to_string(i - pack_first_) + (p.name.empty() ? "" : " " + quote(p.name)),
+            " (pack file " + scene_.pack_file + ")"};
+  }
+
   void geometry() {
     const auto& ps = scene_.particles;
     if (const auto w = detail::find_wall_overlap(scene_)) {
       const Particle& p = ps[w->particle];
-      rep_.fail(*position_nodes_[w->particle],
-                "particles[" + std::to_string(w->particle) + "].position",
-                label("particles", w->particle, p.name) + " overlaps wall " +
-                    label("walls", w->wall, scene_.walls[w->wall].name) + ": centre is " +
-                    fmt_short(w->distance) + " m from the plane, less than 0.99 * radius " +
-                    fmt_short(p.radius) + " m");
+      const Origin o = origin(w->particle);
+      rep_.fail(o.where, o.path,
+                o.label + " overlaps wall " + label("walls", w->wall, scene_.walls[w->wall].name) +
+                    ": centre is " + fmt_short(w->distance) +
+                    " m from the plane, less than 0.99 * radius " + fmt_short(p.radius) + " m" +
+                    o.note);
     }
     if (const auto o = detail::find_pair_overlap(ps)) {
       const Particle &a = ps[o->first], &b = ps[o->second];
-      rep_.fail(*position_nodes_[o->second],
-                "particles[" + std::to_string(o->second) + "].position",
-                label("particles", o->second, b.name) + " overlaps " +
-                    label("particles", o->first, a.name) + " by " + fmt_short(o->overlap) +
-                    " m, more than 1% of the smaller radius " +
-                    fmt_short(std::min(a.radius, b.radius)) + " m");
+      const Origin later = origin(o->second);
+      rep_.fail(later.where, later.path,
+                later.label + " overlaps " + origin(o->first).label + " by " +
+                    fmt_short(o->overlap) + " m, more than 1% of the smaller radius " +
+                    fmt_short(std::min(a.radius, b.radius)) + " m" + later.note);
     }
   }
 
@@ -728,23 +1080,30 @@ private:
   toml::table empty_;
   NameIndex material_names_{"material"};
   NameIndex particle_names_{"particle"};
-  std::vector<const toml::node*> position_nodes_; // for geometry messages
+  NameIndex wall_names_{"wall"};
+  bool duration_given_ = false;
+  std::vector<const toml::node*> position_nodes_; // [[particles]] positions, for geometry messages
+  const toml::source_region* generate_source_ = nullptr; // [generate] table
+  std::size_t n_generated_ = 0;
+  const toml::node* pack_node_ = nullptr; // [pack] file value
+  std::size_t pack_first_ = 0;            // index of the first pack particle
 };
 
 } // namespace
 
-Scene parse_scene_string(const std::string& text, const std::string& source_name) {
+Scene parse_scene_string(const std::string& text, const std::string& source_name, bool quick) {
+  const Reporter rep(source_name);
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(source_name));
   } catch (const toml::parse_error& e) {
-    Reporter(source_name)
-        .fail(&e.source(), "", "TOML syntax error: " + std::string(e.description()));
+    rep.fail(&e.source(), "", "TOML syntax error: " + std::string(e.description()));
   }
+  QuickOverlay(rep).apply(root, quick);
   return SceneParser(root, source_name).parse();
 }
 
-Scene parse_scene_file(const std::string& path) {
+Scene parse_scene_file(const std::string& path, bool quick) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw SceneError(path + ": cannot open scene file");
@@ -752,7 +1111,7 @@ Scene parse_scene_file(const std::string& path) {
   text << in.rdbuf();
   if (in.bad())
     throw SceneError(path + ": cannot read scene file");
-  return parse_scene_string(text.str(), path);
+  return parse_scene_string(text.str(), path, quick);
 }
 
 int Scene::material_index(const std::string& material_name) const {

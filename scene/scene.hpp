@@ -160,7 +160,9 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-Scene parse_scene_file(const std::string& path);
-Scene parse_scene_string(const std::string& text, const std::string& source_name);
+// quick = true applies the scene's [quick] overlay before validation (the app's --quick).
+Scene parse_scene_file(const std::string& path, bool quick = false);
+Scene parse_scene_string(const std::string& text, const std::string& source_name,
+                         bool quick = false);
 
 }  // namespace rolldem::scene
