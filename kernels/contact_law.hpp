@@ -33,10 +33,15 @@ struct ContactResult {
 
 // Removes the normal component of a stored tangential vector and restores its length, so
 // history follows the contact plane as the pair rotates.
+// Between two steps the normal turns by ~|w| dt, so q = (h.n)^2/|h|^2 is tiny and the length
+// factor 1/sqrt(1 - q) is taken from its series (error < q^3 < 1e-12 for q < 1e-4).
 KOKKOS_INLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
   const real m0 = dot(h, h);
   if (m0 == 0) return h;
-  h = h - dot(h, n) * n;
+  const real hn = dot(h, n);
+  h = h - hn * n;
+  const real q = hn * hn / m0;
+  if (q < real(1e-4)) return (1 + q * (real(0.5) + real(0.375) * q)) * h;
   const real m1 = dot(h, h);
   return m1 > 0 ? math::sqrt(m0 / m1) * h : Vec3{0, 0, 0};
 }
@@ -83,7 +88,11 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
   const real sqrt_rd = math::sqrt(c.r_eff * c.delta);
   const real s_n = 2 * p.e_star * sqrt_rd;  // normal tangent stiffness dF_n/d(delta)
   real fn = real(2.0 / 3.0) * s_n * c.delta;  // 4/3 E* sqrt(R*) delta^{3/2}
-  if constexpr (Damping) fn += p.gamma_n * math::sqrt(c.m_eff * s_n) * dot(c.dv, c.n);
+  real damp_n = 0;  // sqrt(m* S_n)
+  if constexpr (Damping) {
+    damp_n = math::sqrt(c.m_eff * s_n);
+    fn += p.gamma_n * damp_n * dot(c.dv, c.n);
+  }
   fn = math::max(fn, real(0));  // no attraction
   out.fn = fn;
   out.force = (-fn) * c.n;
@@ -96,7 +105,8 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
     shear += dt * v_t;
     const real s_t = 8 * p.g_star * sqrt_rd;
     Vec3 f_damp{0, 0, 0};
-    if constexpr (Damping) f_damp = (-p.gamma_n * math::sqrt(c.m_eff * s_t)) * v_t;
+    // sqrt(m* S_t) = sqrt(m* S_n) sqrt(4 G*/E*): the second factor is a pair constant.
+    if constexpr (Damping) f_damp = (-p.gamma_n * damp_n * p.sqrt_st_over_sn) * v_t;
     Vec3 f_t = (-s_t) * shear + f_damp;
     const real f_max = p.mu * fn;
     const real f_mag2 = dot(f_t, f_t);

@@ -62,6 +62,7 @@ ContactTable build_contact_table(const scene::Scene& scene) {
       p.g_star = 1.0 / (2 * (2 - ma.poisson_ratio) * (1 + ma.poisson_ratio) / ma.youngs_modulus +
                         2 * (2 - mb.poisson_ratio) * (1 + mb.poisson_ratio) / mb.youngs_modulus);
       p.gamma_n = damping_for_restitution(restitution);
+      p.sqrt_st_over_sn = std::sqrt(4 * p.g_star / p.e_star);
       p.mu = tan_phi;
       p.mu_r = tan_psi;
       p.rolling_damping = eta_r;

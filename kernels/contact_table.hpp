@@ -13,6 +13,7 @@ struct PairParams {
   real e_star = 0;           // effective Young's modulus: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
   real g_star = 0;           // effective shear modulus: 1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2
   real gamma_n = 0;          // dimensionless damping giving the pair's restitution (restitution.hpp)
+  real sqrt_st_over_sn = 0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*), for the tangential damping
   real mu = 0;               // sliding friction coefficient tan(phi)
   real mu_r = 0;             // rolling resistance coefficient tan(psi)
   real rolling_damping = 0;  // EPSD: eta_r, fraction of critical rolling damping

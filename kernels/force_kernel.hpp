@@ -40,7 +40,9 @@ struct ForceKernel {
     const Vec3 wi = load3(p.omega, i);
     const real ri = p.radius(i);
     const real mi = p.mass(i);
-    const real ii = 1 / p.inv_inertia(i);
+    const real inv_mi = p.inv_mass(i);
+    const real inv_ii = p.inv_inertia(i);
+    const real ii = 1 / inv_ii;
     const int mat_i = p.material(i);
     Vec3 f = mi * s.gravity;
     Vec3 t{0, 0, 0};
@@ -58,17 +60,17 @@ struct ForceKernel {
         if constexpr (kSpring) store3_hist(s.nb.spring, i, k, none);
         continue;
       }
+      // Effective quantities as 1/(1/a + 1/b): one division each, symmetric in i and j.
       const real dist = math::sqrt(d2);
-      const real mj = p.mass(j);
-      const real ij = 1 / p.inv_inertia(j);
       ContactKinematics c{};
       c.n = (1 / dist) * d;
       c.delta = rsum - dist;
       c.lever = ri;
       c.r_eff = ri * rj / rsum;
-      c.m_eff = mi * mj / (mi + mj);
-      c.inertia_eff = ii * ij / (ii + ij);
+      c.m_eff = 1 / (inv_mi + p.inv_mass(j));
+      c.inertia_eff = 1 / (inv_ii + p.inv_inertia(j));
       if constexpr (kSpring) {
+        const real ij = 1 / p.inv_inertia(j), mj = p.mass(j);
         const real ai = ii + mi * ri * ri, aj = ij + mj * rj * rj;
         c.inertia_roll = ai * aj / (ai + aj);
       }

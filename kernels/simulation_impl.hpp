@@ -148,9 +148,9 @@ void Simulation<ExecSpace>::compute_forces(bool record, real history_dt) {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::step(bool record_loads) {
-  kick_drift<ExecSpace>(particles_, dt_, space_);
+  const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
   for (int w = 0; w < walls_.n; ++w) walls_.w[w].point += dt_ * walls_.w[w].velocity;
-  if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
+  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin)
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
   compute_forces(record_loads, dt_);
   kick<ExecSpace>(particles_, dt_, space_);

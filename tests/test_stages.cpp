@@ -126,11 +126,13 @@ TYPED_TEST(Stages, WallPressureOfHandBuiltContacts) {
   const double e_star = 1 / (2 * (1 - 0.25 * 0.25) / 3e9);
   double fx = 0;
   for (double d : overlaps) fx += 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(d, 1.5);
+  // Overlaps come from positions near x = 0.2 m rounded to ~4e-17 m: ~1e-10 relative in
+  // delta^{3/2} for delta ~ 1e-6 m, hence the 1e-9 relative tolerance.
   EXPECT_EQ(loads[0].contacts, 3);
-  EXPECT_NEAR(loads[0].force.x, fx, 1e-12 * fx);
+  EXPECT_NEAR(loads[0].force.x, fx, 1e-9 * fx);
   EXPECT_NEAR(loads[0].force.y, 0, 1e-20);
   EXPECT_NEAR(loads[0].max_contact_z, 0.05, 1e-15);
-  EXPECT_NEAR(wall_pressure(loads[0], {-1, 0, 0}), fx / 0.05, 1e-12 * fx / 0.05);
+  EXPECT_NEAR(wall_pressure(loads[0], {-1, 0, 0}), fx / 0.05, 1e-9 * fx / 0.05);
 }
 
 TYPED_TEST(Stages, RemoveAboveTrimsExactlyTheParticlesAboveH) {
