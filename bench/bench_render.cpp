@@ -115,14 +115,15 @@ int main(int argc, char** argv) {
       std::printf("bench_render: %d spheres, %d x %d px (view %d x %d), field %s, %s, %s\n",
                   particles, renderer.width(), renderer.height(), renderer.width(),
                   renderer.view_height(), settings.field.c_str(),
-                  options.spheres == rolldem::render::SphereMethod::Mesh ? "instanced meshes"
-                                                                        : "impostors",
+                  options.spheres == rolldem::render::SphereMethod::Mesh
+                      ? "instanced icosphere meshes"
+                      : "ray-cast impostors",
                   Kokkos::DefaultExecutionSpace::name());
       std::printf("  %s; renderer set-up %.1f ms\n", renderer.gl_description().c_str(), setup_ms);
       const std::string png = (keep.empty() ? std::string("/tmp") : keep) + "/bench_render.png";
       // One warm-up frame (shader JIT, first allocations), not counted.
       rolldem::render::write_png(png, renderer.render_frame(p, 0.0));
-      double field = 0, draw = 0, readback = 0, write = 0, total = 0;
+      double field = 0, draw = 0, draw_cpu = 0, readback = 0, write = 0, total = 0;
       for (int f = 0; f < frames; ++f) {
         const auto t0 = Clock::now();
         const auto image = renderer.render_frame(p, 0.1234 + f * 1e-3);
@@ -132,14 +133,15 @@ int main(int argc, char** argv) {
         const auto& t = renderer.last_timings();
         field += t.field_ms;
         draw += t.draw_ms;
+        draw_cpu += t.draw_cpu_ms;
         readback += t.readback_ms;
         write += ms(t1, t2);
         total += ms(t0, t2);
       }
       const double k = frames > 0 ? 1.0 / frames : 0;
-      std::printf("  ms/frame over %d frames: field kernel %.2f | GL draw %.2f | readback+text %.2f"
-                  " | PNG write %.2f | total %.2f (render_frame %.2f)\n",
-                  frames, field * k, draw * k, readback * k, write * k, total * k,
+      std::printf("  ms/frame over %d frames: field kernel %.2f | GL draw %.2f (CPU %.2f) |"
+                  " readback+text %.2f | PNG write %.2f | total %.2f (render_frame %.2f)\n",
+                  frames, field * k, draw * k, draw_cpu * k, readback * k, write * k, total * k,
                   (field + draw + readback) * k);
       std::printf("  last frame: %s\n", png.c_str());
     } catch (const std::exception& e) {

@@ -34,7 +34,6 @@ uniform int table_size;
 uniform bool continuous;
 uniform float lo;
 uniform float hi;
-flat out vec3 base;
 vec3 lookup(float v) {
   int i;
   if (continuous) {
@@ -50,9 +49,14 @@ vec3 lookup(float v) {
 }
 )";
 
-const char* kImpostorVs = R"(
+// Impostors on instanced quads: four vertices per sphere (gl_VertexID picks the corner) make a
+// screen-aligned quad that covers the sphere, for any projection and size. (Point sprites, one
+// vertex per sphere, measured no faster on llvmpipe: its cost is ~1 us of set-up per primitive
+// plus the fragments, and a sprite's square covers more pixels than this quad.)
+const char* kQuadVs = R"(
 flat out vec3 centre;
 flat out float radius;
+flat out vec3 base;
 out vec3 pos;
 void main() {
   vec3 c = (view * vec4(cx, cy, cz, 1.0)).xyz;
@@ -81,6 +85,7 @@ void main() {
 
 const char* kMeshVs = R"(
 layout(location = 5) in vec3 unit;
+flat out vec3 base;
 out vec3 pos;
 out vec3 normal;
 void main() {
@@ -96,7 +101,6 @@ void main() {
 // exactly: 0.3 + 0.7 * 1 = 1) plus a small specular highlight from a key light 60 degrees up-left
 // of the view direction, which is negligible (< 0.1 of one 8-bit level) at that point.
 const char* kShadeFs = R"(
-#version 330 core
 uniform mat4 proj;
 uniform bool ortho;
 flat in vec3 base;
@@ -110,11 +114,16 @@ vec4 shade(vec3 n, vec3 to_eye) {
 }
 )";
 
+const char* kQuadPosFs = R"(
+in vec3 pos;
+vec3 view_position() { return pos; }
+)";
+
 const char* kImpostorFs = R"(
 flat in vec3 centre;
 flat in float radius;
-in vec3 pos;
 void main() {
+  vec3 pos = view_position();
   vec3 hit, n, to_eye;
   if (ortho) {
     vec2 d = pos.xy - centre.xy;
@@ -242,9 +251,13 @@ void set_matrix(GLuint program, const char* name, const Eigen::Matrix4d& m) {
 
 GlDrawer::GlDrawer(SphereMethod method, const ColorTable& table)
     : method_(method), continuous_(table.is_continuous()), table_size_(table.size()) {
-  const std::string vs = std::string(kCommonVs) + (method == SphereMethod::Mesh ? kMeshVs : kImpostorVs);
-  const std::string fs = std::string(kShadeFs) + (method == SphereMethod::Mesh ? kMeshFs : kImpostorFs);
-  sphere_program_ = link(vs, fs, method == SphereMethod::Mesh ? "sphere mesh" : "sphere impostor");
+  const std::string fs_head = std::string("#version 330 core\n") + kShadeFs;
+  if (method == SphereMethod::Mesh) {
+    sphere_program_ = link(std::string(kCommonVs) + kMeshVs, fs_head + kMeshFs, "sphere mesh");
+  } else {
+    sphere_program_ = link(std::string(kCommonVs) + kQuadVs, fs_head + kQuadPosFs + kImpostorFs,
+                           "sphere impostor");
+  }
   wall_program_ = link(kWallVs, kWallFs, "wall");
 
   std::vector<std::uint8_t> texels;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 namespace rolldem::render {
 
@@ -52,6 +53,12 @@ ColorTable table_for(const FieldInfo& info, const std::string& colormap) {
   }
   if (info.field == Field::Layers) return ColorTable::categorical_layers(colormap);
   return ColorTable::continuous(colormap);
+}
+
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -132,6 +139,19 @@ const FrameTimings& Renderer::last_timings() const { return impl_->timings; }
 const std::string& Renderer::gl_description() const { return impl_->gl->description(); }
 int Renderer::layers() const { return impl_->settings.layers; }
 
+Image Renderer::render_host_arrays(const SphereArrays& spheres, double time) {
+  float vmin = 0, vmax = 0;
+  bool any = false;
+  for (int i = 0; i < spheres.n; ++i) {
+    const float v = spheres.value[i];
+    if (!std::isfinite(v)) continue;
+    vmin = any ? std::min(vmin, v) : v;
+    vmax = any ? std::max(vmax, v) : v;
+    any = true;
+  }
+  return draw(spheres, vmin, vmax, time, 0);
+}
+
 Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double time,
                      double field_ms) {
   Impl& m = *impl_;
@@ -163,11 +183,12 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
   }
   m.last_range = {lo, hi};
 
+  const double cpu0 = cpu_ms();
   m.gl->make_current();
   m.drawer->draw(spheres, m.camera, static_cast<float>(lo), static_cast<float>(hi),
                  m.settings.background, m.walls,
                  static_cast<float>(std::max(1.0, std::round(m.camera.width() / 800.0))));
-  const double draw_ms = ms_since(t0);
+  const double draw_ms = ms_since(t0), draw_cpu_ms = cpu_ms() - cpu0;
 
   const auto t1 = std::chrono::steady_clock::now();
   auto to8 = [](double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255)); };
@@ -193,7 +214,7 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
     }
     draw_legend(image, m.camera.height(), spec, *m.font, m.settings.background);
   }
-  m.timings = {field_ms, draw_ms, ms_since(t1)};
+  m.timings = {field_ms, draw_ms, draw_cpu_ms, ms_since(t1)};
   return image;
 }
 

@@ -39,6 +39,7 @@ struct RenderOptions {
 struct FrameTimings {
   double field_ms = 0;     // field kernel + range reduction + host mirrors
   double draw_ms = 0;      // buffer upload + GL draw (to glFinish)
+  double draw_cpu_ms = 0;  // the same, as CPU time of all the process's threads (llvmpipe's)
   double readback_ms = 0;  // glReadPixels + colour bar and text
 };
 
@@ -70,6 +71,9 @@ public:
   // Draws particles 0 .. p.n-1 at simulated time `time` [s].
   template <class DeviceType>
   Image render_frame(const ParticleViews<DeviceType>& p, double time);
+
+  // The same from arrays already in host memory (strides as in SphereArrays, values in SI).
+  Image render_host_arrays(const SphereArrays& spheres, double time);
 
   int width() const;          // image size [px]
   int height() const;         // = view height + legend band
