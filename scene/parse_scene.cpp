@@ -19,6 +19,7 @@
 #include <initializer_list>
 #include <limits>
 #include <map>
+#include <new>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -760,6 +761,14 @@ private:
       if (!(g.region_max[k] > g.region_min[k]))
         rmax.fail("must be > region_min in every component (component " + std::to_string(k) +
                   ": " + fmt(g.region_max[k]) + " <= " + fmt(g.region_min[k]) + ")");
+    // generate_particles counts the cells in integers: keep that count representable.
+    double cells = 1;
+    for (int k = 0; k < 3; ++k)
+      cells *= std::floor((g.region_max[k] - g.region_min[k]) / (1.02 * g.diameter_max));
+    if (!(cells <= 0x1p62))
+      rep_.fail(&table.source(), "generate",
+                "the region holds more than 2^62 cells of edge 1.02 * diameter_max; make it "
+                "smaller (it is filled from region_min, x fastest, then y, then z)");
     std::vector<Particle> cloud;
     try {
       cloud = generate_particles(g);
@@ -768,6 +777,9 @@ private:
       if (what.rfind("generate: ", 0) == 0)
         what.remove_prefix(10);
       rep_.fail(&table.source(), "generate", what);
+    } catch (const std::bad_alloc&) {
+      rep_.fail(&table.source(), "generate",
+                "not enough memory for count = " + std::to_string(g.count) + " particles");
     }
     generate_source_ = &table.source();
     n_generated_ = cloud.size();
