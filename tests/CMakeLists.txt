@@ -25,3 +25,4 @@ target_compile_definitions(test_scene PRIVATE ROLLDEM_TEST_SCENES="${CMAKE_CURRE
 rolldem_add_kernel_test(test_render test_render.cpp)
 target_link_libraries(test_render PRIVATE rolldem_render)
 rolldem_add_kernel_test(test_contact_law test_contact_law.cpp)
+rolldem_add_kernel_test(test_collision test_collision.cpp)
