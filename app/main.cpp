@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "No progress line");
+  bool quick = false;
+  run->add_flag("--quick", quick,
+                "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
 
   auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
 
@@ -58,7 +61,7 @@ int main(int argc, char** argv) {
 
   rolldem::scene::Scene scene;
   try {
-    scene = rolldem::scene::parse_scene_file(scene_path);
+    scene = rolldem::scene::parse_scene_file(scene_path, quick);
   } catch (const rolldem::scene::SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

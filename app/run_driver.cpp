@@ -129,6 +129,7 @@ private:
     if (st.reset_reference) sim_.reset_reference();
     sim_.set_contact_table(stage_contact_table(scene_, st));
     sim_.set_dt(stage_dt(scene_, st));
+    sim_.set_damping_rate(st.damping_rate);
     const double g = std::sqrt(scene_.simulation.gravity[0] * scene_.simulation.gravity[0] +
                                scene_.simulation.gravity[1] * scene_.simulation.gravity[1] +
                                scene_.simulation.gravity[2] * scene_.simulation.gravity[2]);

@@ -35,16 +35,18 @@ real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
   return check ? max_d2 : std::numeric_limits<real>::infinity();
 }
 
-// v(t+dt) = v(t+dt/2) + dt/2 a(t+dt); same for w.
+// v(t+dt) = v(t+dt/2) + dt/2 a(t+dt); same for w. `decay` = exp(-rate dt) of an optional
+// background damping (1 = none): exact exponential decay, stable for any rate, and it leaves
+// static equilibria unchanged (only packing stages use it).
 template <class ExecSpace, class Device>
-void kick(const ParticleViews<Device>& p, real dt, ExecSpace space = ExecSpace()) {
+void kick(const ParticleViews<Device>& p, real dt, real decay = 1, ExecSpace space = ExecSpace()) {
   const real h = real(0.5) * dt;
   Kokkos::parallel_for(
       "rolldem::kick", Kokkos::RangePolicy<ExecSpace>(space, 0, p.n), KOKKOS_LAMBDA(const int i) {
         const real im = p.inv_mass(i), ii = p.inv_inertia(i);
         for (int d = 0; d < 3; ++d) {
-          p.v(i, d) += h * im * p.force(i, d);
-          p.omega(i, d) += h * ii * p.torque(i, d);
+          p.v(i, d) = decay * (p.v(i, d) + h * im * p.force(i, d));
+          p.omega(i, d) = decay * (p.omega(i, d) + h * ii * p.torque(i, d));
         }
       });
 }

@@ -42,6 +42,8 @@ public:
   // Sets the displacement reference x_ref = x.
   void reset_reference();
   void set_dt(double dt) { dt_ = dt; }
+  // Background damping rate [1/s] (0 = off): v, w *= exp(-rate dt) every step.
+  void set_damping_rate(double rate) { damping_rate_ = rate; }
 
   // Host copy of the current state as scene particles (names and materials by name), in the
   // current order; for pack files and checkpoints.
@@ -88,6 +90,7 @@ private:
   ForceFn force_fn_[2] = {nullptr, nullptr};  // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};
+  double damping_rate_ = 0;
   double dt_ = 0, rayleigh_ = 0, time_ = 0, r_max_ = 0, r_min_ = 0;
   long steps_ = 0;
   bool loads_valid_ = false;

@@ -153,7 +153,7 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin)
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
   compute_forces(record_loads, dt_);
-  kick<ExecSpace>(particles_, dt_, space_);
+  kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0, space_);
   time_ += dt_;
   ++steps_;
 }
