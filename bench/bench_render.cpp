@@ -2,7 +2,8 @@
 // into field kernel / GL draw / readback+text / PNG write.
 //
 //   bench_render [--frames N] [--particles N] [--width PX] [--height PX] [--field uz]
-//                [--colormap viridis] [--mesh] [--no-legend] [--keep DIR]
+//                [--colormap viridis] [--projection perspective] [--view X,Y,Z] [--mesh]
+//                [--no-legend] [--keep DIR]
 //
 // The cloud: N spheres (default 27,000) placed at random in a 0.2 x 0.01 x 0.1 m box, radii
 // uniform in [0.75, 1.25] mm, with a smooth displacement field from x_ref and random velocities.
@@ -91,6 +92,15 @@ int main(int argc, char** argv) {
       else if (a == "--height") settings.height = std::atoi(next().c_str());
       else if (a == "--field") settings.field = next();
       else if (a == "--colormap") settings.colormap = next();
+      else if (a == "--projection") settings.projection = next();
+      else if (a == "--view") {
+        const std::string v = next();
+        if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &settings.view_direction[0],
+                        &settings.view_direction[1], &settings.view_direction[2]) != 3) {
+          std::fprintf(stderr, "bench_render: --view needs x,y,z\n");
+          std::exit(2);
+        }
+      }
       else if (a == "--mesh") options.spheres = rolldem::render::SphereMethod::Mesh;
       else if (a == "--no-legend") options.legend = false;
       else if (a == "--keep") keep = next();

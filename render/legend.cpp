@@ -54,8 +54,8 @@ std::string format_tick(double value, double step) {
   const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
   if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0;  // no "-0"
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
-  return buf;
+  std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 12), std::abs(value));
+  return (value < 0 ? "\xE2\x88\x92" : "") + std::string(buf);  // U+2212 minus sign
 }
 
 std::string format_time(double seconds) {
@@ -115,8 +115,9 @@ void draw_legend(Image& im, int top, const LegendSpec& spec, Font& font,
   } else if (spec.kind == LegendSpec::Kind::Categorical) {
     const int n = std::clamp(spec.count, 1, 32);
     const int sw = std::min(w / n, 3 * f);
+    const int left = x0 + (w - n * sw) / 2;  // the swatches centred under the title
     for (int i = 0; i < n; ++i) {
-      const int a = x0 + i * sw, b = a + sw - std::max(1, f / 4);
+      const int a = left + i * sw, b = a + sw - std::max(1, f / 4);
       fill_rect(im, a, bar_top, b, bar_bottom, table.at(i % table.size()));
       frame_rect(im, a, bar_top, b, bar_bottom, line);
       label_at(std::to_string(i), (a + b) / 2, 0);

@@ -29,7 +29,8 @@ void draw_legend(Image& image, int top, const LegendSpec& spec, Font& font,
 
 // Round tick values (1, 2, 5 x 10^k steps) inside [lo, hi], at most about max_ticks of them.
 std::vector<double> nice_ticks(double lo, double hi, int max_ticks, double* step = nullptr);
-// A tick label with as many decimals as the step needs ("0.25", "-1.5", "20").
+// A tick label with as many decimals as the step needs ("0.25", "20"; negative values with the
+// minus sign U+2212, as UTF-8).
 std::string format_tick(double value, double step);
 // "t = 0.1234 s"
 std::string format_time(double seconds);

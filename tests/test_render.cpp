@@ -380,6 +380,7 @@ TEST(Render, ColourTablesAndTicks) {
   EXPECT_EQ(t, (std::vector<double>{-4, -3, -2, -1, 0}));
   EXPECT_EQ(render::format_tick(-0.0, 0.5), "0.0");
   EXPECT_EQ(render::format_tick(0.25, 0.05), "0.25");
+  EXPECT_EQ(render::format_tick(-1.5, 0.5), "\xE2\x88\x92" "1.5");
   EXPECT_EQ(render::format_time(0.12341), "t = 0.1234 s");
 }
 
