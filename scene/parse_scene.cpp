@@ -603,7 +603,8 @@ private:
     }
     // [[stages]] carry their own durations; without them the run is one stage of this length.
     const auto stages = top.maybe("stages");
-    const bool has_stages = stages && !(stages->node.is_array() && stages->node.as_array()->empty());
+    const bool has_stages =
+        stages && !(stages->node.is_array() && stages->node.as_array()->empty());
     duration_given_ = f.has("duration");
     if (has_stages)
       f.opt("duration", s.duration, Number{kPositive});
@@ -759,8 +760,8 @@ private:
     g.region_max = Vec3{}(rmax);
     for (int k = 0; k < 3; ++k)
       if (!(g.region_max[k] > g.region_min[k]))
-        rmax.fail("must be > region_min in every component (component " + std::to_string(k) +
-                  ": " + fmt(g.region_max[k]) + " <= " + fmt(g.region_min[k]) + ")");
+        rmax.fail("must be > region_min in every component (component " + std::to_string(k) + ": " +
+                  fmt(g.region_max[k]) + " <= " + fmt(g.region_min[k]) + ")");
     // generate_particles counts the cells in integers: keep that count representable.
     double cells = 1;
     for (int k = 0; k < 3; ++k)
@@ -947,7 +948,8 @@ private:
       for (std::size_t i = 0; i < scene_.stages.size(); ++i)
         if (scene_.stages[i].save_pack == v.name)
           name.fail("name " + quote(v.name) + " is also the save_pack file of " +
-                    label("stages", i, scene_.stages[i].name) + " (both live in the output folder)");
+                    label("stages", i, scene_.stages[i].name) +
+                    " (both live in the output folder)");
       v.materials = overrides(f);
       scene_.variants.push_back(std::move(v));
     }
@@ -1060,7 +1062,8 @@ private:
               "particles)"};
     const Particle& p = scene_.particles[i];
     return {&pack_node_->source(), "pack.file",
-            "pack particle " + std::to_string(i - pack_first_) + (p.name.empty() ? "" : " " + quote(p.name)),
+            "pack particle " + std::to_string(i - pack_first_) +
+                (p.name.empty() ? "" : " " + quote(p.name)),
             " (pack file " + scene_.pack_file + ")"};
   }
 

@@ -543,9 +543,8 @@ TEST(SceneStages, QuickOverlayDetails) {
 
   // A value replaces, arrays included; tables merge; inline tables work like [quick.x].
   const Scene q = parse_scene_string(
-      std::string(kMinimal) +
-          "[quick]\nsimulation = { duration = 0.5, gravity = [0, 0, -1] }\n"
-          "materials = [{ name = \"glass\", density = 1000 }]\n",
+      std::string(kMinimal) + "[quick]\nsimulation = { duration = 0.5, gravity = [0, 0, -1] }\n"
+                              "materials = [{ name = \"glass\", density = 1000 }]\n",
       "t.toml", true);
   EXPECT_EQ(q.simulation.duration, 0.5);
   expect_vec(q.simulation.gravity, 0, 0, -1);
@@ -801,9 +800,6 @@ TEST(ScenePack, LoadsAWrittenPackExactly) {
 
   // The path is relative to the scene's folder, also for parse_scene_string; [pack] alone is
   // enough particles; [generate] comes before the pack.
-  std::ifstream in(scene_path);
-  std::stringstream text;
-  text << in.rdbuf();
   const Scene t = parse_scene_string(kPackScene, (dir.path() / "other.toml").string());
   EXPECT_EQ(t.particles.size(), pack.particles.size());
   const Scene g = parse_scene_string(std::string(kPackScene) +
@@ -837,8 +833,9 @@ TEST(ScenePack, BadPacksAreClearErrors) {
   pack.particles = awkward_particles();
   pack.particles[3].material = "steel";
   write_pack(pack_path, pack);
-  EXPECT_EQ(error(), at + "pack particle 3 has material \"steel\", which the scene does not "
-                          "define (pack file " +
+  EXPECT_EQ(error(), at +
+                         "pack particle 3 has material \"steel\", which the scene does not "
+                         "define (pack file " +
                          pack_path + ")");
 
   // Truncated: a row missing, or a row cut short.
@@ -875,10 +872,9 @@ TEST(ScenePack, BadPacksAreClearErrors) {
   // Names are unique across [[particles]] and the pack.
   pack.particles = awkward_particles();
   write_pack(pack_path, pack);
-  const std::string twice =
-      dir.file("twice.toml", std::string(kPackScene) +
-                                 "[[particles]]\nname = \"p14\"\nradius = 0.01\n"
-                                 "position = [-1, 0, 0.5]\nmaterial = \"glass\"\n");
+  const std::string twice = dir.file(
+      "twice.toml", std::string(kPackScene) + "[[particles]]\nname = \"p14\"\nradius = 0.01\n"
+                                              "position = [-1, 0, 0.5]\nmaterial = \"glass\"\n");
   try {
     parse_scene_file(twice);
     ADD_FAILURE() << "parsed";
