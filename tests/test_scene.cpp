@@ -450,6 +450,7 @@ TEST(SceneStages, StagesSceneHasExactlyTheWrittenValues) {
   EXPECT_EQ(deposit.settle_ratio, 1e-5);
   EXPECT_TRUE(deposit.frictionless);
   EXPECT_EQ(deposit.modulus_scale, 0.01);
+  EXPECT_EQ(deposit.damping_rate, 20.0);
   EXPECT_FALSE(deposit.remove_above.has_value());
   EXPECT_EQ(deposit.save_pack, "");
   EXPECT_FALSE(deposit.reset_reference);
@@ -584,6 +585,7 @@ TEST(SceneStages, DefaultsAreApplied) {
   EXPECT_EQ(st.settle_ratio, def.settle_ratio);
   EXPECT_FALSE(st.frictionless);
   EXPECT_EQ(st.modulus_scale, 1.0);
+  EXPECT_EQ(st.damping_rate, 0.0);
   EXPECT_FALSE(st.remove_above.has_value());
   EXPECT_EQ(st.save_pack, "");
   EXPECT_FALSE(st.reset_reference);
