@@ -859,8 +859,8 @@ private:
     for (const auto& [table, path] : table_array(top, "stages")) {
       const Fields f(rep_, *table, path,
                      {"name", "until", "duration", "settle_ratio", "frictionless", "modulus_scale",
-                      "damping_rate", "remove_above", "save_pack", "reset_reference", "move_wall", "wall_velocity",
-                      "ramp_time", "distance", "materials"});
+                      "damping_rate", "remove_above", "save_pack", "reset_reference", "move_wall",
+                      "wall_velocity", "ramp_time", "distance", "materials"});
       Stage st;
       const Val name = f.need("name");
       st.name = kName(name);
