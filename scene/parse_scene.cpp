@@ -820,7 +820,7 @@ private:
         if (const std::string* other = particle_names_.owner(p.name))
           file.fail(who + " is named " + quote(p.name) + ", like " + *other +
                     "; particle names must be unique" + in_file);
-        particle_names_.add(file, p.name, scene_.particles.size(), who);
+        particle_names_.add(file, p.name, pack_first_ + k, who);
       }
     }
     scene_.particles.insert(scene_.particles.end(), std::make_move_iterator(pk.particles.begin()),
