@@ -2,7 +2,7 @@
 // into field kernel / GL draw / readback+text / PNG write.
 //
 //   bench_render [--frames N] [--particles N] [--width PX] [--height PX] [--field uz]
-//                [--colormap viridis] [--projection perspective] [--view X,Y,Z] [--mesh]
+//                [--colormap viridis] [--projection perspective] [--view X,Y,Z] [--quads|--mesh]
 //                [--no-legend] [--keep DIR]
 //
 // The cloud: N spheres (default 27,000) placed at random in a 0.2 x 0.01 x 0.1 m box, radii
@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
         }
       }
       else if (a == "--mesh") options.spheres = rolldem::render::SphereMethod::Mesh;
+      else if (a == "--quads") options.spheres = rolldem::render::SphereMethod::ImpostorQuads;
       else if (a == "--no-legend") options.legend = false;
       else if (a == "--keep") keep = next();
       else {
@@ -127,7 +128,9 @@ int main(int argc, char** argv) {
                   renderer.view_height(), settings.field.c_str(),
                   options.spheres == rolldem::render::SphereMethod::Mesh
                       ? "instanced icosphere meshes"
-                      : "ray-cast impostors",
+                      : options.spheres == rolldem::render::SphereMethod::ImpostorQuads
+                            ? "ray-cast impostors on instanced quads"
+                            : "ray-cast impostors (geometry shader)",
                   Kokkos::DefaultExecutionSpace::name());
       std::printf("  %s; renderer set-up %.1f ms\n", renderer.gl_description().c_str(), setup_ms);
       const std::string png = (keep.empty() ? std::string("/tmp") : keep) + "/bench_render.png";

@@ -49,10 +49,60 @@ vec3 lookup(float v) {
 }
 )";
 
-// Impostors on instanced quads: four vertices per sphere (gl_VertexID picks the corner) make a
-// screen-aligned quad that covers the sphere, for any projection and size. (Point sprites, one
-// vertex per sphere, measured no faster on llvmpipe: its cost is ~1 us of set-up per primitive
-// plus the fragments, and a sprite's square covers more pixels than this quad.)
+// Impostors: one point per sphere, its attributes read straight from the arrays, expanded by a
+// geometry shader into a screen-aligned quad that covers the sphere (any projection and size).
+const char* kImpostorVs = R"(
+out vec3 v_centre;
+out float v_radius;
+out vec3 v_base;
+void main() {
+  v_centre = (view * vec4(cx, cy, cz, 1.0)).xyz;
+  v_radius = rad;
+  v_base = lookup(val);
+  gl_Position = vec4(v_centre, 1.0);
+}
+)";
+
+const char* kImpostorGs = R"(
+#version 330 core
+layout(points) in;
+layout(triangle_strip, max_vertices = 4) out;
+uniform mat4 proj;
+uniform bool ortho;
+in vec3 v_centre[];
+in float v_radius[];
+in vec3 v_base[];
+flat out vec3 centre;
+flat out float radius;
+flat out vec3 base;
+out vec3 pos;
+void main() {
+  vec3 c = v_centre[0];
+  float r = v_radius[0];
+  float z0 = c.z + r;  // the sphere's nearest depth (view space looks along -z)
+  vec2 a = c.xy - vec2(r), b = c.xy + vec2(r);
+  if (!ortho) {
+    if (z0 >= 0.0) return;  // reaches behind the eye: not drawn
+    // The quad lies in the plane z = z0; rays through the sphere cross it within this box.
+    float k = z0 / (c.z - r);
+    vec2 a2 = min(a, a * k), b2 = max(b, b * k);
+    a = a2;
+    b = b2;
+  }
+  for (int i = 0; i < 4; ++i) {
+    pos = vec3(mix(a, b, vec2(float(i & 1), float(i >> 1))), z0);
+    centre = c;
+    radius = r;
+    base = v_base[0];
+    gl_Position = proj * vec4(pos, 1.0);
+    EmitVertex();
+  }
+  EndPrimitive();
+}
+)";
+
+// The same quad from instancing: four vertices per sphere, gl_VertexID picks the corner.
+// (~15% slower on llvmpipe than the geometry shader; kept for comparison.)
 const char* kQuadVs = R"(
 flat out vec3 centre;
 flat out float radius;
@@ -187,14 +237,17 @@ GLuint compile(GLenum kind, const std::string& source, const char* what) {
   return s;
 }
 
-GLuint link(const std::string& vs, const std::string& fs, const char* what) {
+GLuint link(const std::string& vs, const std::string& gs, const std::string& fs, const char* what) {
   const GLuint v = compile(GL_VERTEX_SHADER, vs, what);
+  const GLuint g = gs.empty() ? 0 : compile(GL_GEOMETRY_SHADER, gs, what);
   const GLuint f = compile(GL_FRAGMENT_SHADER, fs, what);
   const GLuint p = glCreateProgram();
   glAttachShader(p, v);
+  if (g) glAttachShader(p, g);
   glAttachShader(p, f);
   glLinkProgram(p);
   glDeleteShader(v);
+  if (g) glDeleteShader(g);
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
@@ -252,13 +305,15 @@ void set_matrix(GLuint program, const char* name, const Eigen::Matrix4d& m) {
 GlDrawer::GlDrawer(SphereMethod method, const ColorTable& table)
     : method_(method), continuous_(table.is_continuous()), table_size_(table.size()) {
   const std::string fs_head = std::string("#version 330 core\n") + kShadeFs;
-  if (method == SphereMethod::Mesh) {
-    sphere_program_ = link(std::string(kCommonVs) + kMeshVs, fs_head + kMeshFs, "sphere mesh");
-  } else {
-    sphere_program_ = link(std::string(kCommonVs) + kQuadVs, fs_head + kQuadPosFs + kImpostorFs,
-                           "sphere impostor");
-  }
-  wall_program_ = link(kWallVs, kWallFs, "wall");
+  if (method == SphereMethod::Mesh)
+    sphere_program_ = link(std::string(kCommonVs) + kMeshVs, "", fs_head + kMeshFs, "sphere mesh");
+  else if (method == SphereMethod::ImpostorQuads)
+    sphere_program_ = link(std::string(kCommonVs) + kQuadVs, "", fs_head + kQuadPosFs + kImpostorFs,
+                           "sphere impostor (quads)");
+  else
+    sphere_program_ = link(std::string(kCommonVs) + kImpostorVs, kImpostorGs,
+                           fs_head + kQuadPosFs + kImpostorFs, "sphere impostor");
+  wall_program_ = link(kWallVs, "", kWallFs, "wall");
 
   std::vector<std::uint8_t> texels;
   for (const Rgb8& c : table.entries()) texels.insert(texels.end(), {c[0], c[1], c[2], 255});
@@ -371,6 +426,7 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     glBindTexture(GL_TEXTURE_1D, table_texture_);
     glBindVertexArray(vao_);
 
+    const GLuint divisor = method_ == SphereMethod::Impostor ? 0 : 1;  // per point / per instance
     // Centres straight from the View's memory: GL converts the doubles to float on fetch.
     const std::ptrdiff_t last = (s.n - 1) * s.x_stride_i + 2 * s.x_stride_k;
     glBindBuffer(GL_ARRAY_BUFFER, x_buffer_);
@@ -380,20 +436,20 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
       glVertexAttribPointer(k, 1, GL_DOUBLE, GL_FALSE,
                             static_cast<GLsizei>(s.x_stride_i * sizeof(double)),
                             reinterpret_cast<const void*>(k * s.x_stride_k * sizeof(double)));
-      glVertexAttribDivisor(k, 1);
+      glVertexAttribDivisor(k, divisor);
       glEnableVertexAttribArray(k);
     }
     glBindBuffer(GL_ARRAY_BUFFER, radius_buffer_);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.n * sizeof(double)), s.radius,
                  GL_STREAM_DRAW);
     glVertexAttribPointer(3, 1, GL_DOUBLE, GL_FALSE, 0, nullptr);
-    glVertexAttribDivisor(3, 1);
+    glVertexAttribDivisor(3, divisor);
     glEnableVertexAttribArray(3);
     glBindBuffer(GL_ARRAY_BUFFER, value_buffer_);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.n * sizeof(float)), s.value,
                  GL_STREAM_DRAW);
     glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glVertexAttribDivisor(4, 1);
+    glVertexAttribDivisor(4, divisor);
     glEnableVertexAttribArray(4);
 
     if (method_ == SphereMethod::Mesh) {
@@ -402,8 +458,10 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
       glFrontFace(GL_CW);  // counter-clockwise outward faces, seen through the y flip
       glDrawElementsInstanced(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr, s.n);
       glDisable(GL_CULL_FACE);
-    } else {
+    } else if (method_ == SphereMethod::ImpostorQuads) {
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, s.n);
+    } else {
+      glDrawArrays(GL_POINTS, 0, s.n);
     }
     glBindVertexArray(0);
   }

@@ -13,9 +13,10 @@
 namespace rolldem::render {
 
 enum class SphereMethod {
-  Impostor,  // an instanced screen-aligned quad per sphere, ray-cast in the fragment shader:
-             // exact silhouette, normal and depth (the default; ~15x faster than Mesh here)
-  Mesh,      // an instanced 320-triangle icosphere per sphere (kept for comparison)
+  Impostor,       // a point per sphere, made a screen-aligned quad by a geometry shader and
+                  // ray-cast in the fragment shader: exact silhouette, normal and depth (default)
+  ImpostorQuads,  // the same quad from instancing (4 vertices per instance), for comparison
+  Mesh,           // an instanced 320-triangle icosphere per sphere, for comparison
 };
 
 // One frame's particle arrays in host memory, exactly as GL reads them (no copies are made):

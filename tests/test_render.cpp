@@ -275,6 +275,34 @@ TEST(Render, LayoutLeftArraysGiveTheSameImage) {
   EXPECT_FALSE(is_background(pixel_at(ia, r, {0.08, 0.006, 0.015}), settings));
 }
 
+TEST(Render, EverySphereMethodDrawsTheSameScene) {
+  using M = render::SphereMethod;
+  for (M method : {M::Impostor, M::ImpostorQuads, M::Mesh}) {
+    for (const char* projection : {"orthographic", "perspective"}) {
+      auto settings = small_settings("material");
+      settings.projection = projection;
+      render::RenderOptions o = no_legend();
+      o.spheres = method;
+      Renderer r(settings, kLo, kHi, {}, o);
+      // Far sphere (material 1) first in the arrays, the nearer one (material 0) second.
+      const std::vector<double> x = {0.056, 0.008, 0.025, 0.05, 0.002, 0.025};
+      const std::vector<double> radius = {0.008, 0.003};
+      const std::vector<float> value = {1.0f, 0.0f};
+      const Image im = r.render_host_arrays({2, x.data(), 3, 1, radius.data(), value.data()}, 0);
+      const int tol = method == M::Mesh ? 4 : 2;  // mesh normals are interpolated
+      const std::string what = std::string(projection) + " method " + std::to_string(int(method));
+      EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.05, 0.002, 0.025}), r.colors().at(0)), tol) << what;
+      EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.056, 0.008, 0.025}), r.colors().at(1)), tol) << what;
+      const Eigen::Vector2d q = r.camera().world_to_pixel({0.056, 0.008, 0.025});
+      const Eigen::Vector2d e = r.camera().world_to_pixel(Eigen::Vector3d(0.056, 0.008, 0.025) +
+                                                          0.008 * r.camera().up());
+      EXPECT_NEAR(run_length(im, settings, int(q.x()), int(q.y()), false) / 2.0, (q - e).norm(), 1.5)
+          << what;
+      EXPECT_TRUE(is_background(im.pixel(2, 2), settings)) << what;
+    }
+  }
+}
+
 TEST(Render, WallsAreClippedOutlinesThatMove) {
   auto settings = small_settings("uz");
   settings.draw_walls = true;
