@@ -3,7 +3,7 @@
 //
 //   bench_render [--frames N] [--particles N] [--width PX] [--height PX] [--field uz]
 //                [--colormap viridis] [--projection perspective] [--view X,Y,Z] [--quads|--mesh]
-//                [--no-legend] [--keep DIR]
+//                [--background R,G,B] [--no-legend] [--keep DIR]
 //
 // The cloud: N spheres (default 27,000) placed at random in a 0.2 x 0.01 x 0.1 m box, radii
 // uniform in [0.75, 1.25] mm, with a smooth displacement field from x_ref and random velocities.
@@ -65,7 +65,7 @@ rolldem::ParticleViews<Device> make_cloud(int n, unsigned seed) {
 double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   Kokkos::initialize(argc, argv);
@@ -86,13 +86,20 @@ int main(int argc, char** argv) {
         }
         return argv[++i];
       };
-      if (a == "--frames") frames = std::atoi(next().c_str());
-      else if (a == "--particles") particles = std::atoi(next().c_str());
-      else if (a == "--width") settings.width = std::atoi(next().c_str());
-      else if (a == "--height") settings.height = std::atoi(next().c_str());
-      else if (a == "--field") settings.field = next();
-      else if (a == "--colormap") settings.colormap = next();
-      else if (a == "--projection") settings.projection = next();
+      if (a == "--frames")
+        frames = std::atoi(next().c_str());
+      else if (a == "--particles")
+        particles = std::atoi(next().c_str());
+      else if (a == "--width")
+        settings.width = std::atoi(next().c_str());
+      else if (a == "--height")
+        settings.height = std::atoi(next().c_str());
+      else if (a == "--field")
+        settings.field = next();
+      else if (a == "--colormap")
+        settings.colormap = next();
+      else if (a == "--projection")
+        settings.projection = next();
       else if (a == "--view") {
         const std::string v = next();
         if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &settings.view_direction[0],
@@ -100,13 +107,24 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "bench_render: --view needs x,y,z\n");
           std::exit(2);
         }
-      }
-      else if (a == "--mesh") options.spheres = rolldem::render::SphereMethod::Mesh;
-      else if (a == "--quads") options.spheres = rolldem::render::SphereMethod::ImpostorQuads;
-      else if (a == "--no-legend") options.legend = false;
-      else if (a == "--keep") keep = next();
+      } else if (a == "--background") {
+        const std::string v = next();
+        if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &settings.background[0], &settings.background[1],
+                        &settings.background[2]) != 3) {
+          std::fprintf(stderr, "bench_render: --background needs r,g,b in [0, 1]\n");
+          std::exit(2);
+        }
+      } else if (a == "--mesh")
+        options.spheres = rolldem::render::SphereMethod::Mesh;
+      else if (a == "--quads")
+        options.spheres = rolldem::render::SphereMethod::ImpostorQuads;
+      else if (a == "--no-legend")
+        options.legend = false;
+      else if (a == "--keep")
+        keep = next();
       else {
-        std::fprintf(stderr, "bench_render: unknown argument %s (see the source's header)\n", a.c_str());
+        std::fprintf(stderr, "bench_render: unknown argument %s (see the source's header)\n",
+                     a.c_str());
         std::exit(2);
       }
     }
@@ -120,17 +138,17 @@ int main(int argc, char** argv) {
       right.point = {0.2, 0, 0};
       right.normal = {-1, 0, 0};
       const auto t_setup = Clock::now();
-      rolldem::render::Renderer renderer(settings, {0, 0, 0}, {0.2, 0.01, 0.1}, {floor, left, right},
-                                         options);
+      rolldem::render::Renderer renderer(settings, {0, 0, 0}, {0.2, 0.01, 0.1},
+                                         {floor, left, right}, options);
       const double setup_ms = ms(t_setup, Clock::now());
       std::printf("bench_render: %d spheres, %d x %d px (view %d x %d), field %s, %s, %s\n",
                   particles, renderer.width(), renderer.height(), renderer.width(),
                   renderer.view_height(), settings.field.c_str(),
                   options.spheres == rolldem::render::SphereMethod::Mesh
                       ? "instanced icosphere meshes"
-                      : options.spheres == rolldem::render::SphereMethod::ImpostorQuads
-                            ? "ray-cast impostors on instanced quads"
-                            : "ray-cast impostors (geometry shader)",
+                  : options.spheres == rolldem::render::SphereMethod::ImpostorQuads
+                      ? "ray-cast impostors on instanced quads"
+                      : "ray-cast impostors (geometry shader)",
                   Kokkos::DefaultExecutionSpace::name());
       std::printf("  %s; renderer set-up %.1f ms\n", renderer.gl_description().c_str(), setup_ms);
       const std::string png = (keep.empty() ? std::string("/tmp") : keep) + "/bench_render.png";

@@ -11,25 +11,30 @@ namespace rolldem::render {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-}  // namespace
+Eigen::Vector3d vec(const std::array<double, 3>& a) {
+  return {a[0], a[1], a[2]};
+}
+} // namespace
 
 Camera Camera::fit(const CameraSettings& s, const std::array<double, 3>& lo_in,
                    const std::array<double, 3>& hi_in, int width, int height) {
   if (width <= 0 || height < 0)
     throw RenderError("render: image size " + std::to_string(width) + " x " +
                       std::to_string(height) + " is invalid (width > 0, height >= 0)");
-  if (!(s.margin >= 0)) throw RenderError("render: margin must be >= 0");
+  if (!(s.margin >= 0))
+    throw RenderError("render: margin must be >= 0");
   const Eigen::Vector3d lo0 = vec(lo_in).cwiseMin(vec(hi_in));
   const Eigen::Vector3d hi0 = vec(lo_in).cwiseMax(vec(hi_in));
   const Eigen::Vector3d size = hi0 - lo0;
   const Eigen::Vector3d lo = lo0 - s.margin * size, hi = hi0 + s.margin * size;
-  if (!((hi - lo).maxCoeff() > 0)) throw RenderError("render: the fitted box is empty");
+  if (!((hi - lo).maxCoeff() > 0))
+    throw RenderError("render: the fitted box is empty");
 
   Camera c;
   c.kind_ = s.projection;
   const Eigen::Vector3d dir = vec(s.view_direction);
-  if (!(dir.norm() > 0)) throw RenderError("render: view_direction must be non-zero");
+  if (!(dir.norm() > 0))
+    throw RenderError("render: view_direction must be non-zero");
   c.forward_ = dir.normalized();
   Eigen::Vector3d r = c.forward_.cross(vec(s.up));
   if (!(r.norm() > 1e-9 * vec(s.up).norm()) || !(r.norm() > 0))
@@ -70,7 +75,7 @@ Camera Camera::fit(const CameraSettings& s, const std::array<double, 3>& lo_in,
   double near_d, far_d, dist;
   c.proj_.setZero();
   if (s.projection == Projection::Orthographic) {
-    dist = 2 * reach + fmax;  // eye well outside the box
+    dist = 2 * reach + fmax; // eye well outside the box
     near_d = std::max(1e-9, dist + fmin - 0.5 * reach);
     far_d = dist + fmax + 0.5 * reach;
     c.proj_(0, 0) = 1 / hw;
@@ -116,4 +121,4 @@ Eigen::Vector2d Camera::world_to_pixel(const Eigen::Vector3d& p) const {
   return {(0.5 * nx + 0.5) * width_, (0.5 - 0.5 * ny) * height_};
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

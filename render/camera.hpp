@@ -11,11 +11,11 @@ enum class Projection { Orthographic, Perspective };
 
 struct CameraSettings {
   Projection projection = Projection::Orthographic;
-  std::array<double, 3> view_direction{0, 1, 0};  // the camera looks along this
-  std::array<double, 3> up{0, 0, 1};              // screen-up hint (orthogonalised)
-  std::optional<std::array<double, 3>> target;    // look-at point; empty = box centre
-  double fov_deg = 30;                            // vertical field of view, perspective only
-  double margin = 0.05;                           // fraction of the box added on each side
+  std::array<double, 3> view_direction{0, 1, 0}; // the camera looks along this
+  std::array<double, 3> up{0, 0, 1};             // screen-up hint (orthogonalised)
+  std::optional<std::array<double, 3>> target;   // look-at point; empty = box centre
+  double fov_deg = 30;                           // vertical field of view, perspective only
+  double margin = 0.05;                          // fraction of the box added on each side
 };
 
 class Camera {
@@ -53,4 +53,4 @@ private:
   double px_per_m_ = 1;
 };
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -15,7 +15,7 @@ std::uint8_t to8(double c) {
   const double v = std::round(c * 255.0);
   return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
 }
-}  // namespace
+} // namespace
 
 ColorTable ColorTable::continuous(const std::string& name) {
   ColorTable t;
@@ -42,8 +42,8 @@ ColorTable ColorTable::categorical_materials() {
   t.name_ = "materials";
   t.continuous_ = false;
   // Okabe & Ito's colour-blind-safe set (2008), black replaced by a mid grey.
-  t.entries_ = {{0, 114, 178},  {230, 159, 0},  {0, 158, 115},   {204, 121, 167},
-                {86, 180, 233}, {213, 94, 0},   {240, 228, 66},  {128, 128, 128}};
+  t.entries_ = {{0, 114, 178},  {230, 159, 0}, {0, 158, 115},  {204, 121, 167},
+                {86, 180, 233}, {213, 94, 0},  {240, 228, 66}, {128, 128, 128}};
   return t;
 }
 
@@ -60,8 +60,10 @@ ColorTable ColorTable::categorical_layers(const std::string& colormap_name) {
 }
 
 int ColorTable::index_of(double t, int size) {
-  if (!(t > 0)) return 0;  // also NaN
-  if (t >= 1) return size - 1;
+  if (!(t > 0))
+    return 0; // also NaN
+  if (t >= 1)
+    return size - 1;
   const int i = static_cast<int>(t * size);
   return i < size ? i : size - 1;
 }
@@ -73,8 +75,9 @@ Rgb8 ColorTable::color(double value, double lo, double hi) const {
   }
   long i = std::isfinite(value) ? std::lround(std::floor(value)) : 0;
   i %= size();
-  if (i < 0) i += size();
+  if (i < 0)
+    i += size();
   return at(static_cast<int>(i));
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -37,4 +37,4 @@ private:
   std::vector<Rgb8> entries_;
 };
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -22,8 +22,10 @@ Kokkos::MinMaxScalar<real> reference_height_range(const ParticleViews<DeviceType
       "rolldem::render::reference_height_range", Kokkos::RangePolicy<exec>(0, p.n),
       KOKKOS_LAMBDA(const int i, Kokkos::MinMaxScalar<real>& m) {
         const real z = x_ref(i, 2);
-        if (z < m.min_val) m.min_val = z;
-        if (z > m.max_val) m.max_val = z;
+        if (z < m.min_val)
+          m.min_val = z;
+        if (z > m.max_val)
+          m.max_val = z;
       },
       Kokkos::MinMax<real>(r));
   return r;
@@ -34,7 +36,8 @@ template <class DeviceType>
 void compute_field(const ParticleViews<DeviceType>& p, Field field, int layers,
                    const FieldView<DeviceType>& value) {
   using exec = typename ParticleViews<DeviceType>::vec_view::execution_space;
-  if (p.n <= 0) return;
+  if (p.n <= 0)
+    return;
   real zmin = 0, zscale = 0;
   if (field == Field::Layers) {
     const auto r = reference_height_range(p);
@@ -45,31 +48,41 @@ void compute_field(const ParticleViews<DeviceType>& p, Field field, int layers,
   const auto material = p.material;
   const int top = layers - 1;
   Kokkos::parallel_for(
-      "rolldem::render::field_value", Kokkos::RangePolicy<exec>(0, p.n), KOKKOS_LAMBDA(const int i) {
+      "rolldem::render::field_value", Kokkos::RangePolicy<exec>(0, p.n),
+      KOKKOS_LAMBDA(const int i) {
         real f = 0;
         switch (field) {
-          case Field::Layers: {
-            int band = static_cast<int>((x_ref(i, 2) - zmin) * zscale);
-            band = band < 0 ? 0 : (band > top ? top : band);
-            f = band;
-            break;
-          }
-          case Field::Ux: f = x(i, 0) - x_ref(i, 0); break;
-          case Field::Uy: f = x(i, 1) - x_ref(i, 1); break;
-          case Field::Uz: f = x(i, 2) - x_ref(i, 2); break;
-          case Field::U: {
-            const real a = x(i, 0) - x_ref(i, 0), b = x(i, 1) - x_ref(i, 1), c = x(i, 2) - x_ref(i, 2);
-            f = math::sqrt(a * a + b * b + c * c);
-            break;
-          }
-          case Field::Speed:
-            f = math::sqrt(v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) + v(i, 2) * v(i, 2));
-            break;
-          case Field::Omega:
-            f = math::sqrt(omega(i, 0) * omega(i, 0) + omega(i, 1) * omega(i, 1) +
-                           omega(i, 2) * omega(i, 2));
-            break;
-          case Field::Material: f = material(i); break;
+        case Field::Layers: {
+          int band = static_cast<int>((x_ref(i, 2) - zmin) * zscale);
+          band = band < 0 ? 0 : (band > top ? top : band);
+          f = band;
+          break;
+        }
+        case Field::Ux:
+          f = x(i, 0) - x_ref(i, 0);
+          break;
+        case Field::Uy:
+          f = x(i, 1) - x_ref(i, 1);
+          break;
+        case Field::Uz:
+          f = x(i, 2) - x_ref(i, 2);
+          break;
+        case Field::U: {
+          const real a = x(i, 0) - x_ref(i, 0), b = x(i, 1) - x_ref(i, 1),
+                     c = x(i, 2) - x_ref(i, 2);
+          f = math::sqrt(a * a + b * b + c * c);
+          break;
+        }
+        case Field::Speed:
+          f = math::sqrt(v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) + v(i, 2) * v(i, 2));
+          break;
+        case Field::Omega:
+          f = math::sqrt(omega(i, 0) * omega(i, 0) + omega(i, 1) * omega(i, 1) +
+                         omega(i, 2) * omega(i, 2));
+          break;
+        case Field::Material:
+          f = material(i);
+          break;
         }
         value(i) = static_cast<float>(f);
       });
@@ -84,11 +97,13 @@ Kokkos::MinMaxScalar<float> field_range(const FieldView<DeviceType>& value, int 
       "rolldem::render::field_range", Kokkos::RangePolicy<exec>(0, n),
       KOKKOS_LAMBDA(const int i, Kokkos::MinMaxScalar<float>& m) {
         const float f = value(i);
-        if (f < m.min_val) m.min_val = f;
-        if (f > m.max_val) m.max_val = f;
+        if (f < m.min_val)
+          m.min_val = f;
+        if (f > m.max_val)
+          m.max_val = f;
       },
       Kokkos::MinMax<float>(r));
   return r;
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

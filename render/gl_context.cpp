@@ -3,9 +3,9 @@
 #include "render/render_error.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <string>
@@ -31,7 +31,7 @@ OSMesaContext create(int profile, int major, int minor) {
                             0};
   return OSMesaCreateContextAttribs(attributes, nullptr);
 }
-}  // namespace
+} // namespace
 
 GlContext::GlContext(int width, int height, int major, int minor)
     : osmesa_buffer_(4, 0), width_(width), height_(height) {
@@ -41,7 +41,8 @@ GlContext::GlContext(int width, int height, int major, int minor)
                       std::to_string(height) + " framebuffer");
   OSMesaContext ctx = create(OSMESA_CORE_PROFILE, major, minor);
   core_ = ctx != nullptr;
-  if (!ctx) ctx = create(OSMESA_COMPAT_PROFILE, major, minor);
+  if (!ctx)
+    ctx = create(OSMESA_COMPAT_PROFILE, major, minor);
   if (!ctx)
     throw RenderError("render: OSMesa could not create an OpenGL " + version +
                       " context (core or compatibility profile); Mesa's llvmpipe offers up to "
@@ -90,7 +91,8 @@ GlContext::GlContext(int width, int height, int major, int minor)
 }
 
 GlContext::~GlContext() {
-  if (!context_) return;
+  if (!context_)
+    return;
   OSMesaContext ctx = static_cast<OSMesaContext>(context_);
   if (OSMesaMakeCurrent(ctx, osmesa_buffer_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
     glDeleteFramebuffers(1, &framebuffer_);
@@ -109,4 +111,4 @@ void GlContext::make_current() {
   glViewport(0, 0, width_, height_);
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -15,7 +15,7 @@ public:
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
 
-  void make_current();   // binds the context to this thread and the framebuffer object
+  void make_current(); // binds the context to this thread and the framebuffer object
   int width() const { return width_; }
   int height() const { return height_; }
   bool core_profile() const { return core_; }
@@ -23,12 +23,12 @@ public:
   const std::string& description() const { return description_; }
 
 private:
-  void* context_ = nullptr;  // OSMesaContext
-  std::vector<unsigned char> osmesa_buffer_;  // 1 x 1 window-system buffer (unused)
+  void* context_ = nullptr;                  // OSMesaContext
+  std::vector<unsigned char> osmesa_buffer_; // 1 x 1 window-system buffer (unused)
   unsigned framebuffer_ = 0, colour_ = 0, depth_ = 0;
   int width_ = 0, height_ = 0;
   bool core_ = true;
   std::string description_;
 };
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -243,11 +243,13 @@ GLuint link(const std::string& vs, const std::string& gs, const std::string& fs,
   const GLuint f = compile(GL_FRAGMENT_SHADER, fs, what);
   const GLuint p = glCreateProgram();
   glAttachShader(p, v);
-  if (g) glAttachShader(p, g);
+  if (g)
+    glAttachShader(p, g);
   glAttachShader(p, f);
   glLinkProgram(p);
   glDeleteShader(v);
-  if (g) glDeleteShader(g);
+  if (g)
+    glDeleteShader(g);
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
@@ -266,17 +268,19 @@ void icosphere(int levels, std::vector<float>& vertices, std::vector<std::uint32
   std::vector<Eigen::Vector3f> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                     {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
                                     {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p.normalize();
-  std::vector<std::uint32_t> f = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11,
-                                  1, 5,  9,  5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                                  3, 9,  4,  3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
-                                  4, 9,  5,  2, 4,  11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+  for (auto& p : v)
+    p.normalize();
+  std::vector<std::uint32_t> f = {0, 11, 5, 0, 5,  1,  0,  1,  7,  0,  7, 10, 0, 10, 11,
+                                  1, 5,  9, 5, 11, 4,  11, 10, 2,  10, 7, 6,  7, 1,  8,
+                                  3, 9,  4, 3, 4,  2,  3,  2,  6,  3,  6, 8,  3, 8,  9,
+                                  4, 9,  5, 2, 4,  11, 6,  2,  10, 8,  6, 7,  9, 8,  1};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
     auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
       const auto key = std::make_pair(std::min(a, b), std::max(a, b));
       auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
+      if (it != mid.end())
+        return it->second;
       v.push_back((v[a] + v[b]).normalized());
       const auto i = static_cast<std::uint32_t>(v.size() - 1);
       mid.emplace(key, i);
@@ -291,16 +295,17 @@ void icosphere(int levels, std::vector<float>& vertices, std::vector<std::uint32
     f.swap(g);
   }
   vertices.clear();
-  for (const auto& p : v) vertices.insert(vertices.end(), {p.x(), p.y(), p.z()});
+  for (const auto& p : v)
+    vertices.insert(vertices.end(), {p.x(), p.y(), p.z()});
   indices = f;
 }
 
 void set_matrix(GLuint program, const char* name, const Eigen::Matrix4d& m) {
-  const Eigen::Matrix4f f = m.cast<float>();  // column-major, as GL expects
+  const Eigen::Matrix4f f = m.cast<float>(); // column-major, as GL expects
   glUniformMatrix4fv(glGetUniformLocation(program, name), 1, GL_FALSE, f.data());
 }
 
-}  // namespace
+} // namespace
 
 GlDrawer::GlDrawer(SphereMethod method, const ColorTable& table)
     : method_(method), continuous_(table.is_continuous()), table_size_(table.size()) {
@@ -316,14 +321,16 @@ GlDrawer::GlDrawer(SphereMethod method, const ColorTable& table)
   wall_program_ = link(kWallVs, "", kWallFs, "wall");
 
   std::vector<std::uint8_t> texels;
-  for (const Rgb8& c : table.entries()) texels.insert(texels.end(), {c[0], c[1], c[2], 255});
+  for (const Rgb8& c : table.entries())
+    texels.insert(texels.end(), {c[0], c[1], c[2], 255});
   glGenTextures(1, &table_texture_);
   glBindTexture(GL_TEXTURE_1D, table_texture_);
   glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAX_LEVEL, 0);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage1D(GL_TEXTURE_1D, 0, GL_RGBA8, table_size_, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+  glTexImage1D(GL_TEXTURE_1D, 0, GL_RGBA8, table_size_, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               texels.data());
 
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &x_buffer_);
@@ -353,8 +360,8 @@ GlDrawer::GlDrawer(SphereMethod method, const ColorTable& table)
 }
 
 GlDrawer::~GlDrawer() {
-  const GLuint buffers[] = {x_buffer_, radius_buffer_, value_buffer_, mesh_buffer_,
-                            mesh_index_buffer_, wall_buffer_};
+  const GLuint buffers[] = {x_buffer_,    radius_buffer_,     value_buffer_,
+                            mesh_buffer_, mesh_index_buffer_, wall_buffer_};
   glDeleteBuffers(6, buffers);
   glDeleteVertexArrays(1, &vao_);
   glDeleteVertexArrays(1, &wall_vao_);
@@ -385,10 +392,12 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     wall_ranges.emplace_back(static_cast<int>(wall_vertices.size() / 3),
                              static_cast<int>(w.polygon.size()));
     for (const auto& p : w.polygon)
-      wall_vertices.insert(wall_vertices.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                 static_cast<float>(p.z())});
+      wall_vertices.insert(
+          wall_vertices.end(),
+          {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
   }
-  const bool dark_bg = 0.2126 * background[0] + 0.7152 * background[1] + 0.0722 * background[2] < 0.5;
+  const bool dark_bg =
+      0.2126 * background[0] + 0.7152 * background[1] + 0.0722 * background[2] < 0.5;
   const float wall_grey = dark_bg ? 0.8f : 0.25f;
   if (!wall_vertices.empty()) {
     glUseProgram(wall_program_);
@@ -400,11 +409,13 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
     glEnableVertexAttribArray(0);
     glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);  // keep alpha 1
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE); // keep alpha 1
     glDisable(GL_DEPTH_TEST);
-    glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_grey, wall_grey, wall_grey, 0.08f);
+    glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_grey, wall_grey, wall_grey,
+                0.08f);
     for (const auto& [first, count] : wall_ranges)
-      if (count >= 3) glDrawArrays(GL_TRIANGLE_FAN, first, count);
+      if (count >= 3)
+        glDrawArrays(GL_TRIANGLE_FAN, first, count);
     glDisable(GL_BLEND);
   }
 
@@ -426,7 +437,7 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     glBindTexture(GL_TEXTURE_1D, table_texture_);
     glBindVertexArray(vao_);
 
-    const GLuint divisor = method_ == SphereMethod::Impostor ? 0 : 1;  // per point / per instance
+    const GLuint divisor = method_ == SphereMethod::Impostor ? 0 : 1; // per point / per instance
     // Centres straight from the View's memory: GL converts the doubles to float on fetch.
     const std::ptrdiff_t last = (s.n - 1) * s.x_stride_i + 2 * s.x_stride_k;
     glBindBuffer(GL_ARRAY_BUFFER, x_buffer_);
@@ -455,7 +466,7 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     if (method_ == SphereMethod::Mesh) {
       glEnable(GL_CULL_FACE);
       glCullFace(GL_BACK);
-      glFrontFace(GL_CW);  // counter-clockwise outward faces, seen through the y flip
+      glFrontFace(GL_CW); // counter-clockwise outward faces, seen through the y flip
       glDrawElementsInstanced(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr, s.n);
       glDisable(GL_CULL_FACE);
     } else if (method_ == SphereMethod::ImpostorQuads) {
@@ -476,7 +487,8 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     glLineWidth(wall_line_px);
     glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_grey, wall_grey, wall_grey, 1.0f);
     for (const auto& [first, count] : wall_ranges)
-      if (count >= 2) glDrawArrays(GL_LINE_LOOP, first, count);
+      if (count >= 2)
+        glDrawArrays(GL_LINE_LOOP, first, count);
     glDepthMask(GL_TRUE);
     glBindVertexArray(0);
   }
@@ -490,4 +502,4 @@ void GlDrawer::read_pixels(Image& image, int width, int height) {
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

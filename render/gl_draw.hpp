@@ -13,10 +13,10 @@
 namespace rolldem::render {
 
 enum class SphereMethod {
-  Impostor,       // a point per sphere, made a screen-aligned quad by a geometry shader and
-                  // ray-cast in the fragment shader: exact silhouette, normal and depth (default)
-  ImpostorQuads,  // the same quad from instancing (4 vertices per instance), for comparison
-  Mesh,           // an instanced 320-triangle icosphere per sphere, for comparison
+  Impostor,      // a point per sphere, made a screen-aligned quad by a geometry shader and
+                 // ray-cast in the fragment shader: exact silhouette, normal and depth (default)
+  ImpostorQuads, // the same quad from instancing (4 vertices per instance), for comparison
+  Mesh,          // an instanced 320-triangle icosphere per sphere, for comparison
 };
 
 // One frame's particle arrays in host memory, exactly as GL reads them (no copies are made):
@@ -26,12 +26,12 @@ struct SphereArrays {
   int n = 0;
   const double* x = nullptr;
   std::ptrdiff_t x_stride_i = 3, x_stride_k = 1;
-  const double* radius = nullptr;  // contiguous, n entries
-  const float* value = nullptr;    // contiguous, n entries: the field value (SI units)
+  const double* radius = nullptr; // contiguous, n entries
+  const float* value = nullptr;   // contiguous, n entries: the field value (SI units)
 };
 
 struct WallOutline {
-  std::vector<Eigen::Vector3d> polygon;  // clip_plane_to_box
+  std::vector<Eigen::Vector3d> polygon; // clip_plane_to_box
 };
 
 class GlDrawer {
@@ -60,4 +60,4 @@ private:
   int mesh_index_count_ = 0;
 };
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

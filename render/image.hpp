@@ -12,7 +12,7 @@ using Rgba = std::array<std::uint8_t, 4>;
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<std::uint8_t> rgba;  // width * height * 4 bytes
+  std::vector<std::uint8_t> rgba; // width * height * 4 bytes
 
   Image() = default;
   Image(int w, int h, Rgba fill = {0, 0, 0, 255})
@@ -25,7 +25,9 @@ struct Image {
     }
   }
 
-  std::uint8_t* px(int x, int y) { return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4; }
+  std::uint8_t* px(int x, int y) {
+    return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
+  }
   const std::uint8_t* px(int x, int y) const {
     return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
   }
@@ -35,4 +37,4 @@ struct Image {
   }
 };
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -14,11 +14,11 @@ namespace rolldem::render {
 struct LegendSpec {
   enum class Kind { Continuous, Categorical, Bands };
   Kind kind = Kind::Continuous;
-  std::string title;                   // "u_z [mm]" ('_' = subscript)
+  std::string title; // "u_z [mm]" ('_' = subscript)
   const ColorTable* table = nullptr;
-  double lo = 0, hi = 1;               // Continuous: bar range in display units
-  int count = 1;                       // Categorical: swatches 0..count-1; Bands: number of bands
-  std::string time_text;               // "t = 0.1234 s"
+  double lo = 0, hi = 1; // Continuous: bar range in display units
+  int count = 1;         // Categorical: swatches 0..count-1; Bands: number of bands
+  std::string time_text; // "t = 0.1234 s"
 };
 
 // Height of the band for an image `width` px wide.
@@ -35,4 +35,4 @@ std::string format_tick(double value, double step);
 // "t = 0.1234 s"
 std::string format_time(double seconds);
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

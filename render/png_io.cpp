@@ -41,32 +41,37 @@ bool write_rows(std::FILE* f, png_bytepp rows, int width, int height, bool alpha
   png_init_io(png, f);
   png_set_compression_level(png, level);
   // Rendered frames are flat regions and smooth shading: the "sub" and "up" filters do well.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, level <= 3 ? PNG_FILTER_SUB | PNG_FILTER_UP : PNG_ALL_FILTERS);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE,
+                 level <= 3 ? PNG_FILTER_SUB | PNG_FILTER_UP : PNG_ALL_FILTERS);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
   png_write_info(png, info);
-  if (!alpha) png_set_filler(png, 0, PNG_FILLER_AFTER);  // drop the 4th byte of each pixel
+  if (!alpha)
+    png_set_filler(png, 0, PNG_FILLER_AFTER); // drop the 4th byte of each pixel
   png_write_image(png, rows);
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
   return true;
 }
-}  // namespace
+} // namespace
 
 void write_png(const std::string& path, const Image& image, int zlib_level) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4)
     throw RenderError("write_png " + path + ": the image is empty or inconsistent");
   bool alpha = false;
-  for (std::size_t i = 3; i < image.rgba.size() && !alpha; i += 4) alpha = image.rgba[i] != 255;
+  for (std::size_t i = 3; i < image.rgba.size() && !alpha; i += 4)
+    alpha = image.rgba[i] != 255;
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
   for (int y = 0; y < image.height; ++y)
-    rows[y] = const_cast<png_bytep>(image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4);
+    rows[y] =
+        const_cast<png_bytep>(image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4);
 
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw RenderError("write_png: cannot open " + tmp + ": " + std::strerror(errno));
+  if (!f)
+    throw RenderError("write_png: cannot open " + tmp + ": " + std::strerror(errno));
   ErrorSink sink{};
   const bool ok = write_rows(f, rows.data(), image.width, image.height, alpha,
                              std::clamp(zlib_level, 0, 9), &sink);
@@ -74,7 +79,8 @@ void write_png(const std::string& path, const Image& image, int zlib_level) {
   const bool closed = std::fclose(f) == 0;
   if (!ok || !flushed || !closed) {
     std::remove(tmp.c_str());
-    throw RenderError("write_png " + tmp + ": " + (ok ? std::string("write failed") : sink.message));
+    throw RenderError("write_png " + tmp + ": " +
+                      (ok ? std::string("write failed") : sink.message));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string err = std::strerror(errno);
@@ -103,4 +109,4 @@ Image read_png(const std::string& path) {
   return image;
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -15,4 +15,4 @@ void write_png(const std::string& path, const Image& image, int zlib_level = 1);
 // Throws RenderError if the file is missing or not a PNG.
 Image read_png(const std::string& path);
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

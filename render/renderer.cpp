@@ -48,10 +48,11 @@ CameraSettings camera_settings(const scene::RenderSection& s) {
 
 ColorTable table_for(const FieldInfo& info, const std::string& colormap) {
   if (info.field == Field::Material) {
-    ColorTable::continuous(colormap);  // still validate the name
+    ColorTable::continuous(colormap); // still validate the name
     return ColorTable::categorical_materials();
   }
-  if (info.field == Field::Layers) return ColorTable::categorical_layers(colormap);
+  if (info.field == Field::Layers)
+    return ColorTable::categorical_layers(colormap);
   return ColorTable::continuous(colormap);
 }
 
@@ -64,7 +65,7 @@ double cpu_ms() {
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
-}  // namespace
+} // namespace
 
 Renderer::Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo,
                    const scene::Vec3d& hi, const std::vector<scene::Wall>& walls,
@@ -81,10 +82,12 @@ Renderer::Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo,
   if (m.info.field == Field::Layers && settings.layers < 1)
     throw RenderError("render: layers must be >= 1");
   for (double c : settings.background)
-    if (!(c >= 0 && c <= 1)) throw RenderError("render: background components must be in [0, 1]");
+    if (!(c >= 0 && c <= 1))
+      throw RenderError("render: background components must be in [0, 1]");
   m.lo = lo;
   m.hi = hi;
-  if (settings.width <= 0) throw RenderError("render: width must be > 0");
+  if (settings.width <= 0)
+    throw RenderError("render: width must be > 0");
   m.legend_px = options.legend ? legend_height(settings.width) : 0;
   int view_h = 0;
   if (settings.height > 0) {
@@ -95,7 +98,8 @@ Renderer::Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo,
                         " px)");
   }
   m.camera = Camera::fit(camera_settings(settings), lo, hi, settings.width, view_h);
-  if (options.legend) m.font = std::make_unique<Font>(options.font_path);
+  if (options.legend)
+    m.font = std::make_unique<Font>(options.font_path);
   m.gl = std::make_unique<GlContext>(m.camera.width(), m.camera.height(), options.gl_major,
                                      options.gl_minor);
   m.drawer = std::make_unique<GlDrawer>(options.spheres, m.table);
@@ -114,11 +118,13 @@ Renderer::~Renderer() {
 
 void Renderer::set_walls(const std::vector<scene::Wall>& walls) {
   impl_->walls.clear();
-  if (!impl_->settings.draw_walls) return;
+  if (!impl_->settings.draw_walls)
+    return;
   for (const auto& w : walls) {
     WallOutline o;
     o.polygon = clip_plane_to_box(w.point, w.normal, impl_->lo, impl_->hi);
-    if (o.polygon.size() >= 2) impl_->walls.push_back(std::move(o));
+    if (o.polygon.size() >= 2)
+      impl_->walls.push_back(std::move(o));
   }
 }
 
@@ -128,23 +134,44 @@ void Renderer::set_range(const std::optional<std::array<double, 2>>& range) {
   impl_->range = range;
 }
 
-int Renderer::width() const { return impl_->camera.width(); }
-int Renderer::height() const { return impl_->camera.height() + impl_->legend_px; }
-int Renderer::view_height() const { return impl_->camera.height(); }
-const Camera& Renderer::camera() const { return impl_->camera; }
-const FieldInfo& Renderer::field() const { return impl_->info; }
-const ColorTable& Renderer::colors() const { return impl_->table; }
-std::array<double, 2> Renderer::last_range() const { return impl_->last_range; }
-const FrameTimings& Renderer::last_timings() const { return impl_->timings; }
-const std::string& Renderer::gl_description() const { return impl_->gl->description(); }
-int Renderer::layers() const { return impl_->settings.layers; }
+int Renderer::width() const {
+  return impl_->camera.width();
+}
+int Renderer::height() const {
+  return impl_->camera.height() + impl_->legend_px;
+}
+int Renderer::view_height() const {
+  return impl_->camera.height();
+}
+const Camera& Renderer::camera() const {
+  return impl_->camera;
+}
+const FieldInfo& Renderer::field() const {
+  return impl_->info;
+}
+const ColorTable& Renderer::colors() const {
+  return impl_->table;
+}
+std::array<double, 2> Renderer::last_range() const {
+  return impl_->last_range;
+}
+const FrameTimings& Renderer::last_timings() const {
+  return impl_->timings;
+}
+const std::string& Renderer::gl_description() const {
+  return impl_->gl->description();
+}
+int Renderer::layers() const {
+  return impl_->settings.layers;
+}
 
 Image Renderer::render_host_arrays(const SphereArrays& spheres, double time) {
   float vmin = 0, vmax = 0;
   bool any = false;
   for (int i = 0; i < spheres.n; ++i) {
     const float v = spheres.value[i];
-    if (!std::isfinite(v)) continue;
+    if (!std::isfinite(v))
+      continue;
     vmin = any ? std::min(vmin, v) : v;
     vmax = any ? std::max(vmax, v) : v;
     any = true;
@@ -169,9 +196,9 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
     lo = vmin;
     hi = vmax;
     if (!(hi > lo)) {
-      const double unit = 1 / m.info.display_scale;  // one display unit, e.g. 1 mm
-      const bool nonnegative = m.info.field == Field::U || m.info.field == Field::Speed ||
-                               m.info.field == Field::Omega;
+      const double unit = 1 / m.info.display_scale; // one display unit, e.g. 1 mm
+      const bool nonnegative =
+          m.info.field == Field::U || m.info.field == Field::Speed || m.info.field == Field::Omega;
       if (nonnegative && lo <= 0.5 * unit) {
         lo = 0;
         hi = unit;
@@ -191,7 +218,9 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
   const double draw_ms = ms_since(t0), draw_cpu_ms = cpu_ms() - cpu0;
 
   const auto t1 = std::chrono::steady_clock::now();
-  auto to8 = [](double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255)); };
+  auto to8 = [](double c) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255));
+  };
   const Rgba bg = {to8(m.settings.background[0]), to8(m.settings.background[1]),
                    to8(m.settings.background[2]), 255};
   Image image(width(), height(), bg);
@@ -218,4 +247,4 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
   return image;
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

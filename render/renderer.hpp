@@ -28,8 +28,8 @@ namespace rolldem::render {
 
 // Knobs that are not part of the scene file (tests, benchmarks).
 struct RenderOptions {
-  bool legend = true;           // colour bar + time band under the particle view
-  int gl_major = 3;             // OpenGL version requested from OSMesa (core, then compat)
+  bool legend = true; // colour bar + time band under the particle view
+  int gl_major = 3;   // OpenGL version requested from OSMesa (core, then compat)
   int gl_minor = 3;
   SphereMethod spheres = SphereMethod::Impostor;
   std::string font_path = default_font_path();
@@ -37,10 +37,10 @@ struct RenderOptions {
 
 // Wall-clock split of the last render_frame [ms].
 struct FrameTimings {
-  double field_ms = 0;     // field kernel + range reduction + host mirrors
-  double draw_ms = 0;      // buffer upload + GL draw (to glFinish)
-  double draw_cpu_ms = 0;  // the same, as CPU time of all the process's threads (llvmpipe's)
-  double readback_ms = 0;  // glReadPixels + colour bar and text
+  double field_ms = 0;    // field kernel + range reduction + host mirrors
+  double draw_ms = 0;     // buffer upload + GL draw (to glFinish)
+  double draw_cpu_ms = 0; // the same, as CPU time of all the process's threads (llvmpipe's)
+  double readback_ms = 0; // glReadPixels + colour bar and text
 };
 
 namespace detail {
@@ -51,7 +51,7 @@ template <class DeviceType>
 struct Scratch : ScratchBase {
   FieldView<DeviceType> value;
 };
-}  // namespace detail
+} // namespace detail
 
 class Renderer {
 public:
@@ -75,15 +75,15 @@ public:
   // The same from arrays already in host memory (strides as in SphereArrays, values in SI).
   Image render_host_arrays(const SphereArrays& spheres, double time);
 
-  int width() const;          // image size [px]
-  int height() const;         // = view height + legend band
-  int view_height() const;    // rows 0 .. view_height()-1 show the particles
+  int width() const;       // image size [px]
+  int height() const;      // = view height + legend band
+  int view_height() const; // rows 0 .. view_height()-1 show the particles
   const Camera& camera() const;
   const FieldInfo& field() const;
   const ColorTable& colors() const;
-  std::array<double, 2> last_range() const;  // colour range of the last frame [SI]
+  std::array<double, 2> last_range() const; // colour range of the last frame [SI]
   const FrameTimings& last_timings() const;
-  const std::string& gl_description() const;  // the OSMesa context's GL version and renderer
+  const std::string& gl_description() const; // the OSMesa context's GL version and renderer
 
 private:
   // The host half of a frame (GL, text); the value range [vmin, vmax] is over particles.
@@ -93,14 +93,15 @@ private:
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  std::unique_ptr<detail::ScratchBase> scratch_;  // the reused device View<float*> of values
+  std::unique_ptr<detail::ScratchBase> scratch_; // the reused device View<float*> of values
 };
 
 template <class DeviceType>
 Image Renderer::render_frame(const ParticleViews<DeviceType>& p, double time) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = p.n;
-  if (n < 0 || (n > 0 && (static_cast<int>(p.x.extent(0)) < n || static_cast<int>(p.radius.extent(0)) < n)))
+  if (n < 0 ||
+      (n > 0 && (static_cast<int>(p.x.extent(0)) < n || static_cast<int>(p.radius.extent(0)) < n)))
     throw RenderError("render: ParticleViews holds fewer entries than its count n");
 
   auto* scratch = dynamic_cast<detail::Scratch<DeviceType>*>(scratch_.get());
@@ -143,4 +144,4 @@ Image Renderer::render_frame(const ParticleViews<DeviceType>& p, double time) {
   return draw(s, vmin, vmax, time, field_ms);
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

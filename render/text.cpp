@@ -14,8 +14,10 @@ struct Font::Impl {
   FT_Library library = nullptr;
   FT_Face face = nullptr;
   ~Impl() {
-    if (face) FT_Done_Face(face);
-    if (library) FT_Done_FreeType(library);
+    if (face)
+      FT_Done_Face(face);
+    if (library)
+      FT_Done_FreeType(library);
   }
 };
 
@@ -53,7 +55,7 @@ std::u32string decode_utf8(const std::string& s) {
   }
   return out;
 }
-}  // namespace
+} // namespace
 
 std::vector<Font::Piece> Font::layout(const std::string& text, int pixel_size) const {
   const std::u32string u = decode_utf8(text);
@@ -64,7 +66,8 @@ std::vector<Font::Piece> Font::layout(const std::string& text, int pixel_size) c
     if (u[i] == U'_' && i + 1 < u.size()) {
       if (u[i + 1] == U'{') {
         std::size_t j = i + 2;
-        for (; j < u.size() && u[j] != U'}'; ++j) pieces.push_back({u[j], sub_size, sub_dy});
+        for (; j < u.size() && u[j] != U'}'; ++j)
+          pieces.push_back({u[j], sub_size, sub_dy});
         i = j;
       } else {
         pieces.push_back({u[i + 1], sub_size, sub_dy});
@@ -80,7 +83,8 @@ std::vector<Font::Piece> Font::layout(const std::string& text, int pixel_size) c
 const Font::Glyph& Font::glyph(char32_t code, int pixel_size) {
   const auto key = std::make_pair(code, pixel_size);
   auto it = cache_.find(key);
-  if (it != cache_.end()) return it->second;
+  if (it != cache_.end())
+    return it->second;
   FT_Face face = impl_->face;
   Glyph g;
   if (FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_size)) == 0 &&
@@ -127,18 +131,22 @@ void Font::draw(Image& image, const std::string& text, int x, int baseline_y, in
     const int x0 = pen + g.left, y0 = baseline_y + p.dy - g.top;
     for (int r = 0; r < g.rows; ++r) {
       const int y = y0 + r;
-      if (y < 0 || y >= image.height) continue;
+      if (y < 0 || y >= image.height)
+        continue;
       for (int c = 0; c < g.width; ++c) {
         const int xx = x0 + c;
-        if (xx < 0 || xx >= image.width) continue;
+        if (xx < 0 || xx >= image.width)
+          continue;
         const unsigned a = g.coverage[static_cast<std::size_t>(r) * g.width + c];
-        if (a == 0) continue;
+        if (a == 0)
+          continue;
         std::uint8_t* d = image.px(xx, y);
-        for (int k = 0; k < 3; ++k) d[k] = static_cast<std::uint8_t>((colour[k] * a + d[k] * (255 - a) + 127) / 255);
+        for (int k = 0; k < 3; ++k)
+          d[k] = static_cast<std::uint8_t>((colour[k] * a + d[k] * (255 - a) + 127) / 255);
       }
     }
     pen += g.advance;
   }
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

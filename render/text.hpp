@@ -11,19 +11,21 @@
 
 namespace rolldem::render {
 
-inline const char* default_font_path() { return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; }
+inline const char* default_font_path() {
+  return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+}
 
 class Font {
 public:
-  explicit Font(const std::string& path = default_font_path());  // throws RenderError
+  explicit Font(const std::string& path = default_font_path()); // throws RenderError
   ~Font();
   Font(const Font&) = delete;
   Font& operator=(const Font&) = delete;
 
   struct Extent {
-    int width = 0;    // advance width [px]
-    int ascent = 0;   // above the baseline [px]
-    int descent = 0;  // below the baseline [px], >= 0
+    int width = 0;   // advance width [px]
+    int ascent = 0;  // above the baseline [px]
+    int descent = 0; // below the baseline [px], >= 0
   };
   Extent measure(const std::string& text, int pixel_size);
   // Draws text with its baseline at y, starting at x; colour blended by glyph coverage.
@@ -32,13 +34,13 @@ public:
 
 private:
   struct Glyph {
-    int left = 0, top = 0, width = 0, rows = 0, advance = 0;  // px; advance rounded
-    std::vector<std::uint8_t> coverage;                       // rows * width
+    int left = 0, top = 0, width = 0, rows = 0, advance = 0; // px; advance rounded
+    std::vector<std::uint8_t> coverage;                      // rows * width
   };
   struct Piece {
     char32_t code;
     int size;
-    int dy;  // baseline shift, positive = down
+    int dy; // baseline shift, positive = down
   };
   const Glyph& glyph(char32_t code, int pixel_size);
   std::vector<Piece> layout(const std::string& text, int pixel_size) const;
@@ -48,4 +50,4 @@ private:
   std::map<std::pair<char32_t, int>, Glyph> cache_;
 };
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

@@ -12,7 +12,8 @@ std::vector<Eigen::Vector3d> clip_plane_to_box(const std::array<double, 3>& poin
                                                const std::array<double, 3>& hi) {
   std::vector<Eigen::Vector3d> out;
   Eigen::Vector3d n(normal[0], normal[1], normal[2]);
-  if (!(n.norm() > 0)) return out;
+  if (!(n.norm() > 0))
+    return out;
   n.normalize();
   const Eigen::Vector3d p(point[0], point[1], point[2]);
   Eigen::Vector3d c[8];
@@ -30,7 +31,8 @@ std::vector<Eigen::Vector3d> clip_plane_to_box(const std::array<double, 3>& poin
   for (int k = 0; k < 8; ++k)
     for (int bit = 1; bit < 8; bit <<= 1) {
       const int j = k | bit;
-      if (j == k) continue;
+      if (j == k)
+        continue;
       if ((d[k] < 0 && d[j] > 0) || (d[k] > 0 && d[j] < 0))
         out.push_back(c[k] + (d[k] / (d[k] - d[j])) * (c[j] - c[k]));
     }
@@ -40,9 +42,11 @@ std::vector<Eigen::Vector3d> clip_plane_to_box(const std::array<double, 3>& poin
     if (std::none_of(unique.begin(), unique.end(),
                      [&](const Eigen::Vector3d& u) { return (u - q).norm() <= 10 * eps; }))
       unique.push_back(q);
-  if (unique.size() < 3) return unique;
+  if (unique.size() < 3)
+    return unique;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& q : unique) centre += q;
+  for (const auto& q : unique)
+    centre += q;
   centre /= static_cast<double>(unique.size());
   const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
   std::sort(unique.begin(), unique.end(), [&](const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
@@ -52,4 +56,4 @@ std::vector<Eigen::Vector3d> clip_plane_to_box(const std::array<double, 3>& poin
   return unique;
 }
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

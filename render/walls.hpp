@@ -14,4 +14,4 @@ std::vector<Eigen::Vector3d> clip_plane_to_box(const std::array<double, 3>& poin
                                                const std::array<double, 3>& lo,
                                                const std::array<double, 3>& hi);
 
-}  // namespace rolldem::render
+} // namespace rolldem::render

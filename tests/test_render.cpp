@@ -27,7 +27,7 @@ using render::Renderer;
 struct Ball {
   std::array<double, 3> x;
   double r;
-  std::array<double, 3> u{0, 0, 0};  // displacement x - x_ref
+  std::array<double, 3> u{0, 0, 0}; // displacement x - x_ref
   int material = 0;
   std::array<double, 3> v{0, 0, 0};
   std::array<double, 3> w{0, 0, 0};
@@ -82,12 +82,14 @@ render::RenderOptions no_legend() {
 
 int max_channel_diff(const render::Rgba& a, const render::Rgb8& b) {
   int d = 0;
-  for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(int(a[k]) - int(b[k])));
+  for (int k = 0; k < 3; ++k)
+    d = std::max(d, std::abs(int(a[k]) - int(b[k])));
   return d;
 }
 bool is_background(const render::Rgba& p, const scene::RenderSection& s) {
   for (int k = 0; k < 3; ++k)
-    if (std::abs(int(p[k]) - int(std::lround(s.background[k] * 255))) > 0) return false;
+    if (std::abs(int(p[k]) - int(std::lround(s.background[k] * 255))) > 0)
+      return false;
   return true;
 }
 
@@ -103,9 +105,11 @@ int run_length(const Image& im, const scene::RenderSection& s, int cx, int cy, b
   const int limit = horizontal ? im.width : im.height;
   const int c = horizontal ? cx : cy;
   for (int i = c; i >= 0; --i, ++n)
-    if (is_background(horizontal ? im.pixel(i, cy) : im.pixel(cx, i), s)) break;
+    if (is_background(horizontal ? im.pixel(i, cy) : im.pixel(cx, i), s))
+      break;
   for (int i = c + 1; i < limit; ++i, ++n)
-    if (is_background(horizontal ? im.pixel(i, cy) : im.pixel(cx, i), s)) break;
+    if (is_background(horizontal ? im.pixel(i, cy) : im.pixel(cx, i), s))
+      break;
   return n;
 }
 
@@ -131,16 +135,17 @@ TYPED_TEST(RenderTest, SingleSphereAtItsPlaceSizeAndColour) {
 
   const Eigen::Vector2d q = r.camera().world_to_pixel(c);
   EXPECT_NEAR(q.x(), (0.03 + 0.005) * ppm, 1e-6);        // x to the right
-  EXPECT_NEAR(q.y(), 200 - (0.02 + 0.0025) * ppm, 1e-6);  // z up
+  EXPECT_NEAR(q.y(), 200 - (0.02 + 0.0025) * ppm, 1e-6); // z up
   const int cx = static_cast<int>(q.x()), cy = static_cast<int>(q.y());
   // Centre: faces the camera, so it shows the colour map's value exactly (u_z = 1 mm in
   // [-2, 2] mm -> t = 0.75).
   const render::Rgb8 expected = r.colors().color(0.001, -0.002, 0.002);
   EXPECT_EQ(expected, r.colors().at(render::ColorTable::index_of(0.75, 256)));
   EXPECT_LE(max_channel_diff(im.pixel(cx, cy), expected), 1)
-      << int(im.pixel(cx, cy)[0]) << " " << int(im.pixel(cx, cy)[1]) << " " << int(im.pixel(cx, cy)[2]);
+      << int(im.pixel(cx, cy)[0]) << " " << int(im.pixel(cx, cy)[1]) << " "
+      << int(im.pixel(cx, cy)[2]);
   // Size: the lit disc spans 2 r ppm pixels across and up.
-  const double d = 2 * radius * ppm;  // ~29 px
+  const double d = 2 * radius * ppm; // ~29 px
   EXPECT_NEAR(run_length(im, settings, cx, cy, true), d, 2.0);
   EXPECT_NEAR(run_length(im, settings, cx, cy, false), d, 2.0);
   // Darker towards the rim (lit sphere, not a flat disc).
@@ -162,14 +167,16 @@ TYPED_TEST(RenderTest, NearerSphereWinsWhicheverIsDrawnFirst) {
   const Ball near_ball{{0.05, 0.002, 0.025}, 0.003, {0, 0, 0}, 0};
   const Ball far_ball{{0.056, 0.008, 0.025}, 0.008, {0, 0, 0}, 1};
   const render::Rgb8 near_colour = r.colors().at(0), far_colour = r.colors().at(1);
-  ASSERT_GT(max_channel_diff({near_colour[0], near_colour[1], near_colour[2], 255}, far_colour), 40);
+  ASSERT_GT(max_channel_diff({near_colour[0], near_colour[1], near_colour[2], 255}, far_colour),
+            40);
   for (bool near_first : {true, false}) {
     const auto p = make_particles<TypeParam>(near_first ? std::vector<Ball>{near_ball, far_ball}
                                                         : std::vector<Ball>{far_ball, near_ball});
     const Image im = r.render_frame(p, 0);
     const Eigen::Vector3d cn(near_ball.x[0], near_ball.x[1], near_ball.x[2]);
     const Eigen::Vector3d cf(far_ball.x[0], far_ball.x[1], far_ball.x[2]);
-    EXPECT_LE(max_channel_diff(pixel_at(im, r, cn), near_colour), 1) << "near first: " << near_first;
+    EXPECT_LE(max_channel_diff(pixel_at(im, r, cn), near_colour), 1)
+        << "near first: " << near_first;
     EXPECT_LE(max_channel_diff(pixel_at(im, r, cf), far_colour), 1) << "near first: " << near_first;
     // A point of the overlap left of the near centre: still the near sphere (bluish, not orange).
     const auto o = pixel_at(im, r, cn + Eigen::Vector3d(0.0015, 0, 0.001));
@@ -204,22 +211,25 @@ TYPED_TEST(RenderTest, ColourBarBandLeavesTheViewUntouched) {
   Renderer with_bar(settings, kLo, kHi, {});
   EXPECT_EQ(with_bar.view_height(), plain.height());
   EXPECT_EQ(with_bar.height(), plain.height() + render::legend_height(400));
-  const auto p = make_particles<TypeParam>({{{0.03, 0.005, 0.02}, 0.004, {0, 0, -0.001}},
-                                            {{0.07, 0.005, 0.03}, 0.003, {0, 0, 0.0015}}});
+  const auto p = make_particles<TypeParam>(
+      {{{0.03, 0.005, 0.02}, 0.004, {0, 0, -0.001}}, {{0.07, 0.005, 0.03}, 0.003, {0, 0, 0.0015}}});
   const Image a = plain.render_frame(p, 0.25), b = with_bar.render_frame(p, 0.25);
   ASSERT_EQ(a.width, b.width);
   for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x) ASSERT_EQ(a.pixel(x, y), b.pixel(x, y)) << x << "," << y;
+    for (int x = 0; x < a.width; ++x)
+      ASSERT_EQ(a.pixel(x, y), b.pixel(x, y)) << x << "," << y;
   int ink = 0;
   for (int y = a.height; y < b.height; ++y)
-    for (int x = 0; x < b.width; ++x) ink += !is_background(b.pixel(x, y), settings);
-  EXPECT_GT(ink, 1000);  // bar, ticks, labels and the time
+    for (int x = 0; x < b.width; ++x)
+      ink += !is_background(b.pixel(x, y), settings);
+  EXPECT_GT(ink, 1000); // bar, ticks, labels and the time
 }
 
 TYPED_TEST(RenderTest, FieldKernelValues) {
   using Space = TypeParam;
-  const auto p = make_particles<Space>({{{0.01, 0.002, 0.01}, 0.001, {0.001, -0.002, 0.002}, 2, {3, 0, 4}, {0, 0, -7}},
-                                        {{0.02, 0.003, 0.04}, 0.001, {0, 0, 0}, 0, {0, 0, 0}, {1, 2, 2}}});
+  const auto p = make_particles<Space>(
+      {{{0.01, 0.002, 0.01}, 0.001, {0.001, -0.002, 0.002}, 2, {3, 0, 4}, {0, 0, -7}},
+       {{0.02, 0.003, 0.04}, 0.001, {0, 0, 0}, 0, {0, 0, 0}, {1, 2, 2}}});
   render::FieldView<Space> value("value", 2);
   auto run = [&](render::Field f, int layers = 4) {
     render::compute_field(p, f, layers, value);
@@ -248,7 +258,7 @@ TYPED_TEST(RenderTest, LayersAlternateWithReferenceHeight) {
   settings.layers = 4;
   Renderer r(settings, kLo, kHi, {}, no_legend());
   std::vector<Ball> balls;
-  for (int i = 0; i < 4; ++i)  // one sphere per band, moved sideways since (x_ref differs)
+  for (int i = 0; i < 4; ++i) // one sphere per band, moved sideways since (x_ref differs)
     balls.push_back({{0.02 + 0.02 * i, 0.005, 0.006 + 0.012 * i}, 0.004, {0.004, 0, 0}});
   const auto p = make_particles<TypeParam>(balls);
   const Image im = r.render_frame(p, 0);
@@ -265,7 +275,8 @@ TEST(Render, LayoutLeftArraysGiveTheSameImage) {
   const std::vector<double> xr = {0.02, 0.005, 0.02, 0.05, 0.004, 0.03, 0.08, 0.006, 0.015};
   std::vector<double> xl(9);
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) xl[k * 3 + i] = xr[i * 3 + k];
+    for (int k = 0; k < 3; ++k)
+      xl[k * 3 + i] = xr[i * 3 + k];
   const std::vector<double> radius = {0.004, 0.005, 0.003};
   const std::vector<float> value = {-0.001f, 0.0f, 0.0015f};
   render::SphereArrays a{3, xr.data(), 3, 1, radius.data(), value.data()};
@@ -289,14 +300,17 @@ TEST(Render, EverySphereMethodDrawsTheSameScene) {
       const std::vector<double> radius = {0.008, 0.003};
       const std::vector<float> value = {1.0f, 0.0f};
       const Image im = r.render_host_arrays({2, x.data(), 3, 1, radius.data(), value.data()}, 0);
-      const int tol = method == M::Mesh ? 4 : 2;  // mesh normals are interpolated
+      const int tol = method == M::Mesh ? 4 : 2; // mesh normals are interpolated
       const std::string what = std::string(projection) + " method " + std::to_string(int(method));
-      EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.05, 0.002, 0.025}), r.colors().at(0)), tol) << what;
-      EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.056, 0.008, 0.025}), r.colors().at(1)), tol) << what;
+      EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.05, 0.002, 0.025}), r.colors().at(0)), tol)
+          << what;
+      EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.056, 0.008, 0.025}), r.colors().at(1)), tol)
+          << what;
       const Eigen::Vector2d q = r.camera().world_to_pixel({0.056, 0.008, 0.025});
-      const Eigen::Vector2d e = r.camera().world_to_pixel(Eigen::Vector3d(0.056, 0.008, 0.025) +
-                                                          0.008 * r.camera().up());
-      EXPECT_NEAR(run_length(im, settings, int(q.x()), int(q.y()), false) / 2.0, (q - e).norm(), 1.5)
+      const Eigen::Vector2d e =
+          r.camera().world_to_pixel(Eigen::Vector3d(0.056, 0.008, 0.025) + 0.008 * r.camera().up());
+      EXPECT_NEAR(run_length(im, settings, int(q.x()), int(q.y()), false) / 2.0, (q - e).norm(),
+                  1.5)
           << what;
       EXPECT_TRUE(is_background(im.pixel(2, 2), settings)) << what;
     }
@@ -308,7 +322,7 @@ TEST(Render, WallsAreClippedOutlinesThatMove) {
   settings.draw_walls = true;
   scene::Wall shelf;
   shelf.point = {0, 0, 0.02};
-  shelf.normal = {0, 0, 1};  // horizontal: seen edge-on from -y, a line at z = 0.02
+  shelf.normal = {0, 0, 1}; // horizontal: seen edge-on from -y, a line at z = 0.02
   Renderer r(settings, kLo, kHi, {shelf}, no_legend());
   const render::SphereArrays none{};
   auto dark_at = [&](const Image& im, double z) {
@@ -317,7 +331,7 @@ TEST(Render, WallsAreClippedOutlinesThatMove) {
   const Image a = r.render_host_arrays(none, 0);
   EXPECT_TRUE(dark_at(a, 0.02));
   EXPECT_FALSE(dark_at(a, 0.03));
-  EXPECT_TRUE(is_background(pixel_at(a, r, {-0.003, 0.0, 0.02}), settings));  // clipped to the box
+  EXPECT_TRUE(is_background(pixel_at(a, r, {-0.003, 0.0, 0.02}), settings)); // clipped to the box
   shelf.point = {0, 0, 0.03};
   r.set_walls({shelf});
   const Image b = r.render_host_arrays(none, 0);
@@ -332,7 +346,8 @@ TEST(Render, PngRoundTrip) {
   const std::vector<double> radius = {0.004, 0.005};
   const std::vector<float> value = {-0.001f, 0.0015f};
   const Image im = r.render_host_arrays({2, x.data(), 3, 1, radius.data(), value.data()}, 1.5);
-  const std::string path = ::testing::TempDir() + "render_roundtrip_" + std::to_string(::getpid()) + ".png";
+  const std::string path =
+      ::testing::TempDir() + "render_roundtrip_" + std::to_string(::getpid()) + ".png";
   render::write_png(path, im);
   EXPECT_NE(std::fopen((path + ".tmp").c_str(), "rb") != nullptr, true);
   const Image back = render::read_png(path);
@@ -352,11 +367,12 @@ TEST(Render, ImpossibleContextThrowsRenderError) {
     Renderer r(small_settings(), kLo, kHi, {}, o);
     FAIL() << "no RenderError";
   } catch (const render::RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("OSMesa could not create an OpenGL 99.0"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("OSMesa could not create an OpenGL 99.0"),
+              std::string::npos)
         << e.what();
   }
   auto huge = small_settings();
-  huge.width = 100000;  // beyond GL_MAX_RENDERBUFFER_SIZE
+  huge.width = 100000; // beyond GL_MAX_RENDERBUFFER_SIZE
   EXPECT_THROW(Renderer(huge, kLo, kHi, {}, no_legend()), render::RenderError);
   auto bad = small_settings();
   bad.field = "temperature";
@@ -365,7 +381,7 @@ TEST(Render, ImpossibleContextThrowsRenderError) {
   bad.colormap = "jet";
   EXPECT_THROW(Renderer(bad, kLo, kHi, {}, no_legend()), render::RenderError);
   bad = small_settings();
-  bad.up = {0, 1, 0};  // parallel to the view direction
+  bad.up = {0, 1, 0}; // parallel to the view direction
   EXPECT_THROW(Renderer(bad, kLo, kHi, {}, no_legend()), render::RenderError);
 }
 
@@ -374,9 +390,10 @@ TEST(Render, CameraFitsTheBoxFromMinusY) {
   const auto c = render::Camera::fit(s, {0, 0, 0}, {0.2, 0.01, 0.1}, 1600, 0);
   EXPECT_EQ(c.height(), 800);
   EXPECT_LT(c.eye().y(), 0);
-  const Eigen::Vector2d lo = c.world_to_pixel({0, 0.005, 0}), hi = c.world_to_pixel({0.2, 0.005, 0.1});
-  EXPECT_NEAR(lo.x(), 0.01 * c.pixels_per_metre(), 1e-6);   // left, with the margin
-  EXPECT_NEAR(lo.y(), 800 - 0.005 * c.pixels_per_metre(), 1e-6);  // bottom
+  const Eigen::Vector2d lo = c.world_to_pixel({0, 0.005, 0}),
+                        hi = c.world_to_pixel({0.2, 0.005, 0.1});
+  EXPECT_NEAR(lo.x(), 0.01 * c.pixels_per_metre(), 1e-6);        // left, with the margin
+  EXPECT_NEAR(lo.y(), 800 - 0.005 * c.pixels_per_metre(), 1e-6); // bottom
   EXPECT_NEAR(hi.x(), 1600 - 0.01 * c.pixels_per_metre(), 1e-6);
   EXPECT_NEAR(hi.y(), 0.005 * c.pixels_per_metre(), 1e-6);
   // A fixed height letterboxes: same scale along the tighter axis.
@@ -386,19 +403,20 @@ TEST(Render, CameraFitsTheBoxFromMinusY) {
 
 TEST(Render, PlaneClippedToBox) {
   const scene::Vec3d lo{0, 0, 0}, hi{1, 1, 1};
-  EXPECT_EQ(render::clip_plane_to_box({0, 0, 0}, {0, 0, 1}, lo, hi).size(), 4u);  // on a face
+  EXPECT_EQ(render::clip_plane_to_box({0, 0, 0}, {0, 0, 1}, lo, hi).size(), 4u); // on a face
   EXPECT_EQ(render::clip_plane_to_box({0, 0, 0.5}, {0, 0, 1}, lo, hi).size(), 4u);
-  EXPECT_EQ(render::clip_plane_to_box({0.5, 0.5, 0.5}, {1, 1, 1}, lo, hi).size(), 6u);  // hexagon
+  EXPECT_EQ(render::clip_plane_to_box({0.5, 0.5, 0.5}, {1, 1, 1}, lo, hi).size(), 6u); // hexagon
   EXPECT_EQ(render::clip_plane_to_box({0, 0, 2}, {0, 0, 1}, lo, hi).size(), 0u);
 }
 
 TEST(Render, ColourTablesAndTicks) {
   const auto v = render::ColorTable::continuous("viridis");
   EXPECT_EQ(v.size(), 256);
-  EXPECT_EQ(v.at(0), (render::Rgb8{68, 1, 84}));     // published first entry 0.267004 0.004874 0.329415
-  EXPECT_EQ(v.at(255), (render::Rgb8{253, 231, 37}));  // last 0.993248 0.906157 0.143936
+  EXPECT_EQ(v.at(0), (render::Rgb8{68, 1, 84})); // published first entry 0.267004 0.004874 0.329415
+  EXPECT_EQ(v.at(255), (render::Rgb8{253, 231, 37})); // last 0.993248 0.906157 0.143936
   const auto g = render::ColorTable::continuous("gray");
-  for (int i = 1; i < 256; ++i) EXPECT_GE(g.at(i)[0], g.at(i - 1)[0]);
+  for (int i = 1; i < 256; ++i)
+    EXPECT_GE(g.at(i)[0], g.at(i - 1)[0]);
   EXPECT_LT(g.at(0)[0], 40);
   EXPECT_GT(g.at(255)[0], 220);
   EXPECT_THROW(render::ColorTable::continuous("jet"), render::RenderError);
@@ -408,8 +426,9 @@ TEST(Render, ColourTablesAndTicks) {
   EXPECT_EQ(t, (std::vector<double>{-4, -3, -2, -1, 0}));
   EXPECT_EQ(render::format_tick(-0.0, 0.5), "0.0");
   EXPECT_EQ(render::format_tick(0.25, 0.05), "0.25");
-  EXPECT_EQ(render::format_tick(-1.5, 0.5), "\xE2\x88\x92" "1.5");
+  EXPECT_EQ(render::format_tick(-1.5, 0.5), "\xE2\x88\x92"
+                                            "1.5");
   EXPECT_EQ(render::format_time(0.12341), "t = 0.1234 s");
 }
 
-}  // namespace
+} // namespace
