@@ -6,7 +6,7 @@ namespace rolldem::render {
 
 FieldInfo field_info(const std::string& key) {
   if (key == "layers")
-    return {Field::Layers, key, "layers of the initial height", 1, true};
+    return {Field::Layers, key, "layers by reference height z_{ref}", 1, true};
   if (key == "ux")
     return {Field::Ux, key, "u_x [mm]", 1e3, false};
   if (key == "uy")
