@@ -53,6 +53,9 @@ struct Scratch : ScratchBase {
 };
 } // namespace detail
 
+// One OSMesa context per Renderer, made current on the calling thread at each frame. A Renderer
+// that has drawn a frame holds a Kokkos View (the field values): destroy it before
+// Kokkos::finalize().
 class Renderer {
 public:
   // The view is fitted to the box [lo, hi] (see Camera::fit); walls are clipped to it.
