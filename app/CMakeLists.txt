@@ -1,6 +1,6 @@
 add_library(rolldem_app STATIC run_driver.cpp stage_control.cpp series_writer.cpp atomic_file.cpp)
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rolldem_app PUBLIC rolldem_core PRIVATE rolldem_warnings)
+target_link_libraries(rolldem_app PUBLIC rolldem_core rolldem_render PRIVATE rolldem_warnings)
 
 add_executable(rolldem main.cpp)
 target_link_libraries(rolldem PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)

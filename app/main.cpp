@@ -42,7 +42,13 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "No progress line");
-  bool quick = false;
+  bool quick = false, shared_only = false;
+  std::string only_variant;
+  run->add_flag("--shared-only", shared_only,
+                "With [[variants]]: run only the stages up to the saved pack");
+  run->add_option("--variant", only_variant,
+                  "With [[variants]]: run only this variant, from the pack a previous run saved "
+                  "in the output folder (variants can so run side by side)");
   run->add_flag("--quick", quick,
                 "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
 
@@ -72,7 +78,7 @@ int main(int argc, char** argv) {
   if (out_dir.empty()) out_dir = "out/" + scene.name;
 
   rolldem::KokkosSession kokkos(threads);
-  rolldem::RunOptions options{out_dir, backend, threads, !quiet};
+  rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
   try {
 #ifdef KOKKOS_ENABLE_OPENMP
     if (backend == "openmp") {

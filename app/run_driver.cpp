@@ -1,6 +1,7 @@
 #include "run_driver.hpp"
 
 #include "atomic_file.hpp"
+#include "frame_writer.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
 #include "series_writer.hpp"
@@ -95,7 +96,10 @@ public:
         probes_.push_back({pr.particle, f.size() == 1 ? 'x' : f[0], f.back() - 'x'});
       }
     series_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", cols);
+    frames_ = std::make_unique<FrameWriter<ExecSpace>>(sim_, dir_);
   }
+
+  const Simulation<ExecSpace>& simulation() const { return sim_; }
 
   RunSummary run(const std::vector<scene::Stage>& stages) {
     std::fprintf(stderr, "rolldem: scene %s -> %s: %d particles, backend %s, %d thread(s)\n",
@@ -170,6 +174,7 @@ private:
     bool done = false, settled = false;
     double displacement = 0;
     if (sim_.time() >= next_output_ - 1e-12) write_row(index);  // row at the stage's start
+    if (frames_->due(sim_.time())) frames_->write(sim_);
     while (!done) {
       const double ts = sim_.time() - stage_t0;
       if (wall >= 0) sim_.set_wall_velocity(wall, ramp_factor(ts + 0.5 * sim_.dt(), st.ramp_time) * velocity);
@@ -183,6 +188,7 @@ private:
       sim_.step(out);
       if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - wall_start);
       done = last;
+      if (frames_->due(sim_.time()) || (last && frames_->enabled())) frames_->write(sim_);
       if (out) {
         const double ke = write_row(index);
         if (st.until == scene::Stage::Until::Settled && ke < settle_energy) settled = done = true;
@@ -318,6 +324,7 @@ private:
   RunOptions options_;
   Simulation<ExecSpace> sim_;
   std::unique_ptr<SeriesWriter> series_;
+  std::unique_ptr<FrameWriter<ExecSpace>> frames_;
   std::vector<ProbeColumn> probes_;
   std::vector<Vec3> start_points_;
   std::map<std::string, int> names_;
@@ -341,16 +348,33 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
   if (k < 0) throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
   const std::vector<scene::Stage> shared(stages.begin(), stages.begin() + k + 1);
   const std::vector<scene::Stage> rest(stages.begin() + k + 1, stages.end());
-  RunSummary total = StageRunner<ExecSpace>(scene, options.out_dir, options).run(shared);
-  const scene::Pack pack = scene::read_pack(options.out_dir + "/" + stages[k].save_pack);
+  RunSummary total;
+  const std::string pack_path = options.out_dir + "/" + stages[k].save_pack;
+  if (options.only_variant.empty()) total = StageRunner<ExecSpace>(scene, options.out_dir, options).run(shared);
+  else if (!std::filesystem::exists(pack_path))
+    throw scene::SceneError("--variant " + options.only_variant + ": no saved pack " + pack_path +
+                            " (run the scene once, e.g. with --shared-only, to make it)");
+  if (options.shared_only) return total;
+  const scene::Pack pack = scene::read_pack(pack_path);
+  bool found = false;
   for (const auto& v : scene.variants) {
+    if (!options.only_variant.empty() && v.name != options.only_variant) continue;
+    found = true;
     scene::Scene sv = with_overrides(scene, v.materials);
     sv.particles = pack.particles;
     sv.name = scene.name + "/" + v.name;
-    const RunSummary s = StageRunner<ExecSpace>(sv, options.out_dir + "/" + v.name, options).run(rest);
+    StageRunner<ExecSpace> runner(sv, options.out_dir + "/" + v.name, options);
+    const RunSummary s = runner.run(rest);
+    if (scene.render.enabled) {
+      // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
+      write_still(runner.simulation(), "layers", scene.render.colormap,
+                  options.out_dir + "/fig3_layers_" + v.name + ".png");
+      write_still(runner.simulation(), "uz", "gray", options.out_dir + "/fig4_uz_" + v.name + ".png");
+    }
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;
   }
+  if (!found) throw scene::SceneError("--variant " + options.only_variant + ": the scene has no such variant");
   return total;
 }
 

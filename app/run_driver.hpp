@@ -13,6 +13,10 @@ struct RunOptions {
   std::string backend;  // printed name
   int threads = 1;
   bool progress = true;
+  // With [[variants]]: run only the shared stages (pack) ...
+  bool shared_only = false;
+  // ... or only this variant, from the pack a previous run saved in out_dir.
+  std::string only_variant;
 };
 
 struct RunSummary {

@@ -1,6 +1,7 @@
 #include "pack_io.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -87,10 +88,11 @@ Pack read_pack(const std::string& path) {
     p.name = cols[1];
     p.material = cols[2];
     try {
-      size_t used = 0;
+      // strtod, not stod: stod throws on subnormals, which write_pack may legitimately write.
       auto num = [&](const std::string& s) {
-        const double v = std::stod(s, &used);
-        if (used != s.size()) throw std::invalid_argument(s);
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size()) throw std::invalid_argument(s);
         return v;
       };
       p.radius = num(cols[3]);

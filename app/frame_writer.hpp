@@ -1,0 +1,91 @@
+// PNG frames of a run ([render] section): every `every` seconds of simulated time, into
+// <dir>/frames/<field>_<NNNNN>.png. The renderer is created only if the scene asks for frames,
+// and it renders only on steps that write one.
+#pragma once
+#include "kernels/simulation.hpp"
+#include "render/renderer.hpp"
+#include "scene/scene.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace rolldem {
+
+// The box a camera is fitted to: the particles' extent at the start, with head room above for
+// material that heaves up during a run.
+template <class ExecSpace>
+void render_box(const Simulation<ExecSpace>& sim, scene::Vec3d& lo, scene::Vec3d& hi) {
+  lo = {1e300, 1e300, 1e300};
+  hi = {-1e300, -1e300, -1e300};
+  for (const auto& p : sim.snapshot())
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], p.position[d] - p.radius);
+      hi[d] = std::max(hi[d], p.position[d] + p.radius);
+    }
+  hi[2] += 0.3 * (hi[2] - lo[2]);
+}
+
+template <class ExecSpace>
+std::vector<scene::Wall> current_walls(const Simulation<ExecSpace>& sim) {
+  std::vector<scene::Wall> walls = sim.scene().walls;
+  for (size_t w = 0; w < walls.size(); ++w) {
+    const Vec3 p = sim.walls().w[w].point;
+    walls[w].point = {p.x, p.y, p.z};
+  }
+  return walls;
+}
+
+template <class ExecSpace>
+class FrameWriter {
+public:
+  FrameWriter(const Simulation<ExecSpace>& sim, const std::string& dir) : dir_(dir + "/frames") {
+    const auto& settings = sim.scene().render;
+    if (!settings.enabled) return;
+    scene::Vec3d lo, hi;
+    render_box(sim, lo, hi);
+    renderer_ = std::make_unique<render::Renderer>(settings, lo, hi, sim.scene().walls);
+    std::filesystem::create_directories(dir_);
+    every_ = settings.every;
+    next_ = sim.time();
+  }
+
+  bool enabled() const { return renderer_ != nullptr; }
+  // True when the step about to end at time t should produce a frame.
+  bool due(double t) const { return renderer_ && t >= next_ - 1e-12; }
+
+  void write(const Simulation<ExecSpace>& sim) {
+    renderer_->set_walls(current_walls(sim));
+    const auto image = renderer_->render_frame(sim.particles(), sim.time());
+    char name[64];
+    std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
+    render::write_png(dir_ + name, image);
+    next_ = std::max(next_ + every_, sim.time() + 0.5 * sim.dt());
+  }
+
+  int frames() const { return index_; }
+
+private:
+  std::string dir_;
+  std::unique_ptr<render::Renderer> renderer_;
+  double every_ = 0, next_ = 0;
+  int index_ = 0;
+};
+
+// One still image of the current state coloured by `field` with `colormap` (e.g. the paper's
+// Fig. 3: "layers"; Fig. 4: "uz" in gray), with the scene's camera settings.
+template <class ExecSpace>
+void write_still(const Simulation<ExecSpace>& sim, const std::string& field,
+                 const std::string& colormap, const std::string& path) {
+  scene::RenderSection settings = sim.scene().render;
+  settings.field = field;
+  settings.colormap = colormap;
+  settings.range.reset();
+  scene::Vec3d lo, hi;
+  render_box(sim, lo, hi);
+  render::Renderer r(settings, lo, hi, current_walls(sim));
+  render::write_png(path, r.render_frame(sim.particles(), sim.time()));
+}
+
+}  // namespace rolldem
