@@ -3,7 +3,7 @@
 //
 //   bench_render [--frames N] [--particles N] [--width PX] [--height PX] [--field uz]
 //                [--colormap viridis] [--projection perspective] [--view X,Y,Z] [--quads|--mesh]
-//                [--background R,G,B] [--no-legend] [--keep DIR]
+//                [--background R,G,B] [--supersample N] [--no-legend] [--keep DIR]
 //
 // The cloud: N spheres (default 27,000) placed at random in a 0.2 x 0.01 x 0.1 m box, radii
 // uniform in [0.75, 1.25] mm, with a smooth displacement field from x_ref and random velocities.
@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
         options.spheres = rolldem::render::SphereMethod::Mesh;
       else if (a == "--quads")
         options.spheres = rolldem::render::SphereMethod::ImpostorQuads;
+      else if (a == "--supersample")
+        options.supersample = std::atoi(next().c_str());
       else if (a == "--no-legend")
         options.legend = false;
       else if (a == "--keep")

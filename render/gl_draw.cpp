@@ -497,9 +497,9 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     throw RenderError("render: OpenGL error " + std::to_string(e) + " while drawing");
 }
 
-void GlDrawer::read_pixels(Image& image, int width, int height) {
+void GlDrawer::read_pixels(std::uint8_t* rgba, int width, int height) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
 }
 
 } // namespace rolldem::render

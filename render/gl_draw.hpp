@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace rolldem::render {
@@ -46,8 +47,8 @@ public:
   void draw(const SphereArrays& spheres, const Camera& camera, float lo, float hi,
             const std::array<double, 3>& background, const std::vector<WallOutline>& walls,
             float wall_line_px);
-  // Reads the framebuffer (camera.width() x camera.height()) into rows 0 .. height-1 of image.
-  void read_pixels(Image& image, int width, int height);
+  // Reads the width x height framebuffer into rgba (top row first, 4 bytes per pixel).
+  void read_pixels(std::uint8_t* rgba, int width, int height);
 
 private:
   SphereMethod method_;

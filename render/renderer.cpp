@@ -18,7 +18,10 @@ struct Renderer::Impl {
   ColorTable table;
   std::optional<std::array<double, 2>> range;
   scene::Vec3d lo, hi;
-  Camera camera;
+  Camera camera;    // the image's view
+  Camera gl_camera; // the same view at supersample x the resolution (what GL draws)
+  int ss = 1;
+  std::vector<std::uint8_t> ss_buffer; // the supersampled frame, before averaging
   int legend_px = 0;
   std::unique_ptr<GlContext> gl;
   std::unique_ptr<GlDrawer> drawer;
@@ -100,7 +103,12 @@ Renderer::Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo,
   m.camera = Camera::fit(camera_settings(settings), lo, hi, settings.width, view_h);
   if (options.legend)
     m.font = std::make_unique<Font>(options.font_path);
-  m.gl = std::make_unique<GlContext>(m.camera.width(), m.camera.height(), options.gl_major,
+  if (options.supersample < 1 || options.supersample > 4)
+    throw RenderError("render: supersample must be 1, 2, 3 or 4");
+  m.ss = options.supersample;
+  m.gl_camera = Camera::fit(camera_settings(settings), lo, hi, m.ss * m.camera.width(),
+                            m.ss * m.camera.height());
+  m.gl = std::make_unique<GlContext>(m.gl_camera.width(), m.gl_camera.height(), options.gl_major,
                                      options.gl_minor);
   m.drawer = std::make_unique<GlDrawer>(options.spheres, m.table);
   set_walls(walls);
@@ -212,9 +220,9 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
 
   const double cpu0 = cpu_ms();
   m.gl->make_current();
-  m.drawer->draw(spheres, m.camera, static_cast<float>(lo), static_cast<float>(hi),
+  m.drawer->draw(spheres, m.gl_camera, static_cast<float>(lo), static_cast<float>(hi),
                  m.settings.background, m.walls,
-                 static_cast<float>(std::max(1.0, std::round(m.camera.width() / 800.0))));
+                 static_cast<float>(m.ss * std::max(1.0, std::round(m.camera.width() / 800.0))));
   const double draw_ms = ms_since(t0), draw_cpu_ms = cpu_ms() - cpu0;
 
   const auto t1 = std::chrono::steady_clock::now();
@@ -224,7 +232,27 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
   const Rgba bg = {to8(m.settings.background[0]), to8(m.settings.background[1]),
                    to8(m.settings.background[2]), 255};
   Image image(width(), height(), bg);
-  m.drawer->read_pixels(image, m.camera.width(), m.camera.height());
+  if (m.ss == 1) {
+    m.drawer->read_pixels(image.rgba.data(), m.camera.width(), m.camera.height());
+  } else { // box filter: each image pixel is the mean of ss x ss drawn pixels
+    const int gw = m.gl_camera.width(), ss = m.ss;
+    m.ss_buffer.resize(static_cast<std::size_t>(gw) * m.gl_camera.height() * 4);
+    m.drawer->read_pixels(m.ss_buffer.data(), gw, m.gl_camera.height());
+    const unsigned n = static_cast<unsigned>(ss * ss);
+    for (int y = 0; y < m.camera.height(); ++y)
+      for (int x = 0; x < m.camera.width(); ++x) {
+        unsigned sum[4] = {0, 0, 0, 0};
+        for (int j = 0; j < ss; ++j) {
+          const std::uint8_t* q =
+              m.ss_buffer.data() + (static_cast<std::size_t>(y * ss + j) * gw + x * ss) * 4;
+          for (int i = 0; i < ss * 4; ++i)
+            sum[i & 3] += q[i];
+        }
+        std::uint8_t* d = image.px(x, y);
+        for (int k = 0; k < 4; ++k)
+          d[k] = static_cast<std::uint8_t>((sum[k] + n / 2) / n);
+      }
+  }
   if (m.font) {
     LegendSpec spec;
     spec.title = m.info.label;

@@ -32,6 +32,7 @@ struct RenderOptions {
   int gl_major = 3;   // OpenGL version requested from OSMesa (core, then compat)
   int gl_minor = 3;
   SphereMethod spheres = SphereMethod::Impostor;
+  int supersample = 1; // 2..4: draw at n x n the resolution and average (antialiasing, ~n^2 cost)
   std::string font_path = default_font_path();
 };
 

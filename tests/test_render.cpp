@@ -317,6 +317,41 @@ TEST(Render, EverySphereMethodDrawsTheSameScene) {
   }
 }
 
+TEST(Render, SupersamplingKeepsPlaceSizeAndCentreColour) {
+  const auto settings = small_settings("uz");
+  render::RenderOptions o = no_legend();
+  o.supersample = 2;
+  Renderer r(settings, kLo, kHi, {}, o);
+  ASSERT_EQ(r.width(), 400);
+  ASSERT_EQ(r.height(), 200);
+  const std::vector<double> x = {0.03, 0.005, 0.02};
+  const std::vector<double> radius = {0.004};
+  const std::vector<float> value = {0.001f};
+  const Image im = r.render_host_arrays({1, x.data(), 3, 1, radius.data(), value.data()}, 0);
+  const Eigen::Vector2d q = r.camera().world_to_pixel({0.03, 0.005, 0.02});
+  const int cx = static_cast<int>(q.x()), cy = static_cast<int>(q.y());
+  EXPECT_LE(max_channel_diff(im.pixel(cx, cy), r.colors().color(0.001, -0.002, 0.002)), 1);
+  const double d = 2 * 0.004 * r.camera().pixels_per_metre();
+  EXPECT_NEAR(run_length(im, settings, cx, cy, true), d, 2.0);
+  // Against the same frame drawn once per pixel: the interior agrees, the rim is blended with
+  // the background (differs a lot) on both sides.
+  Renderer plain(settings, kLo, kHi, {}, no_legend());
+  const Image ref = plain.render_host_arrays({1, x.data(), 3, 1, radius.data(), value.data()}, 0);
+  int blended = 0, off_rim = 0;
+  for (int j = 0; j < im.height; ++j)
+    for (int i = 0; i < im.width; ++i) {
+      const auto a = im.pixel(i, j), b = ref.pixel(i, j);
+      if (max_channel_diff(a, {b[0], b[1], b[2]}) <= 40)
+        continue;
+      ++blended;
+      off_rim += std::abs(std::hypot(i + 0.5 - q.x(), j + 0.5 - q.y()) - d / 2) > 1.5;
+    }
+  EXPECT_GE(blended, 20); // of the ~90 pixels on the rim
+  EXPECT_EQ(off_rim, 0);
+  o.supersample = 9;
+  EXPECT_THROW(Renderer(settings, kLo, kHi, {}, o), render::RenderError);
+}
+
 TEST(Render, WallsAreClippedOutlinesThatMove) {
   auto settings = small_settings("uz");
   settings.draw_walls = true;
