@@ -352,6 +352,27 @@ TEST(Render, SupersamplingKeepsPlaceSizeAndCentreColour) {
   EXPECT_THROW(Renderer(settings, kLo, kHi, {}, o), render::RenderError);
 }
 
+TYPED_TEST(RenderTest, AutomaticOrFixedRange) {
+  auto settings = small_settings("uz");
+  settings.range.reset(); // automatic: this frame's min/max
+  Renderer r(settings, kLo, kHi, {}, no_legend());
+  const auto p = make_particles<TypeParam>({{{0.02, 0.005, 0.02}, 0.004, {0, 0, -0.003}},
+                                            {{0.05, 0.005, 0.02}, 0.004, {0, 0, 0.001}},
+                                            {{0.08, 0.005, 0.02}, 0.004, {0, 0, 0.0}}});
+  Image im = r.render_frame(p, 0);
+  EXPECT_NEAR(r.last_range()[0], -0.003, 1e-9);
+  EXPECT_NEAR(r.last_range()[1], 0.001, 1e-9);
+  // Ends of the range: the first and the last table entries.
+  EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.02, 0.005, 0.02}), r.colors().at(0)), 1);
+  EXPECT_LE(max_channel_diff(pixel_at(im, r, {0.05, 0.005, 0.02}), r.colors().at(255)), 1);
+  r.set_range(std::array<double, 2>{-0.01, 0.01});
+  im = r.render_frame(p, 0);
+  EXPECT_EQ(r.last_range(), (std::array<double, 2>{-0.01, 0.01}));
+  EXPECT_LE(
+      max_channel_diff(pixel_at(im, r, {0.08, 0.005, 0.02}), r.colors().color(0, -0.01, 0.01)), 1);
+  EXPECT_THROW(r.set_range(std::array<double, 2>{1, 1}), render::RenderError);
+}
+
 TEST(Render, WallsAreClippedOutlinesThatMove) {
   auto settings = small_settings("uz");
   settings.draw_walls = true;
