@@ -1,8 +1,31 @@
 #!/usr/bin/env bash
 # The main job: install, build, and run the paper's experiments with their figures.
+#   1. rolling sphere (Fig. 1)           -> out/rolling_sphere/
+#   2. retaining wall (Figs. 3-5): pack once, then the psi = 0 and psi = 30 deg pushes from that
+#      same pack side by side, each on half the cores  -> out/retaining_wall/
+# Pass --quick to run the retaining wall on its coarse smoke-test settings.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
+quick=()
+out=out/retaining_wall
+if [ "${1:-}" = "--quick" ]; then quick=(--quick); out=out/retaining_wall_quick; fi
 bash scripts/build.sh
-./build/app/rolldem run examples/rolling_sphere.toml --out out/rolling_sphere
+rolldem=./build/app/rolldem
+
+$rolldem run examples/rolling_sphere.toml --out out/rolling_sphere
 bash scripts/plot_fig1.sh out/rolling_sphere
+
+start=$(date +%s)
+$rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --shared-only
+half=$(( $(nproc) / 2 )); [ "$half" -ge 1 ] || half=1
+pids=()
+for v in psi0 psi30; do
+  $rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --variant "$v" \
+    --backend openmp --threads "$half" > "$out/$v.log" 2>&1 &
+  pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p"; done
+tail -n 3 "$out"/psi*.log
+bash scripts/plot_fig5.sh "$out"
+echo "retaining wall: $(( $(date +%s) - start )) s wall time; figures in $out/"

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# End-to-end smoke test of the retaining-wall experiment on its --quick settings: pack, both
+# pushes, figures. Checks the documented outputs exist and that the wall pressure P of eq. (6)
+# rises during the push.
+set -euo pipefail
+rolldem=$1
+src=$2
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+"$rolldem" run "$src/examples/retaining_wall.toml" --quick --out "$out" --backend serial --quiet
+bash "$src/scripts/plot_fig5.sh" "$out" >/dev/null
+fail() { echo "FAIL: $*" >&2; exit 1; }
+for f in pack.csv summary.json series.csv fig5_pressure.png fig3_layers_psi0.png fig4_uz_psi0.png \
+         fig3_layers_psi30.png fig4_uz_psi30.png psi0/series.csv psi30/series.csv psi30/summary.json; do
+  [ -s "$out/$f" ] || fail "missing output $f"
+done
+ls "$out"/psi30/frames/layers_00000.png >/dev/null || fail "no PNG sequence of the push"
+for k in pack_particles pack_mass_kg rankine_passive_eq6; do
+  grep -q "\"$k\"" "$out/summary.json" || fail "summary.json lacks $k"
+done
+for k in peak_pressure peak_displacement inertial_number; do
+  grep -q "\"$k\"" "$out/psi30/summary.json" || fail "psi30/summary.json lacks $k"
+done
+for v in psi0 psi30; do
+  awk -F, -v v="$v" '
+    NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
+              split("t kinetic_energy gamma.fx gamma.hc gamma.P gamma.disp gamma.contacts", need, " ")
+              for (k in need) if (!(need[k] in c)) { print "FAIL: " v " series lacks " need[k]; bad = 1 }
+              next }
+    NR == 2 { p0 = $c["gamma.P"]; d0 = $c["gamma.disp"] }
+    { p = $c["gamma.P"]; if (p > pmax) pmax = p; d = $c["gamma.disp"]
+      if ($c["gamma.hc"] > 0 && p > 0 && (p - $c["gamma.fx"] / $c["gamma.hc"])^2 > 1e-18 * p * p) { print "FAIL: P != F_x/h_c at t=" $1; bad = 1 } }
+    END { if (bad) exit 1
+          if (d0 != 0) { print "FAIL: displacement does not start at 0"; exit 1 }
+          if (d < 0.0039) { print "FAIL: wall travelled only " d " m"; exit 1 }
+          if (!(pmax > 2 * p0)) { print "FAIL: P did not rise (start " p0 ", max " pmax ")"; exit 1 }
+          printf "%s: P from %.3g to peak %.3g N/m over %.4f m\n", v, p0, pmax, d }' "$out/$v/series.csv"
+done
+echo "quick push: 1 passed, 0 failed"
