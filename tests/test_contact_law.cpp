@@ -415,11 +415,16 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
   // Through the contact law: the pair turns rigidly about y in 90 steps of 0.5 deg (45 deg in
   // all), nothing slides. A spring along x (perpendicular to the axis) must follow the rotation
   // exactly: xi_k = |xi| (cos theta_k, 0, -sin theta_k), since projecting and restoring the
-  // length is the exact rotation for a vector perpendicular to the axis.
+  // length is the exact rotation for a vector perpendicular to the axis. rotate_into_plane takes
+  // the length factor 1/sqrt(1 - q), q = (h.n)^2/|h|^2 = sin^2(0.5 deg) = 7.6e-5, from a series
+  // documented to err by < q^3 per call: after k steps the error bound is k q^3 (+ rounding).
+  // (A real step turns a contact by |w| dt < 1e-3 rad, q < 1e-6, where this is < 1e-18.)
   const double s0 = 1e-8;  // below the cap: s_t s0 ~ 1e-3 N << mu F_n
   Vec3 xi{s0, 0, 0};
   const double dtheta = 0.5 * kDeg;
+  const double q = std::sin(dtheta) * std::sin(dtheta);
   for (int k = 1; k <= 90; ++k) {
+    const double tol = k * q * q * q + 1e-13;
     const double th = k * dtheta;
     const Vec3 n{std::sin(th), 0, std::cos(th)};
     auto [a, b] = overlapping_pair(1e-5, n);
@@ -427,9 +432,9 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     const Outcome o = evaluate1<TypeParam, true, false, kPolicyNone>(p, c, 1e-7, xi);
     xi = o.shear;
     const Vec3 expect{s0 * std::cos(th), 0, -s0 * std::sin(th)};
-    ASSERT_LT(rel(xi, expect), 1e-12) << "step " << k;
-    ASSERT_LT(rel(norm(xi), s0), 1e-12) << "step " << k;
-    ASSERT_LT(std::fabs(dot(xi, c.n)), 1e-12 * s0) << "step " << k;
+    ASSERT_LT(rel(xi, expect), tol) << "step " << k;
+    ASSERT_LT(rel(norm(xi), s0), tol) << "step " << k;
+    ASSERT_LT(std::fabs(dot(xi, c.n)), 1e-13 * s0) << "step " << k;
     const double s_t = 8 * ref.g_star * std::sqrt(ref.r_star * c.delta);
     ASSERT_LT(rel(o.r.force + o.r.fn * c.n, (-s_t) * expect), 1e-10) << "step " << k;
   }

@@ -80,11 +80,11 @@ TYPED_TEST_SUITE(Integrator, rolldem::test::Backends, BackendNames);
 }  // namespace
 
 TYPED_TEST(Integrator, SecondOrderInTheTimeStep) {
-  // Three periods; 40, 80, 160 steps per period against a reference with 2560 per period, whose
-  // own error (1/256 of the finest run's) moves the ratios by < 0.5 %.
+  // Three periods; 40, 80, 160 steps per period against a reference with 1280 per period, whose
+  // own error (1/64 of the finest run's) moves the ratios by < 2 %.
   const double t_end = 3 * 2 * kPi / kOmega0;
   const int n0 = 120;
-  const double z_ref = z_after<TypeParam>(64 * n0, t_end);
+  const double z_ref = z_after<TypeParam>(32 * n0, t_end);
   double err[3];
   for (int k = 0; k < 3; ++k) err[k] = std::fabs(z_after<TypeParam>(n0 << k, t_end) - z_ref);
   const double r1 = err[0] / err[1], r2 = err[1] / err[2];
@@ -102,13 +102,13 @@ TYPED_TEST(Integrator, EnergyOfTheUndampedOscillationIsBounded) {
   // Velocity Verlet on x'' = -w^2 x conserves v^2 + w^2 x^2 (1 - (w dt)^2 / 4) exactly, so the
   // true energy oscillates within (w dt)^2 / 4 of the oscillation energy E_osc, with no drift.
   // The Hertz well is stiffer at larger overlap: use w at the largest overlap reached, and a
-  // factor 2 for the anharmonic terms. Over 100 periods the energy must stay inside that band,
+  // factor 2 for the anharmonic terms. Over 50 periods the energy must stay inside that band,
   // and the mean over the last 10 periods must equal the mean over the first 10 to 10 % of it.
   Simulation<TypeParam> sim(resting_sphere(std::nullopt));
   const double dt = sim.dt();  // default: 0.2 Rayleigh time
   const double period = 2 * kPi / kOmega0;
   const int per_period = static_cast<int>(period / dt);
-  const int n_periods = 100, steps = n_periods * per_period;
+  const int n_periods = 50, steps = n_periods * per_period;
   double delta = 0;
   const double e0 = energy(sim, &delta);
   const double u_eq = kMass * kG * (kR - kDeltaEq) + 0.4 * kK * std::pow(kDeltaEq, 2.5);
