@@ -20,8 +20,10 @@ struct ContactKinematics {
   real m_eff;         // m* (wall: m_i)
   real inertia_eff;   // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT step limiter
   real inertia_roll;  // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
-  Vec3 dv;            // v_i - v_j
+  Vec3 dv;            // v_i - v_j at t + dt/2 (velocity Verlet's half step)
   Vec3 w_lever;       // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
+  Vec3 dv_pred;       // the same two predicted at t + dt, where the force is evaluated: used
+  Vec3 w_lever_pred;  // by the dashpots only (Damping), so they are second order in dt
   Vec3 w_rel;         // w_i - w_j (wall: w_i)
 };
 
@@ -63,12 +65,16 @@ KOKKOS_INLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinemat
 // an incremental rolling spring on the rolling part of w_rel (twist excluded), capped at
 // mu_r r_ij |F_n|, plus a dashpot eta_r * 2 sqrt(I_r k_r) that is off while the spring is at
 // its limit (f = 0 in Ai et al.).
+// The total (spring + dashpot) is also capped at mu_r r_ij |F_n|: an uncapped dashpot on the soft
+// spring of a small psi reaches several times the plastic limit while the spring loads, which
+// eq. (5) does not allow (it made the rolling sphere stop 0.1 % short at psi = 5 deg).
+// dt_hist: the time the spring advances by (0 when forces are re-evaluated without a step).
 KOKKOS_INLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c, real fn,
-                                        real s_n, real dt, Vec3& spring) {
+                                        real s_n, real dt_hist, Vec3& spring) {
   const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
   const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
   spring = rotate_into_plane(spring, c.n);
-  spring += (-k_r * dt) * w_roll;
+  spring += (-k_r * dt_hist) * w_roll;
   const real m_plastic = p.mu_r * c.r_eff * fn;
   const real m = norm(spring);
   if (m > m_plastic) {
@@ -76,14 +82,19 @@ KOKKOS_INLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinema
     return spring;
   }
   const real c_r = p.rolling_damping * 2 * math::sqrt(c.inertia_roll * k_r);
-  return spring + (-c_r) * w_roll;
+  const Vec3 total = spring + (-c_r) * w_roll;
+  const real t2 = dot(total, total);
+  return t2 > m_plastic * m_plastic ? (m_plastic / math::sqrt(t2)) * total : total;
 }
 
 // shear: tangential spring displacement of this contact (history, updated in place);
 // spring: EPSD rolling spring moment (history, updated in place; unused otherwise).
+// dt: the time step (CDT limiter); dt_hist: the time the histories advance by, dt in a step
+// and 0 when the forces of the current state are re-evaluated (set-up, stage changes).
 template <bool Friction, bool Damping, int Rolling>
 KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
-                                                   real dt, Vec3& shear, Vec3& spring) {
+                                                   real dt, real dt_hist, Vec3& shear,
+                                                   Vec3& spring) {
   ContactResult out;
   const real sqrt_rd = math::sqrt(c.r_eff * c.delta);
   const real s_n = 2 * p.e_star * sqrt_rd;  // normal tangent stiffness dF_n/d(delta)
@@ -91,7 +102,7 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
   real damp_n = 0;  // sqrt(m* S_n)
   if constexpr (Damping) {
     damp_n = math::sqrt(c.m_eff * s_n);
-    fn += p.gamma_n * damp_n * dot(c.dv, c.n);
+    fn += p.gamma_n * damp_n * dot(c.dv_pred, c.n);
   }
   fn = math::max(fn, real(0));  // no attraction
   out.fn = fn;
@@ -102,11 +113,15 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
     const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
     const Vec3 v_t = v_c - dot(v_c, c.n) * c.n;
     shear = rotate_into_plane(shear, c.n);
-    shear += dt * v_t;
+    shear += dt_hist * v_t;
     const real s_t = 8 * p.g_star * sqrt_rd;
     Vec3 f_damp{0, 0, 0};
     // sqrt(m* S_t) = sqrt(m* S_n) sqrt(4 G*/E*): the second factor is a pair constant.
-    if constexpr (Damping) f_damp = (-p.gamma_n * damp_n * p.sqrt_st_over_sn) * v_t;
+    if constexpr (Damping) {
+      const Vec3 u_c = c.dv_pred + cross(c.w_lever_pred, c.n);
+      const Vec3 u_t = u_c - dot(u_c, c.n) * c.n;
+      f_damp = (-p.gamma_n * damp_n * p.sqrt_st_over_sn) * u_t;
+    }
     Vec3 f_t = (-s_t) * shear + f_damp;
     const real f_max = p.mu * fn;
     const real f_mag2 = dot(f_t, f_t);
@@ -124,14 +139,21 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
   if constexpr (Rolling == kPolicyCdt) {
     out.torque += cdt_moment(p, c, fn, dt);
   } else if constexpr (Rolling == kPolicyEpsd) {
-    out.torque += epsd_moment(p, c, fn, s_n, dt, spring);
+    out.torque += epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else if constexpr (Rolling == kPolicyMixed) {
     if (p.rolling == kRollingCdt) out.torque += cdt_moment(p, c, fn, dt);
-    else if (p.rolling == kRollingEpsd) out.torque += epsd_moment(p, c, fn, s_n, dt, spring);
+    else if (p.rolling == kRollingEpsd) out.torque += epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else {
     (void)spring;
   }
   return out;
+}
+
+// A step's evaluation: the histories advance by dt.
+template <bool Friction, bool Damping, int Rolling>
+KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
+                                                   real dt, Vec3& shear, Vec3& spring) {
+  return contact_force<Friction, Damping, Rolling>(p, c, dt, dt, shear, spring);
 }
 
 }  // namespace rolldem

@@ -26,6 +26,7 @@ struct ForceViews {
   WallSet walls;
   Vec3 gravity;
   real dt;
+  real advance;  // 1 in a step; 0 to re-evaluate the current state (histories stay, v is final)
 };
 
 template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record>
@@ -38,6 +39,14 @@ struct ForceKernel {
     const Vec3 xi = load3(p.x, i);
     const Vec3 vi = load3(p.v, i);
     const Vec3 wi = load3(p.omega, i);
+    // v(t+dt) ~ v(t+dt/2) + dt/2 a(t): the dashpots' velocity (force_prev is read-only here).
+    const real h = real(0.5) * s.dt * s.advance;
+    const real dt_hist = s.dt * s.advance;
+    Vec3 vi_pred = vi, wi_pred = wi;
+    if constexpr (Damping) {
+      vi_pred = vi + (h * p.inv_mass(i)) * load3(p.force_prev, i);
+      wi_pred = wi + (h * p.inv_inertia(i)) * load3(p.torque_prev, i);
+    }
     const real ri = p.radius(i);
     const real mi = p.mass(i);
     const real inv_mi = p.inv_mass(i);
@@ -79,10 +88,16 @@ struct ForceKernel {
       c.dv = vi - vj;
       c.w_lever = ri * wi + rj * wj;
       c.w_rel = wi - wj;
+      if constexpr (Damping) {
+        const Vec3 vj_pred = vj + (h * p.inv_mass(j)) * load3(p.force_prev, j);
+        const Vec3 wj_pred = wj + (h * p.inv_inertia(j)) * load3(p.torque_prev, j);
+        c.dv_pred = vi_pred - vj_pred;
+        c.w_lever_pred = ri * wi_pred + rj * wj_pred;
+      }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
       Vec3 shear = Friction ? load3_hist(s.nb.shear, i, k) : none;
       Vec3 spring = kSpring ? load3_hist(s.nb.spring, i, k) : none;
-      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, shear, spring);
+      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
       if constexpr (Friction) store3_hist(s.nb.shear, i, k, shear);
       if constexpr (kSpring)
         store3_hist(s.nb.spring, i, k, spring);
@@ -110,10 +125,14 @@ struct ForceKernel {
       c.dv = MovingWalls ? vi - wall.velocity : vi;
       c.w_lever = ri * wi;
       c.w_rel = wi;
+      if constexpr (Damping) {
+        c.dv_pred = MovingWalls ? vi_pred - wall.velocity : vi_pred;
+        c.w_lever_pred = ri * wi_pred;
+      }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + wall.material);
       Vec3 shear = Friction ? load3_hist(s.wall_shear, i, w) : none;
       Vec3 spring = kSpring ? load3_hist(s.wall_spring, i, w) : none;
-      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, shear, spring);
+      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
       if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
       if constexpr (kSpring)
         store3_hist(s.wall_spring, i, w, spring);

@@ -21,6 +21,8 @@ struct ParticleViews {
   vec_view omega;    // angular velocity [rad/s]
   vec_view force;    // total force of the current step [N]
   vec_view torque;   // total torque of the current step [N m]
+  vec_view force_prev;   // force and torque of the previous step (swapped with the above each
+  vec_view torque_prev;  // step): predict v(t+dt) for the damping terms, see contact_law.hpp
   vec_view x_ref;    // reference position for displacement fields (start of a stage or run)
   scalar_view radius;       // [m]
   scalar_view mass;         // [kg]
@@ -39,6 +41,8 @@ struct ParticleViews {
     omega = vec_view("omega", count);
     force = vec_view("force", count);
     torque = vec_view("torque", count);
+    force_prev = vec_view("force_prev", count);
+    torque_prev = vec_view("torque_prev", count);
     x_ref = vec_view("x_ref", count);
     radius = scalar_view("radius", count);
     mass = scalar_view("mass", count);

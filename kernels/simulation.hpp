@@ -73,7 +73,7 @@ public:
 
 private:
   void pick_kernels();
-  void compute_forces(bool record, real history_dt);
+  void compute_forces(bool record, bool advance);
   void upload_particles(const std::vector<scene::Particle>& list);
   void allocate_wall_history();
 

@@ -118,7 +118,7 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
-  compute_forces(true, 0);  // forces and wall loads at the current state; history untouched (dt = 0)
+  compute_forces(true, false);  // forces and wall loads of the current state; histories stay
 }
 
 template <class ExecSpace>
@@ -139,9 +139,9 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 }
 
 template <class ExecSpace>
-void Simulation<ExecSpace>::compute_forces(bool record, real history_dt) {
+void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
-                          pairs_, table_.n_materials, walls_, gravity_, history_dt};
+                          pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0};
   force_fn_[record ? 1 : 0](v, space_);
   loads_valid_ = record;
 }
@@ -150,9 +150,12 @@ template <class ExecSpace>
 void Simulation<ExecSpace>::step(bool record_loads) {
   const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
   for (int w = 0; w < walls_.n; ++w) walls_.w[w].point += dt_ * walls_.w[w].velocity;
+  // This step's forces go to the other buffer; the last step's stay readable for prediction.
+  std::swap(particles_.force, particles_.force_prev);
+  std::swap(particles_.torque, particles_.torque_prev);
   if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin)
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
-  compute_forces(record_loads, dt_);
+  compute_forces(record_loads, true);
   kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0, space_);
   time_ += dt_;
   ++steps_;
@@ -280,7 +283,7 @@ int Simulation<ExecSpace>::remove_above(real z_max) {
   neighbors_.invalidate();  // indices changed: history restarts from zero
   allocate_wall_history();
   neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
-  compute_forces(true, 0);
+  compute_forces(true, false);
   return removed;
 }
 

@@ -137,6 +137,8 @@ ContactKinematics pair_kinematics(const Body& a, const Body& b) {
   c.dv = a.v - b.v;
   c.w_lever = a.r * a.w + b.r * b.w;
   c.w_rel = a.w - b.w;
+  c.dv_pred = c.dv;  // no previous force: the predicted velocities equal the half-step ones
+  c.w_lever_pred = c.w_lever;
   return c;
 }
 
@@ -329,6 +331,8 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   w.inertia_eff = 4e-7;
   w.dv = {0.8, 0, 0};
   w.w_lever = 0.01 * Vec3{0, 0.8 / 0.01, 0};
+  w.dv_pred = w.dv;
+  w.w_lever_pred = w.w_lever;
   const Outcome ow = evaluate1<TypeParam, true, true, kPolicyNone>(p, w, 1e-5);
   EXPECT_LT(norm(ow.shear), 1e-15 * 0.8 * 1e-5);  // a few ulp of v, times dt
   EXPECT_LT(std::fabs(ow.r.force.x), 1e-12 * ow.r.fn);
