@@ -134,6 +134,7 @@ private:
     sim_.set_contact_table(stage_contact_table(scene_, st));
     sim_.set_dt(stage_dt(scene_, st));
     sim_.set_damping_rate(st.damping_rate);
+    sim_.set_skin_fraction(st.skin_fraction ? *st.skin_fraction : scene_.simulation.skin_fraction);
     const double g = std::sqrt(scene_.simulation.gravity[0] * scene_.simulation.gravity[0] +
                                scene_.simulation.gravity[1] * scene_.simulation.gravity[1] +
                                scene_.simulation.gravity[2] * scene_.simulation.gravity[2]);

@@ -83,6 +83,8 @@ public:
 
   // Forgets all history (e.g. after particles were removed or reordered).
   void invalidate() { builds = 0; }
+  // Keeps the history but forces a rebuild at the next check (e.g. the skin changed).
+  void invalidate_positions() { Kokkos::deep_copy(x_build, real(1e300)); }
 
 private:
   CellList<ExecSpace> cells_;

@@ -44,6 +44,11 @@ public:
   void set_dt(double dt) { dt_ = dt; }
   // Background damping rate [1/s] (0 = off): v, w *= exp(-rate dt) every step.
   void set_damping_rate(double rate) { damping_rate_ = rate; }
+  // Verlet skin as a fraction of the smallest radius; the list is rebuilt at the next step.
+  void set_skin_fraction(double fraction) {
+    neighbors_.skin = fraction * r_min_;
+    neighbors_.invalidate_positions();
+  }
 
   // Host copy of the current state as scene particles (names and materials by name), in the
   // current order; for pack files and checkpoints.

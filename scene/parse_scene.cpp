@@ -859,8 +859,9 @@ private:
     for (const auto& [table, path] : table_array(top, "stages")) {
       const Fields f(rep_, *table, path,
                      {"name", "until", "duration", "settle_ratio", "frictionless", "modulus_scale",
-                      "damping_rate", "remove_above", "save_pack", "reset_reference", "move_wall",
-                      "wall_velocity", "ramp_time", "distance", "materials"});
+                      "damping_rate", "skin_fraction", "remove_above", "save_pack",
+                      "reset_reference", "move_wall", "wall_velocity", "ramp_time", "distance",
+                      "materials"});
       Stage st;
       const Val name = f.need("name");
       st.name = kName(name);
@@ -882,6 +883,7 @@ private:
       f.opt("frictionless", st.frictionless, Bool{});
       f.opt("modulus_scale", st.modulus_scale, Number{kFraction});
       f.opt("damping_rate", st.damping_rate, Number{kNonNegative});
+      if (auto v = f.maybe("skin_fraction")) st.skin_fraction = Number{kSkin}(*v);
       f.opt("remove_above", st.remove_above, Number{});
       if (auto v = f.maybe("save_pack")) {
         st.save_pack = kName(*v);

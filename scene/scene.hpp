@@ -119,6 +119,7 @@ struct Stage {
   bool frictionless = false;    // friction and rolling off for every pair during the stage
   double modulus_scale = 1;     // Young's moduli x scale during the stage (packing speed-up)
   double damping_rate = 0;      // 1/s: background damping v, w *= exp(-rate dt) each step (packing)
+  std::optional<double> skin_fraction;  // Verlet skin for this stage (fast stages want a larger one)
   std::optional<double> remove_above;  // at the start: remove particles whose centre z > this
   std::string save_pack;        // at the end: write the state to this file in the output folder
   bool reset_reference = false; // at the start: displacement reference x_ref = x
