@@ -1,5 +1,6 @@
 // rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]`.
 #include "kokkos_session.hpp"
+#include "render_command.hpp"
 #include "run_driver.hpp"
 #include "scene/scene.hpp"
 
@@ -54,6 +55,21 @@ int main(int argc, char** argv) {
 
   auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
 
+  rolldem::RenderCommand rc;
+  auto* render = app.add_subcommand("render", "Render a saved state (pack file) to one PNG, without running");
+  render->add_option("pack", rc.pack, "Pack file (e.g. out/retaining_wall/psi30/final.csv)")
+      ->required()->check(CLI::ExistingFile);
+  render->add_option("--scene", rc.scene, "Scene file: its [render] settings, walls and materials")
+      ->check(CLI::ExistingFile);
+  render->add_option("--reference", rc.reference,
+                     "Pack of the reference state for displacements and layers (e.g. the initial pack)")
+      ->check(CLI::ExistingFile);
+  render->add_option("--field", rc.field, "layers ux uy uz u speed omega material");
+  render->add_option("--colormap", rc.colormap, "gray viridis");
+  render->add_option("--width", rc.width, "Image width [px]")->check(CLI::PositiveNumber);
+  render->add_option("--height", rc.height, "Image height [px] (0 = from the view)");
+  render->add_option("--out", rc.out, "PNG file (default PACK.<field>.png)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +79,10 @@ int main(int argc, char** argv) {
   if (*info) {
     for (const auto& b : backends) std::printf("%s\n", b.c_str());
     return 0;
+  }
+  if (*render) {
+    rolldem::KokkosSession kokkos(1);
+    return rolldem::run_render_command(rc);
   }
 
   rolldem::scene::Scene scene;

@@ -266,13 +266,26 @@ private:
     return it->second;
   }
 
-  void save_pack(const scene::Stage& st) {
+public:
+  // The current state as a pack file (particles and the walls' current points).
+  void write_state(const std::string& path) const {
     scene::Pack pack;
     pack.scene_name = scene_.name;
     pack.time = sim_.time();
     pack.particles = sim_.snapshot();
-    const std::string path = dir_ + "/" + st.save_pack;
+    for (size_t w = 0; w < scene_.walls.size(); ++w) {
+      const Vec3 p = sim_.walls().w[w].point;
+      pack.walls.push_back({scene_.walls[w].name, {p.x, p.y, p.z}});
+    }
     scene::write_pack(path, pack);
+  }
+
+private:
+  void save_pack(const scene::Stage& st) {
+    const std::string path = dir_ + "/" + st.save_pack;
+    write_state(path);
+    scene::Pack pack;
+    pack.particles = sim_.snapshot();
     const PackStats s = pack_stats(pack.particles, scene_);
     pack_path_ = path;
     extra_["pack_particles"] = num("%.0f", s.particles);
@@ -366,6 +379,8 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     sv.name = scene.name + "/" + v.name;
     StageRunner<ExecSpace> runner(sv, options.out_dir + "/" + v.name, options);
     const RunSummary s = runner.run(rest);
+    // The final state, for `rolldem render` (e.g. with --reference the shared pack).
+    runner.write_state(options.out_dir + "/" + v.name + "/final.csv");
     if (scene.render.enabled) {
       // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
       write_still(runner.simulation(), "layers", scene.render.colormap,

@@ -27,6 +27,14 @@ void write_pack(const std::string& path, const Pack& pack) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", pack.time);
   out << "# time " << buf << "\n";
+  for (const auto& [name, point] : pack.walls) {
+    out << "# wall " << field(name);
+    for (double v : point) {
+      std::snprintf(buf, sizeof buf, " %.17g", v);
+      out << buf;
+    }
+    out << "\n";
+  }
   out << "# particles " << pack.particles.size() << "\n";
   out << kHeader << "\n";
   for (size_t i = 0; i < pack.particles.size(); ++i) {
@@ -74,6 +82,13 @@ Pack read_pack(const std::string& path) {
       if (line.rfind("# scene ", 0) == 0) pack.scene_name = line.substr(8);
       else if (line.rfind("# time ", 0) == 0) pack.time = std::stod(line.substr(7));
       else if (line.rfind("# particles ", 0) == 0) expected = std::stoul(line.substr(12));
+      else if (line.rfind("# wall ", 0) == 0) {
+        std::istringstream ws(line.substr(7));
+        std::pair<std::string, Vec3d> w;
+        if (!(ws >> w.first >> w.second[0] >> w.second[1] >> w.second[2]))
+          fail("malformed wall line \"" + line + "\"");
+        pack.walls.push_back(w);
+      }
       else if (line == kHeader) header = true;
       else fail("unexpected header line \"" + line + "\"");
       continue;

@@ -12,6 +12,7 @@ struct Pack {
   std::string scene_name;  // scene that wrote it
   double time = 0;         // simulated time when written
   std::vector<Particle> particles;  // material given by name
+  std::vector<std::pair<std::string, Vec3d>> walls;  // wall name -> point when written (walls move)
 };
 
 // Writes atomically (temporary file + rename).

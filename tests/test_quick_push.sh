@@ -36,4 +36,11 @@ for v in psi0 psi30; do
           if (!(pmax > 2 * p0)) { print "FAIL: P did not rise (start " p0 ", max " pmax ")"; exit 1 }
           printf "%s: P from %.3g to peak %.3g N/m over %.4f m\n", v, p0, pmax, d }' "$out/$v/series.csv"
 done
+# A saved state renders without running; a broken one is a clear error (exit 2).
+"$rolldem" render "$out/psi30/final.csv" --scene "$src/examples/retaining_wall.toml" \
+  --reference "$out/pack.csv" --field uz --colormap gray --out "$out/final_uz.png" 2>/dev/null
+[ -s "$out/final_uz.png" ] || fail "rolldem render wrote no image"
+head -c 100 "$out/pack.csv" > "$out/broken.csv"
+set +e; "$rolldem" render "$out/broken.csv" --out "$out/x.png" 2>/dev/null; rc=$?; set -e
+[ "$rc" = 2 ] || fail "rolldem render of a broken pack exited $rc, not 2"
 echo "quick push: 1 passed, 0 failed"
