@@ -34,6 +34,22 @@ struct ProbeColumn {
   int component;
 };
 
+// A JSON string literal (names come from scene files and may hold quotes or backslashes).
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string num(const char* f, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, a);
@@ -313,15 +329,15 @@ private:
   void write_summary() {
     std::ostringstream js;
     js << "{\n"
-       << "  \"scene\": \"" << scene_.name << "\",\n"
+       << "  \"scene\": " << json_string(scene_.name) << ",\n"
        << "  \"steps\": " << summary_.steps << ",\n"
        << "  \"particles\": " << summary_.particles << ",\n"
        << "  \"dt\": " << num("%.17g", summary_.dt) << ",\n"
        << "  \"rayleigh_time\": " << num("%.17g", sim_.rayleigh_dt()) << ",\n"
        << "  \"simulated_time\": " << num("%.17g", sim_.time()) << ",\n"
-       << "  \"backend\": \"" << options_.backend << "\",\n"
+       << "  \"backend\": " << json_string(options_.backend) << ",\n"
        << "  \"threads\": " << options_.threads << ",\n"
-       << "  \"kernel\": \"" << sim_.kernel_name() << "\",\n"
+       << "  \"kernel\": " << json_string(sim_.kernel_name()) << ",\n"
        << "  \"neighbor_builds\": " << sim_.neighbors().builds << ",\n";
     if (moved_wall_ >= 0)
       js << "  \"peak_pressure\": " << num("%.6g", summary_.peak_pressure) << ",\n"
