@@ -887,11 +887,9 @@ TEST(ScenePack, BadPacksAreClearErrors) {
   }
 }
 
-// Known gap in scene/pack_io.cpp (not the parser): read_pack parses with std::stod, which throws
-// std::out_of_range for subnormal numbers, so a pack holding e.g. a velocity of 1e-310 that
-// write_pack wrote is rejected as "malformed number". Enable once read_pack uses std::strtod or
-// std::from_chars.
-TEST(ScenePack, DISABLED_SubnormalValuesRoundTrip) {
+// read_pack parses with std::strtod: std::stod would throw std::out_of_range for subnormal
+// numbers, so a pack holding e.g. a velocity of 1e-310 that write_pack wrote would not load.
+TEST(ScenePack, SubnormalValuesRoundTrip) {
   const TempDir dir;
   Pack pack;
   pack.particles = awkward_particles();
