@@ -7,6 +7,7 @@
 // a failure message shows the size of any difference. Quantities built by parallel reductions
 // (kinetic energy, wall loads) may differ in the order of additions: 1e-12 relative.
 #include "backends.hpp"
+#include "scene_builders.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/force_dispatch.hpp"
 #include "kernels/simulation.hpp"
@@ -24,25 +25,11 @@ using namespace rolldem;
 
 scene::Material material(const std::string& name, double psi, scene::RollingModel model,
                          double e = 0.75, double phi = 30) {
-  scene::Material m;
-  m.name = name;
-  m.density = 2500;
-  m.youngs_modulus = 3e9;
-  m.poisson_ratio = 0.25;
-  m.restitution = e;
-  m.friction_angle_deg = phi;
-  m.rolling_angle_deg = psi;
-  m.rolling_model = model;
-  return m;
+  return test::glass_material(name, e, phi, psi, model);
 }
 
 scene::Wall wall(const std::string& name, scene::Vec3d point, scene::Vec3d normal) {
-  scene::Wall w;
-  w.name = name;
-  w.point = point;
-  w.normal = normal;
-  w.material = "wall";
-  return w;
+  return test::plane_wall(name, point, normal, "wall");
 }
 
 // 6 x 6 x 9 polydisperse spheres (r 0.75..1.25 mm) on a jittered 2.6 mm lattice in an open box,

@@ -7,6 +7,7 @@
 // seen with the half-step velocity); momentum to 1e-12 relative is rounding: the pair forces are
 // equal and opposite bit for bit, so nothing but the additions of the velocity updates can err.
 #include "backends.hpp"
+#include "scene_builders.hpp"
 #include "kernels/restitution.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
@@ -22,17 +23,7 @@ using namespace rolldem;
 
 constexpr double kPi = 3.14159265358979323846;
 
-scene::Material glass(double restitution) {
-  scene::Material m;
-  m.name = "glass";
-  m.density = 2500;
-  m.youngs_modulus = 3e9;
-  m.poisson_ratio = 0.25;
-  m.restitution = restitution;
-  m.friction_angle_deg = 0;
-  m.rolling_angle_deg = 0;
-  return m;
-}
+scene::Material glass(double restitution) { return test::glass_material("glass", restitution, 0, 0); }
 
 double mass_of(double r) { return 2500 * 4.0 / 3.0 * kPi * r * r * r; }
 // Same material on both sides: 1/E* = 2 (1 - nu^2) / E.

@@ -4,6 +4,7 @@
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
+#include "scene_builders.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -14,25 +15,11 @@ namespace {
 using namespace rolldem;
 
 scene::Material glass() {
-  scene::Material m;
-  m.name = "glass";
-  m.density = 2500;
-  m.youngs_modulus = 3e9;
-  m.poisson_ratio = 0.25;
-  m.restitution = 0.75;
-  m.friction_angle_deg = 30;
-  m.rolling_angle_deg = 30;
-  m.rolling_model = scene::RollingModel::Cdt;
-  return m;
+  return test::glass_material("glass", 0.75, 30, 30, scene::RollingModel::Cdt);
 }
 
 scene::Wall wall(const std::string& name, scene::Vec3d point, scene::Vec3d normal) {
-  scene::Wall w;
-  w.name = name;
-  w.point = point;
-  w.normal = normal;
-  w.material = "glass";
-  return w;
+  return test::plane_wall(name, point, normal, "glass");
 }
 
 scene::Scene base_scene() {
