@@ -28,9 +28,12 @@ struct ContactKinematics {
 };
 
 struct ContactResult {
-  Vec3 force;   // on i
-  Vec3 torque;  // on i
-  real fn;      // magnitude of the normal force (>= 0)
+  Vec3 force;       // on i
+  Vec3 n_cross_ft;  // n x (tangential force on i): torque on i = lever n x f_t
+  Vec3 rolling;     // rolling resistance moment on i (on j: its opposite)
+  real fn;          // magnitude of the normal force (>= 0)
+  // Total torque on i about its centre.
+  KOKKOS_INLINE_FUNCTION Vec3 torque(real lever) const { return lever * n_cross_ft + rolling; }
 };
 
 // Removes the normal component of a stored tangential vector and restores its length, so
@@ -107,7 +110,8 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
   fn = math::max(fn, real(0));  // no attraction
   out.fn = fn;
   out.force = (-fn) * c.n;
-  out.torque = {0, 0, 0};
+  out.n_cross_ft = {0, 0, 0};
+  out.rolling = {0, 0, 0};
 
   if constexpr (Friction) {
     const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
@@ -131,18 +135,18 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
       shear = (real(-1) / s_t) * (f_t - f_damp);
     }
     out.force += f_t;
-    out.torque = cross(c.lever * c.n, f_t);
+    out.n_cross_ft = cross(c.n, f_t);
   } else {
     (void)shear;
   }
 
   if constexpr (Rolling == kPolicyCdt) {
-    out.torque += cdt_moment(p, c, fn, dt);
+    out.rolling = cdt_moment(p, c, fn, dt);
   } else if constexpr (Rolling == kPolicyEpsd) {
-    out.torque += epsd_moment(p, c, fn, s_n, dt_hist, spring);
+    out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else if constexpr (Rolling == kPolicyMixed) {
-    if (p.rolling == kRollingCdt) out.torque += cdt_moment(p, c, fn, dt);
-    else if (p.rolling == kRollingEpsd) out.torque += epsd_moment(p, c, fn, s_n, dt_hist, spring);
+    if (p.rolling == kRollingCdt) out.rolling = cdt_moment(p, c, fn, dt);
+    else if (p.rolling == kRollingEpsd) out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else {
     (void)spring;
   }

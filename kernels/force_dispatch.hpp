@@ -2,15 +2,37 @@
 // on friction, damping, rolling model, moving walls or recording is left in device code.
 #pragma once
 #include "force_kernel.hpp"
+#include "slab_colouring.hpp"
 
 #include <string>
 
 namespace rolldem {
 
-template <class ExecSpace, bool F, bool D, int R, bool M, bool Rec>
+// CPUs (host-readable memory): three coloured launches over slabs, plain adds, a fixed order.
+// Elsewhere (GPUs): one launch over particles with atomic adds.
+template <class ExecSpace>
+constexpr bool kColouredScatter =
+    Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
+
+template <class ExecSpace, bool F, bool D, int R, bool M, bool Rec, bool Atomic = !kColouredScatter<ExecSpace>>
 void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
-  Kokkos::parallel_for("rolldem::contact_forces", Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n),
-                       ForceKernel<ExecSpace, F, D, R, M, Rec>{v});
+  using Kernel = ForceKernel<ExecSpace, F, D, R, M, Rec, Atomic>;
+  if constexpr (Atomic) {
+    Kokkos::parallel_for("rolldem::contact_forces",
+                         Kokkos::RangePolicy<ExecSpace, typename Kernel::PerParticle>(space, 0, v.p.n),
+                         Kernel{v});
+  } else {
+    Kernel k{v};
+    for (int c = 0; c < SlabColouring<ExecSpace>::kColours; ++c) {
+      k.s.first_slab = c;
+      const int slabs = c < v.n_slabs ? (v.n_slabs - c + 2) / 3 : 0;
+      Kokkos::parallel_for(
+          "rolldem::contact_forces",
+          Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>, typename Kernel::PerSlab>(
+              space, 0, slabs),
+          k);
+    }
+  }
 }
 
 template <class ExecSpace>

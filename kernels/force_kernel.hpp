@@ -1,5 +1,6 @@
-// The force kernel: one thread per particle loops over its Verlet row and the walls and
-// writes that particle's total force and torque (gravity included). Friction, damping, the
+// The force kernel: each particle's half Verlet row (neighbours of higher index) and the walls;
+// every pair's force is computed once and added to both particles (gravity included); force and
+// torque must be zero before the launch (kick_drift clears them). Friction, damping, the
 // rolling policy, moving walls and wall-load recording are template parameters, fixed per
 // scene/stage on the host (force_dispatch.hpp), so the compiled loop holds only what is used.
 #pragma once
@@ -27,14 +28,32 @@ struct ForceViews {
   Vec3 gravity;
   real dt;
   real advance;  // 1 in a step; 0 to re-evaluate the current state (histories stay, v is final)
+  // Coloured launch (CPUs): the slabs of this colour are first_slab, first_slab + 3, ...
+  Kokkos::View<const int*, device_type> order;        // SlabColouring::order
+  Kokkos::View<const int*, device_type> slab_offset;  // SlabColouring::slab_offset
+  int n_slabs = 0;
+  int first_slab = 0;
+  KOKKOS_INLINE_FUNCTION int slab_begin(int m) const { return slab_offset(first_slab + 3 * m); }
+  KOKKOS_INLINE_FUNCTION int slab_end(int m) const { return slab_offset(first_slab + 3 * m + 1); }
 };
 
-template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record>
+// Scatter: how the reaction on j (and the row's own sum on i) reaches memory. Plain adds where
+// the launch order guarantees no two threads touch a particle (SlabColouring on CPUs), atomic
+// adds where it does not (GPUs).
+template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record,
+          bool Atomic>
 struct ForceKernel {
   static constexpr bool kSpring = Rolling == kPolicyEpsd || Rolling == kPolicyMixed;
   ForceViews<ExecSpace> s;
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+  struct PerSlab {};      // coloured launch: one work item walks one slab of the colour
+  struct PerParticle {};  // atomic launch: one work item per particle
+  KOKKOS_INLINE_FUNCTION void operator()(PerSlab, const int m) const {
+    for (int k = s.slab_begin(m); k < s.slab_end(m); ++k) particle(s.order(k));
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(PerParticle, const int i) const { particle(i); }
+
+  KOKKOS_INLINE_FUNCTION void particle(const int i) const {
     const auto& p = s.p;
     const Vec3 xi = load3(p.x, i);
     const Vec3 vi = load3(p.v, i);
@@ -102,7 +121,11 @@ struct ForceKernel {
       if constexpr (kSpring)
         store3_hist(s.nb.spring, i, k, spring);
       f += r.force;
-      t += r.torque;
+      // Torques: the tangential force acts at r_i n on i and, reversed, at -r_j n on j (the
+      // same direction n x f_t for both); the rolling moment is equal and opposite.
+      t += ri * r.n_cross_ft + r.rolling;
+      add3(p.force, j, -r.force);
+      add3(p.torque, j, rj * r.n_cross_ft - r.rolling);
     }
 
     for (int w = 0; w < s.walls.n; ++w) {
@@ -137,14 +160,27 @@ struct ForceKernel {
       if constexpr (kSpring)
         store3_hist(s.wall_spring, i, w, spring);
       f += r.force;
-      t += r.torque;
+      t += ri * r.n_cross_ft + r.rolling;
       if constexpr (Record) record(i, w, -r.force, xi.z + ri * c.n.z);
     }
-    store3(p.force, i, f);
-    store3(p.torque, i, t);
+    // Reactions from rows of lower index are already in force(i); this row's sum comes last.
+    add3(p.force, i, f);
+    add3(p.torque, i, t);
   }
 
 private:
+  template <class V>
+  KOKKOS_INLINE_FUNCTION static void add3(const V& v, int i, Vec3 a) {
+    if constexpr (Atomic) {
+      Kokkos::atomic_add(&v(i, 0), a.x);
+      Kokkos::atomic_add(&v(i, 1), a.y);
+      Kokkos::atomic_add(&v(i, 2), a.z);
+    } else {
+      v(i, 0) += a.x;
+      v(i, 1) += a.y;
+      v(i, 2) += a.z;
+    }
+  }
   template <class H>
   KOKKOS_INLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
     return {h(i, k, 0), h(i, k, 1), h(i, k, 2)};

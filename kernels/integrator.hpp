@@ -10,6 +10,8 @@ namespace rolldem {
 // v(t+dt/2) = v(t) + dt/2 a(t);  x(t+dt) = x(t) + dt v(t+dt/2); same for w with T/I.
 // Returns max_i |x_i - x_ref_i|^2 over the new positions (x_ref: positions at the last
 // neighbour build), so the skin check costs no extra pass over the particles.
+// Also clears force_prev and torque_prev (the step before last's, no longer needed): the
+// caller swaps them with force/torque, and the force kernel adds into the cleared buffers.
 template <class ExecSpace, class Device, class RefView>
 real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
                 ExecSpace space = ExecSpace()) {
@@ -27,6 +29,8 @@ real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
           const real x = p.x(i, d) + dt * v;
           p.x(i, d) = x;
           p.omega(i, d) += h * ii * p.torque(i, d);
+          p.force_prev(i, d) = 0;
+          p.torque_prev(i, d) = 0;
           if (check) d2 += (x - x_ref(i, d)) * (x - x_ref(i, d));
         }
         m = d2 > m ? d2 : m;

@@ -1,10 +1,12 @@
-// Full Verlet neighbour list with a skin, and the per-contact history that lives in its slots.
-// A full list (each pair stored in both rows) lets the force kernel write only its own
-// particle's force and torque: no atomics. Rows are sorted by neighbour index, which
-// (1) makes force sums independent of thread scheduling (Serial == OpenMP bit for bit) and
-// (2) turns the history transfer at a rebuild into a merge of two sorted rows.
+// Half Verlet neighbour list with a skin, and the per-contact history that lives in its slots.
+// Each pair is stored once, in the row of its lower index (j > i): the contact law runs once per
+// pair and the force kernel adds the reaction to j (force_kernel.hpp says how that stays free of
+// races and atomics on CPUs). Rows are sorted by neighbour index, which (1) fixes the order of
+// every force sum (Serial == OpenMP bit for bit) and (2) turns the history transfer at a rebuild
+// into a merge of two sorted rows.
 #pragma once
 #include "cell_list.hpp"
+#include "slab_colouring.hpp"
 #include "types.hpp"
 
 namespace rolldem {
@@ -25,6 +27,7 @@ public:
   };
 
   Buffers cur, old;
+  SlabColouring<ExecSpace> slabs;  // launch order of the force kernel on CPUs (rebuilt here)
   Kokkos::View<real* [3], device_type> x_build;  // positions at the last build
   real skin = 0;
   int capacity = 0;
@@ -77,8 +80,24 @@ public:
     if (static_cast<int>(x_build.extent(0)) != n)
       x_build = Kokkos::View<real* [3], device_type>("x_build", n);
     Kokkos::deep_copy(space, x_build, Kokkos::subview(x, Kokkos::make_pair(0, n), Kokkos::ALL));
+    if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible) {
+      space.fence();  // the host reads the positions
+      slabs.build(x, n, 2 * r_max + skin);
+    }
     ++builds;
     Kokkos::Profiling::popRegion();
+  }
+
+  // Mean row length (host reduction; for benchmarks and reports).
+  double mean_count(ExecSpace space = ExecSpace()) const {
+    const int n = static_cast<int>(cur.count.extent(0));
+    if (n == 0) return 0;
+    auto cnt = cur.count;
+    long sum = 0;
+    Kokkos::parallel_reduce(
+        "rolldem::neighbor_mean", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int i, long& a) { a += cnt(i); }, sum);
+    return static_cast<double>(sum) / n;
   }
 
   // Forgets all history (e.g. after particles were removed or reordered).
@@ -128,7 +147,7 @@ private:
                 const int cell = g.index(xx, y, z);
                 for (int k = off(cell); k < off(cell + 1); ++k) {
                   const int j = parts(k);
-                  if (j == i) continue;
+                  if (j <= i) continue;  // half list: the pair lives in the lower index's row
                   const real ex = x(j, 0) - xi, ey = x(j, 1) - yi, ez = x(j, 2) - zi;
                   const real cut = ri + radius(j) + s;
                   if (ex * ex + ey * ey + ez * ez < cut * cut) {

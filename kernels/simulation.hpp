@@ -16,6 +16,17 @@
 namespace rolldem {
 
 // Loads on one wall, from the last step that recorded them.
+// Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
+// fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
+struct StepProfile {
+  double integrate = 0;  // kick_drift + kick
+  double neighbor = 0;   // cell binning + list fill + history transfer (rebuild steps only)
+  double forces = 0;     // contact_forces: pair + wall contacts, rolling, gravity
+  long steps = 0;
+  long builds = 0;
+  double total() const { return integrate + neighbor + forces; }
+};
+
 struct WallLoad {
   Vec3 force{0, 0, 0};  // sum of the contact forces the particles exert on the wall [N]
   real max_contact_z = 0;  // highest contact point's z [m] (0 if no contact)
@@ -54,6 +65,11 @@ public:
   // current order; for pack files and checkpoints.
   std::vector<scene::Particle> snapshot() const;
   double total_mass() const;  // [kg]
+
+  // Per-phase timing of step() (fenced); for benchmarks.
+  void set_profiling(bool on) { profiling_ = on; }
+  const StepProfile& profile() const { return profile_; }
+  void reset_profile() { profile_ = StepProfile{}; }
 
   double kinetic_energy() const;            // translational + rotational [J]
   std::vector<WallLoad> wall_loads() const;  // per wall, from the last recording step
@@ -99,6 +115,8 @@ private:
   double dt_ = 0, rayleigh_ = 0, time_ = 0, r_max_ = 0, r_min_ = 0;
   long steps_ = 0;
   bool loads_valid_ = false;
+  bool profiling_ = false;
+  StepProfile profile_;
 };
 
 }  // namespace rolldem

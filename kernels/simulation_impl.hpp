@@ -141,22 +141,44 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
-                          pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0};
+                          pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0,
+                          neighbors_.slabs.order, neighbors_.slabs.slab_offset,
+                          neighbors_.slabs.n_slabs, 0};
+  // The kernel adds into force and torque; in a step kick_drift has cleared them.
+  if (!advance) {
+    Kokkos::deep_copy(space_, particles_.force, 0);
+    Kokkos::deep_copy(space_, particles_.torque, 0);
+  }
   force_fn_[record ? 1 : 0](v, space_);
   loads_valid_ = record;
 }
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::step(bool record_loads) {
+  Kokkos::Timer timer;
+  // Fenced phase times, only while profiling (benchmarks); otherwise nothing is timed.
+  auto lap = [&](double& phase) {
+    if (!profiling_) return;
+    space_.fence();
+    phase += timer.seconds();
+    timer.reset();
+  };
   const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
   for (int w = 0; w < walls_.n; ++w) walls_.w[w].point += dt_ * walls_.w[w].velocity;
   // This step's forces go to the other buffer; the last step's stay readable for prediction.
   std::swap(particles_.force, particles_.force_prev);
   std::swap(particles_.torque, particles_.torque_prev);
-  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin)
+  lap(profile_.integrate);
+  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin) {
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+    ++profile_.builds;
+    lap(profile_.neighbor);
+  }
   compute_forces(record_loads, true);
+  lap(profile_.forces);
   kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0, space_);
+  lap(profile_.integrate);
+  ++profile_.steps;
   time_ += dt_;
   ++steps_;
 }

@@ -28,6 +28,7 @@ struct Outcome {
   ContactResult r;
   Vec3 shear;
   Vec3 spring;
+  Vec3 torque;  // total torque on body i about its centre
 };
 
 // Runs contact_force<F, D, R> on `Space` for every kinematics entry (one thread each).
@@ -55,7 +56,7 @@ std::vector<Outcome> evaluate(const PairParams& p, const std::vector<ContactKine
       "test::contact_force", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(const int i) {
         Vec3 s = sh(i), r = sp(i);
         const ContactResult c = contact_force<F, D, R>(p, k(i), dt, s, r);
-        out(i) = Outcome{c, s, r};
+        out(i) = Outcome{c, s, r, c.torque(k(i).lever)};
       });
   Kokkos::fence();
   auto oh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
@@ -225,9 +226,9 @@ TYPED_TEST(ContactLaw, HertzNormalForce) {
     EXPECT_LT(rel(out[k].r.fn, fn), kRound) << "delta " << d;
     // The force on i pushes i away from j: -F_n n.
     EXPECT_LT(rel(out[k].r.force, (-fn) * kin[k].n), kRound) << "delta " << d;
-    EXPECT_EQ(out[k].r.torque.x, 0.0);
-    EXPECT_EQ(out[k].r.torque.y, 0.0);
-    EXPECT_EQ(out[k].r.torque.z, 0.0);
+    EXPECT_EQ(out[k].torque.x, 0.0);
+    EXPECT_EQ(out[k].torque.y, 0.0);
+    EXPECT_EQ(out[k].torque.z, 0.0);
   }
   // delta^{3/2}: eight times the overlap gives 8^{3/2} = 22.6 times the force.
   EXPECT_LT(rel(hertz(ref, 8e-6) / hertz(ref, 1e-6), std::pow(8.0, 1.5)), kRound);
@@ -283,7 +284,7 @@ TYPED_TEST(ContactLaw, NormalDampingAndNoAttraction) {
   for (const Outcome& o : {cdt, epsd}) {
     EXPECT_EQ(o.r.fn, 0.0);
     EXPECT_EQ(norm(o.r.force), 0.0);
-    EXPECT_EQ(norm(o.r.torque), 0.0);
+    EXPECT_EQ(norm(o.torque), 0.0);
   }
 }
 
@@ -303,7 +304,7 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   const Vec3 ft = (-s_t) * xi;
   EXPECT_LT(rel(o.r.force - (-fn) * c.n, ft), 1e-11);  // (normal part subtracted: |ft| ~ 0.1 fn)
   EXPECT_LT(rel(o.r.force, (-fn) * c.n + ft), kRound);
-  EXPECT_LT(rel(o.r.torque, cross(kRa * c.n, ft)), kRound);
+  EXPECT_LT(rel(o.torque, cross(kRa * c.n, ft)), kRound);
 
   // The spring integrates the tangential velocity of the contact point, from rigid-body
   // kinematics: v_i + w_i x (r_i n) - (v_j + w_j x (-r_j n)), projected into the plane.
@@ -467,7 +468,7 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     const Outcome o = evaluate1<TypeParam, false, false, kPolicyEpsd>(pe, c, 1e-7, {}, {m0, 0, 0});
     const Vec3 expect{m0 * std::cos(th), 0, -m0 * std::sin(th)};
     EXPECT_LT(rel(o.spring, expect), 1e-12);
-    EXPECT_LT(rel(o.r.torque, expect), 1e-12);
+    EXPECT_LT(rel(o.torque, expect), 1e-12);
   }
 }
 
@@ -488,17 +489,17 @@ TYPED_TEST(ContactLaw, CdtMoment) {
     c.w_rel = {3e4, -2e4, 5e4};  // includes a twist component along n: eq. (5) uses all of w
     ASSERT_GT(i_eff * norm(c.w_rel) / dt, 10 * m_plastic);
     const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt);
-    EXPECT_LT(rel(o.r.torque, (-m_plastic / norm(c.w_rel)) * c.w_rel), kRound);
-    EXPECT_LT(rel(norm(o.r.torque), p.mu_r * ref.r_roll * o.r.fn), kRound);
+    EXPECT_LT(rel(o.torque, (-m_plastic / norm(c.w_rel)) * c.w_rel), kRound);
+    EXPECT_LT(rel(norm(o.torque), p.mu_r * ref.r_roll * o.r.fn), kRound);
   }
   // Exactly zero at w_rel = 0 (no NaN, no torque on a pair at rest).
   {
     ContactKinematics c = base;
     c.w_rel = {0, 0, 0};
     const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt);
-    EXPECT_EQ(o.r.torque.x, 0.0);
-    EXPECT_EQ(o.r.torque.y, 0.0);
-    EXPECT_EQ(o.r.torque.z, 0.0);
+    EXPECT_EQ(o.torque.x, 0.0);
+    EXPECT_EQ(o.torque.y, 0.0);
+    EXPECT_EQ(o.torque.z, 0.0);
   }
   // A random sample over 14 decades of |w_rel| and all directions:
   //   |M| = min(mu_r r_ij F_n, I_eff |w| / dt),  M . w <= 0 (only dissipates),
@@ -517,7 +518,7 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   const auto out = evaluate<TypeParam, false, false, kPolicyCdt>(p, kin, dt, zero, zero);
   int capped = 0, plastic = 0;
   for (size_t k = 0; k < kin.size(); ++k) {
-    const Vec3 w = kin[k].w_rel, m = out[k].r.torque;
+    const Vec3 w = kin[k].w_rel, m = out[k].torque;
     const double expect = std::fmin(m_plastic, i_eff * norm(w) / dt);
     (expect < m_plastic ? capped : plastic)++;
     ASSERT_LT(rel(norm(m), expect), kRound) << "|w| " << norm(w);
@@ -563,8 +564,8 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
     spring = o.spring;
     spring0 = o0.spring;
     const Vec3 expect = (-k_r * k * dt) * w_roll;
-    ASSERT_LT(rel(o.r.torque, expect), 1e-12) << "step " << k;
-    ASSERT_LT(rel(o.r.torque, o0.r.torque), 1e-12) << "twist changed the moment, step " << k;
+    ASSERT_LT(rel(o.torque, expect), 1e-12) << "step " << k;
+    ASSERT_LT(rel(o.torque, o0.torque), 1e-12) << "twist changed the moment, step " << k;
   }
   // Saturation: keep rolling until the spring would be 3x the limit: |M| = mu_r r_ij F_n
   // opposite to the rolling, and it stays there (perfectly plastic).
@@ -575,15 +576,15 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
     o = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c, dt_sat, {}, spring);
     spring = o.spring;
   }
-  EXPECT_LT(rel(norm(o.r.torque), m_plastic), kRound);
-  EXPECT_LT(dot(o.r.torque, unit(w_roll)) / norm(o.r.torque) + 1, 1e-12);
+  EXPECT_LT(rel(norm(o.torque), m_plastic), kRound);
+  EXPECT_LT(dot(o.torque, unit(w_roll)) / norm(o.torque) + 1, 1e-12);
   // Unloading from the limit is elastic again: reversing the rolling for one step reduces the
   // moment by k_r dt |w| (here a tenth of the limit).
   {
     ContactKinematics back = c;
     back.w_rel = (-1.0) * w_roll;
     const Outcome u = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, back, dt_sat, {}, spring);
-    EXPECT_LT(rel(norm(u.r.torque), m_plastic - k_r * dt_sat * norm(w_roll)), 1e-12);
+    EXPECT_LT(rel(norm(u.torque), m_plastic - k_r * dt_sat * norm(w_roll)), 1e-12);
   }
   // Damping: in the elastic range M = spring - eta_r 2 sqrt(I_r k_r) w_roll; at the plastic limit
   // the dashpot is off, so |M| is exactly the limit even with eta_r > 0.
@@ -594,10 +595,10 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
     const Vec3 spring1 = small + (-k_r * dt) * w_roll;
     const double c_r = 0.3 * 2 * std::sqrt(base.inertia_roll * k_r);
     EXPECT_LT(rel(e.spring, spring1), 1e-12);
-    EXPECT_LT(rel(e.r.torque, spring1 + (-c_r) * w_roll), 1e-12);
+    EXPECT_LT(rel(e.torque, spring1 + (-c_r) * w_roll), 1e-12);
     const Outcome s = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c, dt, {}, spring);
-    EXPECT_LT(rel(norm(s.r.torque), m_plastic), kRound);
-    EXPECT_LT(rel(s.r.torque, s.spring), kRound);
+    EXPECT_LT(rel(norm(s.torque), m_plastic), kRound);
+    EXPECT_LT(rel(s.torque, s.spring), kRound);
   }
   // I_r of the pair: 1/I_r = 1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2) (moment about the contact).
   const double ia = a.inertia() + a.m * kRa * kRa, ib = b.inertia() + b.m * kRb * kRb;
@@ -620,11 +621,12 @@ TYPED_TEST(ContactLaw, MixedPolicyFollowsThePairsModel) {
   const auto re = evaluate1<TypeParam, true, true, kPolicyEpsd>(epsd, c, dt, {}, spring);
   const auto mn = evaluate1<TypeParam, true, true, kPolicyMixed>(none, c, dt, {}, spring);
   const auto rn = evaluate1<TypeParam, true, true, kPolicyNone>(none, c, dt, {}, spring);
-  EXPECT_EQ(norm(mc.r.torque - rc.r.torque), 0.0);
-  EXPECT_EQ(norm(me.r.torque - re.r.torque), 0.0);
+  // Bitwise on what the kernel stores: the rolling moment and the friction direction.
+  EXPECT_EQ(norm(mc.r.rolling - rc.r.rolling), 0.0);
+  EXPECT_EQ(norm(me.r.rolling - re.r.rolling), 0.0);
   EXPECT_EQ(norm(me.spring - re.spring), 0.0);
-  EXPECT_EQ(norm(mn.r.torque - rn.r.torque), 0.0);
-  EXPECT_GT(norm(rc.r.torque - rn.r.torque), 0.0);
+  EXPECT_EQ(norm(mn.r.rolling - rn.r.rolling), 0.0);
+  EXPECT_GT(norm(rc.r.rolling), 0.0);
 }
 
 // The same contact computed from j's side (n -> -n, bodies swapped, history negated) gives the
@@ -688,11 +690,11 @@ TYPED_TEST(ContactLaw, AntisymmetryOfAPair) {
     const Vec3 n = from_i[k].n;
     const Vec3 ft = fi[k].r.force + fi[k].r.fn * n;
     const double tscale = ri * norm(fi[k].r.force) + 1e-300;
-    EXPECT_LT(norm(fi[k].r.torque - cross(ri * n, ft)), 1e-13 * tscale) << k;
-    EXPECT_LT(norm(fj[k].r.torque - cross(rj * n, ft)), 1e-13 * tscale * rj / ri) << k;
+    EXPECT_LT(norm(fi[k].torque - cross(ri * n, ft)), 1e-13 * tscale) << k;
+    EXPECT_LT(norm(fj[k].torque - cross(rj * n, ft)), 1e-13 * tscale * rj / ri) << k;
     for (const auto& [oi, oj] : {std::pair{&ci[k], &cj[k]}, std::pair{&ei[k], &ej[k]}}) {
-      const Vec3 mi = oi->r.torque - fi[k].r.torque;  // rolling part (same F_t as without rolling)
-      const Vec3 mj = oj->r.torque - fj[k].r.torque;
+      const Vec3 mi = oi->torque - fi[k].torque;  // rolling part (same F_t as without rolling)
+      const Vec3 mj = oj->torque - fj[k].torque;
       EXPECT_LT(norm(mi + mj), 1e-12 * (norm(mi) + tscale)) << k;
     }
     if (norm(ft) > (1 - 1e-9) * pc.mu * fi[k].r.fn) ++sliding;

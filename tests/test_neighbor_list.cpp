@@ -61,13 +61,13 @@ struct DeviceCloud {
   }
 };
 
-// Pairs with |x_i - x_j| < r_i + r_j + skin, same expression as the kernel, rows ascending.
+// Pairs with |x_i - x_j| < r_i + r_j + skin, same expression as the kernel, each pair once in
+// the row of its lower index, rows ascending.
 std::vector<std::vector<int>> brute_force(const Cloud& c, double skin) {
   std::vector<std::vector<int>> rows(c.n());
   for (int i = 0; i < c.n(); ++i) {
     const double xi = c.x[i].x, yi = c.x[i].y, zi = c.x[i].z, ri = c.r[i];
-    for (int j = 0; j < c.n(); ++j) {
-      if (j == i) continue;
+    for (int j = i + 1; j < c.n(); ++j) {
       const double ex = c.x[j].x - xi, ey = c.x[j].y - yi, ez = c.x[j].z - zi;
       const double cut = ri + c.r[j] + skin;
       if (ex * ex + ey * ey + ez * ez < cut * cut) rows[i].push_back(j);
@@ -116,11 +116,31 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
   EXPECT_GE(nl.capacity, static_cast<int>(longest));
   EXPECT_GT(longest, 100u) << "the cluster must force capacity growth well beyond the default";
   EXPECT_GT(pairs, 10000u);
-  // Symmetric: j in row i <=> i in row j.
-  for (int i = 0; i < c.n(); ++i)
-    for (int j : rows[i])
-      ASSERT_TRUE(std::binary_search(rows[j].begin(), rows[j].end(), i)) << i << " " << j;
   EXPECT_EQ(nl.builds, 1);
+
+  // The force kernel's launch order: `order` is a permutation grouped by slab, ascending within
+  // a slab, and every pair joins the same or adjacent slabs, so that slabs three apart (one
+  // colour) never write to the same particle.
+  const auto& sl = nl.slabs;
+  auto order = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sl.order);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sl.slab_offset);
+  ASSERT_GE(sl.n_slabs, 6) << "the cloud must span several slabs";
+  ASSERT_EQ(off(0), 0);
+  ASSERT_EQ(off(sl.n_slabs), c.n());
+  std::vector<int> slab_of(c.n(), -1);
+  for (int s = 0; s < sl.n_slabs; ++s)
+    for (int k = off(s); k < off(s + 1); ++k) {
+      ASSERT_EQ(slab_of[order(k)], -1) << "particle listed twice";
+      slab_of[order(k)] = s;
+      if (k > off(s)) ASSERT_LT(order(k - 1), order(k));
+    }
+  for (int i = 0; i < c.n(); ++i) {
+    ASSERT_GE(slab_of[i], 0) << "particle " << i << " in no slab";
+    for (int j : rows[i]) ASSERT_LE(std::abs(slab_of[i] - slab_of[j]), 1) << i << " " << j;
+  }
+  int total = 0;
+  for (int col = 0; col < SlabColouring<TypeParam>::kColours; ++col) total += sl.slabs_of_colour(col);
+  EXPECT_EQ(total, sl.n_slabs);
 }
 
 TYPED_TEST(NeighborListTest, StrayParticleAndTinyCounts) {
