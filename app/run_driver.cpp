@@ -268,14 +268,14 @@ private:
     return ke;
   }
 
-  // Current index of a named particle (indices change when particles are removed).
+  // Current index of a named particle (indices change when particles are removed or sorted).
   int index_of(const std::string& name) {
-    if (sim_.n() != cached_n_) {
+    if (sim_.layout_version() != cached_layout_) {
       names_.clear();
-      const auto snap = sim_.snapshot();
-      for (int i = 0; i < static_cast<int>(snap.size()); ++i)
-        if (!snap[i].name.empty()) names_[snap[i].name] = i;
-      cached_n_ = sim_.n();
+      const auto index = sim_.index_of_ids();
+      for (size_t id = 0; id < index.size(); ++id)
+        if (index[id] >= 0 && !scene_.particles[id].name.empty()) names_[scene_.particles[id].name] = index[id];
+      cached_layout_ = sim_.layout_version();
     }
     auto it = names_.find(name);
     if (it == names_.end()) throw std::runtime_error("probe particle \"" + name + "\" was removed");
@@ -358,7 +358,7 @@ private:
   std::vector<ProbeColumn> probes_;
   std::vector<Vec3> start_points_;
   std::map<std::string, int> names_;
-  int cached_n_ = -1;
+  long cached_layout_ = -1;
   double next_output_ = -1;
   int moved_wall_ = -1;
   double peak_pressure_ = 0;

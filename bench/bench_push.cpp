@@ -13,12 +13,13 @@
 #include <Kokkos_Core.hpp>
 
 #include <cstdio>
+#include <ctime>
 
 namespace {
 
 struct Options {
   std::string scene, pack, variant = "psi30", backend = "serial";
-  long steps = 2000, warmup = 200;
+  long steps = 2000, warmup = 200, sort_interval = 1000;
   int threads = 1;
 };
 
@@ -38,6 +39,7 @@ int run(const rolldem::scene::Scene& base, const Options& o) {
   scene::Scene sc = with_overrides(base, overrides);
   sc.particles = scene::read_pack(o.pack).particles;
   Simulation<Exec> sim(sc);
+  sim.set_sort_interval(o.sort_interval);
   sim.set_contact_table(stage_contact_table(sc, *push));
   sim.set_dt(stage_dt(sc, *push));
   int wall = -1;
@@ -49,19 +51,23 @@ int run(const rolldem::scene::Scene& base, const Options& o) {
   sim.reset_profile();
   Kokkos::fence();
   Kokkos::Timer timer;
+  const std::clock_t cpu0 = std::clock();
   for (long s = 0; s < o.steps; ++s) sim.step(false);
   Kokkos::fence();
   const double seconds = timer.seconds();
+  // CPU time of the process: on a loaded machine a steadier measure than wall time (Serial).
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const auto& p = sim.profile();
   const double per = 1e9 / (static_cast<double>(o.steps) * sim.n());
   std::printf("bench_push: %s threads=%d variant=%s particles=%d steps=%ld dt=%.4g kernel=%s\n",
               o.backend.c_str(), o.threads, o.variant.c_str(), sim.n(), o.steps, sim.dt(),
               sim.kernel_name().c_str());
-  std::printf("  total      %8.2f ns/particle-step\n", seconds * per);
+  std::printf("  total      %8.2f ns/particle-step (CPU time: %.2f ns/particle-step/thread)\n",
+              seconds * per, cpu * per / o.threads);
   std::printf("  forces     %8.2f\n  neighbor   %8.2f  (%ld builds)\n  integrate  %8.2f\n",
               p.forces * per, p.neighbor * per, p.builds, p.integrate * per);
-  std::printf("  neighbors per particle %.2f (capacity %d)\n", sim.neighbors().mean_count(),
-              sim.neighbors().capacity);
+  std::printf("  neighbours per particle %.2f (half list, capacity %d), spatial sorts %ld\n",
+              sim.neighbors().mean_count(), sim.neighbors().capacity, sim.sorts());
   return 0;
 }
 
@@ -76,6 +82,7 @@ int main(int argc, char** argv) {
   app.add_option("--steps", o.steps);
   app.add_option("--warmup", o.warmup);
   app.add_option("--backend", o.backend);
+  app.add_option("--sort-interval", o.sort_interval, "steps between spatial sorts (0 = never)");
   app.add_option("--threads", o.threads);
   CLI11_PARSE(app, argc, argv);
   const auto scene = rolldem::scene::parse_scene_file(o.scene, false);

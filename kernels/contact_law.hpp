@@ -33,14 +33,14 @@ struct ContactResult {
   Vec3 rolling;     // rolling resistance moment on i (on j: its opposite)
   real fn;          // magnitude of the normal force (>= 0)
   // Total torque on i about its centre.
-  KOKKOS_INLINE_FUNCTION Vec3 torque(real lever) const { return lever * n_cross_ft + rolling; }
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 torque(real lever) const { return lever * n_cross_ft + rolling; }
 };
 
 // Removes the normal component of a stored tangential vector and restores its length, so
 // history follows the contact plane as the pair rotates.
 // Between two steps the normal turns by ~|w| dt, so q = (h.n)^2/|h|^2 is tiny and the length
 // factor 1/sqrt(1 - q) is taken from its series (error < q^3 < 1e-12 for q < 1e-4).
-KOKKOS_INLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
   const real m0 = dot(h, h);
   if (m0 == 0) return h;
   const real hn = dot(h, n);
@@ -55,7 +55,7 @@ KOKKOS_INLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
 // w_rel within one step: its magnitude is capped by the torque that would just stop the
 // relative rotation in this step, I_eff |w_rel| / dt. Hence M . w_rel <= 0 always (it can
 // only dissipate), M -> 0 smoothly as w_rel -> 0, and a particle at rest gets no torque.
-KOKKOS_INLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
+KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
                                        real dt) {
   const real w = norm(c.w_rel);
   if (w == 0) return {0, 0, 0};
@@ -72,7 +72,7 @@ KOKKOS_INLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinemat
 // spring of a small psi reaches several times the plastic limit while the spring loads, which
 // eq. (5) does not allow (it made the rolling sphere stop 0.1 % short at psi = 5 deg).
 // dt_hist: the time the spring advances by (0 when forces are re-evaluated without a step).
-KOKKOS_INLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c, real fn,
+KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c, real fn,
                                         real s_n, real dt_hist, Vec3& spring) {
   const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
   const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
@@ -95,7 +95,7 @@ KOKKOS_INLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinema
 // dt: the time step (CDT limiter); dt_hist: the time the histories advance by, dt in a step
 // and 0 when the forces of the current state are re-evaluated (set-up, stage changes).
 template <bool Friction, bool Damping, int Rolling>
-KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
+KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
                                                    real dt, real dt_hist, Vec3& shear,
                                                    Vec3& spring) {
   ContactResult out;
@@ -155,7 +155,7 @@ KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const Co
 
 // A step's evaluation: the histories advance by dt.
 template <bool Friction, bool Damping, int Rolling>
-KOKKOS_INLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
+KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
                                                    real dt, Vec3& shear, Vec3& spring) {
   return contact_force<Friction, Damping, Rolling>(p, c, dt, dt, shear, spring);
 }

@@ -53,7 +53,7 @@ struct ForceKernel {
   }
   KOKKOS_INLINE_FUNCTION void operator()(PerParticle, const int i) const { particle(i); }
 
-  KOKKOS_INLINE_FUNCTION void particle(const int i) const {
+  KOKKOS_FORCEINLINE_FUNCTION void particle(const int i) const {
     const auto& p = s.p;
     const Vec3 xi = load3(p.x, i);
     const Vec3 vi = load3(p.v, i);
@@ -76,16 +76,16 @@ struct ForceKernel {
     Vec3 t{0, 0, 0};
     Vec3 none{0, 0, 0};
 
-    const int count = s.nb.count(i);
-    for (int k = 0; k < count; ++k) {
-      const int j = s.nb.neighbors(i, k);
+    const int row_end = s.nb.offset(i) + s.nb.count(i);
+    for (int k = s.nb.offset(i); k < row_end; ++k) {
+      const int j = s.nb.neighbors(k);
       const Vec3 d = load3(p.x, j) - xi;
       const real rj = p.radius(j);
       const real rsum = ri + rj;
       const real d2 = dot(d, d);
       if (d2 >= rsum * rsum) {
-        if constexpr (Friction) store3_hist(s.nb.shear, i, k, none);
-        if constexpr (kSpring) store3_hist(s.nb.spring, i, k, none);
+        if constexpr (Friction) store3(s.nb.shear, k, none);
+        if constexpr (kSpring) store3(s.nb.spring, k, none);
         continue;
       }
       // Effective quantities as 1/(1/a + 1/b): one division each, symmetric in i and j.
@@ -114,12 +114,11 @@ struct ForceKernel {
         c.w_lever_pred = ri * wi_pred + rj * wj_pred;
       }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
-      Vec3 shear = Friction ? load3_hist(s.nb.shear, i, k) : none;
-      Vec3 spring = kSpring ? load3_hist(s.nb.spring, i, k) : none;
+      Vec3 shear = Friction ? load3(s.nb.shear, k) : none;
+      Vec3 spring = kSpring ? load3(s.nb.spring, k) : none;
       const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
-      if constexpr (Friction) store3_hist(s.nb.shear, i, k, shear);
-      if constexpr (kSpring)
-        store3_hist(s.nb.spring, i, k, spring);
+      if constexpr (Friction) store3(s.nb.shear, k, shear);
+      if constexpr (kSpring) store3(s.nb.spring, k, spring);
       f += r.force;
       // Torques: the tangential force acts at r_i n on i and, reversed, at -r_j n on j (the
       // same direction n x f_t for both); the rolling moment is equal and opposite.
@@ -170,7 +169,7 @@ struct ForceKernel {
 
 private:
   template <class V>
-  KOKKOS_INLINE_FUNCTION static void add3(const V& v, int i, Vec3 a) {
+  KOKKOS_FORCEINLINE_FUNCTION static void add3(const V& v, int i, Vec3 a) {
     if constexpr (Atomic) {
       Kokkos::atomic_add(&v(i, 0), a.x);
       Kokkos::atomic_add(&v(i, 1), a.y);
@@ -182,11 +181,11 @@ private:
     }
   }
   template <class H>
-  KOKKOS_INLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
     return {h(i, k, 0), h(i, k, 1), h(i, k, 2)};
   }
   template <class H>
-  KOKKOS_INLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
+  KOKKOS_FORCEINLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
     h(i, k, 0) = a.x;
     h(i, k, 1) = a.y;
     h(i, k, 2) = a.z;

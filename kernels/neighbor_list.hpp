@@ -3,7 +3,7 @@
 // pair and the force kernel adds the reaction to j (force_kernel.hpp says how that stays free of
 // races and atomics on CPUs). Rows are sorted by neighbour index, which (1) fixes the order of
 // every force sum (Serial == OpenMP bit for bit) and (2) turns the history transfer at a rebuild
-// into a merge of two sorted rows.
+// into a merge of two sorted rows (or, after a spatial sort, a binary search in the old row).
 #pragma once
 #include "cell_list.hpp"
 #include "slab_colouring.hpp"
@@ -16,21 +16,24 @@ class NeighborList {
 public:
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   using int_view = Kokkos::View<int*, device_type>;
-  using row_view = Kokkos::View<int**, device_type>;
-  using hist_view = Kokkos::View<real** [3], device_type>;
+  using hist_view = Kokkos::View<real* [3], device_type>;
 
+  // Compressed rows (CSR): row i is neighbors(offset(i) .. offset(i) + count(i)); a slot's
+  // history lives at the same position. No padding: the force kernel streams only used slots.
   struct Buffers {
-    row_view neighbors;  // (n, capacity)
-    int_view count;      // neighbours in each row
-    hist_view shear;     // tangential spring per slot
-    hist_view spring;    // EPSD rolling spring moment per slot (extent 0 when not needed)
+    int_view offset;     // (n + 1) start of each row
+    int_view count;      // (n) neighbours in each row
+    int_view neighbors;  // (capacity) neighbour indices, row after row
+    hist_view shear;     // (capacity) tangential spring per slot
+    hist_view spring;    // (capacity) EPSD rolling spring moment per slot (extent 0 when unused)
   };
 
   Buffers cur, old;
   SlabColouring<ExecSpace> slabs;  // launch order of the force kernel on CPUs (rebuilt here)
   Kokkos::View<real* [3], device_type> x_build;  // positions at the last build
   real skin = 0;
-  int capacity = 0;
+  int capacity = 0;  // slots allocated in cur (>= pairs)
+  int pairs = 0;     // slots in use
   long builds = 0;
   bool rolling_history = false;  // allocate/transfer the EPSD spring
 
@@ -53,7 +56,7 @@ public:
   }
 
   // Builds the list for pairs with |x_i - x_j| < r_i + r_j + skin and carries the history of
-  // every pair present before and after over to its new slot.
+  // every pair present before and after over to its new slot: count -> scan -> fill.
   template <class PositionView, class RadiusView>
   void build(const PositionView& x, const RadiusView& radius, int n, real r_max,
              ExecSpace space = ExecSpace()) {
@@ -61,18 +64,33 @@ public:
     const bool keep_history = builds > 0 && static_cast<int>(cur.count.extent(0)) == n;
     std::swap(cur, old);
     cells_.build(x, n, 2 * r_max + skin, space);
-    if (capacity == 0) capacity = 16;
-    if (static_cast<int>(cur.count.extent(0)) != n) cur.count = int_view("nb_count", n);
-    for (;;) {
-      if (static_cast<int>(cur.neighbors.extent(0)) != n ||
-          static_cast<int>(cur.neighbors.extent(1)) != capacity)
-        cur.neighbors = row_view("nb_index", n, capacity);
-      const int needed = fill(x, radius, n, space);
-      if (needed <= capacity) break;
-      capacity = needed + needed / 4 + 2;  // grow with headroom, then redo
+    if (static_cast<int>(cur.count.extent(0)) != n) {
+      cur.count = int_view("nb_count", n);
+      cur.offset = int_view("nb_offset", n + 1);
     }
-    allocate_history(cur, n);
-    if (keep_history) transfer_history(n, space);
+    visit_pairs<false>(x, radius, n, space);  // counts
+    auto cnt = cur.count;
+    auto off = cur.offset;
+    int total = 0;
+    Kokkos::parallel_scan(
+        "rolldem::neighbor_scan", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
+          if (final) off(i) = sum;
+          sum += cnt(i);
+          if (final && i == n - 1) off(n) = sum;
+        },
+        total);
+    if (n == 0) Kokkos::deep_copy(space, off, 0);
+    pairs = total;
+    if (static_cast<int>(cur.neighbors.extent(0)) < total) {
+      capacity = total + total / 8 + 16;  // headroom: rebuilds seldom reallocate
+      cur.neighbors = int_view(Kokkos::view_alloc("nb_index", Kokkos::WithoutInitializing), capacity);
+    }
+    capacity = static_cast<int>(cur.neighbors.extent(0));
+    visit_pairs<true>(x, radius, n, space);  // sorted rows
+    allocate_history(cur);
+    if (keep_history && permuted_) transfer_history_permuted(n, space);
+    else if (keep_history) transfer_history(n, space);
     else {
       Kokkos::deep_copy(space, cur.shear, 0);
       if (rolling_history) Kokkos::deep_copy(space, cur.spring, 0);
@@ -85,19 +103,22 @@ public:
       slabs.build(x, n, 2 * r_max + skin);
     }
     ++builds;
+    permuted_ = false;
     Kokkos::Profiling::popRegion();
+  }
+
+  // The particles were reordered (perm[new] = old) since the last build: the next build finds
+  // each pair's history under the old indices.
+  void set_permutation(const int_view& perm) {
+    prev_index_ = perm;
+    permuted_ = true;
   }
 
   // Mean row length (host reduction; for benchmarks and reports).
   double mean_count(ExecSpace space = ExecSpace()) const {
+    (void)space;
     const int n = static_cast<int>(cur.count.extent(0));
-    if (n == 0) return 0;
-    auto cnt = cur.count;
-    long sum = 0;
-    Kokkos::parallel_reduce(
-        "rolldem::neighbor_mean", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
-        KOKKOS_LAMBDA(const int i, long& a) { a += cnt(i); }, sum);
-    return static_cast<double>(sum) / n;
+    return n > 0 ? static_cast<double>(pairs) / n : 0.0;
   }
 
   // Forgets all history (e.g. after particles were removed or reordered).
@@ -107,33 +128,33 @@ public:
 
 private:
   CellList<ExecSpace> cells_;
+  int_view prev_index_;
+  bool permuted_ = false;
 
-  void allocate_history(Buffers& b, int n) {
-    if (static_cast<int>(b.shear.extent(0)) != n || static_cast<int>(b.shear.extent(1)) != capacity)
-      b.shear = hist_view("nb_shear", n, capacity);
-    const int rn = rolling_history ? n : 0;
-    const int rc = rolling_history ? capacity : 0;
-    if (static_cast<int>(b.spring.extent(0)) != rn || static_cast<int>(b.spring.extent(1)) != rc)
-      b.spring = hist_view("nb_spring", rn, rc);
+  void allocate_history(Buffers& b) {
+    const int cap = static_cast<int>(b.neighbors.extent(0));
+    if (static_cast<int>(b.shear.extent(0)) != cap) b.shear = hist_view("nb_shear", cap);
+    const int rc = rolling_history ? cap : 0;
+    if (static_cast<int>(b.spring.extent(0)) != rc) b.spring = hist_view("nb_spring", rc);
   }
 
-  // Fills sorted rows; returns the largest row length (rows longer than capacity are counted
-  // but not stored, so the caller can grow and retry).
-  template <class PositionView, class RadiusView>
-  int fill(const PositionView& x, const RadiusView& radius, int n, ExecSpace space) {
+  // Fill = false: counts each row's pairs. Fill = true: writes each row, sorted by neighbour
+  // index (insertion into the row), at its offset.
+  template <bool Fill, class PositionView, class RadiusView>
+  void visit_pairs(const PositionView& x, const RadiusView& radius, int n, ExecSpace space) {
     auto nb = cur.neighbors;
     auto cnt = cur.count;
+    auto row = cur.offset;
     const auto g = cells_.grid;
     auto off = cells_.cell_offset;
     auto parts = cells_.particles;
     const real s = skin;
-    const int cap = capacity;
-    int max_count = 0;
-    Kokkos::parallel_reduce(
-        "rolldem::neighbor_fill", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
-        KOKKOS_LAMBDA(const int i, int& mx) {
+    Kokkos::parallel_for(
+        Fill ? "rolldem::neighbor_fill" : "rolldem::neighbor_count",
+        Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
           const real xi = x(i, 0), yi = x(i, 1), zi = x(i, 2), ri = radius(i);
           const int cx = g.coord(xi, 0), cy = g.coord(yi, 1), cz = g.coord(zi, 2);
+          const int base = Fill ? row(i) : 0;
           int c = 0;
           for (int dz = -1; dz <= 1; ++dz) {
             const int z = cz + dz;
@@ -151,14 +172,13 @@ private:
                   const real ex = x(j, 0) - xi, ey = x(j, 1) - yi, ez = x(j, 2) - zi;
                   const real cut = ri + radius(j) + s;
                   if (ex * ex + ey * ey + ez * ez < cut * cut) {
-                    if (c < cap) {
-                      // insertion into the sorted row
+                    if constexpr (Fill) {
                       int p = c;
-                      while (p > 0 && nb(i, p - 1) > j) {
-                        nb(i, p) = nb(i, p - 1);
+                      while (p > 0 && nb(base + p - 1) > j) {
+                        nb(base + p) = nb(base + p - 1);
                         --p;
                       }
-                      nb(i, p) = j;
+                      nb(base + p) = j;
                     }
                     ++c;
                   }
@@ -166,35 +186,56 @@ private:
               }
             }
           }
-          cnt(i) = c < cap ? c : cap;
-          mx = c > mx ? c : mx;
-        },
-        Kokkos::Max<int>(max_count));
-    return max_count;
+          if constexpr (!Fill) cnt(i) = c;
+        });
   }
 
+  // After a reordering: pair (i, j) was pair (perm i, perm j), stored in the row of the smaller
+  // old index; if that was j's, the history was seen from the other body and changes sign.
+  void transfer_history_permuted(int n, ExecSpace space) {
+    const Buffers c = cur, o = old;
+    auto perm = prev_index_;
+    const bool roll = rolling_history && o.spring.extent(0) == o.neighbors.extent(0);
+    Kokkos::parallel_for(
+        "rolldem::history_transfer_permuted", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int i) {
+          const int oi = perm(i);
+          for (int s = c.offset(i); s < c.offset(i) + c.count(i); ++s) {
+            const int oj = perm(c.neighbors(s));
+            const int owner = oi < oj ? oi : oj, other = oi < oj ? oj : oi;
+            const real sign = oi < oj ? real(1) : real(-1);
+            const int end = o.offset(owner) + o.count(owner);
+            int lo = o.offset(owner), hi = end;  // binary search in the sorted old row
+            while (lo < hi) {
+              const int mid = (lo + hi) / 2;
+              if (o.neighbors(mid) < other) lo = mid + 1;
+              else hi = mid;
+            }
+            const bool found = lo < end && o.neighbors(lo) == other;
+            for (int d = 0; d < 3; ++d) {
+              c.shear(s, d) = found ? sign * o.shear(lo, d) : real(0);
+              if (roll) c.spring(s, d) = found ? sign * o.spring(lo, d) : real(0);
+            }
+          }
+        });
+  }
+
+  // Same indices: merge of the old and the new sorted row.
   void transfer_history(int n, ExecSpace space) {
-    auto nb = cur.neighbors;
-    auto cnt = cur.count;
-    auto sh = cur.shear;
-    auto sp = cur.spring;
-    auto onb = old.neighbors;
-    auto ocnt = old.count;
-    auto osh = old.shear;
-    auto osp = old.spring;
-    const bool roll = rolling_history && osp.extent(0) == static_cast<size_t>(n);
+    const Buffers c = cur, o = old;
+    const bool roll = rolling_history && o.spring.extent(0) == o.neighbors.extent(0);
     Kokkos::parallel_for(
         "rolldem::history_transfer", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
         KOKKOS_LAMBDA(const int i) {
-          int q = 0;
-          const int oc = ocnt(i);
-          for (int k = 0; k < cnt(i); ++k) {
-            const int j = nb(i, k);
-            while (q < oc && onb(i, q) < j) ++q;
-            const bool found = q < oc && onb(i, q) == j;
+          int q = o.offset(i);
+          const int oe = q + o.count(i);
+          for (int s = c.offset(i); s < c.offset(i) + c.count(i); ++s) {
+            const int j = c.neighbors(s);
+            while (q < oe && o.neighbors(q) < j) ++q;
+            const bool found = q < oe && o.neighbors(q) == j;
             for (int d = 0; d < 3; ++d) {
-              sh(i, k, d) = found ? osh(i, q, d) : real(0);
-              if (roll) sp(i, k, d) = found ? osp(i, q, d) : real(0);
+              c.shear(s, d) = found ? o.shear(q, d) : real(0);
+              if (roll) c.spring(s, d) = found ? o.spring(q, d) : real(0);
             }
           }
         });

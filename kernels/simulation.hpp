@@ -61,8 +61,17 @@ public:
     neighbors_.invalidate_positions();
   }
 
-  // Host copy of the current state as scene particles (names and materials by name), in the
-  // current order; for pack files and checkpoints.
+  // Spatial sorting for cache locality (spatial_sort.hpp): at a list rebuild, when at least
+  // this many steps have passed since the last sort (0 = never; CPU backends only).
+  void set_sort_interval(long steps) { sort_interval_ = steps; }
+  long sorts() const { return sorts_; }
+  // Changes whenever particle indices change (sorting, removal): index caches must refresh.
+  long layout_version() const { return layout_version_; }
+  // Current index of every particle id (input order), -1 for removed ones.
+  std::vector<int> index_of_ids() const;
+
+  // Host copy of the current state as scene particles (names and materials by name), in id
+  // (input) order whatever the current memory order; for pack files and checkpoints.
   std::vector<scene::Particle> snapshot() const;
   double total_mass() const;  // [kg]
 
@@ -97,6 +106,8 @@ private:
   void compute_forces(bool record, bool advance);
   void upload_particles(const std::vector<scene::Particle>& list);
   void allocate_wall_history();
+  void sort_particles();
+  void rebuild_neighbors();  // spatial sort if due, then the list build
 
   ExecSpace space_;
   scene::Scene scene_;
@@ -114,6 +125,7 @@ private:
   double damping_rate_ = 0;
   double dt_ = 0, rayleigh_ = 0, time_ = 0, r_max_ = 0, r_min_ = 0;
   long steps_ = 0;
+  long sort_interval_ = 1000, last_sort_step_ = -1000000000L, sorts_ = 0, layout_version_ = 0;
   bool loads_valid_ = false;
   bool profiling_ = false;
   StepProfile profile_;

@@ -3,6 +3,7 @@
 #pragma once
 #include "force_dispatch.hpp"
 #include "integrator.hpp"
+#include "spatial_sort.hpp"
 #include "simulation.hpp"
 
 #include <algorithm>
@@ -117,7 +118,7 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   pick_kernels();
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
-    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+    rebuild_neighbors();
   compute_forces(true, false);  // forces and wall loads of the current state; histories stay
 }
 
@@ -170,7 +171,7 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   std::swap(particles_.torque, particles_.torque_prev);
   lap(profile_.integrate);
   if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin) {
-    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+    rebuild_neighbors();
     ++profile_.builds;
     lap(profile_.neighbor);
   }
@@ -181,6 +182,53 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   ++profile_.steps;
   time_ += dt_;
   ++steps_;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::rebuild_neighbors() {
+  if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_) sort_particles();
+  neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::sort_particles() {
+  if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible) {
+    return;  // device backends: not implemented (the atomic force launch needs no order)
+  } else {
+    Kokkos::Profiling::pushRegion("rolldem::spatial_sort");
+    space_.fence();
+    const auto order = spatial_order(particles_.x, particles_.n, 2 * r_max_ + neighbors_.skin);
+    Kokkos::View<int*, device_type> perm("sort_perm", particles_.n);
+    bool identity = true;
+    for (int i = 0; i < particles_.n; ++i) {
+      perm(i) = order[i];
+      identity &= order[i] == i;
+    }
+    last_sort_step_ = steps_;
+    if (!identity) {
+      auto& p = particles_;
+      for (auto* v : {&p.x, &p.v, &p.omega, &p.force, &p.torque, &p.force_prev, &p.torque_prev, &p.x_ref})
+        permute_rows(*v, perm, space_);
+      for (auto* v : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia}) permute_rows(*v, perm, space_);
+      permute_rows(p.material, perm, space_);
+      permute_rows(p.id, perm, space_);
+      permute_rows(wall_shear_, perm, space_);
+      permute_rows(wall_spring_, perm, space_);
+      permute_rows(wall_load_, perm, space_);
+      if (neighbors_.builds > 0) neighbors_.set_permutation(perm);
+      ++sorts_;
+      ++layout_version_;
+    }
+    Kokkos::Profiling::popRegion();
+  }
+}
+
+template <class ExecSpace>
+std::vector<int> Simulation<ExecSpace>::index_of_ids() const {
+  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
+  std::vector<int> out(scene_.particles.size(), -1);
+  for (int i = 0; i < particles_.n; ++i) out[id(i)] = i;
+  return out;
 }
 
 template <class ExecSpace>
@@ -235,9 +283,13 @@ std::vector<scene::Particle> Simulation<ExecSpace>::snapshot() const {
   auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.radius);
   auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.material);
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
+  std::vector<int> by_id(particles_.n);
+  for (int i = 0; i < particles_.n; ++i) by_id[i] = i;
+  std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
   std::vector<scene::Particle> out(particles_.n);
-  for (int i = 0; i < particles_.n; ++i) {
-    auto& p = out[i];
+  for (int k = 0; k < particles_.n; ++k) {
+    const int i = by_id[k];
+    auto& p = out[k];
     p.name = scene_.particles[id(i)].name;
     p.material = scene_.materials[mat(i)].name;
     p.radius = r(i);
@@ -302,9 +354,10 @@ int Simulation<ExecSpace>::remove_above(real z_max) {
         next.id(k) = a.id(i);
       });
   particles_ = next;
+  ++layout_version_;
   neighbors_.invalidate();  // indices changed: history restarts from zero
   allocate_wall_history();
-  neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  rebuild_neighbors();
   compute_forces(true, false);
   return removed;
 }

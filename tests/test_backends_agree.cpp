@@ -72,13 +72,15 @@ struct State {
   std::vector<double> x, v, w;
   double ke = 0;
   std::vector<WallLoad> loads;  // every recording step, all walls
-  long builds = 0;
+  long builds = 0, sorts = 0;
   std::string kernel;
 };
 
+// Final state in particle id order (spatial sorting renumbers the particles in memory).
 template <class Space>
-State run(const scene::Scene& s, int steps) {
+State run(const scene::Scene& s, int steps, long sort_interval = -1) {
   Simulation<Space> sim(s);
+  if (sort_interval >= 0) sim.set_sort_interval(sort_interval);
   State st;
   st.kernel = sim.kernel_name();
   for (int k = 1; k <= steps; ++k) {
@@ -90,7 +92,7 @@ State run(const scene::Scene& s, int steps) {
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
   auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().omega);
-  for (int i = 0; i < sim.n(); ++i)
+  for (const int i : sim.index_of_ids())
     for (int d = 0; d < 3; ++d) {
       st.x.push_back(x(i, d));
       st.v.push_back(v(i, d));
@@ -98,6 +100,7 @@ State run(const scene::Scene& s, int steps) {
     }
   st.ke = sim.kinetic_energy();
   st.builds = sim.neighbors().builds;
+  st.sorts = sim.sorts();
   return st;
 }
 
@@ -283,4 +286,24 @@ TEST(Features, MixedTables) {
     EXPECT_GT(t.at(0, 0).mu, 0.0);
     EXPECT_EQ(t.at(1, 1).rolling, kRollingCdt);
   }
+}
+
+// Spatial sorting renumbers the particles (and moves their contact histories, with a sign change
+// where a pair's owner changes) without changing the physics: the same run sorted at every list
+// rebuild and sorted only once (at set-up, before any history exists) differ only by the order of force additions (rounding, amplified a
+// little by the collisions over 4000 steps).
+TEST(SpatialSort, KeepsThePhysics) {
+  const scene::Scene s = falling_box();
+  const State never = run<Kokkos::Serial>(s, 4000, 0);
+  const State always = run<Kokkos::Serial>(s, 4000, 1);
+  EXPECT_LE(never.sorts, 1);
+  EXPECT_GT(always.sorts, 5);
+  const double dx = max_abs_diff(never.x, always.x), dv = max_abs_diff(never.v, always.v),
+               dw = max_abs_diff(never.w, always.w);
+  printf("[ measured ] %ld sorts: max |dx| = %.3e m, |dv| = %.3e m/s, |dw| = %.3e rad/s\n",
+         always.sorts, dx, dv, dw);
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(dv, 1e-9);
+  EXPECT_LT(dw, 1e-6);
+  EXPECT_NEAR(never.ke, always.ke, 1e-10 * never.ke);
 }

@@ -80,11 +80,15 @@ template <class Space>
 std::vector<std::vector<int>> rows_of(const NeighborList<Space>& nl, int n) {
   auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.neighbors);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.count);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
   std::vector<std::vector<int>> rows(n);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < cnt(i); ++k) rows[i].push_back(nb(i, k));
+  for (int i = 0; i < n; ++i) {
+    if (i + 1 < n) EXPECT_EQ(off(i + 1), off(i) + cnt(i)) << "rows are packed without gaps";
+    for (int k = 0; k < cnt(i); ++k) rows[i].push_back(nb(off(i) + k));
+  }
   return rows;
 }
+
 
 double max_radius(const Cloud& c) { return *std::max_element(c.r.begin(), c.r.end()); }
 
@@ -102,7 +106,6 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
   DeviceCloud<TypeParam> d(c);
   NeighborList<TypeParam> nl;
   nl.skin = kSkin;
-  nl.capacity = 2;  // far too small: the build must grow it and redo the fill
   nl.build(d.x, d.r, c.n(), max_radius(c));
   const auto expect = brute_force(c, kSkin);
   const auto rows = rows_of(nl, c.n());
@@ -113,8 +116,9 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
     longest = std::max(longest, rows[i].size());
     pairs += rows[i].size();
   }
-  EXPECT_GE(nl.capacity, static_cast<int>(longest));
-  EXPECT_GT(longest, 100u) << "the cluster must force capacity growth well beyond the default";
+  EXPECT_GE(nl.capacity, static_cast<int>(pairs));
+  EXPECT_EQ(nl.pairs, static_cast<int>(pairs));
+  EXPECT_GT(longest, 50u) << "the cluster must make rows of very different lengths";
   EXPECT_GT(pairs, 10000u);
   EXPECT_EQ(nl.builds, 1);
 
@@ -132,7 +136,9 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
     for (int k = off(s); k < off(s + 1); ++k) {
       ASSERT_EQ(slab_of[order(k)], -1) << "particle listed twice";
       slab_of[order(k)] = s;
-      if (k > off(s)) ASSERT_LT(order(k - 1), order(k));
+      if (k > off(s)) {
+        ASSERT_LT(order(k - 1), order(k));
+      }
     }
   for (int i = 0; i < c.n(); ++i) {
     ASSERT_GE(slab_of[i], 0) << "particle " << i << " in no slab";
@@ -223,14 +229,15 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   auto put_tags = [&](const std::vector<std::vector<int>>& rows) {
     auto sh = Kokkos::create_mirror_view(nl.cur.shear);
     auto sp = Kokkos::create_mirror_view(nl.cur.spring);
+    auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
     Kokkos::deep_copy(sh, 0.0);
     Kokkos::deep_copy(sp, 0.0);
     for (int i = 0; i < c.n(); ++i)
       for (size_t k = 0; k < rows[i].size(); ++k)
         if ((i + rows[i][k]) % 3 != 0)  // some pairs carry no history: they must stay zero
           for (int dd = 0; dd < 3; ++dd) {
-            sh(i, k, dd) = tag(i, rows[i][k], dd);
-            sp(i, k, dd) = -tag(i, rows[i][k], dd);
+            sh(off(i) + k, dd) = tag(i, rows[i][k], dd);
+            sp(off(i) + k, dd) = -tag(i, rows[i][k], dd);
           }
     Kokkos::deep_copy(nl.cur.shear, sh);
     Kokkos::deep_copy(nl.cur.spring, sp);
@@ -239,6 +246,7 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
                    const std::vector<std::vector<int>>& after, int& kept, int& fresh) {
     auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.shear);
     auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.spring);
+    auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
     kept = fresh = 0;
     for (int i = 0; i < c.n(); ++i)
       for (size_t k = 0; k < after[i].size(); ++k) {
@@ -247,8 +255,8 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
         const bool tagged = was && (i + j) % 3 != 0;
         (was ? kept : fresh)++;
         for (int dd = 0; dd < 3; ++dd) {
-          ASSERT_EQ(sh(i, k, dd), tagged ? tag(i, j, dd) : 0.0) << i << " " << j;
-          ASSERT_EQ(sp(i, k, dd), tagged ? -tag(i, j, dd) : 0.0) << i << " " << j;
+          ASSERT_EQ(sh(off(i) + k, dd), tagged ? tag(i, j, dd) : 0.0) << i << " " << j;
+          ASSERT_EQ(sp(off(i) + k, dd), tagged ? -tag(i, j, dd) : 0.0) << i << " " << j;
         }
       }
   };
@@ -289,18 +297,58 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   EXPECT_GT(kept, 100);
   EXPECT_GT(fresh, 1000);
 
-  // 3) invalidate(): the next build forgets all history.
+  // 3) The particles are renumbered (as a spatial sort does): pair (a, b) was (p a, p b), in the
+  // row of the smaller old index; seen from the other body its history changes sign.
+  put_tags(rows2);
+  std::vector<int> perm(c.n());
+  for (int i = 0; i < c.n(); ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.end(), rng);
+  Cloud cp = c;
+  for (int a = 0; a < c.n(); ++a) cp.x[a] = c.x[perm[a]], cp.r[a] = c.r[perm[a]];
+  Kokkos::View<int*, typename DeviceCloud<TypeParam>::Dev> pv("perm", c.n());
+  auto pvh = Kokkos::create_mirror_view(pv);
+  for (int a = 0; a < c.n(); ++a) pvh(a) = perm[a];
+  Kokkos::deep_copy(pv, pvh);
+  d.upload(cp);
+  nl.set_permutation(pv);
+  nl.build(d.x, d.r, c.n(), max_radius(cp));
+  {
+    const auto rows3 = rows_of(nl, c.n());
+    ASSERT_EQ(rows3, brute_force(cp, kSkin));
+    auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.shear);
+    auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.spring);
+    auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
+    int flipped = 0, carried = 0;
+    for (int a = 0; a < c.n(); ++a)
+      for (size_t k = 0; k < rows3[a].size(); ++k) {
+        const int oa = perm[a], ob = perm[rows3[a][k]];
+        const int owner = std::min(oa, ob), other = std::max(oa, ob);
+        const bool tagged = (owner + other) % 3 != 0;  // every pair was in rows2 (same geometry)
+        const double sign = oa < ob ? 1 : -1;
+        carried += tagged;
+        flipped += tagged && sign < 0;
+        for (int dd = 0; dd < 3; ++dd) {
+          ASSERT_EQ(sh(off(a) + k, dd), tagged ? sign * tag(owner, other, dd) : 0.0) << a;
+          ASSERT_EQ(sp(off(a) + k, dd), tagged ? -sign * tag(owner, other, dd) : 0.0) << a;
+        }
+      }
+    EXPECT_GT(carried, 1000);
+    EXPECT_GT(flipped, 300);  // a random renumbering flips about half the pairs
+  }
+  c = cp;
+
+  // 4) invalidate(): the next build forgets all history.
   put_tags(rows2);
   nl.invalidate();
   nl.build(d.x, d.r, c.n(), max_radius(c));
   auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.shear);
   auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.spring);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.count);
-  for (int i = 0; i < c.n(); ++i)
-    for (int k = 0; k < cnt(i); ++k)
+  ASSERT_EQ(cnt.extent(0), static_cast<size_t>(c.n()));
+  for (int k = 0; k < nl.pairs; ++k)
       for (int dd = 0; dd < 3; ++dd) {
-        ASSERT_EQ(sh(i, k, dd), 0.0);
-        ASSERT_EQ(sp(i, k, dd), 0.0);
+        ASSERT_EQ(sh(k, dd), 0.0);
+        ASSERT_EQ(sp(k, dd), 0.0);
       }
 }
 

@@ -130,13 +130,15 @@ std::vector<Track> run_fig1(const std::vector<double>& psis, scene::RollingModel
     auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
     auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().omega);
     bool all = true;
-    for (int i = 0; i < n; ++i) {
-      Track& s = tr[i];
-      const double settle = settle_time(psis[i], model);
+    const auto index = sim.index_of_ids();  // spatial sorting may renumber the spheres
+    for (int k_id = 0; k_id < n; ++k_id) {
+      const int i = index[k_id];
+      Track& s = tr[k_id];
+      const double settle = settle_time(psis[k_id], model);
       const double slip = v(i, 0) - w(i, 1) * kR;
       if (s.t_roll < 0 && std::fabs(slip) < 1e-4) s.t_roll = t;
       if (s.t_stop < 0 && s.t_roll > 0 && v(i, 0) <= 1e-6) s.t_stop = t;
-      if (s.t_roll > 0 && s.t_stop < 0 && t > s.t_roll + settle && t < ex[i].t_stop - settle)
+      if (s.t_roll > 0 && s.t_stop < 0 && t > s.t_roll + settle && t < ex[k_id].t_stop - settle)
         s.max_slip_rolling = std::max(s.max_slip_rolling, std::fabs(slip));
       if (s.t_stop > 0 && s.t_rest < 0 && t >= s.t_stop + settle) {
         s.t_rest = t;
@@ -151,7 +153,7 @@ std::vector<Track> run_fig1(const std::vector<double>& psis, scene::RollingModel
         ++s.rest_steps;
       }
       s.x_final = x(i, 0);
-      all = all && s.rest_steps >= rest_steps[i];
+      all = all && s.rest_steps >= rest_steps[k_id];
     }
     if (all) break;
   }
