@@ -55,13 +55,15 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
 // w_rel within one step: its magnitude is capped by the torque that would just stop the
 // relative rotation in this step, I_eff |w_rel| / dt. Hence M . w_rel <= 0 always (it can
 // only dissipate), M -> 0 smoothly as w_rel -> 0, and a particle at rest gets no torque.
+// Written as M = -k w_rel with k = min(m_plastic / |w_rel|, I_eff / dt): the square root is
+// needed only on the plastic branch.
 KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
                                        real dt) {
-  const real w = norm(c.w_rel);
-  if (w == 0) return {0, 0, 0};
+  const real w2 = dot(c.w_rel, c.w_rel);
   const real m_plastic = p.mu_r * c.r_eff * fn;
-  const real m_stop = c.inertia_eff * w / dt;
-  return (-math::min(m_plastic, m_stop) / w) * c.w_rel;
+  const real k_stop = c.inertia_eff / dt;
+  const real k = k_stop * k_stop * w2 <= m_plastic * m_plastic ? k_stop : m_plastic / math::sqrt(w2);
+  return (-k) * c.w_rel;
 }
 
 // EPSD (Ai et al. 2011, model C; stiffness of Iwashita & Oda form k_r = 2.25 S_n mu_r^2 r_ij^2):

@@ -22,6 +22,7 @@ struct ForceViews {
   Kokkos::View<real** [3], device_type> wall_shear;   // (n, n_walls)
   Kokkos::View<real** [3], device_type> wall_spring;  // (n, n_walls) or empty
   Kokkos::View<real** [4], device_type> wall_load;    // (n, n_walls): force on the wall, contact z
+  Kokkos::View<unsigned*, device_type> wall_touch;    // (n): bit w = history of wall w may be non-zero
   Kokkos::View<const PairParams*, device_type> pairs;
   int n_materials;
   WallSet walls;
@@ -88,15 +89,20 @@ struct ForceKernel {
         if constexpr (kSpring) store3(s.nb.spring, k, none);
         continue;
       }
-      // Effective quantities as 1/(1/a + 1/b): one division each, symmetric in i and j.
       const real dist = math::sqrt(d2);
       ContactKinematics c{};
       c.n = (1 / dist) * d;
       c.delta = rsum - dist;
       c.lever = ri;
-      c.r_eff = ri * rj / rsum;
-      c.m_eff = 1 / (inv_mi + p.inv_mass(j));
-      c.inertia_eff = 1 / (inv_ii + p.inv_inertia(j));
+      // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij) from one division
+      // (divisions and square roots share one slow unit: they bound this loop).
+      {
+        const real sm = inv_mi + p.inv_mass(j), si = inv_ii + p.inv_inertia(j);
+        const real q = 1 / (rsum * sm * si);
+        c.r_eff = ri * rj * sm * si * q;
+        c.m_eff = rsum * si * q;
+        c.inertia_eff = rsum * sm * q;
+      }
       if constexpr (kSpring) {
         const real ij = 1 / p.inv_inertia(j), mj = p.mass(j);
         const real ai = ii + mi * ri * ri, aj = ij + mj * rj * rj;
@@ -127,15 +133,24 @@ struct ForceKernel {
       add3(p.torque, j, rj * r.n_cross_ft - r.rolling);
     }
 
+    // Wall histories are touched only for walls in contact now or at the last step (bit w of
+    // wall_touch): a wall nobody touches costs the bound check and no memory traffic.
+    constexpr bool kWallHistory = Friction || kSpring;
+    const unsigned touched = kWallHistory ? s.wall_touch(i) : 0u;
+    unsigned touching = 0;
     for (int w = 0; w < s.walls.n; ++w) {
       const WallParams& wall = s.walls.w[w];
       const real dist = dot(xi - wall.point, wall.normal);
+      const unsigned bit = 1u << w;
       if (dist >= ri) {  // the bound check: all a wall costs when nothing touches it
-        if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
-        if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        if (kWallHistory && (touched & bit)) {
+          if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
+          if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        }
         if constexpr (Record) record(i, w, none, kNoContactZ);
         continue;
       }
+      touching |= bit;
       ContactKinematics c{};
       c.n = -wall.normal;
       c.delta = ri - dist;
@@ -152,16 +167,17 @@ struct ForceKernel {
         c.w_lever_pred = ri * wi_pred;
       }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + wall.material);
-      Vec3 shear = Friction ? load3_hist(s.wall_shear, i, w) : none;
-      Vec3 spring = kSpring ? load3_hist(s.wall_spring, i, w) : none;
+      const bool had = touched & bit;
+      Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
+      Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
       const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
       if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
-      if constexpr (kSpring)
-        store3_hist(s.wall_spring, i, w, spring);
+      if constexpr (kSpring) store3_hist(s.wall_spring, i, w, spring);
       f += r.force;
       t += ri * r.n_cross_ft + r.rolling;
       if constexpr (Record) record(i, w, -r.force, xi.z + ri * c.n.z);
     }
+    if (kWallHistory && touching != touched) s.wall_touch(i) = touching;
     // Reactions from rows of lower index are already in force(i); this row's sum comes last.
     add3(p.force, i, f);
     add3(p.torque, i, t);

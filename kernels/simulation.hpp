@@ -119,6 +119,7 @@ private:
   WallSet walls_;
   Kokkos::View<real** [3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
+  Kokkos::View<unsigned*, device_type> wall_touch_;
   ForceFn force_fn_[2] = {nullptr, nullptr};  // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};

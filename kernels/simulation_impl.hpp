@@ -92,6 +92,7 @@ void Simulation<ExecSpace>::allocate_wall_history() {
   if (wall_shear_.extent(0) != static_cast<size_t>(n) || wall_shear_.extent(1) != static_cast<size_t>(nw)) {
     wall_shear_ = decltype(wall_shear_)("wall_shear", n, nw);
     wall_load_ = decltype(wall_load_)("wall_load", n, nw);
+    wall_touch_ = decltype(wall_touch_)("wall_touch", n);
   }
   const int rn = neighbors_.rolling_history ? n : 0;
   if (wall_spring_.extent(0) != static_cast<size_t>(rn) || wall_spring_.extent(1) != static_cast<size_t>(nw))
@@ -142,7 +143,7 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
-                          pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0,
+                          wall_touch_, pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0,
                           neighbors_.slabs.order, neighbors_.slabs.slab_offset,
                           neighbors_.slabs.n_slabs, 0};
   // The kernel adds into force and torque; in a step kick_drift has cleared them.
@@ -215,6 +216,7 @@ void Simulation<ExecSpace>::sort_particles() {
       permute_rows(wall_shear_, perm, space_);
       permute_rows(wall_spring_, perm, space_);
       permute_rows(wall_load_, perm, space_);
+      permute_rows(wall_touch_, perm, space_);
       if (neighbors_.builds > 0) neighbors_.set_permutation(perm);
       ++sorts_;
       ++layout_version_;
