@@ -10,6 +10,7 @@
 #include "time_step.hpp"
 #include "walls.hpp"
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -76,7 +77,17 @@ public:
 
   using ForceFn = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
 
+  // Checkpoints (kernels/simulation_checkpoint.hpp): the complete dynamic state, so that a
+  // simulation constructed from the same scene and loaded from a checkpoint continues bit for
+  // bit as the one that wrote it. read_checkpoint throws checkpoint::Error (and leaves this
+  // simulation unchanged) on a checkpoint of another version, scene or a truncated one.
+  void write_checkpoint(std::ostream& out) const;
+  void read_checkpoint(std::istream& in);
+
 private:
+  // Every field of a checkpoint, in order: the one list to extend when state is added.
+  template <class Self, class Archive>
+  static void checkpoint_fields(Self& self, Archive& ar);
   void pick_kernels();
   void compute_forces(bool record, bool advance);
   void upload_particles(const std::vector<scene::Particle>& list);

@@ -35,3 +35,4 @@ rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
 # End to end: the retaining-wall experiment on its --quick settings (label slow: not under sanitizers).
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
+rolldem_add_kernel_test(test_checkpoint test_checkpoint.cpp)

@@ -1,8 +1,9 @@
 // Building blocks of the programmatic test scenes: the paper's glass (2500 kg/m^3, 3 GPa,
-// nu = 0.25) with chosen contact properties, and plane walls.
+// nu = 0.25) with chosen contact properties, plane walls, and a small box of colliding spheres.
 #pragma once
 #include "scene/scene.hpp"
 
+#include <random>
 #include <string>
 
 namespace rolldem::test {
@@ -30,6 +31,44 @@ inline scene::Wall plane_wall(const std::string& name, scene::Vec3d point, scene
   w.normal = normal;
   w.material = material;
   return w;
+}
+
+// 6 x 6 x 9 polydisperse spheres (r 0.75..1.25 mm) on a jittered 2.6 mm lattice in an open box,
+// with random velocities (~0.5 m/s) and spins so that they collide with each other and the
+// walls within a few thousand steps; half CDT, half EPSD (mixed policy), friction on.
+inline scene::Scene falling_box() {
+  scene::Scene s;
+  s.source = "test";
+  s.name = "box";
+  s.materials = {glass_material("cdt", 0.75, 30, 20, scene::RollingModel::Cdt),
+                 glass_material("epsd", 0.75, 30, 15, scene::RollingModel::Epsd),
+                 glass_material("wall", 0.8, 25, 0)};
+  scene::Interaction in;  // the two rolling models meet: the pair needs an explicit model
+  in.materials = {"cdt", "epsd"};
+  in.rolling_model = scene::RollingModel::Epsd;
+  s.interactions = {in};
+  const double a = 2.6e-3, l = 6 * a;
+  s.walls = {plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "wall"),
+             plane_wall("left", {0, 0, 0}, {1, 0, 0}, "wall"),
+             plane_wall("right", {l, 0, 0}, {-1, 0, 0}, "wall"),
+             plane_wall("front", {0, 0, 0}, {0, 1, 0}, "wall"),
+             plane_wall("back", {0, l, 0}, {0, -1, 0}, "wall")};
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1, 1), rad(0.75e-3, 1.25e-3);
+  for (int k = 0; k < 9; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 6; ++i) {
+        scene::Particle p;
+        p.radius = rad(rng);
+        const double slack = 0.5 * a - p.radius - 0.02e-3;  // jitter that keeps it clear
+        p.position = {a * (i + 0.5) + slack * u(rng), a * (j + 0.5) + slack * u(rng),
+                      a * (k + 0.5) + slack * u(rng)};
+        p.velocity = {0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng)};
+        p.angular_velocity = {100 * u(rng), 100 * u(rng), 100 * u(rng)};
+        p.material = (i + j + k) % 2 ? "cdt" : "epsd";
+        s.particles.push_back(p);
+      }
+  return s;
 }
 
 }  // namespace rolldem::test

@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -30,42 +29,6 @@ scene::Material material(const std::string& name, double psi, scene::RollingMode
 
 scene::Wall wall(const std::string& name, scene::Vec3d point, scene::Vec3d normal) {
   return test::plane_wall(name, point, normal, "wall");
-}
-
-// 6 x 6 x 9 polydisperse spheres (r 0.75..1.25 mm) on a jittered 2.6 mm lattice in an open box,
-// with random velocities (~0.5 m/s) and spins so that they collide with each other and the
-// walls within a few thousand steps; half CDT, half EPSD (mixed policy), friction on.
-scene::Scene falling_box() {
-  scene::Scene s;
-  s.source = "test";
-  s.name = "box";
-  s.materials = {material("cdt", 20, scene::RollingModel::Cdt),
-                 material("epsd", 15, scene::RollingModel::Epsd),
-                 material("wall", 0, scene::RollingModel::None, 0.8, 25)};
-  scene::Interaction in;  // the two rolling models meet: the pair needs an explicit model
-  in.materials = {"cdt", "epsd"};
-  in.rolling_model = scene::RollingModel::Epsd;
-  s.interactions = {in};
-  const double a = 2.6e-3, l = 6 * a;
-  s.walls = {wall("floor", {0, 0, 0}, {0, 0, 1}), wall("left", {0, 0, 0}, {1, 0, 0}),
-             wall("right", {l, 0, 0}, {-1, 0, 0}), wall("front", {0, 0, 0}, {0, 1, 0}),
-             wall("back", {0, l, 0}, {0, -1, 0})};
-  std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> u(-1, 1), rad(0.75e-3, 1.25e-3);
-  for (int k = 0; k < 9; ++k)
-    for (int j = 0; j < 6; ++j)
-      for (int i = 0; i < 6; ++i) {
-        scene::Particle p;
-        p.radius = rad(rng);
-        const double slack = 0.5 * a - p.radius - 0.02e-3;  // jitter that keeps it clear
-        p.position = {a * (i + 0.5) + slack * u(rng), a * (j + 0.5) + slack * u(rng),
-                      a * (k + 0.5) + slack * u(rng)};
-        p.velocity = {0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng)};
-        p.angular_velocity = {100 * u(rng), 100 * u(rng), 100 * u(rng)};
-        p.material = (i + j + k) % 2 ? "cdt" : "epsd";
-        s.particles.push_back(p);
-      }
-  return s;
 }
 
 struct State {
@@ -130,7 +93,7 @@ TYPED_TEST_SUITE(Dispatch, rolldem::test::Backends, BackendNames);
 
 TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
 #ifdef KOKKOS_ENABLE_OPENMP
-  const scene::Scene s = falling_box();
+  const scene::Scene s = test::falling_box();
   const int steps = 4000;
   const State a = run<Kokkos::Serial>(s, steps);
   const State b = run<Kokkos::OpenMP>(s, steps);

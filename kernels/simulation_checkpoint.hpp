@@ -1,0 +1,150 @@
+// Simulation<ExecSpace>::write_checkpoint / read_checkpoint: the complete dynamic state as named
+// binary fields (kernels/checkpoint.hpp). Included by the per-backend instantiation files.
+//
+// What is *not* stored is rebuilt identically from the scene or from stored fields: the scene
+// itself (the caller constructs the simulation from the same scene first), the pair-parameter
+// View and the kernel choice (from the stored contact table and features), the cell list (built
+// from scratch at every neighbour build) and the neighbour list's second buffer (only the
+// slots below each row's count are ever read, and a rebuild rewrites those).
+#pragma once
+#include "checkpoint.hpp"
+#include "simulation.hpp"
+
+#include <cstdint>
+#include <istream>
+#include <ostream>
+
+namespace rolldem {
+
+namespace detail {
+constexpr const char* kSimulationMagic = "rolldem simulation state";
+// Bump when checkpoint_fields changes; older checkpoints are then refused with a clear message.
+constexpr std::uint32_t kSimulationVersion = 1;
+} // namespace detail
+
+template <class ExecSpace>
+template <class Self, class Archive>
+void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
+  auto& p = s.particles_;
+  ar("n", p.n);
+  ar("x", p.x);
+  ar("v", p.v);
+  ar("omega", p.omega);
+  ar("force", p.force);
+  ar("torque", p.torque);
+  ar("force_prev", p.force_prev);
+  ar("torque_prev", p.torque_prev);
+  ar("x_ref", p.x_ref);
+  ar("radius", p.radius);
+  ar("mass", p.mass);
+  ar("inv_mass", p.inv_mass);
+  ar("inv_inertia", p.inv_inertia);
+  ar("material", p.material);
+  ar("id", p.id);
+
+  auto& nb = s.neighbors_;
+  ar("nb_neighbors", nb.cur.neighbors);
+  ar("nb_count", nb.cur.count);
+  ar("nb_shear", nb.cur.shear);
+  ar("nb_spring", nb.cur.spring);
+  ar("nb_x_build", nb.x_build);
+  ar("nb_skin", nb.skin);
+  ar("nb_capacity", nb.capacity);
+  ar("nb_builds", nb.builds);
+  ar("nb_rolling_history", nb.rolling_history);
+
+  ar("wall_shear", s.wall_shear_);
+  ar("wall_spring", s.wall_spring_);
+  ar("wall_load", s.wall_load_);
+  ar("walls", s.walls_); // points, normals, velocities, materials
+
+  ar("table_n_materials", s.table_.n_materials);
+  ar("table_pairs", s.table_.pairs);
+  ar("features", s.features_);
+
+  ar("gravity", s.gravity_);
+  ar("damping_rate", s.damping_rate_);
+  ar("dt", s.dt_);
+  ar("rayleigh", s.rayleigh_);
+  ar("time", s.time_);
+  ar("r_max", s.r_max_);
+  ar("r_min", s.r_min_);
+  ar("steps", s.steps_);
+  ar("loads_valid", s.loads_valid_);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::write_checkpoint(std::ostream& out) const {
+  Kokkos::fence();
+  checkpoint::Writer w(out);
+  w.put_string(detail::kSimulationMagic);
+  w.put(detail::kSimulationVersion);
+  // Sizes of the scene the state belongs to: reading checks them before anything else.
+  const std::uint64_t scene_sizes[3] = {scene_.particles.size(), scene_.materials.size(),
+                                        scene_.walls.size()};
+  w("scene_sizes", scene_sizes);
+  checkpoint_fields(*this, w);
+  if (!out)
+    throw checkpoint::Error("checkpoint: error writing the simulation state");
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
+  checkpoint::Reader r(in);
+  if (r.get_string() != detail::kSimulationMagic)
+    throw checkpoint::Error("checkpoint: no simulation state where one was expected");
+  if (const auto v = r.get<std::uint32_t>(); v != detail::kSimulationVersion)
+    throw checkpoint::Error("checkpoint: simulation state version " + std::to_string(v) +
+                            ", this rolldem reads version " +
+                            std::to_string(detail::kSimulationVersion));
+  std::uint64_t sizes[3];
+  r("scene_sizes", sizes);
+  if (sizes[0] != scene_.particles.size() || sizes[1] != scene_.materials.size() ||
+      sizes[2] != scene_.walls.size())
+    throw checkpoint::Error(
+        "checkpoint: written for a scene of " + std::to_string(sizes[0]) + " particles, " +
+        std::to_string(sizes[1]) + " materials and " + std::to_string(sizes[2]) +
+        " walls; this scene has " + std::to_string(scene_.particles.size()) + ", " +
+        std::to_string(scene_.materials.size()) + " and " + std::to_string(scene_.walls.size()));
+  // Read into a copy (Views are replaced, not overwritten), so a failure leaves *this intact.
+  Simulation next(*this);
+  checkpoint_fields(next, r);
+
+  const auto fail = [](const std::string& why) { throw checkpoint::Error("checkpoint: " + why); };
+  const auto& p = next.particles_;
+  const auto n = static_cast<size_t>(p.n);
+  if (p.n < 0 || p.x.extent(0) != n || p.v.extent(0) != n || p.omega.extent(0) != n ||
+      p.force.extent(0) != n || p.torque.extent(0) != n || p.force_prev.extent(0) != n ||
+      p.torque_prev.extent(0) != n || p.x_ref.extent(0) != n || p.radius.extent(0) != n ||
+      p.mass.extent(0) != n || p.inv_mass.extent(0) != n || p.inv_inertia.extent(0) != n ||
+      p.material.extent(0) != n || p.id.extent(0) != n)
+    fail("particle arrays do not all hold n = " + std::to_string(p.n) + " particles");
+  const auto& nb = next.neighbors_;
+  if (nb.cur.count.extent(0) != n || nb.cur.neighbors.extent(0) != n ||
+      nb.cur.neighbors.extent(1) != static_cast<size_t>(nb.capacity) ||
+      nb.cur.shear.extent(0) != n || nb.x_build.extent(0) != n)
+    fail("the neighbour list does not match the particles");
+  if (next.walls_.n != walls_.n || next.wall_shear_.extent(1) != static_cast<size_t>(walls_.n))
+    fail("the checkpoint has " + std::to_string(next.walls_.n) + " walls, the scene " +
+         std::to_string(walls_.n));
+  if (next.table_.n_materials != static_cast<int>(scene_.materials.size()) ||
+      next.table_.pairs.size() != scene_.materials.size() * scene_.materials.size())
+    fail("the contact table does not match the scene's " + std::to_string(scene_.materials.size()) +
+         " materials");
+  const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+  const auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
+  for (size_t i = 0; i < n; ++i)
+    if (id(i) < 0 || static_cast<size_t>(id(i)) >= scene_.particles.size() || mat(i) < 0 ||
+        mat(i) >= next.table_.n_materials)
+      fail("particle " + std::to_string(i) + " has an id or material outside the scene");
+
+  next.pairs_ = Kokkos::View<PairParams*, device_type>("pair_params", next.table_.pairs.size());
+  auto host = Kokkos::create_mirror_view(next.pairs_);
+  for (size_t k = 0; k < next.table_.pairs.size(); ++k)
+    host(k) = next.table_.pairs[k];
+  Kokkos::deep_copy(next.pairs_, host);
+  next.pick_kernels();
+  *this = next;
+}
+
+} // namespace rolldem

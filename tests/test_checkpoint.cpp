@@ -1,0 +1,197 @@
+// Checkpoints: a simulation loaded from a checkpoint continues bit for bit as the one that
+// wrote it, on every backend (OpenMP included: rows are summed in a fixed order, so a run is
+// deterministic for a given thread count), and a checkpoint of another backend reads the same.
+// Broken checkpoints are errors that leave the simulation as it was.
+#include "backends.hpp"
+#include "kernels/checkpoint.hpp"
+#include "kernels/simulation.hpp"
+#include "scene_builders.hpp"
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace rolldem;
+
+// The falling box with a wall pushed inward and background damping: every history (sliding,
+// EPSD and CDT rolling, wall springs), moving walls, damping and neighbour rebuilds are in play.
+scene::Scene pushed_box() {
+  scene::Scene s = test::falling_box();
+  s.walls[2].velocity = {-0.2, 0, 0}; // "right"
+  return s;
+}
+
+template <class Space>
+void advance(Simulation<Space>& sim, int steps) {
+  for (int k = 0; k < steps; ++k)
+    sim.step((sim.steps() + 1) % 25 == 0);
+}
+
+// A field's stored bytes (name, extents, row-major data): equal strings = bitwise equal.
+template <class T>
+std::string stored(const T& value) {
+  std::ostringstream out;
+  checkpoint::Writer w(out);
+  w("f", value);
+  return out.str();
+}
+template <class T, class U>
+bool same(const T& a, const U& b) {
+  return stored(a) == stored(b);
+}
+
+// Row i's first count(i) neighbours and their histories: the slots beyond a row's count are
+// never read and hold whatever the previous list left there.
+template <class Space>
+std::vector<double> active_slots(const Simulation<Space>& sim) {
+  const auto& nb = sim.neighbors().cur;
+  auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.count);
+  auto idx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.neighbors);
+  auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.shear);
+  auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.spring);
+  std::vector<double> out;
+  for (int i = 0; i < sim.n(); ++i) {
+    out.push_back(cnt(i));
+    for (int k = 0; k < cnt(i); ++k) {
+      out.push_back(idx(i, k));
+      for (int d = 0; d < 3; ++d) {
+        out.push_back(sh(i, k, d));
+        if (sp.extent(0) > 0)
+          out.push_back(sp(i, k, d));
+      }
+    }
+  }
+  return out;
+}
+
+template <class SpaceA, class SpaceB>
+void expect_same_state(const Simulation<SpaceA>& a, const Simulation<SpaceB>& b) {
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  ASSERT_EQ(a.n(), b.n());
+  EXPECT_TRUE(same(p.x, q.x)) << "x";
+  EXPECT_TRUE(same(p.v, q.v)) << "v";
+  EXPECT_TRUE(same(p.omega, q.omega)) << "omega";
+  EXPECT_TRUE(same(p.force, q.force)) << "force";
+  EXPECT_TRUE(same(p.torque, q.torque)) << "torque";
+  EXPECT_TRUE(same(p.force_prev, q.force_prev)) << "force_prev";
+  EXPECT_TRUE(same(p.torque_prev, q.torque_prev)) << "torque_prev";
+  EXPECT_TRUE(same(p.x_ref, q.x_ref)) << "x_ref";
+  EXPECT_TRUE(same(p.radius, q.radius)) << "radius";
+  EXPECT_TRUE(same(p.mass, q.mass)) << "mass";
+  EXPECT_TRUE(same(p.inv_mass, q.inv_mass)) << "inv_mass";
+  EXPECT_TRUE(same(p.inv_inertia, q.inv_inertia)) << "inv_inertia";
+  EXPECT_TRUE(same(p.material, q.material)) << "material";
+  EXPECT_TRUE(same(p.id, q.id)) << "id";
+  EXPECT_TRUE(active_slots(a) == active_slots(b)) << "neighbour rows and their histories";
+  EXPECT_TRUE(same(a.neighbors().x_build, b.neighbors().x_build)) << "x_build";
+  EXPECT_EQ(a.neighbors().builds, b.neighbors().builds);
+  EXPECT_EQ(a.neighbors().skin, b.neighbors().skin);
+  ASSERT_EQ(a.walls().n, b.walls().n);
+  for (int w = 0; w < a.walls().n; ++w) {
+    EXPECT_TRUE(same(a.walls().w[w].point, b.walls().w[w].point)) << "wall " << w;
+    EXPECT_TRUE(same(a.walls().w[w].velocity, b.walls().w[w].velocity)) << "wall " << w;
+  }
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_EQ(a.dt(), b.dt());
+  EXPECT_EQ(a.kernel_name(), b.kernel_name());
+  const auto la = a.wall_loads(), lb = b.wall_loads();
+  ASSERT_EQ(la.size(), lb.size());
+  for (size_t w = 0; w < la.size(); ++w) {
+    EXPECT_TRUE(same(la[w].force, lb[w].force)) << "wall " << w;
+    EXPECT_EQ(la[w].max_contact_z, lb[w].max_contact_z) << "wall " << w;
+    EXPECT_EQ(la[w].contacts, lb[w].contacts) << "wall " << w;
+  }
+}
+
+template <class T>
+class Checkpoint : public ::testing::Test {};
+TYPED_TEST_SUITE(Checkpoint, rolldem::test::Backends, BackendNames);
+
+} // namespace
+
+TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
+  const scene::Scene s = pushed_box();
+  const int n_steps = 1500, m_steps = 1500; // the list is rebuilt in both parts
+  Simulation<TypeParam> a(s);
+  a.set_damping_rate(2.0);
+  advance(a, n_steps);
+  std::stringstream ckpt;
+  a.write_checkpoint(ckpt);
+  const long builds_at_checkpoint = a.neighbors().builds;
+  advance(a, m_steps);
+
+  Simulation<TypeParam> b(s); // fresh: no damping, wall at rest, t = 0
+  b.read_checkpoint(ckpt);
+  EXPECT_EQ(b.steps(), n_steps);
+  EXPECT_EQ(b.neighbors().builds, builds_at_checkpoint);
+  advance(b, m_steps);
+  expect_same_state(a, b);
+
+  // The comparison is not vacuous: the run moved on, rebuilt its list and carried histories.
+  EXPECT_GT(a.neighbors().builds, builds_at_checkpoint);
+  Simulation<TypeParam> fresh(s);
+  EXPECT_FALSE(same(a.particles().x, fresh.particles().x));
+  const auto slots = active_slots(a);
+  int nonzero_history = 0;
+  for (double v : slots)
+    nonzero_history += v != 0;
+  EXPECT_GT(nonzero_history, 100);
+}
+
+TYPED_TEST(Checkpoint, BrokenCheckpointsAreErrorsAndChangeNothing) {
+  const scene::Scene s = pushed_box();
+  Simulation<TypeParam> a(s);
+  advance(a, 50);
+  std::stringstream ckpt;
+  a.write_checkpoint(ckpt);
+  const std::string bytes = ckpt.str();
+
+  Simulation<TypeParam> b(s);
+  const std::string before = stored(b.particles().x);
+  for (const size_t cut : {size_t(0), size_t(10), bytes.size() / 2, bytes.size() - 1}) {
+    std::istringstream truncated(bytes.substr(0, cut));
+    EXPECT_THROW(b.read_checkpoint(truncated), checkpoint::Error) << "cut at " << cut;
+  }
+  std::string wrong_magic = bytes;
+  wrong_magic[9] ^= 1;
+  std::istringstream bad(wrong_magic);
+  EXPECT_THROW(b.read_checkpoint(bad), checkpoint::Error);
+  EXPECT_EQ(b.steps(), 0);
+  EXPECT_TRUE(stored(b.particles().x) == before);
+
+  // A checkpoint of another scene (one particle fewer) is refused with the sizes named.
+  scene::Scene other = s;
+  other.particles.pop_back();
+  Simulation<TypeParam> c(other);
+  std::istringstream in(bytes);
+  try {
+    c.read_checkpoint(in);
+    ADD_FAILURE() << "a checkpoint of another scene was accepted";
+  } catch (const checkpoint::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("324 particles"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(c.n(), static_cast<int>(other.particles.size()));
+}
+
+// The stored form is row-major whatever the backend: a checkpoint written on OpenMP continues
+// on Serial as it would have on OpenMP (the two agree bit for bit, test_backends_agree).
+TEST(CheckpointAcrossBackends, OpenMPCheckpointContinuesOnSerial) {
+#ifdef KOKKOS_ENABLE_OPENMP
+  const scene::Scene s = pushed_box();
+  Simulation<Kokkos::OpenMP> a(s);
+  advance(a, 500);
+  std::stringstream ckpt;
+  a.write_checkpoint(ckpt);
+  advance(a, 500);
+  Simulation<Kokkos::Serial> b(s);
+  b.read_checkpoint(ckpt);
+  advance(b, 500);
+  expect_same_state(a, b);
+#else
+  GTEST_SKIP() << "OpenMP is not enabled in this Kokkos";
+#endif
+}
