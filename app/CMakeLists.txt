@@ -1,4 +1,5 @@
 add_library(rolldem_app STATIC run_driver.cpp stage_control.cpp series_writer.cpp atomic_file.cpp
+  interrupt.cpp run_checkpoint.cpp
   render_command.cpp)
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rolldem_app PUBLIC rolldem_core rolldem_render PRIVATE rolldem_warnings)

@@ -65,6 +65,12 @@ public:
   }
 
   int frames() const { return index_; }
+  // For checkpoints: the next frame's time and number; a resumed run continues the numbering.
+  double next_time() const { return next_; }
+  void restore(double next_time, int index) {
+    next_ = next_time;
+    index_ = index;
+  }
 
 private:
   std::string dir_;

@@ -1,6 +1,12 @@
-// rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]`.
+// rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]
+// [--resume DIR]`, `rolldem render PACK`, `rolldem backends`.
+// Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, checkpoint), 128 + signal
+// when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
+#include "interrupt.hpp"
+#include "kernels/checkpoint.hpp"
 #include "kokkos_session.hpp"
 #include "render_command.hpp"
+#include "run_checkpoint.hpp"
 #include "run_driver.hpp"
 #include "scene/scene.hpp"
 
@@ -52,6 +58,11 @@ int main(int argc, char** argv) {
                   "in the output folder (variants can so run side by side)");
   run->add_flag("--quick", quick,
                 "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
+  std::string resume_dir;
+  run->add_option("--resume", resume_dir,
+                  "Continue the interrupted run whose output folder is DIR from its last "
+                  "checkpoint (same scene file and flags; results as if uninterrupted)")
+      ->check(CLI::ExistingDirectory);
 
   auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
 
@@ -95,11 +106,23 @@ int main(int argc, char** argv) {
   if (backend.empty()) backend = scene.particles.size() >= 2000 ? backends.front() : "serial";
   if (backend == "serial") threads = 1;
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!resume_dir.empty()) {
+    if (!out_dir.empty() && std::filesystem::path(out_dir).lexically_normal() !=
+                                std::filesystem::path(resume_dir).lexically_normal()) {
+      std::fprintf(stderr, "error: --out %s and --resume %s name different folders\n",
+                   out_dir.c_str(), resume_dir.c_str());
+      return 2;
+    }
+    out_dir = resume_dir;
+  }
   if (out_dir.empty()) out_dir = "out/" + scene.name;
 
   rolldem::KokkosSession kokkos(threads);
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
+  options.resume = !resume_dir.empty();
+  rolldem::install_interrupt_handlers();
   try {
+    options.scene_hash = rolldem::scene_file_hash(scene_path, quick);
 #ifdef KOKKOS_ENABLE_OPENMP
     if (backend == "openmp") {
       options.threads = Kokkos::OpenMP::impl_thread_pool_size();
@@ -107,7 +130,17 @@ int main(int argc, char** argv) {
     } else
 #endif
       rolldem::run_scene<Kokkos::Serial>(scene, options);
+  } catch (const rolldem::Interrupted& e) {
+    std::string again = "rolldem run " + scene_path + " --resume " + out_dir;
+    if (quick) again += " --quick";
+    if (!only_variant.empty()) again += " --variant " + only_variant;
+    if (shared_only) again += " --shared-only";
+    std::fprintf(stderr, "rolldem: %s\nrolldem: continue with: %s\n", e.what(), again.c_str());
+    return e.exit_status();
   } catch (const rolldem::scene::SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const rolldem::checkpoint::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

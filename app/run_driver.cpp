@@ -2,7 +2,10 @@
 
 #include "atomic_file.hpp"
 #include "frame_writer.hpp"
+#include "interrupt.hpp"
+#include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
+#include "run_checkpoint.hpp"
 #include "scene/pack_io.hpp"
 #include "series_writer.hpp"
 #include "stage_control.hpp"
@@ -13,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -98,48 +102,91 @@ template <class ExecSpace>
 class StageRunner {
 public:
   StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
-      : scene_(scene), dir_(dir), options_(options), sim_(scene) {
+      : scene_(scene), dir_(dir), options_(options), sim_(scene),
+        fingerprint_(run_fingerprint(options.scene_hash, scene)) {
     std::filesystem::create_directories(dir_);
     start_points_.resize(scene.walls.size());
     for (size_t w = 0; w < scene.walls.size(); ++w) start_points_[w] = sim_.walls().w[w].point;
-    std::vector<std::string> cols = {"t", "stage", "kinetic_energy"};
+    columns_ = {"t", "stage", "kinetic_energy"};
     for (const auto& w : scene.walls)
       for (const char* q : {"fx", "fy", "fz", "hc", "contacts", "disp", "P"})
-        cols.push_back(w.name + "." + q);
+        columns_.push_back(w.name + "." + q);
     for (const auto& pr : scene.probes)
       for (const auto& f : pr.fields) {
-        cols.push_back(pr.name + "." + f);
+        columns_.push_back(pr.name + "." + f);
         probes_.push_back({pr.particle, f.size() == 1 ? 'x' : f[0], f.back() - 'x'});
       }
-    series_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", cols);
+    // Fitted to the initial state, also when resuming: a resumed run draws the same frames.
     frames_ = std::make_unique<FrameWriter<ExecSpace>>(sim_, dir_);
   }
 
   const Simulation<ExecSpace>& simulation() const { return sim_; }
+  std::string checkpoint_path() const { return dir_ + "/checkpoint.bin"; }
+
+  // With --resume: true if this run's checkpoint says it finished (its outputs are complete).
+  bool already_finished() const {
+    if (!options_.resume) return false;
+    const auto h = read_checkpoint_header(checkpoint_path());
+    if (!h) return false;
+    check_header(*h);
+    return h->finished;
+  }
 
   RunSummary run(const std::vector<scene::Stage>& stages) {
+    if (const int sig = pending_interrupt())
+      throw Interrupted(sig, "stopped by " + signal_name(sig) + " before " + dir_ +
+                                 " started (nothing to keep there)");
+    std::optional<StageRun> resumed;
+    if (options_.resume) resumed = resume(stages);
+    if (!resumed) {
+      std::filesystem::remove(checkpoint_path());  // a stale one must not be resumed later
+      series_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", columns_);
+      next_checkpoint_ = sim_.time() + scene_.output.checkpoint_every;
+    }
     std::fprintf(stderr, "rolldem: scene %s -> %s: %d particles, backend %s, %d thread(s)\n",
                  scene_.name.c_str(), dir_.c_str(), sim_.n(), options_.backend.c_str(),
                  options_.threads);
-    const auto t0 = std::chrono::steady_clock::now();
-    long particle_steps = 0;
-    for (size_t k = 0; k < stages.size(); ++k) particle_steps += run_stage(stages[k], static_cast<int>(k));
+    segment_start_ = last_checkpoint_wall_ = std::chrono::steady_clock::now();
+    const size_t first = resumed ? static_cast<size_t>(resumed->index) : 0;
+    for (size_t k = first; k < stages.size(); ++k) {
+      const StageRun run = resumed && k == first ? *resumed : begin_stage(stages[k], static_cast<int>(k));
+      continue_stage(stages[k], run);
+    }
     Kokkos::fence();
-    summary_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary_.wall_seconds = wall_seconds();
     summary_.steps = sim_.steps();
     summary_.particles = sim_.n();
     summary_.dt = sim_.dt();
     summary_.ns_per_particle_step =
-        particle_steps > 0 ? summary_.wall_seconds * 1e9 / static_cast<double>(particle_steps) : 0;
+        particle_steps_ > 0 ? summary_.wall_seconds * 1e9 / static_cast<double>(particle_steps_) : 0;
     write_summary();
     std::fprintf(stderr, "rolldem: %ld steps in %.1f s (%.1f ns per particle-step), wrote %s\n",
                  summary_.steps, summary_.wall_seconds, summary_.ns_per_particle_step, dir_.c_str());
     return summary_;
   }
 
+  // Once every output of this run is written: --resume then skips it.
+  void mark_finished() {
+    write_run_checkpoint(checkpoint_path(), header(true), nullptr, {});
+  }
+
 private:
-  // Runs one stage; returns the particle-steps it took.
-  long run_stage(const scene::Stage& st, int index) {
+  // What the step loop of a stage needs besides the simulation (saved in checkpoints).
+  struct StageRun {
+    int index;
+    double t0;            // simulated time at the stage's start
+    Vec3 wall_start;      // the moved wall's point then
+    double settle_energy;  // "settled" threshold [J]
+  };
+
+  int moved_wall_index(const scene::Stage& st) const {
+    for (size_t w = 0; w < scene_.walls.size(); ++w)
+      if (!st.move_wall.empty() && scene_.walls[w].name == st.move_wall) return static_cast<int>(w);
+    return -1;
+  }
+
+  // The stage's set-up, and its first row and frame.
+  StageRun begin_stage(const scene::Stage& st, int index) {
     if (st.remove_above) {
       const int removed = sim_.remove_above(*st.remove_above);
       std::fprintf(stderr, "[%s] removed %d particles with z > %g m, %d remain\n", st.name.c_str(),
@@ -157,11 +204,8 @@ private:
     const PackStats stats = pack_stats(sim_.snapshot(), scene_);
     const double settle_energy = st.settle_ratio * stats.sum_m_d * (g > 0 ? g : 1.0);
 
-    int wall = -1;
-    Vec3 velocity{st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]};
-    if (!st.move_wall.empty())
-      for (size_t w = 0; w < scene_.walls.size(); ++w)
-        if (scene_.walls[w].name == st.move_wall) wall = static_cast<int>(w);
+    const int wall = moved_wall_index(st);
+    const Vec3 velocity{st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]};
     const double speed = norm(velocity);
     const Vec3 wall_start = wall >= 0 ? sim_.walls().w[wall].point : Vec3{0, 0, 0};
 
@@ -172,44 +216,52 @@ private:
       const auto& m = scene_.materials[scene_.material_index(scene_.particles[0].material)];
       const double p = stats.bulk_density * g * stats.height / 2;
       const double inertial = speed / stats.height * stats.mean_diameter / std::sqrt(p / m.density);
-      const double tan_phi = std::tan(m.friction_angle_deg * M_PI / 180);
-      (void)tan_phi;
       std::fprintf(stderr, "[%s] wall %s at %.4g m/s (ramp %.3g s): inertial number I = %.2e\n",
                    st.name.c_str(), st.move_wall.c_str(), speed, st.ramp_time, inertial);
       extra_["inertial_number"] = num("%.4e", inertial);
       moved_wall_ = wall;
       peak_pressure_ = 0;
     }
-
-    const double stage_t0 = sim_.time();
-    const double end_time = stage_t0 + st.duration;
-    const long steps0 = sim_.steps();
     if (next_output_ < 0) next_output_ = sim_.time();  // first row at the start
+    if (sim_.time() >= next_output_ - 1e-12) write_row(index);  // row at the stage's start
+    if (frames_->due(sim_.time())) frames_->write(sim_);
+    return {index, sim_.time(), wall_start, settle_energy};
+  }
+
+  // The stage's steps from the current state (its start, or a checkpoint), then its end.
+  void continue_stage(const scene::Stage& st, const StageRun& run) {
+    const int wall = moved_wall_index(st);
+    const Vec3 velocity{st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]};
+    const double speed = norm(velocity);
+    const double end_time = run.t0 + st.duration;
+    const long steps0 = sim_.steps();
     const auto c0 = std::chrono::steady_clock::now();
     auto last_progress = c0;
     const bool tty = isatty(STDERR_FILENO);
     bool done = false, settled = false;
     double displacement = 0;
-    if (sim_.time() >= next_output_ - 1e-12) write_row(index);  // row at the stage's start
-    if (frames_->due(sim_.time())) frames_->write(sim_);
     while (!done) {
-      const double ts = sim_.time() - stage_t0;
+      const double ts = sim_.time() - run.t0;
       if (wall >= 0) sim_.set_wall_velocity(wall, ramp_factor(ts + 0.5 * sim_.dt(), st.ramp_time) * velocity);
       // Decide before stepping whether this step ends the stage, so that it records loads.
       bool last = sim_.time() + sim_.dt() >= end_time - 1e-12;
       if (st.until == scene::Stage::Until::WallDisplacement && wall >= 0) {
         const auto& w = sim_.walls().w[wall];
-        last |= norm(w.point + sim_.dt() * w.velocity - wall_start) >= st.distance;
+        last |= norm(w.point + sim_.dt() * w.velocity - run.wall_start) >= st.distance;
       }
       const bool out = last || sim_.time() + sim_.dt() >= next_output_ - 1e-12;
       sim_.step(out);
-      if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - wall_start);
+      particle_steps_ += sim_.n();
+      if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - run.wall_start);
       done = last;
       if (frames_->due(sim_.time()) || (last && frames_->enabled())) frames_->write(sim_);
       if (out) {
-        const double ke = write_row(index);
-        if (st.until == scene::Stage::Until::Settled && ke < settle_energy) settled = done = true;
+        const double ke = write_row(run.index);
+        if (st.until == scene::Stage::Until::Settled && ke < run.settle_energy) settled = done = true;
       }
+      // A stage's last step is never checkpointed: a signal then stops the next stage after its
+      // first step (or, after the last stage, lets the run finish).
+      if (!done) checkpoint_if_due(st, run, tty);
       if (options_.progress) {
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - last_progress).count() > 2.0) {
@@ -231,9 +283,134 @@ private:
     if (st.until == scene::Stage::Until::Settled)
       std::fprintf(stderr, "[%s] %s at t = %.4f s (kinetic energy %.3e J, threshold %.3e J)\n",
                    st.name.c_str(), settled ? "settled" : "WARNING: not settled within duration",
-                   sim_.time(), sim_.kinetic_energy(), settle_energy);
+                   sim_.time(), sim_.kinetic_energy(), run.settle_energy);
     if (!st.save_pack.empty()) save_pack(st);
-    return (sim_.steps() - steps0) * static_cast<long>(sim_.n());
+  }
+
+  double wall_seconds() const {
+    return previous_wall_seconds_ +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - segment_start_).count();
+  }
+
+  // --- checkpoints ------------------------------------------------------------------------
+
+  CheckpointHeader header(bool finished) const {
+    return {scene_.name, fingerprint_, finished, options_.backend, options_.threads};
+  }
+
+  void check_header(const CheckpointHeader& h) const {
+    const std::string path = checkpoint_path();
+    if (h.scene_name != scene_.name)
+      throw scene::SceneError(path + " was written by scene \"" + h.scene_name + "\", not \"" +
+                              scene_.name + "\"");
+    if (h.fingerprint != fingerprint_)
+      throw scene::SceneError(path + " was written for another version of scene \"" + scene_.name +
+                              "\" (the scene file, --quick, or the pack it starts from differ); "
+                              "run without --resume to start again");
+  }
+
+  // A checkpoint after this step if one is due: every checkpoint_every simulated seconds,
+  // every checkpoint_wall_seconds of wall time, and on SIGINT/SIGTERM, which then stops the run.
+  void checkpoint_if_due(const scene::Stage& st, const StageRun& run, bool tty) {
+    const int sig = pending_interrupt();
+    const auto& out = scene_.output;
+    const bool by_time = out.checkpoint_every > 0 && sim_.time() >= next_checkpoint_ - 1e-12;
+    const bool by_wall =
+        out.checkpoint_wall_seconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_wall_).count() >=
+            out.checkpoint_wall_seconds;
+    if (!sig && !by_time && !by_wall) return;
+    if (by_time)
+      next_checkpoint_ = std::max(next_checkpoint_ + out.checkpoint_every, sim_.time() + 0.5 * sim_.dt());
+    const auto c0 = std::chrono::steady_clock::now();
+    write_checkpoint(run);
+    last_checkpoint_wall_ = std::chrono::steady_clock::now();
+    if (options_.progress || sig) {
+      std::error_code ec;
+      const double mb = static_cast<double>(std::filesystem::file_size(checkpoint_path(), ec)) / 1e6;
+      std::fprintf(stderr, "%s[%s] checkpoint at t = %.6g s (step %ld): %s, %.1f MB in %.2f s\n",
+                   tty && options_.progress ? "\r\033[K" : "", st.name.c_str(), sim_.time(),
+                   sim_.steps(), checkpoint_path().c_str(), ec ? 0.0 : mb,
+                   std::chrono::duration<double>(last_checkpoint_wall_ - c0).count());
+    }
+    if (sig) {
+      char what[128];
+      std::snprintf(what, sizeof what, " at t = %.6g s (step %ld, stage %s): checkpoint ",
+                    sim_.time(), sim_.steps(), st.name.c_str());
+      throw Interrupted(sig, "stopped by " + signal_name(sig) + what + checkpoint_path());
+    }
+  }
+
+  void write_checkpoint(const StageRun& run) {
+    RunState s;
+    s.stage = run.index;
+    s.stage_t0 = run.t0;
+    s.wall_start = run.wall_start;
+    s.settle_energy = run.settle_energy;
+    s.next_output = next_output_;
+    s.next_checkpoint = next_checkpoint_;
+    s.next_frame = frames_->next_time();
+    s.frame_index = frames_->frames();
+    s.moved_wall = moved_wall_;
+    s.peak_pressure = peak_pressure_;
+    s.summary_peak_pressure = summary_.peak_pressure;
+    s.summary_peak_displacement = summary_.peak_displacement;
+    for (const auto& [k, v] : extra_) {
+      s.extra_keys.push_back(k);
+      s.extra_values.push_back(v);
+    }
+    s.pack_path = pack_path_;
+    s.series_bytes = series_->bytes();
+    s.series_rows = series_->rows();
+    s.particle_steps = particle_steps_;
+    s.wall_seconds = wall_seconds();
+    write_run_checkpoint(checkpoint_path(), header(false), &s,
+                         [&](std::ostream& out) { sim_.write_checkpoint(out); });
+  }
+
+  // Loads this run's checkpoint; nullopt if there is none (the run starts from the beginning).
+  std::optional<StageRun> resume(const std::vector<scene::Stage>& stages) {
+    const std::string path = checkpoint_path();
+    const auto h = read_checkpoint_header(path);
+    if (!h) {
+      std::fprintf(stderr, "rolldem: no checkpoint %s: %s runs from the start\n", path.c_str(),
+                   scene_.name.c_str());
+      return std::nullopt;
+    }
+    check_header(*h);
+    if (h->finished) throw std::logic_error(path + ": resuming a finished run");
+    CheckpointHeader header;
+    RunState s;
+    read_run_checkpoint(path, header, s, [&](std::istream& in) { sim_.read_checkpoint(in); });
+    if (s.stage < 0 || static_cast<size_t>(s.stage) >= stages.size())
+      throw checkpoint::Error(path + ": stage " + std::to_string(s.stage) + " does not exist");
+    next_output_ = s.next_output;
+    next_checkpoint_ = s.next_checkpoint;
+    frames_->restore(s.next_frame, s.frame_index);
+    moved_wall_ = s.moved_wall;
+    peak_pressure_ = s.peak_pressure;
+    summary_.peak_pressure = s.summary_peak_pressure;
+    summary_.peak_displacement = s.summary_peak_displacement;
+    extra_.clear();
+    for (size_t k = 0; k < s.extra_keys.size() && k < s.extra_values.size(); ++k)
+      extra_[s.extra_keys[k]] = s.extra_values[k];
+    pack_path_ = s.pack_path;
+    particle_steps_ = s.particle_steps;
+    previous_wall_seconds_ = s.wall_seconds;
+    series_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", columns_, s.series_bytes,
+                                             s.series_rows);
+    std::fprintf(stderr,
+                 "rolldem: resumed %s from %s at t = %.6g s (step %ld, stage %s); series.csv "
+                 "continues after its row %ld\n",
+                 scene_.name.c_str(), path.c_str(), sim_.time(), sim_.steps(),
+                 stages[s.stage].name.c_str(), s.series_rows);
+    if (h->backend != options_.backend || h->threads != options_.threads)
+      std::fprintf(stderr,
+                   "rolldem: note: the checkpoint was written on %s with %d thread(s); positions "
+                   "continue identically, sums over particles (kinetic energy, wall loads) may "
+                   "differ in their last digits from an uninterrupted run\n",
+                   h->backend.c_str(), h->threads);
+    return StageRun{s.stage, s.stage_t0, s.wall_start, s.settle_energy};
   }
 
   double write_row(int stage) {
@@ -365,6 +542,12 @@ private:
   std::string pack_path_;
   std::map<std::string, std::string> extra_;
   RunSummary summary_;
+  std::uint64_t fingerprint_;
+  std::vector<std::string> columns_;
+  double next_checkpoint_ = 0;
+  long particle_steps_ = 0;            // over all segments of the run (resumes included)
+  double previous_wall_seconds_ = 0;   // wall time of the segments before the last resume
+  std::chrono::steady_clock::time_point segment_start_, last_checkpoint_wall_;
 };
 
 }  // namespace
@@ -372,7 +555,23 @@ private:
 template <class ExecSpace>
 RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
   const auto stages = effective_stages(scene);
-  if (scene.variants.empty()) return StageRunner<ExecSpace>(scene, options.out_dir, options).run(stages);
+  // One run of some stages in one folder; with --resume, a finished one is skipped and an
+  // interrupted one continues from its checkpoint. `after` writes its extra outputs.
+  auto run_in = [&](const scene::Scene& s, const std::string& dir,
+                    const std::vector<scene::Stage>& list, auto after) {
+    StageRunner<ExecSpace> runner(s, dir, options);
+    if (runner.already_finished()) {
+      std::fprintf(stderr, "rolldem: %s is complete in %s (its checkpoint says finished)\n",
+                   s.name.c_str(), dir.c_str());
+      return RunSummary{};
+    }
+    const RunSummary summary = runner.run(list);
+    after(runner);
+    runner.mark_finished();
+    return summary;
+  };
+  const auto nothing = [](const StageRunner<ExecSpace>&) {};
+  if (scene.variants.empty()) return run_in(scene, options.out_dir, stages, nothing);
 
   const int k = last_pack_stage(stages);
   if (k < 0) throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
@@ -380,10 +579,16 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
   const std::vector<scene::Stage> rest(stages.begin() + k + 1, stages.end());
   RunSummary total;
   const std::string pack_path = options.out_dir + "/" + stages[k].save_pack;
-  if (options.only_variant.empty()) total = StageRunner<ExecSpace>(scene, options.out_dir, options).run(shared);
-  else if (!std::filesystem::exists(pack_path))
+  if (options.only_variant.empty()) {
+    // A new run of the whole scene: no variant may later resume from an older run's state.
+    if (!options.resume)
+      for (const auto& v : scene.variants)
+        std::filesystem::remove(options.out_dir + "/" + v.name + "/checkpoint.bin");
+    total = run_in(scene, options.out_dir, shared, nothing);
+  } else if (!std::filesystem::exists(pack_path)) {
     throw scene::SceneError("--variant " + options.only_variant + ": no saved pack " + pack_path +
                             " (run the scene once, e.g. with --shared-only, to make it)");
+  }
   if (options.shared_only) return total;
   const scene::Pack pack = scene::read_pack(pack_path);
   bool found = false;
@@ -393,16 +598,17 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     scene::Scene sv = with_overrides(scene, v.materials);
     sv.particles = pack.particles;
     sv.name = scene.name + "/" + v.name;
-    StageRunner<ExecSpace> runner(sv, options.out_dir + "/" + v.name, options);
-    const RunSummary s = runner.run(rest);
-    // The final state, for `rolldem render` (e.g. with --reference the shared pack).
-    runner.write_state(options.out_dir + "/" + v.name + "/final.csv");
-    if (scene.render.enabled) {
-      // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
-      write_still(runner.simulation(), "layers", scene.render.colormap,
-                  options.out_dir + "/fig3_layers_" + v.name + ".png");
-      write_still(runner.simulation(), "uz", "gray", options.out_dir + "/fig4_uz_" + v.name + ".png");
-    }
+    const std::string dir = options.out_dir + "/" + v.name;
+    const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace>& runner) {
+      // The final state, for `rolldem render` (e.g. with --reference the shared pack).
+      runner.write_state(dir + "/final.csv");
+      if (scene.render.enabled) {
+        // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
+        write_still(runner.simulation(), "layers", scene.render.colormap,
+                    options.out_dir + "/fig3_layers_" + v.name + ".png");
+        write_still(runner.simulation(), "uz", "gray", options.out_dir + "/fig4_uz_" + v.name + ".png");
+      }
+    });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;
   }

@@ -1,9 +1,11 @@
 // Runs a scene on one backend: its stages in order (or, with [[variants]], the shared stages
 // once and the rest per variant from the saved pack), writing series.csv, summary.json,
-// packs and progress.
+// packs, progress and checkpoints (app/run_checkpoint.hpp). Throws Interrupted (app/interrupt.hpp)
+// after writing a checkpoint when SIGINT or SIGTERM arrived.
 #pragma once
 #include "scene/scene.hpp"
 
+#include <cstdint>
 #include <string>
 
 namespace rolldem {
@@ -17,6 +19,11 @@ struct RunOptions {
   bool shared_only = false;
   // ... or only this variant, from the pack a previous run saved in out_dir.
   std::string only_variant;
+  // Continue from the checkpoints in out_dir (`--resume`): each run (the shared stages, each
+  // variant) that finished is skipped, one that was interrupted continues from its checkpoint.
+  bool resume = false;
+  // scene_file_hash of the scene file: checkpoints record it, resuming checks it.
+  std::uint64_t scene_hash = 0;
 };
 
 struct RunSummary {

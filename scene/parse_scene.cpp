@@ -629,8 +629,11 @@ private:
   void output(const Fields& top) {
     if (!top.has("output"))
       return;
-    const Fields f(rep_, section(top, "output"), "output", {"every"});
+    const Fields f(rep_, section(top, "output"), "output",
+                   {"every", "checkpoint_every", "checkpoint_wall_seconds"});
     scene_.output.every = f.req("every", Number{kPositive});
+    f.opt("checkpoint_every", scene_.output.checkpoint_every, Number{kNonNegative});
+    f.opt("checkpoint_wall_seconds", scene_.output.checkpoint_wall_seconds, Number{kNonNegative});
   }
 
   void materials(const Fields& top) {

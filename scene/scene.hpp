@@ -68,6 +68,10 @@ struct Simulation {
 
 struct Output {
   double every = 0;  // s between rows of series.csv
+  // Checkpoints for --resume (0 = off): every this many s of simulated time, and every this
+  // many s of wall-clock time; also on SIGINT/SIGTERM.
+  double checkpoint_every = 0;
+  double checkpoint_wall_seconds = 600;
 };
 
 // [render]: PNG frames written during a run (see render/). Present = enabled.

@@ -36,3 +36,6 @@ rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
 rolldem_add_kernel_test(test_checkpoint test_checkpoint.cpp)
+# Interrupted runs (SIGTERM, SIGKILL, SIGINT) resume to byte-identical outputs (Serial).
+add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(resume PROPERTIES TIMEOUT 600)

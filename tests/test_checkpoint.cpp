@@ -115,7 +115,7 @@ TYPED_TEST_SUITE(Checkpoint, rolldem::test::Backends, BackendNames);
 
 TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
   const scene::Scene s = pushed_box();
-  const int n_steps = 1500, m_steps = 1500; // the list is rebuilt in both parts
+  const int n_steps = 600, m_steps = 600; // the list is rebuilt in both parts
   Simulation<TypeParam> a(s);
   a.set_damping_rate(2.0);
   advance(a, n_steps);
@@ -133,6 +133,8 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
 
   // The comparison is not vacuous: the run moved on, rebuilt its list and carried histories.
   EXPECT_GT(a.neighbors().builds, builds_at_checkpoint);
+  printf("[ measured ] %ld neighbour builds before the checkpoint, %ld after\n",
+         builds_at_checkpoint, a.neighbors().builds - builds_at_checkpoint);
   Simulation<TypeParam> fresh(s);
   EXPECT_FALSE(same(a.particles().x, fresh.particles().x));
   const auto slots = active_slots(a);

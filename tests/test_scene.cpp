@@ -74,6 +74,8 @@ TEST(SceneParse, GoodSceneHasExactlyTheWrittenValues) {
   expect_vec(s.simulation.gravity, 0, 0, -9.81);
   EXPECT_DOUBLE_EQ(s.simulation.skin_fraction, 0.5);
   EXPECT_DOUBLE_EQ(s.output.every, 0.001);
+  EXPECT_DOUBLE_EQ(s.output.checkpoint_every, 0.25);
+  EXPECT_DOUBLE_EQ(s.output.checkpoint_wall_seconds, 30);
 
   ASSERT_EQ(s.materials.size(), 2u);
   const Material& glass = s.materials[0];
@@ -182,6 +184,8 @@ TEST(SceneParse, DefaultsAreApplied) {
   expect_vec(s.simulation.gravity, 0, 0, -9.81);
   EXPECT_DOUBLE_EQ(s.simulation.skin_fraction, 0.25);
   EXPECT_DOUBLE_EQ(s.output.every, 2.0 / 1000); // duration / 1000 without [output]
+  EXPECT_DOUBLE_EQ(s.output.checkpoint_every, 0);  // off
+  EXPECT_DOUBLE_EQ(s.output.checkpoint_wall_seconds, 600);
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_DOUBLE_EQ(s.materials[0].rolling_angle_deg, 0);
   EXPECT_EQ(s.materials[0].rolling_model, RollingModel::None);
