@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
     if (quick) again += " --quick";
     if (!only_variant.empty()) again += " --variant " + only_variant;
     if (shared_only) again += " --shared-only";
+    // The same backend and thread count continue bit for bit (docs/scene-file.md).
+    again += " --backend " + backend;
+    if (backend != "serial") again += " --threads " + std::to_string(options.threads);
     std::fprintf(stderr, "rolldem: %s\nrolldem: continue with: %s\n", e.what(), again.c_str());
     return e.exit_status();
   } catch (const rolldem::scene::SceneError& e) {

@@ -379,9 +379,9 @@ private:
     }
     check_header(*h);
     if (h->finished) throw std::logic_error(path + ": resuming a finished run");
-    CheckpointHeader header;
+    CheckpointHeader stored;
     RunState s;
-    read_run_checkpoint(path, header, s, [&](std::istream& in) { sim_.read_checkpoint(in); });
+    read_run_checkpoint(path, stored, s, [&](std::istream& in) { sim_.read_checkpoint(in); });
     if (s.stage < 0 || static_cast<size_t>(s.stage) >= stages.size())
       throw checkpoint::Error(path + ": stage " + std::to_string(s.stage) + " does not exist");
     next_output_ = s.next_output;
