@@ -39,3 +39,5 @@ rolldem_add_kernel_test(test_checkpoint test_checkpoint.cpp)
 # Interrupted runs (SIGTERM, SIGKILL, SIGINT) resume to byte-identical outputs (Serial).
 add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(resume PROPERTIES TIMEOUT 600)
+rolldem_add_host_test(test_run_checkpoint test_run_checkpoint.cpp)
+target_link_libraries(test_run_checkpoint PRIVATE rolldem_app)
