@@ -36,8 +36,9 @@ rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
 rolldem_add_kernel_test(test_checkpoint test_checkpoint.cpp)
-# Interrupted runs (SIGTERM, SIGKILL, SIGINT) resume to byte-identical outputs (Serial).
+# Interrupted runs (SIGTERM, SIGKILL, SIGINT) resume to byte-identical outputs (Serial). About
+# 25 s in Release, but seven runs take over 15 min under the sanitizers: label slow, as above.
 add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
-set_tests_properties(resume PROPERTIES TIMEOUT 600)
+set_tests_properties(resume PROPERTIES LABELS slow TIMEOUT 600)
 rolldem_add_host_test(test_run_checkpoint test_run_checkpoint.cpp)
 target_link_libraries(test_run_checkpoint PRIVATE rolldem_app)
