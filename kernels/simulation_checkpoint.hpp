@@ -19,7 +19,7 @@ namespace rolldem {
 namespace detail {
 constexpr const char* kSimulationMagic = "rolldem simulation state";
 // Bump when checkpoint_fields changes; older checkpoints are then refused with a clear message.
-constexpr std::uint32_t kSimulationVersion = 1;
+constexpr std::uint32_t kSimulationVersion = 2;  // 2: CSR half list, slabs, sort state
 } // namespace detail
 
 template <class ExecSpace>
@@ -43,19 +43,26 @@ void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   ar("id", p.id);
 
   auto& nb = s.neighbors_;
-  ar("nb_neighbors", nb.cur.neighbors);
+  ar("nb_offset", nb.cur.offset);
   ar("nb_count", nb.cur.count);
+  ar("nb_neighbors", nb.cur.neighbors);
   ar("nb_shear", nb.cur.shear);
   ar("nb_spring", nb.cur.spring);
   ar("nb_x_build", nb.x_build);
   ar("nb_skin", nb.skin);
   ar("nb_capacity", nb.capacity);
+  ar("nb_pairs", nb.pairs);
   ar("nb_builds", nb.builds);
   ar("nb_rolling_history", nb.rolling_history);
+  ar("slab_order", nb.slabs.order);
+  ar("slab_offset", nb.slabs.slab_offset);
+  ar("slab_count", nb.slabs.n_slabs);
+  ar("slab_axis", nb.slabs.axis);
 
   ar("wall_shear", s.wall_shear_);
   ar("wall_spring", s.wall_spring_);
   ar("wall_load", s.wall_load_);
+  ar("wall_touch", s.wall_touch_);
   ar("walls", s.walls_); // points, normals, velocities, materials
 
   ar("table_n_materials", s.table_.n_materials);
@@ -71,6 +78,10 @@ void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   ar("r_min", s.r_min_);
   ar("steps", s.steps_);
   ar("loads_valid", s.loads_valid_);
+  ar("sort_interval", s.sort_interval_);
+  ar("last_sort_step", s.last_sort_step_);
+  ar("sorts", s.sorts_);
+  ar("layout_version", s.layout_version_);
 }
 
 template <class ExecSpace>
@@ -120,9 +131,13 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
       p.material.extent(0) != n || p.id.extent(0) != n)
     fail("particle arrays do not all hold n = " + std::to_string(p.n) + " particles");
   const auto& nb = next.neighbors_;
-  if (nb.cur.count.extent(0) != n || nb.cur.neighbors.extent(0) != n ||
-      nb.cur.neighbors.extent(1) != static_cast<size_t>(nb.capacity) ||
-      nb.cur.shear.extent(0) != n || nb.x_build.extent(0) != n)
+  const auto cap = static_cast<size_t>(nb.capacity);
+  if (nb.cur.count.extent(0) != n || nb.cur.offset.extent(0) != n + 1 ||
+      nb.cur.neighbors.extent(0) != cap || nb.cur.shear.extent(0) != cap || nb.pairs < 0 ||
+      static_cast<size_t>(nb.pairs) > cap || nb.x_build.extent(0) != n ||
+      next.wall_touch_.extent(0) != n ||
+      (nb.slabs.order.extent(0) != n && nb.slabs.order.extent(0) != 0) ||
+      (nb.slabs.order.extent(0) == n && nb.slabs.slab_offset.extent(0) != static_cast<size_t>(nb.slabs.n_slabs) + 1))
     fail("the neighbour list does not match the particles");
   if (next.walls_.n != walls_.n || next.wall_shear_.extent(1) != static_cast<size_t>(walls_.n))
     fail("the checkpoint has " + std::to_string(next.walls_.n) + " walls, the scene " +

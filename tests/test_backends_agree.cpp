@@ -256,7 +256,7 @@ TEST(Features, MixedTables) {
 // rebuild and sorted only once (at set-up, before any history exists) differ only by the order of force additions (rounding, amplified a
 // little by the collisions over 4000 steps).
 TEST(SpatialSort, KeepsThePhysics) {
-  const scene::Scene s = falling_box();
+  const scene::Scene s = test::falling_box();
   const State never = run<Kokkos::Serial>(s, 4000, 0);
   const State always = run<Kokkos::Serial>(s, 4000, 1);
   EXPECT_LE(never.sorts, 1);

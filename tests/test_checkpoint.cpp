@@ -42,11 +42,12 @@ bool same(const T& a, const U& b) {
   return stored(a) == stored(b);
 }
 
-// Row i's first count(i) neighbours and their histories: the slots beyond a row's count are
-// never read and hold whatever the previous list left there.
+// Row i's neighbours (CSR: offset(i) .. offset(i) + count(i)) and their histories: the slots
+// beyond a row's count are never read and hold whatever the previous list left there.
 template <class Space>
 std::vector<double> active_slots(const Simulation<Space>& sim) {
   const auto& nb = sim.neighbors().cur;
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.offset);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.count);
   auto idx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.neighbors);
   auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.shear);
@@ -54,12 +55,11 @@ std::vector<double> active_slots(const Simulation<Space>& sim) {
   std::vector<double> out;
   for (int i = 0; i < sim.n(); ++i) {
     out.push_back(cnt(i));
-    for (int k = 0; k < cnt(i); ++k) {
-      out.push_back(idx(i, k));
+    for (int k = off(i); k < off(i) + cnt(i); ++k) {
+      out.push_back(idx(k));
       for (int d = 0; d < 3; ++d) {
-        out.push_back(sh(i, k, d));
-        if (sp.extent(0) > 0)
-          out.push_back(sp(i, k, d));
+        out.push_back(sh(k, d));
+        if (sp.extent(0) > 0) out.push_back(sp(k, d));
       }
     }
   }

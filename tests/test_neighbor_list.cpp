@@ -83,7 +83,9 @@ std::vector<std::vector<int>> rows_of(const NeighborList<Space>& nl, int n) {
   auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
   std::vector<std::vector<int>> rows(n);
   for (int i = 0; i < n; ++i) {
-    if (i + 1 < n) EXPECT_EQ(off(i + 1), off(i) + cnt(i)) << "rows are packed without gaps";
+    if (i + 1 < n) {
+      EXPECT_EQ(off(i + 1), off(i) + cnt(i)) << "rows are packed without gaps";
+    }
     for (int k = 0; k < cnt(i); ++k) rows[i].push_back(nb(off(i) + k));
   }
   return rows;
