@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Quasi-static check of the push (issue 3): the psi = 30 deg push from the saved pack at the
-# scene's wall speed V and at V/2, over the first DIST metres of wall travel (the peak of P lies
-# within it), side by side on Serial; prints each run's peak P (eq. 6) and their difference.
-# The start-up ramp covers the same wall travel at both speeds (ramp time x 2 at V/2).
-#   bash scripts/check_quasistatic.sh [OUT=out/quasistatic] [DIST=0.003]
+# scene's wall speed V = 0.05 m/s and at V/2, V/4 (SPEEDS), over the first DIST metres of wall
+# travel (the peak of P lies within it), side by side on Serial; prints each run's peak P (eq. 6),
+# its printed inertial number, and the change of the peak from one speed to the next.
+# The start-up ramp covers the same wall travel at every speed (ramp time x 2 at V/2).
+#   bash scripts/check_quasistatic.sh [OUT=out/quasistatic] [DIST=0.003] [SPEEDS="0.05 0.025 0.0125"]
 # Needs out/retaining_wall/pack.csv (the main job's saved pack) and a built rolldem.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${1:-$here/out/quasistatic}
 dist=${2:-0.003}
+speeds=${3:-0.05 0.025 0.0125}
 pack=$here/out/retaining_wall/pack.csv
 bin=$here/build/app/rolldem
 [ -f "$pack" ] || { echo "no $pack: run the main job first" >&2; exit 2; }
 mkdir -p "$out"
 pids=()
-for v in 0.05 0.025; do
+for v in $speeds; do
   dir=$out/v$v
   mkdir -p "$dir"
   cp "$pack" "$dir/pack.csv"
@@ -34,9 +36,14 @@ peak() {  # peak of gamma.P and the wall displacement there
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "gamma.P") c = i; if ($i == "gamma.disp") d = i } next }
            $c > m { m = $c; x = $d } END { printf "%.6g %.6g", m, x }' "$1"
 }
-read -r p1 x1 <<< "$(peak "$out/v0.05/psi30/series.csv")"
-read -r p2 x2 <<< "$(peak "$out/v0.025/psi30/series.csv")"
-awk -v p1="$p1" -v x1="$x1" -v p2="$p2" -v x2="$x2" 'BEGIN {
-  printf "quasi-static check (psi = 30 deg): peak P = %.2f N/m at %.3f mm (V = 0.05 m/s), %.2f N/m at %.3f mm (V = 0.025 m/s): difference %+.1f %%\n",
-         p1, 1e3 * x1, p2, 1e3 * x2, 100 * (p2 / p1 - 1) }' | tee "$out/result.txt"
-grep -h "inertial number\|ns per particle-step" "$out"/v*/run.log || true
+prev=""
+for v in $speeds; do
+  read -r p x <<< "$(peak "$out/v$v/psi30/series.csv")"
+  inertial=$(grep -m1 -o "inertial number[^,;)]*" "$out/v$v/run.log" || true)
+  awk -v v="$v" -v p="$p" -v x="$x" -v prev="$prev" -v i="$inertial" 'BEGIN {
+    printf "V = %s m/s: peak P = %.2f N/m at %.3f mm (%s)", v, p, 1e3 * x, i
+    if (prev != "") printf "; change from the previous speed %+.1f %%", 100 * (p / prev - 1)
+    printf "\n" }'
+  prev=$p
+done | tee "$out/result.txt"
+grep -h "ns per particle-step" "$out"/v*/run.log || true
