@@ -6,13 +6,27 @@
 # The start-up ramp covers the same wall travel at every speed (ramp time x 2 at V/2).
 #   bash scripts/check_quasistatic.sh [OUT=out/quasistatic] [DIST=0.003] [SPEEDS="0.05 0.025 0.0125"]
 # Needs out/retaining_wall/pack.csv (the main job's saved pack) and a built rolldem.
+# QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
+# from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${1:-$here/out/quasistatic}
 dist=${2:-0.003}
-speeds=${3:-0.05 0.025 0.0125}
-pack=$here/out/retaining_wall/pack.csv
+# VARIANT=psi0 pushes the other variant; MODEL=epsd swaps the scene's CDT rolling model for EPSD.
+variant=${VARIANT:-psi30}
+model=${MODEL:-cdt}
 bin=$here/build/app/rolldem
+if [ "${QUICK:-0}" = 1 ]; then
+  speeds=${3:-0.1 0.05 0.025 0.0125 0.00625}
+  v0=0.1 ramp0=0.005 dist0=0.004 quick=--quick
+  pack=$here/out/retaining_wall_quick/pack.csv
+  [ -f "$pack" ] || "$bin" run "$here/examples/retaining_wall.toml" --quick --shared-only \
+    --out "$here/out/retaining_wall_quick" --backend serial --quiet
+else
+  speeds=${3:-0.05 0.025 0.0125}
+  v0=0.05 ramp0=0.01 dist0=0.02 quick=
+  pack=$here/out/retaining_wall/pack.csv
+fi
 [ -f "$pack" ] || { echo "no $pack: run the main job first" >&2; exit 2; }
 mkdir -p "$out"
 pids=()
@@ -20,14 +34,15 @@ for v in $speeds; do
   dir=$out/v$v
   mkdir -p "$dir"
   cp "$pack" "$dir/pack.csv"
-  ramp=$(awk -v v="$v" 'BEGIN { printf "%.6g", 0.01 * 0.05 / v }')
-  sed -e "s/^name = \"retaining_wall\"/name = \"quasistatic_v$v\"/" \
-      -e "s/^wall_velocity = \[-0.05, 0.0, 0.0\]/wall_velocity = [-$v, 0.0, 0.0]/" \
-      -e "s/^ramp_time = 0.01$/ramp_time = $ramp/" \
-      -e "s/^distance = 0.02$/distance = $dist/" \
+  ramp=$(awk -v v="$v" -v v0="$v0" -v r0="$ramp0" 'BEGIN { printf "%.6g", r0 * v0 / v }')
+  sed -e "s/^name = \"retaining_wall\(_quick\)\{0,1\}\"/name = \"quasistatic_v$v\"/" \
+      -e "s/^wall_velocity = \[-$v0, 0.0, 0.0\]/wall_velocity = [-$v, 0.0, 0.0]/" \
+      -e "s/^ramp_time = $ramp0$/ramp_time = $ramp/" \
+      -e "s/^distance = $dist0$/distance = $dist/" \
+      -e "s/^rolling_model = \"cdt\"/rolling_model = \"$model\"/" \
       "$here/examples/retaining_wall.toml" > "$dir/scene.toml"
   grep -q "wall_velocity = \[-$v," "$dir/scene.toml" || { echo "could not set V in the scene" >&2; exit 1; }
-  "$bin" run "$dir/scene.toml" --variant psi30 --out "$dir" --backend serial --quiet \
+  "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
     > "$dir/run.log" 2>&1 &
   pids+=($!)
 done
@@ -38,7 +53,7 @@ peak() {  # peak of gamma.P and the wall displacement there
 }
 prev=""
 for v in $speeds; do
-  read -r p x <<< "$(peak "$out/v$v/psi30/series.csv")"
+  read -r p x <<< "$(peak "$out/v$v/$variant/series.csv")"
   inertial=$(grep -m1 -o "inertial number[^,;)]*" "$out/v$v/run.log" || true)
   awk -v v="$v" -v p="$p" -v x="$x" -v prev="$prev" -v i="$inertial" 'BEGIN {
     printf "V = %s m/s: peak P = %.2f N/m at %.3f mm (%s)", v, p, 1e3 * x, i
