@@ -43,7 +43,11 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "No progress line");
-  bool quick = false, shared_only = false;
+  run->footer("Exit status: 0 done; 2 bad scene file or options (file:line:column: key: what); "
+              "3 stopped by the run-time watchdog (the message names step, particle, quantity "
+              "and likely cause; the last good state is saved as failure_state.csv in the output "
+              "folder); 1 any other error.");
+  bool quick = false, shared_only = false, no_watchdog = false;
   std::string only_variant;
   run->add_flag("--shared-only", shared_only,
                 "With [[variants]]: run only the stages up to the saved pack");
@@ -52,6 +56,9 @@ int main(int argc, char** argv) {
                   "in the output folder (variants can so run side by side)");
   run->add_flag("--quick", quick,
                 "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
+
+  run->add_flag("--no-watchdog", no_watchdog,
+                "Switch the run-time watchdog off (only to measure its cost; see docs/scene-file.md)");
 
   auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
 
@@ -99,6 +106,7 @@ int main(int argc, char** argv) {
 
   rolldem::KokkosSession kokkos(threads);
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
+  options.watchdog = !no_watchdog;
   try {
 #ifdef KOKKOS_ENABLE_OPENMP
     if (backend == "openmp") {
@@ -110,6 +118,9 @@ int main(int argc, char** argv) {
   } catch (const rolldem::scene::SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const rolldem::WatchdogError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 #include "frame_writer.hpp"
 #include "kernels/simulation.hpp"
+#include "kernels/watchdog.hpp"
 #include "scene/pack_io.hpp"
 #include "series_writer.hpp"
 #include "stage_control.hpp"
@@ -98,7 +99,7 @@ template <class ExecSpace>
 class StageRunner {
 public:
   StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
-      : scene_(scene), dir_(dir), options_(options), sim_(scene) {
+      : scene_(scene), dir_(dir), options_(options), sim_(scene), watchdog_(sim_) {
     std::filesystem::create_directories(dir_);
     start_points_.resize(scene.walls.size());
     for (size_t w = 0; w < scene.walls.size(); ++w) start_points_[w] = sim_.walls().w[w].point;
@@ -151,6 +152,11 @@ private:
     sim_.set_dt(stage_dt(scene_, st));
     sim_.set_damping_rate(st.damping_rate);
     sim_.set_skin_fraction(st.skin_fraction ? *st.skin_fraction : scene_.simulation.skin_fraction);
+    // New physics: a new energy baseline, and the state the stage starts from is checked.
+    watchdog_.rebase(sim_.rayleigh_dt() / std::sqrt(st.modulus_scale), st.name);
+    stage_max_overlap_ = 0;
+    const long checks0 = watchdog_.checks();
+    guard();
     const double g = std::sqrt(scene_.simulation.gravity[0] * scene_.simulation.gravity[0] +
                                scene_.simulation.gravity[1] * scene_.simulation.gravity[1] +
                                scene_.simulation.gravity[2] * scene_.simulation.gravity[2]);
@@ -205,7 +211,10 @@ private:
       sim_.step(out);
       if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - wall_start);
       done = last;
-      if (frames_->due(sim_.time()) || (last && frames_->enabled())) frames_->write(sim_);
+      const bool frame = frames_->due(sim_.time()) || (last && frames_->enabled());
+      // Always before anything is written, and every kWatchdogEvery steps.
+      if (out || frame || sim_.steps() % kWatchdogEvery == 0) guard();
+      if (frame) frames_->write(sim_);
       if (out) {
         const double ke = write_row(index);
         if (st.until == scene::Stage::Until::Settled && ke < settle_energy) settled = done = true;
@@ -232,8 +241,37 @@ private:
       std::fprintf(stderr, "[%s] %s at t = %.4f s (kinetic energy %.3e J, threshold %.3e J)\n",
                    st.name.c_str(), settled ? "settled" : "WARNING: not settled within duration",
                    sim_.time(), sim_.kinetic_energy(), settle_energy);
+    if (options_.watchdog) {
+      std::fprintf(stderr, "[%s] watchdog: %ld checks, deepest overlap %.3g of the smaller radius (limit %.3g)\n",
+                   st.name.c_str(), watchdog_.checks() - checks0, stage_max_overlap_,
+                   watchdog_.settings().max_overlap_fraction);
+      max_overlap_ = std::max(max_overlap_, stage_max_overlap_);
+      extra_["watchdog_checks"] = num("%.0f", static_cast<double>(watchdog_.checks()));
+      extra_["max_overlap_fraction"] = num("%.6g", max_overlap_);
+    }
     if (!st.save_pack.empty()) save_pack(st);
     return (sim_.steps() - steps0) * static_cast<long>(sim_.n());
+  }
+
+  // Runs the watchdog; on a failure saves the last good state and throws WatchdogError.
+  void guard() {
+    if (!options_.watchdog) return;
+    auto failure = watchdog_.check(sim_);
+    if (!failure) {
+      stage_max_overlap_ = std::max(stage_max_overlap_, watchdog_.last_scan().overlap);
+      return;
+    }
+    std::string msg = failure->message;
+    if (watchdog_.has_good_state()) {
+      const std::string path = dir_ + "/failure_state.csv";
+      scene::write_pack(path, watchdog_.failure_state(sim_));
+      msg += " The state at the last good check (step " + std::to_string(watchdog_.good_step()) +
+             ", t = " + num("%.6g", watchdog_.good_time()) + " s) is saved in " + path +
+             " (a pack file: `rolldem render` draws it, [pack] file = ... loads it).";
+    } else {
+      msg += " The initial state already fails; nothing was saved.";
+    }
+    throw WatchdogError(msg);
   }
 
   double write_row(int stage) {
@@ -353,6 +391,7 @@ private:
   std::string dir_;
   RunOptions options_;
   Simulation<ExecSpace> sim_;
+  Watchdog<ExecSpace> watchdog_;
   std::unique_ptr<SeriesWriter> series_;
   std::unique_ptr<FrameWriter<ExecSpace>> frames_;
   std::vector<ProbeColumn> probes_;
@@ -362,6 +401,7 @@ private:
   double next_output_ = -1;
   int moved_wall_ = -1;
   double peak_pressure_ = 0;
+  double stage_max_overlap_ = 0, max_overlap_ = 0;  // deepest overlap fraction seen by checks
   std::string pack_path_;
   std::map<std::string, std::string> extra_;
   RunSummary summary_;

@@ -4,9 +4,17 @@
 #pragma once
 #include "scene/scene.hpp"
 
+#include <stdexcept>
 #include <string>
 
 namespace rolldem {
+
+// The run-time watchdog stopped the run (kernels/watchdog.hpp); what() is its message, which
+// also names the saved failure_state.csv. The app exits with status 3.
+class WatchdogError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
 
 struct RunOptions {
   std::string out_dir;
@@ -17,6 +25,8 @@ struct RunOptions {
   bool shared_only = false;
   // ... or only this variant, from the pack a previous run saved in out_dir.
   std::string only_variant;
+  // The run-time watchdog (on by default; off only to measure its cost).
+  bool watchdog = true;
 };
 
 struct RunSummary {
@@ -29,6 +39,8 @@ struct RunSummary {
   double peak_displacement = 0;  // that wall's displacement at the peak [m]
 };
 
+// Throws scene::SceneError for scene problems found late, WatchdogError when the watchdog stops
+// the run.
 template <class ExecSpace>
 RunSummary run_scene(const scene::Scene& scene, const RunOptions& options);
 

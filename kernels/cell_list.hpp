@@ -4,6 +4,7 @@
 #include "types.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace rolldem {
 
@@ -17,9 +18,12 @@ public:
     real lo[3];
     real inv_size;  // 1 / cell size
     int dims[3];
+    // Clamped in floating point before the conversion, so that a non-finite or huge coordinate
+    // (a run blowing up, until the watchdog stops it) maps to an edge cell, not to undefined
+    // behaviour.
     KOKKOS_INLINE_FUNCTION int coord(real x, int d) const {
-      int c = static_cast<int>((x - lo[d]) * inv_size);
-      return c < 0 ? 0 : (c >= dims[d] ? dims[d] - 1 : c);
+      const real c = (x - lo[d]) * inv_size;
+      return c >= 0 ? (c < dims[d] ? static_cast<int>(c) : dims[d] - 1) : 0;
     }
     KOKKOS_INLINE_FUNCTION int index(int cx, int cy, int cz) const {
       return (cz * dims[1] + cy) * dims[0] + cx;
@@ -91,12 +95,15 @@ private:
           "rolldem::cell_bounds", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
           KOKKOS_LAMBDA(const int i, Kokkos::MinMaxScalar<real>& m) {
             const real xi = x(i, d);
+            if (xi - xi != 0) return;  // nan or inf: left to the watchdog
             if (xi < m.min_val) m.min_val = xi;
             if (xi > m.max_val) m.max_val = xi;
           },
           Kokkos::MinMax<real>(r));
       lo[d] = r.min_val;
       hi[d] = r.max_val;
+      if (!(hi[d] >= lo[d])) lo[d] = hi[d] = 0;  // no finite coordinate at all
+      if (!std::isfinite(hi[d] - lo[d])) hi[d] = lo[d] + std::numeric_limits<real>::max();
     }
     // Cap the grid at ~ 4 cells per particle (and at least 1): a stray particle far away must
     // not make the grid huge; cells then just grow.

@@ -63,6 +63,9 @@ public:
   const NeighborList<ExecSpace>& neighbors() const { return neighbors_; }
   const WallSet& walls() const { return walls_; }
   const ContactTable& contact_table() const { return table_; }
+  // The contact table on the device (what the force kernel reads), for the watchdog's scan.
+  const Kokkos::View<PairParams*, device_type>& pair_params() const { return pairs_; }
+  const Vec3& gravity() const { return gravity_; }
   const SceneFeatures& features() const { return features_; }
   const std::string& kernel_name() const { return kernel_name_; }
   const scene::Scene& scene() const { return scene_; }

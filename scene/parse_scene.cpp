@@ -595,7 +595,8 @@ private:
 
   void simulation(const Fields& top) {
     const Fields f(rep_, section(top, "simulation"), "simulation",
-                   {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction"});
+                   {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
+                    "max_overlap_fraction", "domain_min", "domain_max"});
     Simulation& s = scene_.simulation;
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
@@ -623,6 +624,23 @@ private:
     f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});
     f.opt("gravity", s.gravity, Vec3{});
     f.opt("skin_fraction", s.skin_fraction, Number{kSkin});
+    f.opt("max_overlap_fraction", s.max_overlap_fraction, Number{kFraction});
+    // The watchdog's domain: both corners or neither (then it is automatic).
+    const auto lo = f.maybe("domain_min"), hi = f.maybe("domain_max");
+    if (lo && !hi)
+      f.need("domain_max");
+    if (hi && !lo)
+      f.need("domain_min");
+    if (lo && hi) {
+      s.domain_min = Vec3{}(*lo);
+      s.domain_max = Vec3{}(*hi);
+      for (int k = 0; k < 3; ++k)
+        if (!((*s.domain_max)[k] > (*s.domain_min)[k]))
+          hi->fail("must be > simulation.domain_min in every component (component " +
+                   std::to_string(k) + ": " + fmt((*s.domain_max)[k]) +
+                   " <= " + fmt((*s.domain_min)[k]) + ")");
+      domain_node_ = &hi->node;
+    }
   }
 
   // Without [output], every = duration / 1000, set once stages() has fixed the duration.
@@ -1072,6 +1090,23 @@ private:
 
   void geometry() {
     const auto& ps = scene_.particles;
+    if (const auto& lo = scene_.simulation.domain_min) {
+      const auto& hi = *scene_.simulation.domain_max;
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const auto& x = ps[i].position;
+        bool inside = true;
+        for (int k = 0; k < 3; ++k)
+          inside = inside && x[k] >= (*lo)[k] && x[k] <= hi[k];
+        if (inside)
+          continue;
+        const Origin o = origin(i);
+        rep_.fail(o.where, o.path,
+                  o.label + ": centre (" + fmt_short(x[0]) + ", " + fmt_short(x[1]) + ", " +
+                      fmt_short(x[2]) +
+                      ") m lies outside the domain simulation.domain_min .. domain_max (line " +
+                      std::to_string(domain_node_->source().begin.line) + ")" + o.note);
+      }
+    }
     if (const auto w = detail::find_wall_overlap(scene_)) {
       const Particle& p = ps[w->particle];
       const Origin o = origin(w->particle);
@@ -1104,6 +1139,7 @@ private:
   const toml::source_region* generate_source_ = nullptr; // [generate] table
   std::size_t n_generated_ = 0;
   const toml::node* pack_node_ = nullptr; // [pack] file value
+  const toml::node* domain_node_ = nullptr; // simulation.domain_max
   std::size_t pack_first_ = 0;            // index of the first pack particle
 };
 

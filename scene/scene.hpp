@@ -64,6 +64,10 @@ struct Simulation {
   double dt_rayleigh_fraction = 0.2;    // dt = fraction * Rayleigh time of the smallest particle
   Vec3d gravity{0, 0, -9.81};
   double skin_fraction = 0.25;          // Verlet skin as a fraction of the smallest radius
+  // Run-time watchdog (kernels/watchdog_rules.hpp): deepest overlap allowed, as a fraction of the
+  // smaller radius, and the domain box (empty = automatic).
+  double max_overlap_fraction = 0.1;
+  std::optional<Vec3d> domain_min, domain_max;
 };
 
 struct Output {

@@ -35,3 +35,10 @@ rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
 # End to end: the retaining-wall experiment on its --quick settings (label slow: not under sanitizers).
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
+# Stability stress tests; the sweeps and 1e5-step runs are a test of their own, labelled slow
+# (not under sanitizers).
+add_executable(test_stability test_stability.cpp)
+target_link_libraries(test_stability PRIVATE rolldem_test_main rolldem_warnings)
+add_test(NAME test_stability COMMAND test_stability --gtest_filter=Stability/*)
+add_test(NAME test_stability_long COMMAND test_stability --gtest_filter=StabilityLong/*)
+set_tests_properties(test_stability_long PROPERTIES LABELS slow TIMEOUT 1800)

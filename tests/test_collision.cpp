@@ -29,23 +29,9 @@ double mass_of(double r) { return 2500 * 4.0 / 3.0 * kPi * r * r * r; }
 // Same material on both sides: 1/E* = 2 (1 - nu^2) / E.
 const double kEStar = 1 / (2 * (1 - 0.25 * 0.25) / 3e9);
 
-scene::Particle ball(double r, scene::Vec3d x, scene::Vec3d v) {
-  scene::Particle p;
-  p.radius = r;
-  p.position = x;
-  p.velocity = v;
-  p.material = "glass";
-  return p;
-}
+scene::Particle ball(double r, scene::Vec3d x, scene::Vec3d v) { return test::ball(r, x, v, "glass"); }
 
-scene::Scene empty_scene(double restitution) {
-  scene::Scene s;
-  s.source = "test";
-  s.name = "collision";
-  s.simulation.gravity = {0, 0, 0};
-  s.materials = {glass(restitution)};
-  return s;
-}
+scene::Scene empty_scene(double restitution) { return test::empty_scene({glass(restitution)}); }
 
 struct Measured {
   double restitution = 0;
@@ -127,12 +113,7 @@ Measured pair_collision(double e, double r1, double r2, double v0, double dt_fra
 template <class Space>
 Measured wall_collision(double e, double r, double v0) {
   scene::Scene s = empty_scene(e);
-  scene::Wall w;
-  w.name = "floor";
-  w.point = {0, 0, 0};
-  w.normal = {0, 0, 1};
-  w.material = "glass";
-  s.walls = {w};
+  s.walls = {test::plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass")};
   s.particles = {ball(r, {0, 0, r + 1e-5}, {0, 0, -v0})};
   Simulation<Space> sim(s);
   Measured out;

@@ -1,0 +1,176 @@
+// Run-time watchdog of one Simulation: check() runs the scan (watchdog_scan.hpp) and judges it
+// (watchdog_rules.hpp) against the previous good check; on a pass it keeps a copy of the state,
+// so that a failure can save the last good state for inspection (failure_state()).
+// Cost: one pass over the particles and their Verlet rows (no force evaluation) and three
+// N x 3 copies, every kWatchdogEvery steps and on output steps.
+#pragma once
+#include "scene/pack_io.hpp"
+#include "simulation.hpp"
+#include "watchdog_rules.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rolldem {
+
+template <class ExecSpace>
+class Watchdog {
+public:
+  using device_type = typename Simulation<ExecSpace>::device_type;
+
+  Watchdog(const Simulation<ExecSpace>& sim, const WatchdogSettings& settings)
+      : settings_(settings) {
+    for (const auto& w : sim.scene().walls) wall_names_.push_back(w.name);
+    rebase(sim.rayleigh_dt());
+  }
+  explicit Watchdog(const Simulation<ExecSpace>& sim)
+      : Watchdog(sim, watchdog_settings(sim.scene())) {}
+
+  // Starts a new energy baseline: the next check only records. Call when the physics changes
+  // between two checks (a stage's contact table, moduli, dt or particles).
+  void rebase(double rayleigh_time, const std::string& stage = "") {
+    rayleigh_ = rayleigh_time;
+    stage_ = stage;
+    baseline_.reset();
+  }
+
+  // Checks the current state; on a pass remembers it as the last good state.
+  std::optional<WatchdogFailure> check(const Simulation<ExecSpace>& sim) {
+    last_ = scan(sim);
+    ++checks_;
+    WatchContext ctx;
+    ctx.step = sim.steps();
+    ctx.time = sim.time();
+    ctx.dt = sim.dt();
+    ctx.rayleigh_time = rayleigh_;
+    ctx.stage = stage_;
+    for (int w = 0; w < sim.walls().n; ++w) ctx.wall_speeds.push_back(norm(sim.walls().w[w].velocity));
+    const WatchBaseline* before = baseline_ ? &*baseline_ : nullptr;
+    const WatchVerdict verdict = judge(last_, before, ctx, settings_, sim.walls().n);
+    if (!verdict.guard.empty()) {
+      const WatchOffender who = offender(sim, verdict.particle);
+      const WatchOffender other =
+          verdict.guard == "overlap" && last_.overlap_j >= 0 ? offender(sim, last_.overlap_j) : WatchOffender{};
+      return describe(verdict, last_, before, ctx, settings_, who, other, wall_names_);
+    }
+    baseline_ = WatchBaseline{ctx.time, ctx.step, last_, ctx.wall_speeds};
+    keep_good_state(sim);
+    return std::nullopt;
+  }
+
+  const WatchScan& last_scan() const { return last_; }
+  const WatchdogSettings& settings() const { return settings_; }
+  long checks() const { return checks_; }
+  bool has_good_state() const { return good_time_ >= 0; }
+  long good_step() const { return good_step_; }
+  double good_time() const { return good_time_; }
+
+  // The last state that passed a check, as a pack (particles by name and material, walls'
+  // points).
+  scene::Pack failure_state(const Simulation<ExecSpace>& sim) const {
+    const scene::Scene& sc = sim.scene();
+    scene::Pack pack;
+    pack.scene_name = sc.name;
+    pack.time = good_time_;
+    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.x);
+    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.v);
+    auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.omega);
+    auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.radius);
+    auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.material);
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.id);
+    pack.particles.resize(good_.n);
+    for (int i = 0; i < good_.n; ++i) {
+      auto& p = pack.particles[i];
+      p.name = sc.particles[id(i)].name;
+      p.material = sc.materials[mat(i)].name;
+      p.radius = r(i);
+      for (int d = 0; d < 3; ++d) {
+        p.position[d] = x(i, d);
+        p.velocity[d] = v(i, d);
+        p.angular_velocity[d] = w(i, d);
+      }
+    }
+    for (size_t k = 0; k < sc.walls.size(); ++k) {
+      const Vec3 pt = good_walls_.w[k].point;
+      pack.walls.push_back({sc.walls[k].name, {pt.x, pt.y, pt.z}});
+    }
+    return pack;
+  }
+
+private:
+  WatchScan scan(const Simulation<ExecSpace>& sim) const {
+    const auto& p = sim.particles();
+    WatchdogScanFunctor<ExecSpace> f{p,
+                                     sim.neighbors().cur,
+                                     sim.pair_params(),
+                                     sim.contact_table().n_materials,
+                                     sim.walls(),
+                                     sim.gravity(),
+                                     settings_.domain_lo,
+                                     settings_.domain_hi};
+    WatchScan out;
+    Kokkos::parallel_reduce("rolldem::watchdog", Kokkos::RangePolicy<ExecSpace>(0, p.n), f, out);
+    return out;
+  }
+
+  WatchOffender offender(const Simulation<ExecSpace>& sim, int i) const {
+    WatchOffender o;
+    if (i < 0 || i >= sim.n()) return o;
+    const auto& p = sim.particles();
+    o.index = i;
+    o.id = element(p.id, i);
+    o.name = sim.scene().particles.at(o.id).name;
+    o.radius = element(p.radius, i);
+    o.x = {element(p.x, i, 0), element(p.x, i, 1), element(p.x, i, 2)};
+    o.v = {element(p.v, i, 0), element(p.v, i, 1), element(p.v, i, 2)};
+    return o;
+  }
+
+  // One element of a View in any memory space.
+  template <class View, class... Index>
+  static auto element(const View& v, Index... i) {
+    auto one = Kokkos::subview(v, i...);
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), one);
+    return h();
+  }
+
+  void keep_good_state(const Simulation<ExecSpace>& sim) {
+    const auto& p = sim.particles();
+    if (good_.n != p.n) good_ = GoodState(p.n);
+    Kokkos::deep_copy(good_.x, p.x);
+    Kokkos::deep_copy(good_.v, p.v);
+    Kokkos::deep_copy(good_.omega, p.omega);
+    Kokkos::deep_copy(good_.radius, p.radius);
+    Kokkos::deep_copy(good_.material, p.material);
+    Kokkos::deep_copy(good_.id, p.id);
+    good_walls_ = sim.walls();
+    good_time_ = sim.time();
+    good_step_ = sim.steps();
+  }
+
+  struct GoodState {
+    int n = 0;
+    Kokkos::View<real* [3], device_type> x, v, omega;
+    Kokkos::View<real*, device_type> radius;
+    Kokkos::View<int*, device_type> material, id;
+    GoodState() = default;
+    explicit GoodState(int count)
+        : n(count), x("good_x", count), v("good_v", count), omega("good_omega", count),
+          radius("good_radius", count), material("good_material", count), id("good_id", count) {}
+  };
+
+  WatchdogSettings settings_;
+  std::vector<std::string> wall_names_;
+  double rayleigh_ = 0;
+  std::string stage_;
+  std::optional<WatchBaseline> baseline_;
+  WatchScan last_;
+  long checks_ = 0;
+  GoodState good_;
+  WallSet good_walls_;
+  double good_time_ = -1;
+  long good_step_ = -1;
+};
+
+}  // namespace rolldem
