@@ -1,10 +1,12 @@
 // Runs a scene on one backend: its stages in order (or, with [[variants]], the shared stages
 // once and the rest per variant from the saved pack), writing series.csv, summary.json,
-// packs and progress.
+// packs, progress and checkpoints (app/run_checkpoint.hpp). Throws Interrupted (app/interrupt.hpp)
+// after writing a checkpoint when SIGINT or SIGTERM arrived.
 #pragma once
 #include "scene/scene.hpp"
 
 #include <stdexcept>
+#include <cstdint>
 #include <string>
 
 namespace rolldem {
@@ -27,6 +29,11 @@ struct RunOptions {
   std::string only_variant;
   // The run-time watchdog (on by default; off only to measure its cost).
   bool watchdog = true;
+  // Continue from the checkpoints in out_dir (`--resume`): each run (the shared stages, each
+  // variant) that finished is skipped, one that was interrupted continues from its checkpoint.
+  bool resume = false;
+  // scene_file_hash of the scene file: checkpoints record it, resuming checks it.
+  std::uint64_t scene_hash = 0;
 };
 
 struct RunSummary {

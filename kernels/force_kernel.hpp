@@ -1,5 +1,6 @@
-// The force kernel: one thread per particle loops over its Verlet row and the walls and
-// writes that particle's total force and torque (gravity included). Friction, damping, the
+// The force kernel: each particle's half Verlet row (neighbours of higher index) and the walls;
+// every pair's force is computed once and added to both particles (gravity included); force and
+// torque must be zero before the launch (kick_drift clears them). Friction, damping, the
 // rolling policy, moving walls and wall-load recording are template parameters, fixed per
 // scene/stage on the host (force_dispatch.hpp), so the compiled loop holds only what is used.
 #pragma once
@@ -21,20 +22,39 @@ struct ForceViews {
   Kokkos::View<real** [3], device_type> wall_shear;   // (n, n_walls)
   Kokkos::View<real** [3], device_type> wall_spring;  // (n, n_walls) or empty
   Kokkos::View<real** [4], device_type> wall_load;    // (n, n_walls): force on the wall, contact z
+  Kokkos::View<unsigned*, device_type> wall_touch;    // (n): bit w = history of wall w may be non-zero
   Kokkos::View<const PairParams*, device_type> pairs;
   int n_materials;
   WallSet walls;
   Vec3 gravity;
   real dt;
   real advance;  // 1 in a step; 0 to re-evaluate the current state (histories stay, v is final)
+  // Coloured launch (CPUs): the slabs of this colour are first_slab, first_slab + 3, ...
+  Kokkos::View<const int*, device_type> order;        // SlabColouring::order
+  Kokkos::View<const int*, device_type> slab_offset;  // SlabColouring::slab_offset
+  int n_slabs = 0;
+  int first_slab = 0;
+  KOKKOS_INLINE_FUNCTION int slab_begin(int m) const { return slab_offset(first_slab + 3 * m); }
+  KOKKOS_INLINE_FUNCTION int slab_end(int m) const { return slab_offset(first_slab + 3 * m + 1); }
 };
 
-template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record>
+// Scatter: how the reaction on j (and the row's own sum on i) reaches memory. Plain adds where
+// the launch order guarantees no two threads touch a particle (SlabColouring on CPUs), atomic
+// adds where it does not (GPUs).
+template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record,
+          bool Atomic>
 struct ForceKernel {
   static constexpr bool kSpring = Rolling == kPolicyEpsd || Rolling == kPolicyMixed;
   ForceViews<ExecSpace> s;
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+  struct PerSlab {};      // coloured launch: one work item walks one slab of the colour
+  struct PerParticle {};  // atomic launch: one work item per particle
+  KOKKOS_INLINE_FUNCTION void operator()(PerSlab, const int m) const {
+    for (int k = s.slab_begin(m); k < s.slab_end(m); ++k) particle(s.order(k));
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(PerParticle, const int i) const { particle(i); }
+
+  KOKKOS_FORCEINLINE_FUNCTION void particle(const int i) const {
     const auto& p = s.p;
     const Vec3 xi = load3(p.x, i);
     const Vec3 vi = load3(p.v, i);
@@ -57,27 +77,32 @@ struct ForceKernel {
     Vec3 t{0, 0, 0};
     Vec3 none{0, 0, 0};
 
-    const int count = s.nb.count(i);
-    for (int k = 0; k < count; ++k) {
-      const int j = s.nb.neighbors(i, k);
+    const int row_end = s.nb.offset(i) + s.nb.count(i);
+    for (int k = s.nb.offset(i); k < row_end; ++k) {
+      const int j = s.nb.neighbors(k);
       const Vec3 d = load3(p.x, j) - xi;
       const real rj = p.radius(j);
       const real rsum = ri + rj;
       const real d2 = dot(d, d);
       if (d2 >= rsum * rsum) {
-        if constexpr (Friction) store3_hist(s.nb.shear, i, k, none);
-        if constexpr (kSpring) store3_hist(s.nb.spring, i, k, none);
+        if constexpr (Friction) store3(s.nb.shear, k, none);
+        if constexpr (kSpring) store3(s.nb.spring, k, none);
         continue;
       }
-      // Effective quantities as 1/(1/a + 1/b): one division each, symmetric in i and j.
       const real dist = math::sqrt(d2);
       ContactKinematics c{};
       c.n = (1 / dist) * d;
       c.delta = rsum - dist;
       c.lever = ri;
-      c.r_eff = ri * rj / rsum;
-      c.m_eff = 1 / (inv_mi + p.inv_mass(j));
-      c.inertia_eff = 1 / (inv_ii + p.inv_inertia(j));
+      // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij) from one division
+      // (divisions and square roots share one slow unit: they bound this loop).
+      {
+        const real sm = inv_mi + p.inv_mass(j), si = inv_ii + p.inv_inertia(j);
+        const real q = 1 / (rsum * sm * si);
+        c.r_eff = ri * rj * sm * si * q;
+        c.m_eff = rsum * si * q;
+        c.inertia_eff = rsum * sm * q;
+      }
       if constexpr (kSpring) {
         const real ij = 1 / p.inv_inertia(j), mj = p.mass(j);
         const real ai = ii + mi * ri * ri, aj = ij + mj * rj * rj;
@@ -95,25 +120,37 @@ struct ForceKernel {
         c.w_lever_pred = ri * wi_pred + rj * wj_pred;
       }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
-      Vec3 shear = Friction ? load3_hist(s.nb.shear, i, k) : none;
-      Vec3 spring = kSpring ? load3_hist(s.nb.spring, i, k) : none;
+      Vec3 shear = Friction ? load3(s.nb.shear, k) : none;
+      Vec3 spring = kSpring ? load3(s.nb.spring, k) : none;
       const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
-      if constexpr (Friction) store3_hist(s.nb.shear, i, k, shear);
-      if constexpr (kSpring)
-        store3_hist(s.nb.spring, i, k, spring);
+      if constexpr (Friction) store3(s.nb.shear, k, shear);
+      if constexpr (kSpring) store3(s.nb.spring, k, spring);
       f += r.force;
-      t += r.torque;
+      // Torques: the tangential force acts at r_i n on i and, reversed, at -r_j n on j (the
+      // same direction n x f_t for both); the rolling moment is equal and opposite.
+      t += ri * r.n_cross_ft + r.rolling;
+      add3(p.force, j, -r.force);
+      add3(p.torque, j, rj * r.n_cross_ft - r.rolling);
     }
 
+    // Wall histories are touched only for walls in contact now or at the last step (bit w of
+    // wall_touch): a wall nobody touches costs the bound check and no memory traffic.
+    constexpr bool kWallHistory = Friction || kSpring;
+    const unsigned touched = kWallHistory ? s.wall_touch(i) : 0u;
+    unsigned touching = 0;
     for (int w = 0; w < s.walls.n; ++w) {
       const WallParams& wall = s.walls.w[w];
       const real dist = dot(xi - wall.point, wall.normal);
+      const unsigned bit = 1u << w;
       if (dist >= ri) {  // the bound check: all a wall costs when nothing touches it
-        if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
-        if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        if (kWallHistory && (touched & bit)) {
+          if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
+          if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        }
         if constexpr (Record) record(i, w, none, kNoContactZ);
         continue;
       }
+      touching |= bit;
       ContactKinematics c{};
       c.n = -wall.normal;
       c.delta = ri - dist;
@@ -130,27 +167,41 @@ struct ForceKernel {
         c.w_lever_pred = ri * wi_pred;
       }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + wall.material);
-      Vec3 shear = Friction ? load3_hist(s.wall_shear, i, w) : none;
-      Vec3 spring = kSpring ? load3_hist(s.wall_spring, i, w) : none;
+      const bool had = touched & bit;
+      Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
+      Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
       const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
       if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
-      if constexpr (kSpring)
-        store3_hist(s.wall_spring, i, w, spring);
+      if constexpr (kSpring) store3_hist(s.wall_spring, i, w, spring);
       f += r.force;
-      t += r.torque;
+      t += ri * r.n_cross_ft + r.rolling;
       if constexpr (Record) record(i, w, -r.force, xi.z + ri * c.n.z);
     }
-    store3(p.force, i, f);
-    store3(p.torque, i, t);
+    if (kWallHistory && touching != touched) s.wall_touch(i) = touching;
+    // Reactions from rows of lower index are already in force(i); this row's sum comes last.
+    add3(p.force, i, f);
+    add3(p.torque, i, t);
   }
 
 private:
+  template <class V>
+  KOKKOS_FORCEINLINE_FUNCTION static void add3(const V& v, int i, Vec3 a) {
+    if constexpr (Atomic) {
+      Kokkos::atomic_add(&v(i, 0), a.x);
+      Kokkos::atomic_add(&v(i, 1), a.y);
+      Kokkos::atomic_add(&v(i, 2), a.z);
+    } else {
+      v(i, 0) += a.x;
+      v(i, 1) += a.y;
+      v(i, 2) += a.z;
+    }
+  }
   template <class H>
-  KOKKOS_INLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
     return {h(i, k, 0), h(i, k, 1), h(i, k, 2)};
   }
   template <class H>
-  KOKKOS_INLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
+  KOKKOS_FORCEINLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
     h(i, k, 0) = a.x;
     h(i, k, 1) = a.y;
     h(i, k, 2) = a.z;

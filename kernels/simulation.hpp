@@ -10,12 +10,24 @@
 #include "time_step.hpp"
 #include "walls.hpp"
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
 namespace rolldem {
 
 // Loads on one wall, from the last step that recorded them.
+// Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
+// fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
+struct StepProfile {
+  double integrate = 0;  // kick_drift + kick
+  double neighbor = 0;   // cell binning + list fill + history transfer (rebuild steps only)
+  double forces = 0;     // contact_forces: pair + wall contacts, rolling, gravity
+  long steps = 0;
+  long builds = 0;
+  double total() const { return integrate + neighbor + forces; }
+};
+
 struct WallLoad {
   Vec3 force{0, 0, 0};  // sum of the contact forces the particles exert on the wall [N]
   real max_contact_z = 0;  // highest contact point's z [m] (0 if no contact)
@@ -50,10 +62,24 @@ public:
     neighbors_.invalidate_positions();
   }
 
-  // Host copy of the current state as scene particles (names and materials by name), in the
-  // current order; for pack files and checkpoints.
+  // Spatial sorting for cache locality (spatial_sort.hpp): at a list rebuild, when at least
+  // this many steps have passed since the last sort (0 = never; CPU backends only).
+  void set_sort_interval(long steps) { sort_interval_ = steps; }
+  long sorts() const { return sorts_; }
+  // Changes whenever particle indices change (sorting, removal): index caches must refresh.
+  long layout_version() const { return layout_version_; }
+  // Current index of every particle id (input order), -1 for removed ones.
+  std::vector<int> index_of_ids() const;
+
+  // Host copy of the current state as scene particles (names and materials by name), in id
+  // (input) order whatever the current memory order; for pack files and checkpoints.
   std::vector<scene::Particle> snapshot() const;
   double total_mass() const;  // [kg]
+
+  // Per-phase timing of step() (fenced); for benchmarks.
+  void set_profiling(bool on) { profiling_ = on; }
+  const StepProfile& profile() const { return profile_; }
+  void reset_profile() { profile_ = StepProfile{}; }
 
   double kinetic_energy() const;            // translational + rotational [J]
   std::vector<WallLoad> wall_loads() const;  // per wall, from the last recording step
@@ -79,11 +105,23 @@ public:
 
   using ForceFn = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
 
+  // Checkpoints (kernels/simulation_checkpoint.hpp): the complete dynamic state, so that a
+  // simulation constructed from the same scene and loaded from a checkpoint continues bit for
+  // bit as the one that wrote it. read_checkpoint throws checkpoint::Error (and leaves this
+  // simulation unchanged) on a checkpoint of another version, scene or a truncated one.
+  void write_checkpoint(std::ostream& out) const;
+  void read_checkpoint(std::istream& in);
+
 private:
+  // Every field of a checkpoint, in order: the one list to extend when state is added.
+  template <class Self, class Archive>
+  static void checkpoint_fields(Self& self, Archive& ar);
   void pick_kernels();
   void compute_forces(bool record, bool advance);
   void upload_particles(const std::vector<scene::Particle>& list);
   void allocate_wall_history();
+  void sort_particles();
+  void rebuild_neighbors();  // spatial sort if due, then the list build
 
   ExecSpace space_;
   scene::Scene scene_;
@@ -95,13 +133,17 @@ private:
   WallSet walls_;
   Kokkos::View<real** [3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
+  Kokkos::View<unsigned*, device_type> wall_touch_;
   ForceFn force_fn_[2] = {nullptr, nullptr};  // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};
   double damping_rate_ = 0;
   double dt_ = 0, rayleigh_ = 0, time_ = 0, r_max_ = 0, r_min_ = 0;
   long steps_ = 0;
+  long sort_interval_ = 1000, last_sort_step_ = -1000000000L, sorts_ = 0, layout_version_ = 0;
   bool loads_valid_ = false;
+  bool profiling_ = false;
+  StepProfile profile_;
 };
 
 }  // namespace rolldem

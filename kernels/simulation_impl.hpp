@@ -3,6 +3,7 @@
 #pragma once
 #include "force_dispatch.hpp"
 #include "integrator.hpp"
+#include "spatial_sort.hpp"
 #include "simulation.hpp"
 
 #include <algorithm>
@@ -91,6 +92,7 @@ void Simulation<ExecSpace>::allocate_wall_history() {
   if (wall_shear_.extent(0) != static_cast<size_t>(n) || wall_shear_.extent(1) != static_cast<size_t>(nw)) {
     wall_shear_ = decltype(wall_shear_)("wall_shear", n, nw);
     wall_load_ = decltype(wall_load_)("wall_load", n, nw);
+    wall_touch_ = decltype(wall_touch_)("wall_touch", n);
   }
   const int rn = neighbors_.rolling_history ? n : 0;
   if (wall_spring_.extent(0) != static_cast<size_t>(rn) || wall_spring_.extent(1) != static_cast<size_t>(nw))
@@ -117,7 +119,7 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   pick_kernels();
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
-    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+    rebuild_neighbors();
   compute_forces(true, false);  // forces and wall loads of the current state; histories stay
 }
 
@@ -141,24 +143,94 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
-                          pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0};
+                          wall_touch_, pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0,
+                          neighbors_.slabs.order, neighbors_.slabs.slab_offset,
+                          neighbors_.slabs.n_slabs, 0};
+  // The kernel adds into force and torque; in a step kick_drift has cleared them.
+  if (!advance) {
+    Kokkos::deep_copy(space_, particles_.force, 0);
+    Kokkos::deep_copy(space_, particles_.torque, 0);
+  }
   force_fn_[record ? 1 : 0](v, space_);
   loads_valid_ = record;
 }
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::step(bool record_loads) {
+  Kokkos::Timer timer;
+  // Fenced phase times, only while profiling (benchmarks); otherwise nothing is timed.
+  auto lap = [&](double& phase) {
+    if (!profiling_) return;
+    space_.fence();
+    phase += timer.seconds();
+    timer.reset();
+  };
   const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
   for (int w = 0; w < walls_.n; ++w) walls_.w[w].point += dt_ * walls_.w[w].velocity;
   // This step's forces go to the other buffer; the last step's stay readable for prediction.
   std::swap(particles_.force, particles_.force_prev);
   std::swap(particles_.torque, particles_.torque_prev);
-  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin)
-    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  lap(profile_.integrate);
+  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin) {
+    rebuild_neighbors();
+    ++profile_.builds;
+    lap(profile_.neighbor);
+  }
   compute_forces(record_loads, true);
+  lap(profile_.forces);
   kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0, space_);
+  lap(profile_.integrate);
+  ++profile_.steps;
   time_ += dt_;
   ++steps_;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::rebuild_neighbors() {
+  if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_) sort_particles();
+  neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::sort_particles() {
+  if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible) {
+    return;  // device backends: not implemented (the atomic force launch needs no order)
+  } else {
+    Kokkos::Profiling::pushRegion("rolldem::spatial_sort");
+    space_.fence();
+    const auto order = spatial_order(particles_.x, particles_.n, 2 * r_max_ + neighbors_.skin);
+    Kokkos::View<int*, device_type> perm("sort_perm", particles_.n);
+    bool identity = true;
+    for (int i = 0; i < particles_.n; ++i) {
+      perm(i) = order[i];
+      identity &= order[i] == i;
+    }
+    last_sort_step_ = steps_;
+    if (!identity) {
+      auto& p = particles_;
+      for (auto* v : {&p.x, &p.v, &p.omega, &p.force, &p.torque, &p.force_prev, &p.torque_prev, &p.x_ref})
+        permute_rows(*v, perm, space_);
+      for (auto* v : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia}) permute_rows(*v, perm, space_);
+      permute_rows(p.material, perm, space_);
+      permute_rows(p.id, perm, space_);
+      permute_rows(wall_shear_, perm, space_);
+      permute_rows(wall_spring_, perm, space_);
+      permute_rows(wall_load_, perm, space_);
+      permute_rows(wall_touch_, perm, space_);
+      if (neighbors_.builds > 0) neighbors_.set_permutation(perm);
+      ++sorts_;
+      ++layout_version_;
+    }
+    Kokkos::Profiling::popRegion();
+  }
+}
+
+template <class ExecSpace>
+std::vector<int> Simulation<ExecSpace>::index_of_ids() const {
+  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
+  std::vector<int> out(scene_.particles.size(), -1);
+  for (int i = 0; i < particles_.n; ++i) out[id(i)] = i;
+  return out;
 }
 
 template <class ExecSpace>
@@ -213,9 +285,13 @@ std::vector<scene::Particle> Simulation<ExecSpace>::snapshot() const {
   auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.radius);
   auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.material);
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
+  std::vector<int> by_id(particles_.n);
+  for (int i = 0; i < particles_.n; ++i) by_id[i] = i;
+  std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
   std::vector<scene::Particle> out(particles_.n);
-  for (int i = 0; i < particles_.n; ++i) {
-    auto& p = out[i];
+  for (int k = 0; k < particles_.n; ++k) {
+    const int i = by_id[k];
+    auto& p = out[k];
     p.name = scene_.particles[id(i)].name;
     p.material = scene_.materials[mat(i)].name;
     p.radius = r(i);
@@ -280,9 +356,10 @@ int Simulation<ExecSpace>::remove_above(real z_max) {
         next.id(k) = a.id(i);
       });
   particles_ = next;
+  ++layout_version_;
   neighbors_.invalidate();  // indices changed: history restarts from zero
   allocate_wall_history();
-  neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  rebuild_neighbors();
   compute_forces(true, false);
   return removed;
 }

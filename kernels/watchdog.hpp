@@ -35,10 +35,10 @@ public:
     baseline_.reset();
   }
 
-  // Checks the current state; on a pass remembers it as the last good state.
-  std::optional<WatchdogFailure> check(const Simulation<ExecSpace>& sim) {
+  // Checks the current state; on a pass (if `remember`) counts the check, makes it the energy
+  // baseline and keeps it as the last good state.
+  std::optional<WatchdogFailure> check(const Simulation<ExecSpace>& sim, bool remember = true) {
     last_ = scan(sim);
-    ++checks_;
     WatchContext ctx;
     ctx.step = sim.steps();
     ctx.time = sim.time();
@@ -54,6 +54,8 @@ public:
           verdict.guard == "overlap" && last_.overlap_j >= 0 ? offender(sim, last_.overlap_j) : WatchOffender{};
       return describe(verdict, last_, before, ctx, settings_, who, other, wall_names_);
     }
+    if (!remember) return std::nullopt;
+    ++checks_;
     baseline_ = WatchBaseline{ctx.time, ctx.step, last_, ctx.wall_speeds};
     keep_good_state(sim);
     return std::nullopt;

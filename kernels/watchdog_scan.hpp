@@ -101,9 +101,10 @@ struct WatchdogScanFunctor {
       s.outside_i = i;
     }
     const int mat_i = p.material(i);
-    const int count = nb.count(i);
-    for (int k = 0; k < count; ++k) {
-      const int j = nb.neighbors(i, k);
+    // Half list in CSR rows: each pair once, in the row of its lower index.
+    const int first = nb.offset(i), end = first + nb.count(i);
+    for (int k = first; k < end; ++k) {
+      const int j = nb.neighbors(k);
       const Vec3 d = load3(p.x, j) - xi;
       const real rj = p.radius(j), rsum = ri + rj;
       const real d2 = dot(d, d);
@@ -112,8 +113,8 @@ struct WatchdogScanFunctor {
       const real delta = rsum - dist;
       const real r_eff = ri * rj / rsum;
       const PairParams& pp = pairs(mat_i * n_materials + p.material(j));
-      // Each pair sits in both rows: half its energy here.
-      s.elastic += real(0.2) * hertz(pp.e_star, r_eff, delta) * delta;
+      // Hertz energy 2/5 F delta.
+      s.elastic += real(0.4) * hertz(pp.e_star, r_eff, delta) * delta;
       const real frac = delta / math::min(ri, rj);
       const real approach = dist > 0 ? dot(vi - load3(p.v, j), d) / dist : real(0);
       note_overlap(s, frac, delta, approach, i, j);

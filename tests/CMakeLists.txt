@@ -32,6 +32,7 @@ rolldem_add_kernel_test(test_neighbor_list test_neighbor_list.cpp)
 rolldem_add_kernel_test(test_integrator test_integrator.cpp)
 rolldem_add_kernel_test(test_rolling_sphere test_rolling_sphere.cpp)
 rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
+rolldem_add_kernel_test(test_force_scatter test_force_scatter.cpp)
 # End to end: the retaining-wall experiment on its --quick settings (label slow: not under sanitizers).
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
@@ -39,6 +40,13 @@ set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
 # (not under sanitizers).
 add_executable(test_stability test_stability.cpp)
 target_link_libraries(test_stability PRIVATE rolldem_test_main rolldem_warnings)
-add_test(NAME test_stability COMMAND test_stability --gtest_filter=Stability/*)
+add_test(NAME test_stability COMMAND test_stability --gtest_filter=Stability/*:StabilityGrids.*)
 add_test(NAME test_stability_long COMMAND test_stability --gtest_filter=StabilityLong/*)
 set_tests_properties(test_stability_long PROPERTIES LABELS slow TIMEOUT 1800)
+rolldem_add_kernel_test(test_checkpoint test_checkpoint.cpp)
+# Interrupted runs (SIGTERM, SIGKILL, SIGINT) resume to byte-identical outputs (Serial). About
+# 25 s in Release, but seven runs take over 15 min under the sanitizers: label slow, as above.
+add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(resume PROPERTIES LABELS slow TIMEOUT 600)
+rolldem_add_host_test(test_run_checkpoint test_run_checkpoint.cpp)
+target_link_libraries(test_run_checkpoint PRIVATE rolldem_app)

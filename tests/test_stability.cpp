@@ -14,6 +14,8 @@
 // Measured numbers are printed as "[ measured ]" and summarised in docs/stability.md.
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
+#include "kernels/slab_colouring.hpp"
+#include "kernels/spatial_sort.hpp"
 #include "kernels/watchdog.hpp"
 #include "rolling_sphere.hpp"
 #include "scene_builders.hpp"
@@ -46,6 +48,18 @@ auto host(const View& v) {
   return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
 }
 
+// A host copy of an n x 3 particle array in id (input) order: the simulation renumbers its
+// particles when it sorts them spatially (kernels/spatial_sort.hpp).
+template <class Space, class View>
+Kokkos::View<double* [3], Kokkos::HostSpace> by_id(const Simulation<Space>& sim, const View& v) {
+  const auto h = host(v);
+  const std::vector<int> index = sim.index_of_ids();
+  Kokkos::View<double* [3], Kokkos::HostSpace> out("by_id", index.size());
+  for (size_t k = 0; k < index.size(); ++k)
+    for (int d = 0; d < 3; ++d) out(k, d) = index[k] >= 0 ? h(index[k], d) : std::nan("");
+  return out;
+}
+
 // One scenario's result: what must agree between backends, and the physics numbers it measured.
 struct Outcome {
   std::vector<double> state;  // x, v, w of every particle (must be bitwise equal)
@@ -72,9 +86,12 @@ void expect_same(const Outcome& ref, const Outcome& o, const std::string& key) {
   EXPECT_EQ(dmax, 0.0) << key << ": the backends must agree bit for bit";
   EXPECT_EQ(ref.verdict, o.verdict) << key;
   ASSERT_EQ(ref.sums.size(), o.sums.size()) << key;
-  for (size_t k = 0; k < ref.sums.size(); ++k)
-    if (!(std::isnan(ref.sums[k]) && std::isnan(o.sums[k])))  // a blown-up run: NaN on both
+  for (size_t k = 0; k < ref.sums.size(); ++k) {
+    // A blown-up run: the same inf or NaN on both.
+    if (ref.sums[k] != o.sums[k] && !(std::isnan(ref.sums[k]) && std::isnan(o.sums[k]))) {
       EXPECT_NEAR(ref.sums[k], o.sums[k], 1e-12 * std::fabs(ref.sums[k]) + 1e-300) << key << " sum " << k;
+    }
+  }
 }
 
 // Runs `fn` on Space; for a backend other than Serial also on Serial (cached, so the Serial
@@ -145,9 +162,9 @@ struct Watched {
 
 template <class Space>
 void add_state(Outcome& o, const Simulation<Space>& sim) {
-  auto x = host(sim.particles().x);
-  auto v = host(sim.particles().v);
-  auto w = host(sim.particles().omega);
+  auto x = by_id(sim, sim.particles().x);
+  auto v = by_id(sim, sim.particles().v);
+  auto w = by_id(sim, sim.particles().omega);
   for (int i = 0; i < sim.n(); ++i)
     for (int d = 0; d < 3; ++d) o.state.insert(o.state.end(), {x(i, d), v(i, d), w(i, d)});
 }
@@ -243,8 +260,8 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
   bool rolled = false;
   double t_stop = -1, v_max = 0;
   run.advance(static_cast<long>(0.6 / run.sim.dt()), [&] {
-    auto v = host(run.sim.particles().v);
-    auto w = host(run.sim.particles().omega);
+    auto v = by_id(run.sim, run.sim.particles().v);
+    auto w = by_id(run.sim, run.sim.particles().omega);
     v_max = std::max(v_max, std::fabs(v(0, 0)));
     if (std::fabs(v(0, 0) - w(0, 1) * test::fig1::kR) < 1e-4) rolled = true;
     if (rolled && v(0, 0) <= 1e-6) {
@@ -254,7 +271,7 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
     return true;
   });
   Outcome o = finish(run);
-  o.m["distance_error"] = host(run.sim.particles().x)(0, 0) / ex.s - 1;
+  o.m["distance_error"] = by_id(run.sim, run.sim.particles().x)(0, 0) / ex.s - 1;
   o.m["t_stop"] = t_stop;
   o.m["v_max"] = v_max;
   printf("[ measured ] rolling sphere %s dt = %.2f t_R: distance rel err %+.2e, stops at %.4f s "
@@ -314,7 +331,7 @@ Outcome pack_sweep_point(RollingModel model, double f) {
   run.advance(static_cast<long>(0.05 / run.sim.dt()));
   Outcome o = finish(run);
   double zc = 0;
-  auto x = host(run.sim.particles().x);
+  auto x = by_id(run.sim, run.sim.particles().x);
   for (int i = 0; i < run.sim.n(); ++i) zc += x(i, 2) / run.sim.n();
   o.m["zc"] = zc;
   o.m["ke"] = run.dog.last_scan().kinetic;
@@ -356,6 +373,36 @@ TYPED_TEST(StabilityLong, SweepPackIsStableBelowTheOnsetAndStoppedAboveIt) {
 
 // The same deposit at 2 t_R (a few hundred steps): the watchdog stops it before anything is
 // written, blames dt, and the state it keeps is finite.
+// Between two checks a blowing-up run has huge, infinite or NaN positions: the host grids of
+// the slab colouring and the spatial sort must stay small (at most one slab per particle, a key
+// table of at most 8n + 64 cells) and still give a valid order, or a list rebuild would try to
+// allocate gigabytes (measured before the cap: 9 minutes and ~4 GB for one rebuild).
+TEST(StabilityGrids, BlownUpCoordinatesKeepTheHostGridsSmall) {
+  const int n = 6;
+  Kokkos::View<double* [3], Kokkos::HostSpace> x("x", n);
+  const double inf = HUGE_VAL, values[n][3] = {{0, 0, 0},       {1e-3, 2e-3, 0},  {1e300, -1e300, 5},
+                                               {inf, 0, -inf},  {std::nan(""), 1, 2}, {-3e200, 1e250, 0}};
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) x(i, d) = values[i][d];
+  SlabColouring<Kokkos::Serial> slabs;
+  slabs.build(x, n, 2.5e-3);
+  EXPECT_GE(slabs.n_slabs, 1);
+  EXPECT_LE(slabs.n_slabs, n);
+  std::vector<int> seen(n, 0);
+  for (int k = 0; k < n; ++k) ++seen.at(slabs.order(k));
+  EXPECT_EQ(seen, std::vector<int>(n, 1)) << "every particle in exactly one slab";
+  EXPECT_EQ(slabs.slab_offset(slabs.n_slabs), n);
+  const std::vector<int> perm = spatial_order(x, n, 2.5e-3);
+  std::vector<int> sorted = perm;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < n; ++i) EXPECT_EQ(sorted[i], i) << "a permutation";
+  // The grids of a normal cloud are those of floor(extent / cell), uncapped.
+  EXPECT_EQ(grid_cells(0.1, 2.5e-3, 1000), 40);
+  EXPECT_EQ(grid_cells(0.1, 2.5e-3, 10), 10);
+  EXPECT_EQ(grid_cells(std::nan(""), 2.5e-3, 10), 1);
+  EXPECT_EQ(grid_cells(inf, 2.5e-3, 10), 10);
+}
+
 TYPED_TEST(Stability, BlowingUpPackIsStoppedAndTheCauseNamed) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt, RollingModel::Epsd}) {
     const Outcome bad = outcome<TypeParam>(std::string("pack ") + model_name(model) + " " + std::to_string(2.0),
@@ -393,13 +440,13 @@ Outcome collision_point(double e, double v0, double f, double r2 = 1e-3) {
   double deepest = 0;  // the watchdog samples every 100 steps; the contact lasts ~10-100
   // Until clearly apart, then 100 more steps, so the watchdog has a check after the contact.
   run.advance(200000, [&] {
-    auto x = host(run.sim.particles().x);
+    auto x = by_id(run.sim, run.sim.particles().x);
     const double gap = x(1, 0) - x(0, 0) - (r1 + r2);
     deepest = std::max(deepest, -gap / std::min(r1, r2));
     if (gap > 1e-4) ++apart;
     return apart < 100;
   });
-  auto v = host(run.sim.particles().v);
+  auto v = by_id(run.sim, run.sim.particles().v);
   Outcome o = finish(run);
   o.m["max_overlap"] = deepest;
   const double m1 = r1 * r1 * r1, m2 = r2 * r2 * r2;  // masses / (rho 4/3 pi)
@@ -509,15 +556,15 @@ struct RestStats {
 // `steps` steps, sampled every 10: the largest speed, spin and displacement since the start.
 template <class Space>
 RestStats watch_rest(Watched<Space>& run, long steps) {
-  auto x0 = host(run.sim.particles().x);
+  auto x0 = by_id(run.sim, run.sim.particles().x);
   auto start = Kokkos::View<double* [3], Kokkos::HostSpace>("x0", run.sim.n());
   Kokkos::deep_copy(start, x0);
   RestStats r;
   run.advance(steps, [&] {
     if (run.sim.steps() % 10) return true;
-    auto x = host(run.sim.particles().x);
-    auto v = host(run.sim.particles().v);
-    auto w = host(run.sim.particles().omega);
+    auto x = by_id(run.sim, run.sim.particles().x);
+    auto v = by_id(run.sim, run.sim.particles().v);
+    auto w = by_id(run.sim, run.sim.particles().omega);
     for (int i = 0; i < run.sim.n(); ++i) {
       r.v = std::max(r.v, std::hypot(v(i, 0), v(i, 1), v(i, 2)));
       r.w = std::max(r.w, std::hypot(w(i, 0), w(i, 1), w(i, 2)));
@@ -534,12 +581,12 @@ template <class Space>
 Outcome sphere_rest(RollingModel model, double psi, double slope_deg, long steps, long late = 0) {
   Watched<Space> run(sphere_on_plane(model, psi, slope_deg));
   const RestStats r = watch_rest(run, steps);
-  auto v1 = host(run.sim.particles().v);
-  const double x1 = host(run.sim.particles().x)(0, 0), vx1 = v1(0, 0), t1 = run.sim.time();
+  auto v1 = by_id(run.sim, run.sim.particles().v);
+  const double x1 = by_id(run.sim, run.sim.particles().x)(0, 0), vx1 = v1(0, 0), t1 = run.sim.time();
   run.advance(late);
-  auto v2 = host(run.sim.particles().v);
-  auto w2 = host(run.sim.particles().omega);
-  const double x2 = host(run.sim.particles().x)(0, 0), t2 = run.sim.time();
+  auto v2 = by_id(run.sim, run.sim.particles().v);
+  auto w2 = by_id(run.sim, run.sim.particles().omega);
+  const double x2 = by_id(run.sim, run.sim.particles().x)(0, 0), t2 = run.sim.time();
   Outcome o = finish(run);
   o.m["v"] = r.v;
   o.m["w"] = r.w;
@@ -698,8 +745,8 @@ Outcome ten_to_one_rest() {
   double weight = 0;
   for (const auto& p : s.particles) weight += 2500 * 4.0 / 3.0 * kPi * p.radius * p.radius * p.radius * 9.81;
   o.m["floor"] = -loads[0].force.z / weight;  // the floor pushes back: force on it is -z
-  o.m["big_z"] = host(run.sim.particles().x)(100, 2) - (z - 1e-5);
-  o.m["big_v"] = std::fabs(host(run.sim.particles().v)(100, 2));
+  o.m["big_z"] = by_id(run.sim, run.sim.particles().x)(100, 2) - (z - 1e-5);
+  o.m["big_v"] = std::fabs(by_id(run.sim, run.sim.particles().v)(100, 2));
   o.sums.push_back(loads[0].force.z);
   printf("[ measured ] 10:1 sphere on a bed of 100: floor load / weight = %.9f, big sphere sank "
          "%.3e m, |vz| %.2e m/s, deepest overlap %.4f r, dt %.3g s (%.2f of the big sphere's "
@@ -803,7 +850,7 @@ Outcome twelve_on_one(double e, double v0) {
     in_contact += run.dog.last_scan().overlap > 0;
     return true;
   });
-  auto v = host(run.sim.particles().v);
+  auto v = by_id(run.sim, run.sim.particles().v);
   double lo = 1e300, hi = 0;
   for (int i = 1; i <= 12; ++i) {
     const double sp = std::hypot(v(i, 0), v(i, 1), v(i, 2));
@@ -832,8 +879,11 @@ TYPED_TEST(Stability, TwelveSpheresHitOneAtOnce) {
     EXPECT_EQ(o.verdict, "") << e;
     EXPECT_LT(o.at("centre_v"), 1e-12) << e;  // by symmetry: rounding only
     EXPECT_LT(o.at("spread"), 1e-9) << e;
-    if (e == 1.0) EXPECT_NEAR(o.at("energy_ratio"), 1.0, 1e-3);
-    else EXPECT_LT(o.at("energy_ratio"), 0.75);
+    if (e == 1.0) {
+      EXPECT_NEAR(o.at("energy_ratio"), 1.0, 1e-3);
+    } else {
+      EXPECT_LT(o.at("energy_ratio"), 0.75);
+    }
   }
 }
 
@@ -886,8 +936,11 @@ TYPED_TEST(Stability, WallDrivenIntoADensePack) {
     });
     EXPECT_EQ(o.verdict, "") << e;
     EXPECT_GT(o.at("f_max"), 0) << e;
-    if (e == 1.0) EXPECT_NEAR(o.at("energy"), o.at("work"), 1e-3 * o.at("work"));  // measured 1.2e-4
-    else EXPECT_LT(o.at("energy"), o.at("work"));
+    if (e == 1.0) {
+      EXPECT_NEAR(o.at("energy"), o.at("work"), 1e-3 * o.at("work"));  // measured 1.2e-4
+    } else {
+      EXPECT_LT(o.at("energy"), o.at("work"));
+    }
   }
 }
 
