@@ -199,10 +199,9 @@ private:
     sim_.set_dt(stage_dt(scene_, st));
     sim_.set_damping_rate(st.damping_rate);
     sim_.set_skin_fraction(st.skin_fraction ? *st.skin_fraction : scene_.simulation.skin_fraction);
-    // New physics: a new energy baseline, and the state the stage starts from is checked
-    // before its first row is written.
+    // New physics: a new energy baseline (the state itself passed the previous stage's last
+    // check, or the scene's validation).
     watch_stage(st);
-    guard();
     const double g = std::sqrt(scene_.simulation.gravity[0] * scene_.simulation.gravity[0] +
                                scene_.simulation.gravity[1] * scene_.simulation.gravity[1] +
                                scene_.simulation.gravity[2] * scene_.simulation.gravity[2]);
@@ -471,7 +470,7 @@ private:
              ", t = " + num("%.6g", watchdog_.good_time()) + " s) is saved in " + path +
              " (a pack file: `rolldem render` draws it, [pack] file = ... loads it).";
     } else {
-      msg += " The stage's first state already fails; nothing was saved.";
+      msg += " No check of this run had passed yet; nothing was saved.";
     }
     throw WatchdogError(msg);
   }

@@ -8,6 +8,7 @@
 #include "simulation.hpp"
 #include "watchdog_rules.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -81,9 +82,14 @@ public:
     auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.radius);
     auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.material);
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.id);
+    // In id (input) order, as Simulation::snapshot(): the memory order is the spatial sort's.
+    std::vector<int> by_id(good_.n);
+    for (int i = 0; i < good_.n; ++i) by_id[i] = i;
+    std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
     pack.particles.resize(good_.n);
-    for (int i = 0; i < good_.n; ++i) {
-      auto& p = pack.particles[i];
+    for (int k = 0; k < good_.n; ++k) {
+      const int i = by_id[k];
+      auto& p = pack.particles[k];
       p.name = sc.particles[id(i)].name;
       p.material = sc.materials[mat(i)].name;
       p.radius = r(i);

@@ -17,10 +17,11 @@ std::string vec(const Vec3& a) { return "(" + g4(a.x) + ", " + g4(a.y) + ", " + 
 
 bool finite(double a) { return std::isfinite(a); }
 
+// By input order (the particle's id: the simulation renumbers particles as it sorts them) and
+// its scene name if it has one.
 std::string particle_label(const WatchOffender& p) {
-  std::string s = "particle " + std::to_string(p.index);
+  std::string s = "particle " + std::to_string(p.id);
   if (!p.name.empty()) s += " \"" + p.name + "\"";
-  s += " (id " + std::to_string(p.id) + ")";
   return s;
 }
 
@@ -35,10 +36,9 @@ std::string dt_cause(const WatchContext& c) {
   if (!(c.rayleigh_time > 0) || c.dt <= kDtSuspectFraction * c.rayleigh_time) return "";
   return "dt = " + g4(c.dt) + " s is " + num("%.2g", c.dt / c.rayleigh_time) +
          "x the Rayleigh time " + g4(c.rayleigh_time) +
-         " s of the smallest particle (at this stage's moduli); the Hertz contact is unstable above "
-         "about " +
-         num("%.2g", kDtSuspectFraction) +
-         "x it (docs/stability.md): use dt = \"auto\" (dt_fraction 0.2)";
+         " s of the smallest particle (at this stage's moduli), and packs go unstable from "
+         "about " + num("%.2g", kDtPackOnset) + "x it (docs/results.md); use dt = \"auto\" "
+         "(dt_fraction 0.2)";
 }
 
 std::string dt_ok(const WatchContext& c) {

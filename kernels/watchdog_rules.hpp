@@ -17,9 +17,10 @@ namespace rolldem {
 // Steps between two checks when nothing else asks for one (output rows always do).
 constexpr long kWatchdogEvery = 100;
 
-// dt / Rayleigh time above which the watchdog's message blames the time step: the measured
-// onset of instability of the Hertz contact with velocity Verlet (docs/stability.md).
+// dt / Rayleigh time above which the watchdog's message blames the time step (2.5x the
+// default 0.2), and the lowest measured onset of instability of a pack (EPSD, docs/results.md).
 constexpr double kDtSuspectFraction = 0.5;
+constexpr double kDtPackOnset = 1.4;
 
 struct WatchdogSettings {
   double max_overlap_fraction = 0.1;  // of the smaller radius of the pair

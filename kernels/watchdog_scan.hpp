@@ -101,8 +101,11 @@ struct WatchdogScanFunctor {
       s.outside_i = i;
     }
     const int mat_i = p.material(i);
-    // Half list in CSR rows: each pair once, in the row of its lower index.
-    const int first = nb.offset(i), end = first + nb.count(i);
+    // Half list in CSR rows: each pair once, in the row of its lower index. Before the first
+    // step (or after particles were removed) there is no list for these particles yet.
+    const bool listed = static_cast<int>(nb.count.extent(0)) == p.n &&
+                        static_cast<int>(nb.offset.extent(0)) == p.n + 1;
+    const int first = listed ? nb.offset(i) : 0, end = listed ? first + nb.count(i) : 0;
     for (int k = first; k < end; ++k) {
       const int j = nb.neighbors(k);
       const Vec3 d = load3(p.x, j) - xi;

@@ -2,6 +2,7 @@
 // in docs/scene-file.md; every rejection is a SceneError "<source>:<line>:<col>: <key path>:
 // <why>".
 #include "scene/generate_particles.hpp"
+#include "scene/memory_check.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
 #include "scene/validate_geometry.hpp"
@@ -220,9 +221,11 @@ struct Integer {
       v.fail("expected an integer, got " + type_name(v.node));
     const std::int64_t x = i->get();
     if (x < lo || x > hi) {
-      const std::string range = hi == std::numeric_limits<int>::max()
-                                    ? ">= " + std::to_string(lo)
-                                    : "in " + std::to_string(lo) + ".." + std::to_string(hi);
+      // hi = INT_MAX is the storage limit, named only when it is what was exceeded.
+      const std::string range = hi != std::numeric_limits<int>::max()
+                                    ? "in " + std::to_string(lo) + ".." + std::to_string(hi)
+                                : x < lo ? ">= " + std::to_string(lo)
+                                         : "<= " + std::to_string(hi);
       v.fail("must be " + range + " (got " + std::to_string(x) + ")");
     }
     return static_cast<int>(x);
@@ -575,6 +578,9 @@ public:
         v->fail("scene has no particles");
       rep_.fail("particles", "scene has no particles");
     }
+    if (const std::string why = memory_shortfall(static_cast<double>(scene_.particles.size()));
+        !why.empty())
+      rep_.fail("particles", why);
     probes(top);
     render(top);
     stages(top);
@@ -767,7 +773,10 @@ private:
     const Val mat = f.need("material");
     g.material = kName(mat);
     material_names_.resolve(mat, g.material);
-    g.count = f.req("count", Integer{1, std::numeric_limits<int>::max()});
+    const Val count = f.need("count");
+    g.count = Integer{1, std::numeric_limits<int>::max()}(count);
+    if (const std::string why = memory_shortfall(g.count); !why.empty())
+      count.fail(why);
     if (auto v = f.maybe("seed"))
       g.seed = static_cast<unsigned long long>(Integer64{0}(*v));
     const Val d = f.need("diameter");

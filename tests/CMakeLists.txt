@@ -33,6 +33,7 @@ rolldem_add_kernel_test(test_integrator test_integrator.cpp)
 rolldem_add_kernel_test(test_rolling_sphere test_rolling_sphere.cpp)
 rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
 rolldem_add_kernel_test(test_force_scatter test_force_scatter.cpp)
+rolldem_add_kernel_test(test_watchdog test_watchdog.cpp)
 # End to end: the retaining-wall experiment on its --quick settings (label slow: not under sanitizers).
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_push PROPERTIES LABELS slow TIMEOUT 900)
@@ -50,3 +51,11 @@ add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<T
 set_tests_properties(resume PROPERTIES LABELS slow TIMEOUT 600)
 rolldem_add_host_test(test_run_checkpoint test_run_checkpoint.cpp)
 target_link_libraries(test_run_checkpoint PRIVATE rolldem_app)
+# The watchdog through the command line: an unstable run stops with exit status 3, a stable one
+# is unchanged by it (a few seconds).
+add_test(NAME watchdog_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdog_run.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+# The bad-scene corpus through the command line (exit status 2, message, nothing written): ~190
+# process starts, a minute in Release; the parser itself sees the same corpus under the
+# sanitizers in test_scene, so this one is labelled slow.
+add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_input PROPERTIES LABELS slow TIMEOUT 600)

@@ -11,7 +11,7 @@
 //    at once, a wall driven into a dense pack, a head-on collision at 20 m/s.
 // Every scenario runs on each backend; the non-Serial ones must give the Serial result bit for
 // bit (per-particle state and the watchdog's verdict; sums by parallel reductions to 1e-12).
-// Measured numbers are printed as "[ measured ]" and summarised in docs/stability.md.
+// Measured numbers are printed as "[ measured ]" and summarised in docs/results.md.
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/slab_colouring.hpp"
@@ -151,7 +151,7 @@ struct Watched {
   std::string verdict() const {
     if (!failure) return "";
     return failure->guard + " at step " + std::to_string(failure->step) + ", particle " +
-           std::to_string(failure->particle.index);
+           std::to_string(failure->particle.id);
   }
   // Kinetic + elastic (Hertz normal) + gravitational energy at the last check.
   double energy() const {
@@ -347,7 +347,7 @@ Outcome pack_sweep_point(RollingModel model, double f) {
 }  // namespace
 
 // Measured onset (dt / t_R, 0.1 resolution): frictionless 1.8, CDT 1.5, EPSD 1.4 (see
-// docs/stability.md). Below 1: the deposit is the same as at 0.05 t_R in the bulk (centre of
+// docs/results.md). Below 1: the deposit is the same as at 0.05 t_R in the bulk (centre of
 // mass height within 4%, the spread of random packings of 200 spheres); at 2 t_R: stopped.
 TYPED_TEST(StabilityLong, SweepPackIsStableBelowTheOnsetAndStoppedAboveIt) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt, RollingModel::Epsd}) {
@@ -414,7 +414,7 @@ TYPED_TEST(Stability, BlowingUpPackIsStoppedAndTheCauseNamed) {
 }
 
 // The onset itself, at 0.1 t_R resolution: the first dt at which the watchdog stops the
-// deposit. The documented stable range (docs/stability.md) is dt <= 1 t_R for all three.
+// deposit. The documented stable range (docs/results.md) is dt <= 1 t_R for all three.
 TYPED_TEST(StabilityLong, SweepPackOnsetOfInstability) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt, RollingModel::Epsd}) {
     double onset = -1;
@@ -625,7 +625,7 @@ TYPED_TEST(StabilityLong, SphereOnAPlaneStaysAtRest) {
 // moment up elastically and holds; CDT's moment is capped by I |w| / dt (the torque that stops
 // the rotation in one step), a viscous law at low spin, so under a sub-psi load it creeps at
 // the spin where I w / dt balances the load m g sin(theta) r: w* = m g sin(theta) r dt / I,
-// a creep that vanishes with dt but never stops (docs/stability.md).
+// a creep that vanishes with dt but never stops (docs/results.md).
 TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
   const double psi = 10, g = test::fig1::kG;
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {

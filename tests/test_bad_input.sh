@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Bad input through the command line: every broken scene of tests/scenes/bad (syntax errors,
+# wrong types, unknown keys, missing materials, nonsense values, overlapping or out-of-box
+# particles, empty scenes, counts that cannot fit in memory, ...) makes `rolldem run` exit with
+# status 2, print "error: FILE:LINE:COL: key: what" (the file's "# expect:" text, at its
+# "# at:" place), and write nothing: the output folder is not even created.
+# (test_scene checks the same corpus through the parser API; this checks what a user sees.)
+set -euo pipefail
+rolldem=$1
+src=$2
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+n=0
+for file in "$src"/tests/scenes/bad/*.toml; do
+  name=$(basename "$file" .toml)
+  expect=$(sed -n '1s/^# expect: //p' "$file")
+  [ -n "$expect" ] || fail "$name: first line must be '# expect: ...'"
+  prefix="error: $file:"
+  at=$(sed -n '2,3s/^# at: //p' "$file")
+  [ -z "$at" ] || prefix+="$at: "
+  flags=()
+  if sed -n '2,3p' "$file" | grep -qx '# quick'; then flags+=(--quick); fi
+  set +e
+  "$rolldem" run "$file" "${flags[@]}" --out "$out/$name" --backend serial --quiet 2>"$out/err" >/dev/null
+  rc=$?
+  set -e
+  [ "$rc" = 2 ] || { cat "$out/err" >&2; fail "$name: exit status $rc, not 2"; }
+  first=$(head -n 1 "$out/err")
+  [[ "$first" == "$prefix"* ]] || fail "$name: message does not start with '$prefix': $first"
+  grep -qF -- "$expect" "$out/err" || fail "$name: message lacks '$expect': $first"
+  [ ! -e "$out/$name" ] || fail "$name: the output folder was created"
+  n=$((n + 1))
+done
+[ "$n" -ge 180 ] || fail "only $n bad scenes"
+echo "$n bad scenes: exit status 2, message naming the place, nothing written"
