@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "No progress line");
-  bool quick = false, shared_only = false;
+  run->footer("Exit status: 0 done; 2 bad scene file or options (file:line:column: key: what); "
+              "3 stopped by the run-time watchdog (the message names step, particle, quantity "
+              "and likely cause; the last good state is saved as failure_state.csv in the output "
+              "folder); 1 any other error.");
+  bool quick = false, shared_only = false, no_watchdog = false;
   std::string only_variant;
   run->add_flag("--shared-only", shared_only,
                 "With [[variants]]: run only the stages up to the saved pack");
@@ -63,6 +67,9 @@ int main(int argc, char** argv) {
                   "Continue the interrupted run whose output folder is DIR from its last "
                   "checkpoint (same scene file and flags; results as if uninterrupted)")
       ->check(CLI::ExistingDirectory);
+
+  run->add_flag("--no-watchdog", no_watchdog,
+                "Switch the run-time watchdog off (only to measure its cost; see docs/scene-file.md)");
 
   auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
 
@@ -119,6 +126,7 @@ int main(int argc, char** argv) {
 
   rolldem::KokkosSession kokkos(threads);
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
+  options.watchdog = !no_watchdog;
   options.resume = !resume_dir.empty();
   rolldem::install_interrupt_handlers();
   try {
@@ -143,6 +151,9 @@ int main(int argc, char** argv) {
   } catch (const rolldem::scene::SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const rolldem::WatchdogError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
   } catch (const rolldem::checkpoint::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

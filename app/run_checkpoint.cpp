@@ -10,7 +10,7 @@ namespace rolldem {
 namespace {
 
 constexpr const char* kMagic = "rolldem checkpoint";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: watchdog counters
 constexpr std::uint32_t kByteOrder = 0x01020304; // reads back differently on another byte order
 
 struct Fnv1a {
@@ -83,6 +83,10 @@ void RunState::fields(Self& s, Archive& ar) {
   ar("series_rows", s.series_rows);
   ar("particle_steps", s.particle_steps);
   ar("wall_seconds", s.wall_seconds);
+  ar("watchdog_checks", s.watchdog_checks);
+  ar("stage_watchdog_checks", s.stage_watchdog_checks);
+  ar("max_overlap", s.max_overlap);
+  ar("stage_max_overlap", s.stage_max_overlap);
 }
 
 std::uint64_t scene_file_hash(const std::string& path, bool quick) {

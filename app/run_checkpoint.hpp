@@ -44,6 +44,10 @@ struct RunState {
   long series_rows = 0;           // ... and its rows (header excluded)
   long particle_steps = 0;        // work and wall time of the run so far (for summary.json)
   double wall_seconds = 0;
+  // The run-time watchdog's counters (summary.json, stage report): checks done, deepest overlap
+  // fraction seen in the run and in the current stage, and checks done in the current stage.
+  long watchdog_checks = 0, stage_watchdog_checks = 0;
+  double max_overlap = 0, stage_max_overlap = 0;
 
   template <class Self, class Archive>
   static void fields(Self& s, Archive& ar);

@@ -5,6 +5,7 @@
 #include "interrupt.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
+#include "kernels/watchdog.hpp"
 #include "run_checkpoint.hpp"
 #include "scene/pack_io.hpp"
 #include "series_writer.hpp"
@@ -102,7 +103,7 @@ template <class ExecSpace>
 class StageRunner {
 public:
   StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
-      : scene_(scene), dir_(dir), options_(options), sim_(scene),
+      : scene_(scene), dir_(dir), options_(options), sim_(scene), watchdog_(sim_),
         fingerprint_(run_fingerprint(options.scene_hash, scene)) {
     std::filesystem::create_directories(dir_);
     start_points_.resize(scene.walls.size());
@@ -198,6 +199,9 @@ private:
     sim_.set_dt(stage_dt(scene_, st));
     sim_.set_damping_rate(st.damping_rate);
     sim_.set_skin_fraction(st.skin_fraction ? *st.skin_fraction : scene_.simulation.skin_fraction);
+    // New physics: a new energy baseline (the state itself passed the previous stage's last
+    // check, or the scene's validation).
+    watch_stage(st);
     const double g = std::sqrt(scene_.simulation.gravity[0] * scene_.simulation.gravity[0] +
                                scene_.simulation.gravity[1] * scene_.simulation.gravity[1] +
                                scene_.simulation.gravity[2] * scene_.simulation.gravity[2]);
@@ -254,7 +258,10 @@ private:
       particle_steps_ += sim_.n();
       if (wall >= 0) displacement = norm(sim_.walls().w[wall].point - run.wall_start);
       done = last;
-      if (frames_->due(sim_.time()) || (last && frames_->enabled())) frames_->write(sim_);
+      const bool frame = frames_->due(sim_.time()) || (last && frames_->enabled());
+      // Always before anything is written, and every kWatchdogEvery steps.
+      if (out || frame || sim_.steps() % kWatchdogEvery == 0) guard();
+      if (frame) frames_->write(sim_);
       if (out) {
         const double ke = write_row(run.index);
         if (st.until == scene::Stage::Until::Settled && ke < run.settle_energy) settled = done = true;
@@ -284,6 +291,14 @@ private:
       std::fprintf(stderr, "[%s] %s at t = %.4f s (kinetic energy %.3e J, threshold %.3e J)\n",
                    st.name.c_str(), settled ? "settled" : "WARNING: not settled within duration",
                    sim_.time(), sim_.kinetic_energy(), run.settle_energy);
+    if (options_.watchdog) {
+      std::fprintf(stderr, "[%s] watchdog: %ld checks, deepest overlap %.3g of the smaller radius (limit %.3g)\n",
+                   st.name.c_str(), stage_checks_, stage_max_overlap_,
+                   watchdog_.settings().max_overlap_fraction);
+      max_overlap_ = std::max(max_overlap_, stage_max_overlap_);
+      extra_["watchdog_checks"] = num("%.0f", static_cast<double>(checks_));
+      extra_["max_overlap_fraction"] = num("%.6g", max_overlap_);
+    }
     if (!st.save_pack.empty()) save_pack(st);
   }
 
@@ -322,6 +337,7 @@ private:
     if (!sig && !by_time && !by_wall) return;
     if (by_time)
       next_checkpoint_ = std::max(next_checkpoint_ + out.checkpoint_every, sim_.time() + 0.5 * sim_.dt());
+    guard(true);  // no checkpoint of a state the watchdog rejects
     const auto c0 = std::chrono::steady_clock::now();
     write_checkpoint(run);
     last_checkpoint_wall_ = std::chrono::steady_clock::now();
@@ -364,6 +380,10 @@ private:
     s.series_rows = series_->rows();
     s.particle_steps = particle_steps_;
     s.wall_seconds = wall_seconds();
+    s.watchdog_checks = checks_;
+    s.stage_watchdog_checks = stage_checks_;
+    s.max_overlap = max_overlap_;
+    s.stage_max_overlap = stage_max_overlap_;
     write_run_checkpoint(checkpoint_path(), header(false), &s,
                          [&](std::ostream& out) { sim_.write_checkpoint(out); });
   }
@@ -397,6 +417,12 @@ private:
     pack_path_ = s.pack_path;
     particle_steps_ = s.particle_steps;
     previous_wall_seconds_ = s.wall_seconds;
+    // The watchdog starts a new energy baseline; its first check is the uninterrupted run's next.
+    watchdog_.rebase(sim_.rayleigh_dt() / std::sqrt(stages[s.stage].modulus_scale), stages[s.stage].name);
+    checks_ = s.watchdog_checks;
+    stage_checks_ = s.stage_watchdog_checks;
+    max_overlap_ = s.max_overlap;
+    stage_max_overlap_ = s.stage_max_overlap;
     series_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", columns_, s.series_bytes,
                                              s.series_rows);
     std::fprintf(stderr,
@@ -411,6 +437,42 @@ private:
                    "differ in their last digits from an uninterrupted run\n",
                    h->backend.c_str(), h->threads);
     return StageRun{s.stage, s.stage_t0, s.wall_start, s.settle_energy};
+  }
+
+  // A new energy baseline and fresh per-stage counters: the physics (contact table, moduli, dt,
+  // particles) may change between stages.
+  void watch_stage(const scene::Stage& st) {
+    watchdog_.rebase(sim_.rayleigh_dt() / std::sqrt(st.modulus_scale), st.name);
+    stage_checks_ = 0;
+    stage_max_overlap_ = 0;
+  }
+
+  // Runs the watchdog; on a failure saves the last good state and throws WatchdogError. A
+  // `peek` (before a checkpoint, whose timing may depend on the wall clock) neither counts nor
+  // moves the energy baseline, so that the counters and the checks of a resumed run are those
+  // of an uninterrupted one.
+  void guard(bool peek = false) {
+    if (!options_.watchdog) return;
+    auto failure = watchdog_.check(sim_, !peek);
+    if (!failure) {
+      if (!peek) {
+        ++stage_checks_;
+        ++checks_;
+        stage_max_overlap_ = std::max(stage_max_overlap_, watchdog_.last_scan().overlap);
+      }
+      return;
+    }
+    std::string msg = failure->message;
+    if (watchdog_.has_good_state()) {
+      const std::string path = dir_ + "/failure_state.csv";
+      scene::write_pack(path, watchdog_.failure_state(sim_));
+      msg += " The state at the last good check (step " + std::to_string(watchdog_.good_step()) +
+             ", t = " + num("%.6g", watchdog_.good_time()) + " s) is saved in " + path +
+             " (a pack file: `rolldem render` draws it, [pack] file = ... loads it).";
+    } else {
+      msg += " No check of this run had passed yet; nothing was saved.";
+    }
+    throw WatchdogError(msg);
   }
 
   double write_row(int stage) {
@@ -530,6 +592,7 @@ private:
   std::string dir_;
   RunOptions options_;
   Simulation<ExecSpace> sim_;
+  Watchdog<ExecSpace> watchdog_;
   std::unique_ptr<SeriesWriter> series_;
   std::unique_ptr<FrameWriter<ExecSpace>> frames_;
   std::vector<ProbeColumn> probes_;
@@ -539,6 +602,8 @@ private:
   double next_output_ = -1;
   int moved_wall_ = -1;
   double peak_pressure_ = 0;
+  long checks_ = 0, stage_checks_ = 0;              // watchdog checks in the run, in the stage
+  double stage_max_overlap_ = 0, max_overlap_ = 0;  // deepest overlap fraction seen by checks
   std::string pack_path_;
   std::map<std::string, std::string> extra_;
   RunSummary summary_;

@@ -7,6 +7,7 @@
 // the other: every force sum has the same order for any thread count (Serial == OpenMP bit for
 // bit). Built on the host at each list rebuild: only for memory spaces the host can read.
 #pragma once
+#include "host_grid.hpp"
 #include "types.hpp"
 
 #include <algorithm>
@@ -40,12 +41,13 @@ public:
     for (int d = 1; d < 3; ++d)
       if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
     const real extent = n > 0 ? hi[axis] - lo[axis] : 0;
-    n_slabs = std::max(1, static_cast<int>(std::floor(extent / cutoff)));
+    // At most one slab per particle: more would be empty (and a blown-up run's extent is huge).
+    n_slabs = grid_cells(extent, cutoff, n);
     const real inv_width = n_slabs / std::max(extent, real(1e-300));
     // Counting sort by slab, stable in the particle index.
     std::vector<int> slab(n), offset(n_slabs + 1, 0);
     for (int i = 0; i < n; ++i) {
-      const int s = std::min(n_slabs - 1, std::max(0, static_cast<int>((x(i, axis) - lo[axis]) * inv_width)));
+      const int s = grid_coord((x(i, axis) - lo[axis]) * inv_width, n_slabs);
       slab[i] = s;
       ++offset[s + 1];
     }

@@ -3,6 +3,7 @@
 // the force kernel's launch order (slabs along the longest axis, see slab_colouring.hpp), then
 // cells across the slab, then the previous index (a stable, deterministic permutation).
 #pragma once
+#include "host_grid.hpp"
 #include "types.hpp"
 
 #include <algorithm>
@@ -25,13 +26,18 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
   for (int d = 1; d < 3; ++d)
     if (hi[d] - lo[d] > hi[a] - lo[a]) a = d;
   const int b = (a + 1) % 3, c = (a + 2) % 3;
+  // Along a: the force kernel's slabs (the same count). Across: at most ~8 cells per particle
+  // in all (a dense pack has fewer than one), so that a sparse or blown-up cloud cannot ask for
+  // a huge key table.
   int dims[3];
-  for (int d = 0; d < 3; ++d)
-    dims[d] = n > 0 ? std::max(1, static_cast<int>(std::floor((hi[d] - lo[d]) / cell))) : 1;
+  const long cap = 8L * n + 64;
+  dims[a] = grid_cells(hi[a] - lo[a], cell, std::max(1, n));
+  const long across = std::max(1L, cap / dims[a]);
+  for (int d : {b, c}) dims[d] = grid_cells(hi[d] - lo[d], cell, across);
+  while (static_cast<long>(dims[b]) * dims[c] > across) (dims[b] >= dims[c] ? dims[b] : dims[c]) /= 2;
   auto coord = [&](real v, int d) {
     const real w = (hi[d] - lo[d]) / dims[d];
-    const int k = w > 0 ? static_cast<int>((v - lo[d]) / w) : 0;
-    return std::min(dims[d] - 1, std::max(0, k));
+    return grid_coord(w > 0 ? (v - lo[d]) / w : 0, dims[d]);
   };
   const long n_keys = static_cast<long>(dims[a]) * dims[b] * dims[c];
   std::vector<int> key(n), start(n_keys + 1, 0), perm(n);

@@ -2,6 +2,7 @@
 // in docs/scene-file.md; every rejection is a SceneError "<source>:<line>:<col>: <key path>:
 // <why>".
 #include "scene/generate_particles.hpp"
+#include "scene/memory_check.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
 #include "scene/validate_geometry.hpp"
@@ -220,9 +221,11 @@ struct Integer {
       v.fail("expected an integer, got " + type_name(v.node));
     const std::int64_t x = i->get();
     if (x < lo || x > hi) {
-      const std::string range = hi == std::numeric_limits<int>::max()
-                                    ? ">= " + std::to_string(lo)
-                                    : "in " + std::to_string(lo) + ".." + std::to_string(hi);
+      // hi = INT_MAX is the storage limit, named only when it is what was exceeded.
+      const std::string range = hi != std::numeric_limits<int>::max()
+                                    ? "in " + std::to_string(lo) + ".." + std::to_string(hi)
+                                : x < lo ? ">= " + std::to_string(lo)
+                                         : "<= " + std::to_string(hi);
       v.fail("must be " + range + " (got " + std::to_string(x) + ")");
     }
     return static_cast<int>(x);
@@ -575,6 +578,9 @@ public:
         v->fail("scene has no particles");
       rep_.fail("particles", "scene has no particles");
     }
+    if (const std::string why = memory_shortfall(static_cast<double>(scene_.particles.size()));
+        !why.empty())
+      rep_.fail("particles", why);
     probes(top);
     render(top);
     stages(top);
@@ -595,7 +601,8 @@ private:
 
   void simulation(const Fields& top) {
     const Fields f(rep_, section(top, "simulation"), "simulation",
-                   {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction"});
+                   {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
+                    "max_overlap_fraction", "domain_min", "domain_max"});
     Simulation& s = scene_.simulation;
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
@@ -623,6 +630,23 @@ private:
     f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});
     f.opt("gravity", s.gravity, Vec3{});
     f.opt("skin_fraction", s.skin_fraction, Number{kSkin});
+    f.opt("max_overlap_fraction", s.max_overlap_fraction, Number{kFraction});
+    // The watchdog's domain: both corners or neither (then it is automatic).
+    const auto lo = f.maybe("domain_min"), hi = f.maybe("domain_max");
+    if (lo && !hi)
+      f.need("domain_max");
+    if (hi && !lo)
+      f.need("domain_min");
+    if (lo && hi) {
+      s.domain_min = Vec3{}(*lo);
+      s.domain_max = Vec3{}(*hi);
+      for (int k = 0; k < 3; ++k)
+        if (!((*s.domain_max)[k] > (*s.domain_min)[k]))
+          hi->fail("must be > simulation.domain_min in every component (component " +
+                   std::to_string(k) + ": " + fmt((*s.domain_max)[k]) +
+                   " <= " + fmt((*s.domain_min)[k]) + ")");
+      domain_node_ = &hi->node;
+    }
   }
 
   // Without [output], every = duration / 1000, set once stages() has fixed the duration.
@@ -749,7 +773,10 @@ private:
     const Val mat = f.need("material");
     g.material = kName(mat);
     material_names_.resolve(mat, g.material);
-    g.count = f.req("count", Integer{1, std::numeric_limits<int>::max()});
+    const Val count = f.need("count");
+    g.count = Integer{1, std::numeric_limits<int>::max()}(count);
+    if (const std::string why = memory_shortfall(g.count); !why.empty())
+      count.fail(why);
     if (auto v = f.maybe("seed"))
       g.seed = static_cast<unsigned long long>(Integer64{0}(*v));
     const Val d = f.need("diameter");
@@ -1075,6 +1102,23 @@ private:
 
   void geometry() {
     const auto& ps = scene_.particles;
+    if (const auto& lo = scene_.simulation.domain_min) {
+      const auto& hi = *scene_.simulation.domain_max;
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const auto& x = ps[i].position;
+        bool inside = true;
+        for (int k = 0; k < 3; ++k)
+          inside = inside && x[k] >= (*lo)[k] && x[k] <= hi[k];
+        if (inside)
+          continue;
+        const Origin o = origin(i);
+        rep_.fail(o.where, o.path,
+                  o.label + ": centre (" + fmt_short(x[0]) + ", " + fmt_short(x[1]) + ", " +
+                      fmt_short(x[2]) +
+                      ") m lies outside the domain simulation.domain_min .. domain_max (line " +
+                      std::to_string(domain_node_->source().begin.line) + ")" + o.note);
+      }
+    }
     if (const auto w = detail::find_wall_overlap(scene_)) {
       const Particle& p = ps[w->particle];
       const Origin o = origin(w->particle);
@@ -1107,6 +1151,7 @@ private:
   const toml::source_region* generate_source_ = nullptr; // [generate] table
   std::size_t n_generated_ = 0;
   const toml::node* pack_node_ = nullptr; // [pack] file value
+  const toml::node* domain_node_ = nullptr; // simulation.domain_max
   std::size_t pack_first_ = 0;            // index of the first pack particle
 };
 

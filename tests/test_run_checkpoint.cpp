@@ -101,6 +101,10 @@ TEST_F(RunCheckpoint, HeaderAndStateRoundTrip) {
   s.series_rows = 66;
   s.particle_steps = 987654321;
   s.wall_seconds = 42.5;
+  s.watchdog_checks = 812;
+  s.stage_watchdog_checks = 40;
+  s.max_overlap = 0.0125;
+  s.stage_max_overlap = 0.0075;
   write_run_checkpoint(path, h, &s, [](std::ostream& out) { out << "SIMULATION"; });
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 
@@ -137,6 +141,10 @@ TEST_F(RunCheckpoint, HeaderAndStateRoundTrip) {
   EXPECT_EQ(r.series_rows, 66);
   EXPECT_EQ(r.particle_steps, 987654321);
   EXPECT_EQ(r.wall_seconds, 42.5);
+  EXPECT_EQ(r.watchdog_checks, 812);
+  EXPECT_EQ(r.stage_watchdog_checks, 40);
+  EXPECT_EQ(r.max_overlap, 0.0125);
+  EXPECT_EQ(r.stage_max_overlap, 0.0075);
 
   // Finished: the header alone, and the simulation's part is not read.
   h.finished = true;
