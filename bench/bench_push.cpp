@@ -33,7 +33,7 @@ int write_series(rolldem::Simulation<Exec>& sim, int wall, const Options& o) {
   using namespace rolldem;
   std::ofstream out(o.series);
   out << "# bench_push --series: " << o.backend << " variant " << o.variant << " dt " << sim.dt() << "\n"
-      << "step wall_x force_x_on_wall contact_z_max contacts pressure\n";
+      << "# step wall_x force_x_on_wall contact_z_max contacts pressure\n";
   const Vec3 normal = sim.walls().w[wall].normal;
   auto row = [&](long step) {
     const WallLoad load = sim.wall_loads()[wall];
