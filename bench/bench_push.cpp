@@ -3,14 +3,13 @@
 // number of steps with the per-phase profile of Simulation::step().
 //   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp]
 //              [--series FILE --every N]
-// Prints ns per particle-step in total and per phase, and the kernel instantiation.
+// Prints ns per particle-step in total (wall and process CPU time) and per phase, and the kernel
+// instantiation.
 // --series: instead of timing, records the moving wall's load every N steps from the pack on
 // (no warm-up) and writes P(t) of eq. (6) to FILE (bench/compare_liggghts.sh compares it).
-#include "app/stage_control.hpp"
 #include "app/kokkos_session.hpp"
-#include "kernels/simulation.hpp"
-#include "scene/pack_io.hpp"
-#include "scene/scene.hpp"
+#include "bench/cpu_time.hpp"
+#include "bench/push_scene.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -58,43 +57,31 @@ int write_series(rolldem::Simulation<Exec>& sim, int wall, const Options& o) {
 }
 
 template <class Exec>
-int run(const rolldem::scene::Scene& base, const Options& o) {
+int run(const Options& o) {
   using namespace rolldem;
-  const scene::Stage* push = nullptr;
-  for (const auto& st : base.stages)
-    if (!st.move_wall.empty()) push = &st;
-  if (!push) {
-    std::fprintf(stderr, "bench_push: the scene has no stage that moves a wall\n");
-    return 2;
-  }
-  std::vector<scene::MaterialOverride> overrides;
-  for (const auto& v : base.variants)
-    if (v.name == o.variant) overrides = v.materials;
-  scene::Scene sc = with_overrides(base, overrides);
-  sc.particles = scene::read_pack(o.pack).particles;
-  Simulation<Exec> sim(sc);
-  sim.set_contact_table(stage_contact_table(sc, *push));
-  sim.set_dt(stage_dt(sc, *push));
-  int wall = -1;
-  for (size_t w = 0; w < sc.walls.size(); ++w)
-    if (sc.walls[w].name == push->move_wall) wall = static_cast<int>(w);
-  const Vec3 wall_v{push->wall_velocity[0], push->wall_velocity[1], push->wall_velocity[2]};
-  sim.set_wall_velocity(wall, wall_v);
-  if (!o.series.empty()) return write_series(sim, wall, o);
+  const bench::PushScene ps = bench::load_push(o.scene, o.pack, o.variant);
+  Simulation<Exec> sim(ps.scene);
+  bench::start_push(sim, ps);
+  if (!o.series.empty()) return write_series(sim, ps.wall, o);
   for (long s = 0; s < o.warmup; ++s) sim.step(false);
   sim.set_profiling(true);
   sim.reset_profile();
   Kokkos::fence();
+  Kokkos::Profiling::pushRegion("rolldem::bench::steps");
+  const double cpu0 = bench::process_cpu_seconds();
   Kokkos::Timer timer;
   for (long s = 0; s < o.steps; ++s) sim.step(false);
   Kokkos::fence();
   const double seconds = timer.seconds();
+  const double cpu = bench::process_cpu_seconds() - cpu0;
+  Kokkos::Profiling::popRegion();
   const auto& p = sim.profile();
   const double per = 1e9 / (static_cast<double>(o.steps) * sim.n());
   std::printf("bench_push: %s threads=%d variant=%s particles=%d steps=%ld dt=%.4g skin=%.4g kernel=%s\n",
               o.backend.c_str(), o.threads, o.variant.c_str(), sim.n(), o.steps, sim.dt(),
               sim.neighbors().skin, sim.kernel_name().c_str());
   std::printf("  total      %8.2f ns/particle-step\n", seconds * per);
+  std::printf("  cpu        %8.2f ns/particle-step (process CPU time, all threads)\n", cpu * per);
   std::printf("  forces     %8.2f\n  neighbor   %8.2f  (%ld builds)\n  integrate  %8.2f\n",
               p.forces * per, p.neighbor * per, p.builds, p.integrate * per);
   std::printf("  neighbors per particle %.2f (capacity %d)\n", sim.neighbors().mean_count(),
@@ -117,10 +104,14 @@ int main(int argc, char** argv) {
   app.add_option("--series", o.series, "write P(t) to this file instead of timing");
   app.add_option("--every", o.every, "steps between P(t) rows")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  const auto scene = rolldem::scene::parse_scene_file(o.scene, false);
   rolldem::KokkosSession kokkos(o.backend == "serial" ? 1 : o.threads);
+  try {
 #ifdef KOKKOS_ENABLE_OPENMP
-  if (o.backend == "openmp") return run<Kokkos::OpenMP>(scene, o);
+    if (o.backend == "openmp") return run<Kokkos::OpenMP>(o);
 #endif
-  return run<Kokkos::Serial>(scene, o);
+    return run<Kokkos::Serial>(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_push: %s\n", e.what());
+    return 1;
+  }
 }
