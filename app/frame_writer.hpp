@@ -3,6 +3,7 @@
 // and it renders only on steps that write one.
 #pragma once
 #include "kernels/simulation.hpp"
+#include "profiling_region.hpp"
 #include "render/renderer.hpp"
 #include "scene/scene.hpp"
 
@@ -56,6 +57,7 @@ public:
   bool due(double t) const { return renderer_ && t >= next_ - 1e-12; }
 
   void write(const Simulation<ExecSpace>& sim) {
+    const ProfilingRegion region("rolldem::render_frame");
     renderer_->set_walls(current_walls(sim));
     const auto image = renderer_->render_frame(sim.particles(), sim.time());
     char name[64];

@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 #include "frame_writer.hpp"
 #include "kernels/simulation.hpp"
+#include "profiling_region.hpp"
 #include "scene/pack_io.hpp"
 #include "series_writer.hpp"
 #include "stage_control.hpp"
@@ -140,6 +141,7 @@ public:
 private:
   // Runs one stage; returns the particle-steps it took.
   long run_stage(const scene::Stage& st, int index) {
+    const ProfilingRegion region("rolldem::stage " + st.name);
     if (st.remove_above) {
       const int removed = sim_.remove_above(*st.remove_above);
       std::fprintf(stderr, "[%s] removed %d particles with z > %g m, %d remain\n", st.name.c_str(),
@@ -237,6 +239,7 @@ private:
   }
 
   double write_row(int stage) {
+    const ProfilingRegion region("rolldem::output_row");
     const double ke = sim_.kinetic_energy();
     std::vector<double> row = {sim_.time(), static_cast<double>(stage), ke};
     const auto loads = sim_.wall_loads();
@@ -298,6 +301,7 @@ public:
 
 private:
   void save_pack(const scene::Stage& st) {
+    const ProfilingRegion region("rolldem::save_pack");
     const std::string path = dir_ + "/" + st.save_pack;
     write_state(path);
     scene::Pack pack;

@@ -25,6 +25,7 @@
 #include "app/frame_writer.hpp"
 #include "app/kokkos_session.hpp"
 #include "bench/cpu_time.hpp"
+#include "bench/kokkos_counters.hpp"
 #include "bench/push_scene.hpp"
 #include "render/renderer.hpp"
 
@@ -128,6 +129,8 @@ int worker(const Options& o) {
   const double per = 1e9 / (static_cast<double>(steps) * ps.scene.particles.size());
   auto out = [](const char* key, double v) { std::printf("%s %.17g\n", key, v); };
 
+  // Sees the profiling regions through the Kokkos Tools interface, as an external tool would.
+  bench::KokkosCounters tool;
   // The run every backend is compared on.
   Simulation<Exec> sim(ps.scene);
   bench::start_push(sim, ps);
@@ -216,6 +219,8 @@ int worker(const Options& o) {
     const Timed t = run_steps(s3, o.warmup, steps, "rolldem::bench::steps_no_walls");
     out("walls", (full.profile.forces - t.profile.forces) * per);
   }
+  for (const auto& [name, seconds] : tool.counts().region_seconds)
+    std::printf("region %.6f %ld %s\n", seconds, tool.counts().region_calls.at(name), name.c_str());
   return 0;
 }
 
@@ -245,6 +250,7 @@ int run_worker(const Options& o) {
 struct Result {
   Backend backend;
   std::map<std::string, double> v;
+  std::vector<std::string> regions;  // "seconds calls name" as the tool saw them
   std::string kernel;
   std::vector<double> state;
   bool ok = false;
@@ -272,6 +278,7 @@ Result run_child(const std::string& self, const Options& o, const std::string& k
     char key[64], rest[400];
     if (std::sscanf(line, "%63s %399[^\n]", key, rest) != 2) continue;
     if (std::string(key) == "kernel") r.kernel = rest;
+    else if (std::string(key) == "region") r.regions.push_back(rest);
     else r.v[key] = std::atof(rest);
   }
   r.ok = pclose(pipe) == 0;
@@ -334,6 +341,15 @@ int run_parent(const Options& o, const std::string& self) {
       std::printf("| %s | %.1f | %.1f (%.0f) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f |\n", label(r.backend).c_str(),
                   get("integrate"), get("neighbor"), get("builds"), get("forces"), get("rolling"), get("walls"),
                   get("output"), get("render_ms"), get("png_ms"));
+    }
+    std::printf("\nKokkos profiling regions seen through the Tools interface (%s, whole worker):\n",
+                label(ref.backend).c_str());
+    for (const auto& line : ref.regions) {
+      double sec = 0;
+      long calls = 0;
+      char name[300];
+      if (std::sscanf(line.c_str(), "%lf %ld %299[^\n]", &sec, &calls, name) == 3)
+        std::printf("  %-36s %6ld calls %9.3f s\n", name, calls, sec);
     }
   }
   return rc;

@@ -69,56 +69,80 @@ say "  LIGGGHTS 'neighbor ${skin:-$ours_skin} bin' + 'neigh_modify delay 0' (che
 say "walls: floor, left, front, back primitive planes; gamma a planar mesh moved by fix move/mesh at -0.05 m/s"
 say "load before: $(uptime | sed 's/.*load/load/')"
 
-# One measurement: prints ns per particle-step.
-liggghts_ns() {  # ranks psi
-  local ranks=$1 psi=$2 log=$work/psi$2/liggghts_np$1.log
-  local cmd=(liggghts -in "$template" -var dir "$work/psi$psi" -var warmup "$warmup" -var steps "$steps"
+# One measurement: prints "wall_ns cpu_ns" per particle-step (cpu_ns "-" where not measured).
+# LIGGGHTS prints the wall time of its loop; its CPU time (1 rank) is that of a run with the
+# timed steps minus that of the same run with none (read-in, set-up and warm-up alike).
+cpu_of() {  # runs "$@", prints its user + system CPU seconds
+  local TIMEFORMAT='%U %S'
+  { time "$@"; } 2>&1 >/dev/null | tail -n1 | awk '{ print $1 + $2 }'
+}
+liggghts_run() {  # dir ranks steps log
+  local cmd=(liggghts -in "$template" -var dir "$1" -var warmup "$warmup" -var steps "$3"
              "${skin_var[@]}" -log none -nocite)
+  [ "$2" -gt 1 ] && cmd=(mpirun --allow-run-as-root --bind-to none -np "$2" "${cmd[@]}")
+  (cd "$1" && "${cmd[@]}") >"$4" 2>&1
+}
+liggghts_ns() {  # ranks psi
+  local ranks=$1 d=$work/psi$2 log=$work/psi$2/liggghts_np$1.log cpu=- full setup
   if [ "$ranks" -gt 1 ]; then
-    (cd "$work/psi$psi" && mpirun --allow-run-as-root --bind-to none -np "$ranks" "${cmd[@]}") >"$log" 2>&1
+    liggghts_run "$d" "$ranks" "$steps" "$log"
   else
-    (cd "$work/psi$psi" && "${cmd[@]}") >"$log" 2>&1
+    full=$(cpu_of liggghts_run "$d" 1 "$steps" "$log")
+    setup=$(cpu_of liggghts_run "$d" 1 0 "$log.setup")
+    cpu=$(awk -v a="$full" -v b="$setup" -v s="$steps" -v n="$n" 'BEGIN { printf "%.1f", (a - b) / (s * n) * 1e9 }')
   fi
   grep "^Loop time" "$log" | tail -n1 |
-    awk '{ for (i = 1; i <= NF; ++i) { if ($i == "of") t = $(i + 1); if ($i == "for") s = $(i + 1); if ($i == "with") a = $(i + 1) }
-           printf "%.1f\n", t / (s * a) * 1e9 }'
+    awk -v cpu="$cpu" '{ for (i = 1; i <= NF; ++i) { if ($i == "of") t = $(i + 1); if ($i == "for") s = $(i + 1); if ($i == "with") a = $(i + 1) }
+           printf "%.1f %s\n", t / (s * a) * 1e9, cpu }'
 }
 rolldem_ns() {  # backend threads psi
   local log=$work/psi$3/rolldem_$1$2.log
   "$build/bench/bench_push" "$scene" "$pack" --variant "psi$3" --steps "$steps" --warmup "$warmup" \
     --backend "$1" --threads "$2" >"$log" 2>&1
-  awk '$1 == "total" { printf "%.1f\n", $2 }' "$log"
+  awk '$1 == "total" { w = $2 } $1 == "cpu" { c = $2 } END { printf "%.1f %.1f\n", w, c }' "$log"
 }
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{ a[NR] = $1 } END { print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
 
 if [ "$do_timing" = 1 ]; then
-  declare -A runs
+  declare -A wall cpu
   configs=("liggghts 1" "serial 1" "openmp 1" "liggghts 2" "openmp 2")
   for rep in $(seq "$repeats"); do
     for psi in 0 30; do
       for c in "${configs[@]}"; do
         set -- $c
-        if [ "$1" = liggghts ]; then v=$(liggghts_ns "$2" "$psi"); else v=$(rolldem_ns "$1" "$2" "$psi"); fi
-        runs["$psi $c"]="${runs["$psi $c"]:-} $v"
-        echo "  [rep $rep] psi=$psi $c: $v ns/particle-step"
+        if [ "$1" = liggghts ]; then r=$(liggghts_ns "$2" "$psi"); else r=$(rolldem_ns "$1" "$2" "$psi"); fi
+        wall["$psi $c"]="${wall["$psi $c"]:-} ${r% *}"
+        cpu["$psi $c"]="${cpu["$psi $c"]:-} ${r#* }"
+        echo "  [rep $rep] psi=$psi $c: $r ns/particle-step (wall cpu), $(uptime | sed 's/.*load/load/')"
       done
     done
   done
+  m() { echo "${wall["$1"]}" | median; }
+  mc() { echo "${cpu["$1"]}" | median; }
   say ""
-  say "ns per particle-step, $steps steps after $warmup warm-up steps, median of $repeats (all runs in brackets)"
-  say "| psi | cores | LIGGGHTS | rolldem Serial | rolldem OpenMP | LIGGGHTS / rolldem |"
+  say "Wall time: ns per particle-step, $steps steps after $warmup warm-up steps, median of $repeats (all runs in brackets)"
+  say "| psi | cores | LIGGGHTS | rolldem Serial | rolldem OpenMP | LIGGGHTS / rolldem Serial | LIGGGHTS / rolldem OpenMP |"
+  say "|---|---|---|---|---|---|---|"
+  for psi in 0 30; do
+    say "$(awk -v p="$psi" -v l="$(m "$psi liggghts 1")" -v s="$(m "$psi serial 1")" -v o="$(m "$psi openmp 1")" \
+      -v la="${wall["$psi liggghts 1"]}" -v sa="${wall["$psi serial 1"]}" -v oa="${wall["$psi openmp 1"]}" 'BEGIN {
+      printf "| %s | 1 | %s [%s] | %s [%s] | %s [%s] | %.2f | %.2f |", p, l, la, s, sa, o, oa, l / s, l / o }')"
+    say "$(awk -v p="$psi" -v l="$(m "$psi liggghts 2")" -v o="$(m "$psi openmp 2")" \
+      -v la="${wall["$psi liggghts 2"]}" -v oa="${wall["$psi openmp 2"]}" 'BEGIN {
+      printf "| %s | 2 | %s [%s] | | %s [%s] | | %.2f |", p, l, la, o, oa, l / o }')"
+  done
+  for psi in 0 30; do
+    say "$(awk -v p="$psi" -v l1="$(m "$psi liggghts 1")" -v l2="$(m "$psi liggghts 2")" -v o1="$(m "$psi openmp 1")" \
+      -v o2="$(m "$psi openmp 2")" 'BEGIN { printf "psi=%s speed-up 1 -> 2 cores: LIGGGHTS %.2f, rolldem OpenMP %.2f", p, l1 / l2, o1 / o2 }')"
+  done
+  say ""
+  say "CPU time (1 core): ns per particle-step, median of $repeats"
+  say "| psi | LIGGGHTS | rolldem Serial | rolldem OpenMP-1 | LIGGGHTS / Serial | LIGGGHTS / OpenMP-1 |"
   say "|---|---|---|---|---|---|"
   for psi in 0 30; do
-    l1=$(echo "${runs["$psi liggghts 1"]}" | median); s1=$(echo "${runs["$psi serial 1"]}" | median)
-    o1=$(echo "${runs["$psi openmp 1"]}" | median); l2=$(echo "${runs["$psi liggghts 2"]}" | median)
-    o2=$(echo "${runs["$psi openmp 2"]}" | median)
-    say "$(awk -v p="$psi" -v l1="$l1" -v s1="$s1" -v o1="$o1" -v a="${runs["$psi liggghts 1"]}" \
-      -v b="${runs["$psi serial 1"]}" -v c="${runs["$psi openmp 1"]}" 'BEGIN {
-      printf "| %s | 1 | %s [%s] | %s [%s] | %s [%s] | %.2f (Serial), %.2f (OpenMP-1) |", p, l1, a, s1, b, o1, c, l1 / s1, l1 / o1 }')"
-    say "$(awk -v p="$psi" -v l2="$l2" -v o2="$o2" -v a="${runs["$psi liggghts 2"]}" -v c="${runs["$psi openmp 2"]}" 'BEGIN {
-      printf "| %s | 2 | %s [%s] | | %s [%s] | %.2f |", p, l2, a, o2, c, l2 / o2 }')"
-    say "$(awk -v p="$psi" -v l1="$l1" -v l2="$l2" -v o1="$o1" -v o2="$o2" 'BEGIN {
-      printf "  psi=%s speed-up 1 -> 2 cores: LIGGGHTS %.2f, rolldem OpenMP %.2f", p, l1 / l2, o1 / o2 }')"
+    say "$(awk -v p="$psi" -v l="$(mc "$psi liggghts 1")" -v s="$(mc "$psi serial 1")" -v o="$(mc "$psi openmp 1")" \
+      -v la="${cpu["$psi liggghts 1"]}" -v sa="${cpu["$psi serial 1"]}" -v oa="${cpu["$psi openmp 1"]}" 'BEGIN {
+      printf "| %s | %s [%s] | %s [%s] | %s [%s] | %.2f | %.2f |", p, l, la, s, sa, o, oa, l / s, l / o }')"
   done
   say "load after timing: $(uptime | sed 's/.*load/load/')"
 fi
