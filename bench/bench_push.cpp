@@ -4,24 +4,24 @@
 //   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp]
 //              [--series FILE --every N]
 // Prints ns per particle-step in total (wall and process CPU time) and per phase, and the kernel
-// instantiation.
+// instantiation. --sort-interval N: steps between spatial sorts (0 = never).
 // --series: instead of timing, records the moving wall's load every N steps from the pack on
 // (no warm-up) and writes P(t) of eq. (6) to FILE (bench/compare_liggghts.sh compares it).
 #include "app/kokkos_session.hpp"
-#include "bench/cpu_time.hpp"
 #include "bench/push_scene.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 
 namespace {
 
 struct Options {
   std::string scene, pack, variant = "psi30", backend = "serial", series;
-  long steps = 2000, warmup = 200, every = 100;
+  long steps = 2000, warmup = 200, every = 100, sort_interval = 1000;
   int threads = 1;
 };
 
@@ -61,6 +61,7 @@ int run(const Options& o) {
   using namespace rolldem;
   const bench::PushScene ps = bench::load_push(o.scene, o.pack, o.variant);
   Simulation<Exec> sim(ps.scene);
+  sim.set_sort_interval(o.sort_interval);
   bench::start_push(sim, ps);
   if (!o.series.empty()) return write_series(sim, ps.wall, o);
   for (long s = 0; s < o.warmup; ++s) sim.step(false);
@@ -68,24 +69,25 @@ int run(const Options& o) {
   sim.reset_profile();
   Kokkos::fence();
   Kokkos::Profiling::pushRegion("rolldem::bench::steps");
-  const double cpu0 = bench::process_cpu_seconds();
   Kokkos::Timer timer;
+  const std::clock_t cpu0 = std::clock();
   for (long s = 0; s < o.steps; ++s) sim.step(false);
   Kokkos::fence();
   const double seconds = timer.seconds();
-  const double cpu = bench::process_cpu_seconds() - cpu0;
+  // CPU time of the process: on a loaded machine a steadier measure than wall time (Serial).
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   Kokkos::Profiling::popRegion();
   const auto& p = sim.profile();
   const double per = 1e9 / (static_cast<double>(o.steps) * sim.n());
   std::printf("bench_push: %s threads=%d variant=%s particles=%d steps=%ld dt=%.4g skin=%.4g kernel=%s\n",
               o.backend.c_str(), o.threads, o.variant.c_str(), sim.n(), o.steps, sim.dt(),
               sim.neighbors().skin, sim.kernel_name().c_str());
-  std::printf("  total      %8.2f ns/particle-step\n", seconds * per);
-  std::printf("  cpu        %8.2f ns/particle-step (process CPU time, all threads)\n", cpu * per);
+  std::printf("  total      %8.2f ns/particle-step (CPU time: %.2f ns/particle-step/thread)\n",
+              seconds * per, cpu * per / o.threads);
   std::printf("  forces     %8.2f\n  neighbor   %8.2f  (%ld builds)\n  integrate  %8.2f\n",
               p.forces * per, p.neighbor * per, p.builds, p.integrate * per);
-  std::printf("  neighbors per particle %.2f (capacity %d)\n", sim.neighbors().mean_count(),
-              sim.neighbors().capacity);
+  std::printf("  neighbours per particle %.2f (half list, capacity %d), spatial sorts %ld\n",
+              sim.neighbors().mean_count(), sim.neighbors().capacity, sim.sorts());
   return 0;
 }
 
@@ -100,6 +102,7 @@ int main(int argc, char** argv) {
   app.add_option("--steps", o.steps);
   app.add_option("--warmup", o.warmup);
   app.add_option("--backend", o.backend);
+  app.add_option("--sort-interval", o.sort_interval, "steps between spatial sorts (0 = never)");
   app.add_option("--threads", o.threads);
   app.add_option("--series", o.series, "write P(t) to this file instead of timing");
   app.add_option("--every", o.every, "steps between P(t) rows")->check(CLI::PositiveNumber);

@@ -22,6 +22,7 @@ struct ForceViews {
   Kokkos::View<real** [3], device_type> wall_shear;   // (n, n_walls)
   Kokkos::View<real** [3], device_type> wall_spring;  // (n, n_walls) or empty
   Kokkos::View<real** [4], device_type> wall_load;    // (n, n_walls): force on the wall, contact z
+  Kokkos::View<unsigned*, device_type> wall_touch;    // (n): bit w = history of wall w may be non-zero
   Kokkos::View<const PairParams*, device_type> pairs;
   int n_materials;
   WallSet walls;
@@ -53,7 +54,7 @@ struct ForceKernel {
   }
   KOKKOS_INLINE_FUNCTION void operator()(PerParticle, const int i) const { particle(i); }
 
-  KOKKOS_INLINE_FUNCTION void particle(const int i) const {
+  KOKKOS_FORCEINLINE_FUNCTION void particle(const int i) const {
     const auto& p = s.p;
     const Vec3 xi = load3(p.x, i);
     const Vec3 vi = load3(p.v, i);
@@ -76,27 +77,32 @@ struct ForceKernel {
     Vec3 t{0, 0, 0};
     Vec3 none{0, 0, 0};
 
-    const int count = s.nb.count(i);
-    for (int k = 0; k < count; ++k) {
-      const int j = s.nb.neighbors(i, k);
+    const int row_end = s.nb.offset(i) + s.nb.count(i);
+    for (int k = s.nb.offset(i); k < row_end; ++k) {
+      const int j = s.nb.neighbors(k);
       const Vec3 d = load3(p.x, j) - xi;
       const real rj = p.radius(j);
       const real rsum = ri + rj;
       const real d2 = dot(d, d);
       if (d2 >= rsum * rsum) {
-        if constexpr (Friction) store3_hist(s.nb.shear, i, k, none);
-        if constexpr (kSpring) store3_hist(s.nb.spring, i, k, none);
+        if constexpr (Friction) store3(s.nb.shear, k, none);
+        if constexpr (kSpring) store3(s.nb.spring, k, none);
         continue;
       }
-      // Effective quantities as 1/(1/a + 1/b): one division each, symmetric in i and j.
       const real dist = math::sqrt(d2);
       ContactKinematics c{};
       c.n = (1 / dist) * d;
       c.delta = rsum - dist;
       c.lever = ri;
-      c.r_eff = ri * rj / rsum;
-      c.m_eff = 1 / (inv_mi + p.inv_mass(j));
-      c.inertia_eff = 1 / (inv_ii + p.inv_inertia(j));
+      // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij) from one division
+      // (divisions and square roots share one slow unit: they bound this loop).
+      {
+        const real sm = inv_mi + p.inv_mass(j), si = inv_ii + p.inv_inertia(j);
+        const real q = 1 / (rsum * sm * si);
+        c.r_eff = ri * rj * sm * si * q;
+        c.m_eff = rsum * si * q;
+        c.inertia_eff = rsum * sm * q;
+      }
       if constexpr (kSpring) {
         const real ij = 1 / p.inv_inertia(j), mj = p.mass(j);
         const real ai = ii + mi * ri * ri, aj = ij + mj * rj * rj;
@@ -114,12 +120,11 @@ struct ForceKernel {
         c.w_lever_pred = ri * wi_pred + rj * wj_pred;
       }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
-      Vec3 shear = Friction ? load3_hist(s.nb.shear, i, k) : none;
-      Vec3 spring = kSpring ? load3_hist(s.nb.spring, i, k) : none;
+      Vec3 shear = Friction ? load3(s.nb.shear, k) : none;
+      Vec3 spring = kSpring ? load3(s.nb.spring, k) : none;
       const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
-      if constexpr (Friction) store3_hist(s.nb.shear, i, k, shear);
-      if constexpr (kSpring)
-        store3_hist(s.nb.spring, i, k, spring);
+      if constexpr (Friction) store3(s.nb.shear, k, shear);
+      if constexpr (kSpring) store3(s.nb.spring, k, spring);
       f += r.force;
       // Torques: the tangential force acts at r_i n on i and, reversed, at -r_j n on j (the
       // same direction n x f_t for both); the rolling moment is equal and opposite.
@@ -128,15 +133,24 @@ struct ForceKernel {
       add3(p.torque, j, rj * r.n_cross_ft - r.rolling);
     }
 
+    // Wall histories are touched only for walls in contact now or at the last step (bit w of
+    // wall_touch): a wall nobody touches costs the bound check and no memory traffic.
+    constexpr bool kWallHistory = Friction || kSpring;
+    const unsigned touched = kWallHistory ? s.wall_touch(i) : 0u;
+    unsigned touching = 0;
     for (int w = 0; w < s.walls.n; ++w) {
       const WallParams& wall = s.walls.w[w];
       const real dist = dot(xi - wall.point, wall.normal);
+      const unsigned bit = 1u << w;
       if (dist >= ri) {  // the bound check: all a wall costs when nothing touches it
-        if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
-        if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        if (kWallHistory && (touched & bit)) {
+          if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
+          if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+        }
         if constexpr (Record) record(i, w, none, kNoContactZ);
         continue;
       }
+      touching |= bit;
       ContactKinematics c{};
       c.n = -wall.normal;
       c.delta = ri - dist;
@@ -153,16 +167,17 @@ struct ForceKernel {
         c.w_lever_pred = ri * wi_pred;
       }
       const PairParams& pp = s.pairs(mat_i * s.n_materials + wall.material);
-      Vec3 shear = Friction ? load3_hist(s.wall_shear, i, w) : none;
-      Vec3 spring = kSpring ? load3_hist(s.wall_spring, i, w) : none;
+      const bool had = touched & bit;
+      Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
+      Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
       const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
       if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
-      if constexpr (kSpring)
-        store3_hist(s.wall_spring, i, w, spring);
+      if constexpr (kSpring) store3_hist(s.wall_spring, i, w, spring);
       f += r.force;
       t += ri * r.n_cross_ft + r.rolling;
       if constexpr (Record) record(i, w, -r.force, xi.z + ri * c.n.z);
     }
+    if (kWallHistory && touching != touched) s.wall_touch(i) = touching;
     // Reactions from rows of lower index are already in force(i); this row's sum comes last.
     add3(p.force, i, f);
     add3(p.torque, i, t);
@@ -170,7 +185,7 @@ struct ForceKernel {
 
 private:
   template <class V>
-  KOKKOS_INLINE_FUNCTION static void add3(const V& v, int i, Vec3 a) {
+  KOKKOS_FORCEINLINE_FUNCTION static void add3(const V& v, int i, Vec3 a) {
     if constexpr (Atomic) {
       Kokkos::atomic_add(&v(i, 0), a.x);
       Kokkos::atomic_add(&v(i, 1), a.y);
@@ -182,11 +197,11 @@ private:
     }
   }
   template <class H>
-  KOKKOS_INLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
     return {h(i, k, 0), h(i, k, 1), h(i, k, 2)};
   }
   template <class H>
-  KOKKOS_INLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
+  KOKKOS_FORCEINLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
     h(i, k, 0) = a.x;
     h(i, k, 1) = a.y;
     h(i, k, 2) = a.z;
