@@ -10,6 +10,8 @@
 // and "small", the same physics on the slice x <= small-x of the pack (the wall moved there).
 // Breakdown per backend, in ns per particle-step:
 //   integrate, neighbour build, contact forces    Simulation's fenced per-phase profile
+//   one build         a forced rebuild (ns per particle per build), and of it the contact
+//                     search (cell binning: the engine's region rolldem::cell_list)
 //   rolling moments   forces with the variant's rolling resistance minus forces without it
 //                     (same pack, same steps)
 //   walls             forces with the scene's walls minus forces with none
@@ -145,6 +147,31 @@ int worker(const Options& o) {
   out("forces", full.profile.forces * per);
   out("builds", static_cast<double>(full.profile.builds));
   std::printf("kernel %s\n", sim.kernel_name().c_str());
+
+  // One neighbour-list build, forced three times (a timed run may hold none: the list lasts
+  // until some sphere has moved half the skin): its total, and of it the contact search (cell
+  // binning, region rolldem::cell_list), per particle.
+  {
+    double r_min = 1e300;
+    for (const auto& p : ps.scene.particles) r_min = std::min(r_min, p.radius);
+    const double fraction = sim.neighbors().skin / r_min;
+    auto region = [&](const char* name) {
+      const auto& m = tool.counts().region_seconds;
+      const auto it = m.find(name);
+      return it == m.end() ? 0.0 : it->second;
+    };
+    const double search0 = region("rolldem::cell_list");
+    sim.set_profiling(true);
+    sim.reset_profile();
+    for (int k = 0; k < 3; ++k) {
+      sim.set_skin_fraction(fraction);  // same skin; forces a rebuild at the next step
+      sim.step(false);
+    }
+    sim.set_profiling(false);
+    const double per_build = 1e9 / (3.0 * sim.n());
+    out("build_ns", sim.profile().neighbor * per_build);
+    out("search_ns", (region("rolldem::cell_list") - search0) * per_build);
+  }
 
   // Output: recording steps (+ kinetic energy + wall loads) against plain steps, interleaved.
   {
@@ -333,14 +360,15 @@ int run_parent(const Options& o, const std::string& self) {
                   agrees ? (host ? "yes (bitwise)" : "yes (<= 1e-9 m)") : "NO");
     }
     std::printf("\nper phase, ns/particle-step (render: ms/frame)\n");
-    std::printf("| backend | integrate | neighbour build (builds) | contact forces | of which rolling | of which walls | output step extra | render frame | PNG write |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| backend | integrate | neighbour build (builds) | contact forces | of which rolling | of which walls | output step extra | one build [ns/particle] | of which contact search | render frame | PNG write |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& r : res) {
       if (!r.ok) continue;
       auto get = [&](const char* k) { auto it = r.v.find(k); return it == r.v.end() ? NAN : it->second; };
-      std::printf("| %s | %.1f | %.1f (%.0f) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f |\n", label(r.backend).c_str(),
-                  get("integrate"), get("neighbor"), get("builds"), get("forces"), get("rolling"), get("walls"),
-                  get("output"), get("render_ms"), get("png_ms"));
+      std::printf("| %s | %.1f | %.1f (%.0f) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f | %.0f | %.0f |\n",
+                  label(r.backend).c_str(), get("integrate"), get("neighbor"), get("builds"), get("forces"),
+                  get("rolling"), get("walls"), get("output"), get("build_ns"), get("search_ns"),
+                  get("render_ms"), get("png_ms"));
     }
     std::printf("\nKokkos profiling regions seen through the Tools interface (%s, whole worker):\n",
                 label(ref.backend).c_str());

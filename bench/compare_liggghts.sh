@@ -62,7 +62,7 @@ wall_x0=$(sed -n 's/^variable wall_x0 index //p' "$work/psi30/params.in")
 ours_skin=$(sed -n 's/^variable skin index //p' "$work/psi30/params.in")
 n=$(sed -n 's/^\([0-9]*\) atoms$/\1/p' "$work/psi30/pack.data")
 
-say "# rolldem vs LIGGGHTS, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, $(liggghts -h </dev/null | head -n1)"
+say "# rolldem vs LIGGGHTS, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, $(cd /tmp && liggghts -log none -h </dev/null | head -n1)"
 say "pack $pack: $n spheres; dt = $dt s (0.2 x Rayleigh time of the smallest sphere)"
 say "neighbour list: rolldem skin $ours_skin m (0.25 r_min), rebuilt when a sphere moved skin/2;"
 say "  LIGGGHTS 'neighbor ${skin:-$ours_skin} bin' + 'neigh_modify delay 0' (check every step)"
@@ -99,7 +99,7 @@ rolldem_ns() {  # backend threads psi
   local log=$work/psi$3/rolldem_$1$2.log
   "$build/bench/bench_push" "$scene" "$pack" --variant "psi$3" --steps "$steps" --warmup "$warmup" \
     --backend "$1" --threads "$2" >"$log" 2>&1
-  awk '$1 == "total" { w = $2 } $1 == "cpu" { c = $2 } END { printf "%.1f %.1f\n", w, c }' "$log"
+  awk '$1 == "total" { w = $2; c = $6 } END { printf "%.1f %.1f\n", w, c }' "$log"
 }
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{ a[NR] = $1 } END { print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
 
