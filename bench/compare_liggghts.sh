@@ -7,18 +7,19 @@
 #
 #   bash bench/compare_liggghts.sh [--pack FILE] [--steps 2000] [--warmup 200] [--repeats 3]
 #                                  [--series-steps 13500] [--series-every 100] [--no-series]
-#                                  [--no-timing] [--skin METRES]
+#                                  [--no-timing] [--skin METRES] [--out DIR]
 #
 # Timed work excludes set-up and I/O in both codes: rolldem's bench_push times only its step
 # loop (after --warmup steps); LIGGGHTS's "Loop time" of the second run (the first, of --warmup
 # steps, builds the lists). LIGGGHTS is installed on demand (Debian package liggghts).
-# Results go to out/liggghts/ (logs, series, compare.txt).
+# Results go to out/liggghts/ or --out DIR (logs, series, compare.txt).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ROLLDEM_BUILD_DIR:-$here/build}
 scene=$here/examples/retaining_wall.toml
 pack=$here/out/retaining_wall/pack.csv
 steps=2000 warmup=200 repeats=3 series_steps=13500 series_every=100 do_series=1 do_timing=1 skin=
+work=$here/out/liggghts
 while [ $# -gt 0 ]; do
   case $1 in
   --pack) pack=$2; shift ;;
@@ -28,6 +29,7 @@ while [ $# -gt 0 ]; do
   --series-steps) series_steps=$2; shift ;;
   --series-every) series_every=$2; shift ;;
   --skin) skin=$2; shift ;;
+  --out) work=$2; shift ;;
   --no-series) do_series=0 ;;
   --no-timing) do_timing=0 ;;
   *) echo "unknown option $1" >&2; exit 2 ;;
@@ -42,7 +44,6 @@ if ! command -v liggghts >/dev/null; then
 fi
 cmake --build "$build" --target bench_push export_liggghts >/dev/null
 
-work=$here/out/liggghts
 mkdir -p "$work"
 report=$work/compare.txt
 : >"$report"
