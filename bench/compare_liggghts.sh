@@ -45,6 +45,7 @@ fi
 cmake --build "$build" --target bench_push export_liggghts >/dev/null
 
 mkdir -p "$work"
+work=$(cd "$work" && pwd)  # LIGGGHTS runs inside it and is given paths in it
 report=$work/compare.txt
 : >"$report"
 say() { echo "$*" | tee -a "$report"; }
