@@ -7,18 +7,19 @@
 #
 #   bash bench/compare_liggghts.sh [--pack FILE] [--steps 2000] [--warmup 200] [--repeats 3]
 #                                  [--series-steps 13500] [--series-every 100] [--no-series]
-#                                  [--no-timing] [--skin METRES] [--out DIR]
+#                                  [--no-timing] [--skin METRES] [--out DIR] [--one-core]
 #
 # Timed work excludes set-up and I/O in both codes: rolldem's bench_push times only its step
 # loop (after --warmup steps); LIGGGHTS's "Loop time" of the second run (the first, of --warmup
 # steps, builds the lists). LIGGGHTS is installed on demand (Debian package liggghts).
+# --one-core leaves out the 2-core runs (a machine too busy for a parallel speed-up).
 # Results go to out/liggghts/ or --out DIR (logs, series, compare.txt).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ROLLDEM_BUILD_DIR:-$here/build}
 scene=$here/examples/retaining_wall.toml
 pack=$here/out/retaining_wall/pack.csv
-steps=2000 warmup=200 repeats=3 series_steps=13500 series_every=100 do_series=1 do_timing=1 skin=
+steps=2000 warmup=200 repeats=3 series_steps=13500 series_every=100 do_series=1 do_timing=1 skin= one_core=0
 work=$here/out/liggghts
 while [ $# -gt 0 ]; do
   case $1 in
@@ -32,6 +33,7 @@ while [ $# -gt 0 ]; do
   --out) work=$2; shift ;;
   --no-series) do_series=0 ;;
   --no-timing) do_timing=0 ;;
+  --one-core) one_core=1 ;;
   *) echo "unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -72,26 +74,21 @@ say "walls: floor, left, front, back primitive planes; gamma a planar mesh moved
 say "load before: $(uptime | sed 's/.*load/load/')"
 
 # One measurement: prints "wall_ns cpu_ns" per particle-step (cpu_ns "-" where not measured).
-# LIGGGHTS prints the wall time of its loop; its CPU time (1 rank) is that of a run with the
-# timed steps minus that of the same run with none (read-in, set-up and warm-up alike).
-cpu_of() {  # runs "$@", prints its user + system CPU seconds
-  local TIMEFORMAT='%U %S'
-  { time "$@"; } 2>&1 >/dev/null | tail -n1 | awk '{ print $1 + $2 }'
-}
+# LIGGGHTS prints the wall time of its loop; its CPU time (1 rank) is read from /proc before
+# and after the timed run (push.in's cpu_mark hook, bench/liggghts/cpu_mark.sh).
 liggghts_run() {  # dir ranks steps log
   local cmd=(liggghts -in "$template" -var dir "$1" -var warmup "$warmup" -var steps "$3"
              "${skin_var[@]}" -log none -nocite)
   [ "$2" -gt 1 ] && cmd=(mpirun --allow-run-as-root --bind-to none -np "$2" "${cmd[@]}")
+  [ "$2" -eq 1 ] && cmd+=(-var cpu_mark "$here/bench/liggghts/cpu_mark.sh")
+  rm -f "$1/cpu.txt"
   (cd "$1" && "${cmd[@]}") >"$4" 2>&1
 }
 liggghts_ns() {  # ranks psi
-  local ranks=$1 d=$work/psi$2 log=$work/psi$2/liggghts_np$1.log cpu=- full setup
-  if [ "$ranks" -gt 1 ]; then
-    liggghts_run "$d" "$ranks" "$steps" "$log"
-  else
-    full=$(cpu_of liggghts_run "$d" 1 "$steps" "$log")
-    setup=$(cpu_of liggghts_run "$d" 1 0 "$log.setup")
-    cpu=$(awk -v a="$full" -v b="$setup" -v s="$steps" -v n="$n" 'BEGIN { printf "%.1f", (a - b) / (s * n) * 1e9 }')
+  local ranks=$1 d=$work/psi$2 log=$work/psi$2/liggghts_np$1.log cpu=-
+  liggghts_run "$d" "$ranks" "$steps" "$log"
+  if [ "$ranks" -eq 1 ]; then
+    cpu=$(awk -v s="$steps" -v n="$n" '{ c[NR] = $1 } END { printf "%.1f", (c[2] - c[1]) / (s * n) * 1e9 }' "$d/cpu.txt")
   fi
   grep "^Loop time" "$log" | tail -n1 |
     awk -v cpu="$cpu" '{ for (i = 1; i <= NF; ++i) { if ($i == "of") t = $(i + 1); if ($i == "for") s = $(i + 1); if ($i == "with") a = $(i + 1) }
@@ -108,6 +105,7 @@ median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{ a[NR] = $1 } END { print
 if [ "$do_timing" = 1 ]; then
   declare -A wall cpu
   configs=("liggghts 1" "serial 1" "openmp 1" "liggghts 2" "openmp 2")
+  [ "$one_core" = 1 ] && configs=("liggghts 1" "serial 1" "openmp 1")
   for rep in $(seq "$repeats"); do
     for psi in 0 30; do
       for c in "${configs[@]}"; do
@@ -129,12 +127,12 @@ if [ "$do_timing" = 1 ]; then
     say "$(awk -v p="$psi" -v l="$(m "$psi liggghts 1")" -v s="$(m "$psi serial 1")" -v o="$(m "$psi openmp 1")" \
       -v la="${wall["$psi liggghts 1"]}" -v sa="${wall["$psi serial 1"]}" -v oa="${wall["$psi openmp 1"]}" 'BEGIN {
       printf "| %s | 1 | %s [%s] | %s [%s] | %s [%s] | %.2f | %.2f |", p, l, la, s, sa, o, oa, l / s, l / o }')"
-    say "$(awk -v p="$psi" -v l="$(m "$psi liggghts 2")" -v o="$(m "$psi openmp 2")" \
+    [ "$one_core" = 1 ] || say "$(awk -v p="$psi" -v l="$(m "$psi liggghts 2")" -v o="$(m "$psi openmp 2")" \
       -v la="${wall["$psi liggghts 2"]}" -v oa="${wall["$psi openmp 2"]}" 'BEGIN {
       printf "| %s | 2 | %s [%s] | | %s [%s] | | %.2f |", p, l, la, o, oa, l / o }')"
   done
   for psi in 0 30; do
-    say "$(awk -v p="$psi" -v l1="$(m "$psi liggghts 1")" -v l2="$(m "$psi liggghts 2")" -v o1="$(m "$psi openmp 1")" \
+    [ "$one_core" = 1 ] || say "$(awk -v p="$psi" -v l1="$(m "$psi liggghts 1")" -v l2="$(m "$psi liggghts 2")" -v o1="$(m "$psi openmp 1")" \
       -v o2="$(m "$psi openmp 2")" 'BEGIN { printf "psi=%s speed-up 1 -> 2 cores: LIGGGHTS %.2f, rolldem OpenMP %.2f", p, l1 / l2, o1 / o2 }')"
   done
   say ""
