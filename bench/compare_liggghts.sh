@@ -8,18 +8,21 @@
 #   bash bench/compare_liggghts.sh [--pack FILE] [--steps 2000] [--warmup 200] [--repeats 3]
 #                                  [--series-steps 13500] [--series-every 100] [--no-series]
 #                                  [--no-timing] [--skin METRES] [--out DIR] [--one-core]
+#                                  [--yield]
 #
 # Timed work excludes set-up and I/O in both codes: rolldem's bench_push times only its step
 # loop (after --warmup steps); LIGGGHTS's "Loop time" of the second run (the first, of --warmup
 # steps, builds the lists). LIGGGHTS is installed on demand (Debian package liggghts).
 # --one-core leaves out the 2-core runs (a machine too busy for a parallel speed-up).
+# --yield: waiting threads and ranks sleep instead of spinning (OMP_WAIT_POLICY=passive, Open
+# MPI mpi_yield_when_idle 1); on a machine shared with other work spinning loses the core.
 # Results go to out/liggghts/ or --out DIR (logs, series, compare.txt).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ROLLDEM_BUILD_DIR:-$here/build}
 scene=$here/examples/retaining_wall.toml
 pack=$here/out/retaining_wall/pack.csv
-steps=2000 warmup=200 repeats=3 series_steps=13500 series_every=100 do_series=1 do_timing=1 skin= one_core=0
+steps=2000 warmup=200 repeats=3 series_steps=13500 series_every=100 do_series=1 do_timing=1 skin= one_core=0 mpi_opts=()
 work=$here/out/liggghts
 while [ $# -gt 0 ]; do
   case $1 in
@@ -34,6 +37,7 @@ while [ $# -gt 0 ]; do
   --no-series) do_series=0 ;;
   --no-timing) do_timing=0 ;;
   --one-core) one_core=1 ;;
+  --yield) export OMP_WAIT_POLICY=passive; mpi_opts=(--mca mpi_yield_when_idle 1) ;;
   *) echo "unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -71,6 +75,7 @@ say "pack $pack: $n spheres; dt = $dt s (0.2 x Rayleigh time of the smallest sph
 say "neighbour list: rolldem skin $ours_skin m (0.25 r_min), rebuilt when a sphere moved skin/2;"
 say "  LIGGGHTS 'neighbor ${skin:-$ours_skin} bin' + 'neigh_modify delay 0' (check every step)"
 say "walls: floor, left, front, back primitive planes; gamma a planar mesh moved by fix move/mesh at -0.05 m/s"
+say "waiting threads/ranks: ${OMP_WAIT_POLICY:-spin (default)}${mpi_opts:+, ${mpi_opts[*]}}"
 say "load before: $(uptime | sed 's/.*load/load/')"
 
 # One measurement: prints "wall_ns cpu_ns" per particle-step (cpu_ns "-" where not measured).
@@ -79,7 +84,7 @@ say "load before: $(uptime | sed 's/.*load/load/')"
 liggghts_run() {  # dir ranks steps log
   local cmd=(liggghts -in "$template" -var dir "$1" -var warmup "$warmup" -var steps "$3"
              "${skin_var[@]}" -log none -nocite)
-  [ "$2" -gt 1 ] && cmd=(mpirun --allow-run-as-root --bind-to none -np "$2" "${cmd[@]}")
+  [ "$2" -gt 1 ] && cmd=(mpirun --allow-run-as-root --bind-to none "${mpi_opts[@]}" -np "$2" "${cmd[@]}")
   [ "$2" -eq 1 ] && cmd+=(-var cpu_mark "$here/bench/liggghts/cpu_mark.sh")
   rm -f "$1/cpu.txt"
   (cd "$1" && "${cmd[@]}") >"$4" 2>&1
@@ -158,7 +163,7 @@ if [ "$do_series" = 1 ]; then
     "$build/bench/bench_push" "$scene" "$pack" --variant "psi$psi" --steps "$series_steps" --backend openmp \
       --threads 2 --series "$d/series_rolldem.txt" --every "$series_every" >"$d/rolldem_series.log" 2>&1
     t1=$(date +%s.%N)
-    (cd "$d" && mpirun --allow-run-as-root --bind-to none -np 2 liggghts -in "$template" -var dir "$d" \
+    (cd "$d" && mpirun --allow-run-as-root --bind-to none "${mpi_opts[@]}" -np 2 liggghts -in "$template" -var dir "$d" \
       -var steps "$series_steps" -var series "$series_every" "${skin_var[@]}" -log none -nocite) >"$d/liggghts_series.log" 2>&1
     t2=$(date +%s.%N)
     # LIGGGHTS rows: step wall_x (force on the spheres along x) contact_z contacts P.
