@@ -6,6 +6,7 @@
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/watchdog.hpp"
+#include "profiling_region.hpp"
 #include "run_checkpoint.hpp"
 #include "scene/pack_io.hpp"
 #include "series_writer.hpp"
@@ -150,6 +151,7 @@ public:
     segment_start_ = last_checkpoint_wall_ = std::chrono::steady_clock::now();
     const size_t first = resumed ? static_cast<size_t>(resumed->index) : 0;
     for (size_t k = first; k < stages.size(); ++k) {
+      const ProfilingRegion region("rolldem::stage " + stages[k].name);
       const StageRun run = resumed && k == first ? *resumed : begin_stage(stages[k], static_cast<int>(k));
       continue_stage(stages[k], run);
     }
@@ -476,6 +478,7 @@ private:
   }
 
   double write_row(int stage) {
+    const ProfilingRegion region("rolldem::output_row");
     const double ke = sim_.kinetic_energy();
     std::vector<double> row = {sim_.time(), static_cast<double>(stage), ke};
     const auto loads = sim_.wall_loads();
@@ -537,6 +540,7 @@ public:
 
 private:
   void save_pack(const scene::Stage& st) {
+    const ProfilingRegion region("rolldem::save_pack");
     const std::string path = dir_ + "/" + st.save_pack;
     write_state(path);
     scene::Pack pack;

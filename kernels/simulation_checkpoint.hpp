@@ -4,8 +4,10 @@
 // What is *not* stored is rebuilt identically from the scene or from stored fields: the scene
 // itself (the caller constructs the simulation from the same scene first), the pair-parameter
 // View and the kernel choice (from the stored contact table and features), the cell list (built
-// from scratch at every neighbour build) and the neighbour list's second buffer (only the
-// slots below each row's count are ever read, and a rebuild rewrites those).
+// from scratch at every neighbour build), the neighbour list's second buffer (a rebuild
+// rewrites it), the slab colouring (rebuilt from the stored build positions: the same slabs,
+// so the same order of every force sum) and the spatial sort's permutation (a sort is always
+// followed at once by a list build, so none is pending between steps).
 #pragma once
 #include "checkpoint.hpp"
 #include "simulation.hpp"
@@ -19,7 +21,7 @@ namespace rolldem {
 namespace detail {
 constexpr const char* kSimulationMagic = "rolldem simulation state";
 // Bump when checkpoint_fields changes; older checkpoints are then refused with a clear message.
-constexpr std::uint32_t kSimulationVersion = 2;  // 2: CSR half list, slabs, sort state
+constexpr std::uint32_t kSimulationVersion = 2;  // 2: CSR neighbour list, spatial sort
 } // namespace detail
 
 template <class ExecSpace>
@@ -54,10 +56,6 @@ void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   ar("nb_pairs", nb.pairs);
   ar("nb_builds", nb.builds);
   ar("nb_rolling_history", nb.rolling_history);
-  ar("slab_order", nb.slabs.order);
-  ar("slab_offset", nb.slabs.slab_offset);
-  ar("slab_count", nb.slabs.n_slabs);
-  ar("slab_axis", nb.slabs.axis);
 
   ar("wall_shear", s.wall_shear_);
   ar("wall_spring", s.wall_spring_);
@@ -77,11 +75,11 @@ void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   ar("r_max", s.r_max_);
   ar("r_min", s.r_min_);
   ar("steps", s.steps_);
-  ar("loads_valid", s.loads_valid_);
   ar("sort_interval", s.sort_interval_);
   ar("last_sort_step", s.last_sort_step_);
   ar("sorts", s.sorts_);
   ar("layout_version", s.layout_version_);
+  ar("loads_valid", s.loads_valid_);
 }
 
 template <class ExecSpace>
@@ -130,15 +128,25 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
       p.mass.extent(0) != n || p.inv_mass.extent(0) != n || p.inv_inertia.extent(0) != n ||
       p.material.extent(0) != n || p.id.extent(0) != n)
     fail("particle arrays do not all hold n = " + std::to_string(p.n) + " particles");
-  const auto& nb = next.neighbors_;
+  auto& nb = next.neighbors_;
   const auto cap = static_cast<size_t>(nb.capacity);
-  if (nb.cur.count.extent(0) != n || nb.cur.offset.extent(0) != n + 1 ||
-      nb.cur.neighbors.extent(0) != cap || nb.cur.shear.extent(0) != cap || nb.pairs < 0 ||
-      static_cast<size_t>(nb.pairs) > cap || nb.x_build.extent(0) != n ||
-      next.wall_touch_.extent(0) != n ||
-      (nb.slabs.order.extent(0) != n && nb.slabs.order.extent(0) != 0) ||
-      (nb.slabs.order.extent(0) == n && nb.slabs.slab_offset.extent(0) != static_cast<size_t>(nb.slabs.n_slabs) + 1))
+  if (nb.capacity < 0 || nb.pairs < 0 || nb.pairs > nb.capacity || nb.cur.count.extent(0) != n ||
+      nb.cur.offset.extent(0) != n + 1 || nb.cur.neighbors.extent(0) != cap ||
+      nb.cur.shear.extent(0) != cap || nb.cur.spring.extent(0) != (nb.rolling_history ? cap : 0) ||
+      nb.x_build.extent(0) != n || next.wall_touch_.extent(0) != n)
     fail("the neighbour list does not match the particles");
+  {  // rows packed in order and holding valid, higher indices: the kernels trust them
+    const auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.offset);
+    const auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.count);
+    const auto idx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.neighbors);
+    bool ok = off(0) == 0 && off(n) == nb.pairs;
+    for (size_t i = 0; ok && i < n; ++i) {
+      ok = cnt(i) >= 0 && off(i + 1) == off(i) + cnt(i);
+      for (int k = off(i); ok && k < off(i + 1); ++k)
+        ok = idx(k) > static_cast<int>(i) && static_cast<size_t>(idx(k)) < n;
+    }
+    if (!ok) fail("the neighbour list's rows are inconsistent");
+  }
   if (next.walls_.n != walls_.n || next.wall_shear_.extent(1) != static_cast<size_t>(walls_.n))
     fail("the checkpoint has " + std::to_string(next.walls_.n) + " walls, the scene " +
          std::to_string(walls_.n));
@@ -159,6 +167,9 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
     host(k) = next.table_.pairs[k];
   Kokkos::deep_copy(next.pairs_, host);
   next.pick_kernels();
+  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible)
+    if (nb.builds > 0) nb.slabs.build(nb.x_build, p.n, 2 * next.r_max_ + nb.skin);
+  ++next.layout_version_;  // particle indices may differ from this simulation's: caches refresh
   *this = next;
 }
 

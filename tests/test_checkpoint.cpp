@@ -42,8 +42,8 @@ bool same(const T& a, const U& b) {
   return stored(a) == stored(b);
 }
 
-// Row i's neighbours (CSR: offset(i) .. offset(i) + count(i)) and their histories: the slots
-// beyond a row's count are never read and hold whatever the previous list left there.
+// Row i's neighbours and their histories (CSR: slots offset(i) .. offset(i) + count(i)); the
+// slots beyond the last row are never read and hold whatever the previous list left there.
 template <class Space>
 std::vector<double> active_slots(const Simulation<Space>& sim) {
   const auto& nb = sim.neighbors().cur;
@@ -59,7 +59,8 @@ std::vector<double> active_slots(const Simulation<Space>& sim) {
       out.push_back(idx(k));
       for (int d = 0; d < 3; ++d) {
         out.push_back(sh(k, d));
-        if (sp.extent(0) > 0) out.push_back(sp(k, d));
+        if (sp.extent(0) > 0)
+          out.push_back(sp(k, d));
       }
     }
   }
@@ -88,6 +89,7 @@ void expect_same_state(const Simulation<SpaceA>& a, const Simulation<SpaceB>& b)
   EXPECT_TRUE(active_slots(a) == active_slots(b)) << "neighbour rows and their histories";
   EXPECT_TRUE(same(a.neighbors().x_build, b.neighbors().x_build)) << "x_build";
   EXPECT_EQ(a.neighbors().builds, b.neighbors().builds);
+  EXPECT_EQ(a.sorts(), b.sorts());
   EXPECT_EQ(a.neighbors().skin, b.neighbors().skin);
   ASSERT_EQ(a.walls().n, b.walls().n);
   for (int w = 0; w < a.walls().n; ++w) {
@@ -118,10 +120,12 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
   const int n_steps = 600, m_steps = 600; // the list is rebuilt in both parts
   Simulation<TypeParam> a(s);
   a.set_damping_rate(2.0);
+  a.set_sort_interval(150); // spatial sorts (renumbering, history moved) on both sides
   advance(a, n_steps);
   std::stringstream ckpt;
   a.write_checkpoint(ckpt);
   const long builds_at_checkpoint = a.neighbors().builds;
+  const long sorts_at_checkpoint = a.sorts();
   advance(a, m_steps);
 
   Simulation<TypeParam> b(s); // fresh: no damping, wall at rest, t = 0
@@ -133,8 +137,10 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
 
   // The comparison is not vacuous: the run moved on, rebuilt its list and carried histories.
   EXPECT_GT(a.neighbors().builds, builds_at_checkpoint);
-  printf("[ measured ] %ld neighbour builds before the checkpoint, %ld after\n",
-         builds_at_checkpoint, a.neighbors().builds - builds_at_checkpoint);
+  EXPECT_GT(a.sorts(), sorts_at_checkpoint);
+  printf("[ measured ] %ld neighbour builds and %ld sorts before the checkpoint, %ld and %ld after\n",
+         builds_at_checkpoint, sorts_at_checkpoint, a.neighbors().builds - builds_at_checkpoint,
+         a.sorts() - sorts_at_checkpoint);
   Simulation<TypeParam> fresh(s);
   EXPECT_FALSE(same(a.particles().x, fresh.particles().x));
   const auto slots = active_slots(a);
