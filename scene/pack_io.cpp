@@ -1,7 +1,9 @@
 #include "pack_io.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -61,7 +63,25 @@ void write_pack(const std::string& path, const Pack& pack) {
     throw SceneError("cannot rename " + tmp + " to " + path);
 }
 
+namespace {
+
+// A header value: a whole, finite number (std::stod would throw std::invalid_argument, which is
+// not a SceneError, on "# time abc").
+template <class Fail>
+double header_number(const std::string& s, const Fail& fail) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) fail("malformed number \"" + s + "\"");
+  return v;
+}
+
+}  // namespace
+
 Pack read_pack(const std::string& path) {
+  // A directory, a FIFO or a device (/dev/zero) would never end or never parse.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw SceneError(path + ": not a regular file");
   std::ifstream in(path);
   if (!in) throw SceneError(path + ": cannot open pack file");
   Pack pack;
@@ -80,8 +100,12 @@ Pack read_pack(const std::string& path) {
     }
     if (!header) {
       if (line.rfind("# scene ", 0) == 0) pack.scene_name = line.substr(8);
-      else if (line.rfind("# time ", 0) == 0) pack.time = std::stod(line.substr(7));
-      else if (line.rfind("# particles ", 0) == 0) expected = std::stoul(line.substr(12));
+      else if (line.rfind("# time ", 0) == 0) pack.time = header_number(line.substr(7), fail);
+      else if (line.rfind("# particles ", 0) == 0) {
+        const double n = header_number(line.substr(12), fail);
+        if (!(n >= 0 && n <= 1e15 && n == std::floor(n))) fail("malformed particle count \"" + line + "\"");
+        expected = static_cast<size_t>(n);
+      }
       else if (line.rfind("# wall ", 0) == 0) {
         std::istringstream ws(line.substr(7));
         std::pair<std::string, Vec3d> w;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: Release build + ctest, then a Debug build with address and
-# undefined-behaviour sanitizers running the same tests.
+# The whole test suite: Release build + ctest (slow tests included), then a Debug build with
+# address and undefined-behaviour sanitizers running the tests not labelled slow, then (if clang
+# is installed) the scene-parser fuzzer for ROLLDEM_FUZZ_SECONDS (default 30 here).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/scripts/build.sh"
@@ -10,4 +11,10 @@ if [ "${ROLLDEM_SKIP_SANITIZE:-0}" != 1 ]; then
   ROLLDEM_BUILD_DIR="$here/build-sanitize" ROLLDEM_BUILD_TYPE=Debug \
     bash "$here/scripts/build.sh" -DROLLDEM_SANITIZE=ON
   (cd "$here/build-sanitize" && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j1 -LE slow)
+fi
+if command -v clang++-14 >/dev/null || command -v clang++ >/dev/null; then
+  echo "[test] fuzzing the scene parser"
+  ROLLDEM_FUZZ_SECONDS=${ROLLDEM_FUZZ_SECONDS:-30} bash "$here/scripts/fuzz.sh"
+else
+  echo "[test] no clang++: scene-parser fuzzing skipped (apt-get install clang-14)"
 fi
