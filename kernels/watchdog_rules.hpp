@@ -20,7 +20,7 @@ constexpr long kWatchdogEvery = 100;
 // dt / Rayleigh time above which the watchdog's message blames the time step (2.5x the
 // default 0.2), and the lowest measured onset of instability of a pack (EPSD, docs/results.md).
 constexpr double kDtSuspectFraction = 0.5;
-constexpr double kDtPackOnset = 1.4;
+constexpr double kDtPackOnset = 1.5;
 
 struct WatchdogSettings {
   double max_overlap_fraction = 0.1;  // of the smaller radius of the pair

@@ -43,7 +43,12 @@ add_executable(test_stability test_stability.cpp)
 target_link_libraries(test_stability PRIVATE rolldem_test_main rolldem_warnings)
 add_test(NAME test_stability COMMAND test_stability --gtest_filter=Stability/*:StabilityGrids.*)
 add_test(NAME test_stability_long COMMAND test_stability --gtest_filter=StabilityLong/*)
-set_tests_properties(test_stability_long PROPERTIES LABELS slow TIMEOUT 1800)
+set_tests_properties(test_stability_long PROPERTIES LABELS slow TIMEOUT 900)
+# Their OpenMP runs are of a few particles, ~10 parallel regions per step: on a loaded machine
+# spinning worker threads steal the cores they wait for (measured: 8.2 s vs 2.5 s passive for
+# one test). Passive waiting changes no result.
+set_tests_properties(test_stability test_stability_long test_watchdog PROPERTIES
+  ENVIRONMENT OMP_WAIT_POLICY=passive)
 rolldem_add_kernel_test(test_checkpoint test_checkpoint.cpp)
 # Interrupted runs (SIGTERM, SIGKILL, SIGINT) resume to byte-identical outputs (Serial). About
 # 25 s in Release, but seven runs take over 15 min under the sanitizers: label slow, as above.

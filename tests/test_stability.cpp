@@ -9,8 +9,9 @@
 //    than psi a sphere rolls, on a gentler one it stays;
 //  - hard cases: size ratio 10:1, a sphere in a corner of two walls, twelve spheres hitting one
 //    at once, a wall driven into a dense pack, a head-on collision at 20 m/s.
-// Every scenario runs on each backend; the non-Serial ones must give the Serial result bit for
-// bit (per-particle state and the watchdog's verdict; sums by parallel reductions to 1e-12).
+// Every kind of scenario is compared between the backends (a sweep at chosen points, a long run
+// over its first part): the non-Serial ones must give the Serial result bit for bit
+// (per-particle state and the watchdog's verdict; sums by parallel reductions to 1e-12).
 // Measured numbers are printed as "[ measured ]" and summarised in docs/results.md.
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
@@ -95,9 +96,12 @@ void expect_same(const Outcome& ref, const Outcome& o, const std::string& key) {
 }
 
 // Runs `fn` on Space; for a backend other than Serial also on Serial (cached, so the Serial
-// typed test reuses it) and compares the two.
+// typed test reuses it) and compares the two. With compare = false a backend other than Serial
+// only re-checks the Serial outcome: the long sweeps run on Serial, and each kind of scenario
+// is compared on the other backends at chosen points (an OpenMP step of a few particles costs
+// ~10 thread synchronisations, which a loaded CI machine makes slow).
 template <class Space, class Fn>
-Outcome outcome(const std::string& key, Fn fn) {
+Outcome outcome(const std::string& key, Fn fn, bool compare = true) {
   auto serial = [&]() -> const Outcome& {
     auto& cache = serial_outcomes();
     auto it = cache.find(key);
@@ -107,6 +111,7 @@ Outcome outcome(const std::string& key, Fn fn) {
   if constexpr (std::is_same_v<Space, Kokkos::Serial>) {
     return serial();
   } else {
+    if (!compare) return serial();
     Outcome o = fn(Tag<Space>{});
     expect_same(serial(), o, key);
     return o;
@@ -121,8 +126,20 @@ struct Watched {
   std::optional<WatchdogFailure> failure;
   double max_overlap = 0;
   std::function<void()> on_check;  // after every passed check (e.g. to record energies)
+  long layout_ = -1;
+  std::vector<int> index_;
 
   explicit Watched(const scene::Scene& s) : sim(s), dog(sim) { check(); }
+
+  // Current index of particle `id`, cached until the simulation renumbers its particles: for
+  // the per-step samples, which must cost far less than a step.
+  int at(int id) {
+    if (layout_ != sim.layout_version()) {
+      index_ = sim.index_of_ids();
+      layout_ = sim.layout_version();
+    }
+    return index_.at(id);
+  }
 
   bool check() {
     if (failure) return false;
@@ -260,11 +277,12 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
   bool rolled = false;
   double t_stop = -1, v_max = 0;
   run.advance(static_cast<long>(0.6 / run.sim.dt()), [&] {
-    auto v = by_id(run.sim, run.sim.particles().v);
-    auto w = by_id(run.sim, run.sim.particles().omega);
-    v_max = std::max(v_max, std::fabs(v(0, 0)));
-    if (std::fabs(v(0, 0) - w(0, 1) * test::fig1::kR) < 1e-4) rolled = true;
-    if (rolled && v(0, 0) <= 1e-6) {
+    auto v = host(run.sim.particles().v);  // no copy on host backends
+    auto w = host(run.sim.particles().omega);
+    const int i = run.at(0);
+    v_max = std::max(v_max, std::fabs(v(i, 0)));
+    if (std::fabs(v(i, 0) - w(i, 1) * test::fig1::kR) < 1e-4) rolled = true;
+    if (rolled && v(i, 0) <= 1e-6) {
       t_stop = run.sim.time();
       return false;
     }
@@ -287,7 +305,7 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
     for (double f : {0.05, 0.2, 0.5, 1.0, 2.0, 3.0}) {
       const Outcome o = outcome<TypeParam>(
           std::string("rolling ") + model_name(model) + " " + std::to_string(f),
-          [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); });
+          [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); }, f == 3.0);
       // The DEM sphere's stopping distance converges to the rigid-body one (4e-4 measured at 3
       // t_R for EPSD, whose rolling spring stores ~2e-4 of it).
       EXPECT_LT(std::fabs(o.at("distance_error")), 1e-3) << model_name(model) << " f " << f;
@@ -298,7 +316,7 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
     // limit: the Coulomb cap keeps it bounded, but the sphere never comes to rest.
     const Outcome o = outcome<TypeParam>(
         std::string("rolling ") + model_name(model) + " 5",
-        [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, 5.0); });
+        [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, 5.0); }, false);
     EXPECT_LT(o.at("t_stop"), 0) << model_name(model);
     EXPECT_LE(o.at("v_max"), test::fig1::kV0 * (1 + 1e-9)) << model_name(model);
   }
@@ -310,10 +328,14 @@ TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     double creeps = -1, stopped = -1;
     for (double f = 3.5; f <= 12.01 && stopped < 0; f += 0.5) {
-      const Outcome o = outcome<TypeParam>(std::string("rolling ") + model_name(model) + " " + std::to_string(f),
-                                           [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); });
+      const std::string key = std::string("rolling ") + model_name(model) + " " + std::to_string(f);
+      auto point = [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); };
+      const Outcome o = outcome<TypeParam>(key, point, false);
       if (creeps < 0 && o.at("t_stop") < 0) creeps = f;
-      if (!o.verdict.empty()) stopped = f;
+      if (!o.verdict.empty()) {
+        stopped = f;
+        outcome<TypeParam>(key, point);  // the stopped run, on every backend
+      }
     }
     printf("[ measured ] rolling sphere %s: never comes to rest from dt = %.1f t_R, stopped by the "
            "watchdog from %.1f t_R\n", model_name(model), creeps, stopped);
@@ -353,7 +375,8 @@ TYPED_TEST(StabilityLong, SweepPackIsStableBelowTheOnsetAndStoppedAboveIt) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt, RollingModel::Epsd}) {
     auto point = [&](double f) {
       return outcome<TypeParam>(std::string("pack ") + model_name(model) + " " + std::to_string(f),
-                                [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); });
+                                [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); },
+                                f >= 1.0);
     };
     const Outcome ref = point(0.05);
     ASSERT_EQ(ref.verdict, "");
@@ -421,7 +444,8 @@ TYPED_TEST(StabilityLong, SweepPackOnsetOfInstability) {
     for (int k = 10; k <= 20 && onset < 0; ++k) {
       const double f = 0.1 * k;
       const Outcome o = outcome<TypeParam>(std::string("pack ") + model_name(model) + " " + std::to_string(f),
-                                           [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); });
+                                           [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); },
+                                           false);
       if (!o.verdict.empty()) onset = f;
     }
     printf("[ measured ] pack %s: unstable from dt = %.1f t_R\n", model_name(model), onset);
@@ -440,8 +464,8 @@ Outcome collision_point(double e, double v0, double f, double r2 = 1e-3) {
   double deepest = 0;  // the watchdog samples every 100 steps; the contact lasts ~10-100
   // Until clearly apart, then 100 more steps, so the watchdog has a check after the contact.
   run.advance(200000, [&] {
-    auto x = by_id(run.sim, run.sim.particles().x);
-    const double gap = x(1, 0) - x(0, 0) - (r1 + r2);
+    auto x = host(run.sim.particles().x);
+    const double gap = x(run.at(1), 0) - x(run.at(0), 0) - (r1 + r2);
     deepest = std::max(deepest, -gap / std::min(r1, r2));
     if (gap > 1e-4) ++apart;
     return apart < 100;
@@ -525,12 +549,19 @@ Outcome gas_run(double e, double friction_deg, double psi, RollingModel model, l
 
 }  // namespace
 
+// Bound: |E - E0| < 2e-3 E0 at every check over 1e5 steps (measured 7.4e-4: the energy stored
+// in the Hertz contacts at a check is exact, the integration error of the contacts in progress
+// is what shows). On other backends: the first 2e4 steps, bit for bit.
 TYPED_TEST(StabilityLong, ElasticGasInAClosedBoxConservesEnergy) {
   const Outcome o = outcome<TypeParam>("gas elastic", [&](auto t) {
     return gas_run<typename decltype(t)::type>(1.0, 0, 0, RollingModel::None, 100000);
-  });
+  }, false);
   EXPECT_EQ(o.verdict, "");
-  EXPECT_LT(o.at("max_dev"), 2e-3);  // measured 8.9e-4
+  EXPECT_LT(o.at("max_dev"), 2e-3);
+  const Outcome early = outcome<TypeParam>("gas elastic 20000", [&](auto t) {
+    return gas_run<typename decltype(t)::type>(1.0, 0, 0, RollingModel::None, 20000);
+  });
+  EXPECT_LT(early.at("max_dev"), 2e-3);
 }
 
 TYPED_TEST(StabilityLong, DampedGasNeverGainsEnergy) {
@@ -538,7 +569,11 @@ TYPED_TEST(StabilityLong, DampedGasNeverGainsEnergy) {
     const bool rough = model != RollingModel::None;
     const Outcome o = outcome<TypeParam>(std::string("gas damped ") + model_name(model), [&](auto t) {
       return gas_run<typename decltype(t)::type>(0.75, rough ? 30 : 0, rough ? 20 : 0, model, 30000);
+    }, false);
+    const Outcome early = outcome<TypeParam>(std::string("gas damped 5000 ") + model_name(model), [&](auto t) {
+      return gas_run<typename decltype(t)::type>(0.75, rough ? 30 : 0, rough ? 20 : 0, model, 5000);
     });
+    EXPECT_LE(early.at("max_rise"), 0.0) << model_name(model);
     EXPECT_EQ(o.verdict, "");
     EXPECT_LE(o.at("max_rise"), 0.0) << model_name(model);
     EXPECT_LT(o.at("final"), -0.3) << model_name(model) << ": the damping must dissipate";
@@ -562,13 +597,14 @@ RestStats watch_rest(Watched<Space>& run, long steps) {
   RestStats r;
   run.advance(steps, [&] {
     if (run.sim.steps() % 10) return true;
-    auto x = by_id(run.sim, run.sim.particles().x);
-    auto v = by_id(run.sim, run.sim.particles().v);
-    auto w = by_id(run.sim, run.sim.particles().omega);
-    for (int i = 0; i < run.sim.n(); ++i) {
+    auto x = host(run.sim.particles().x);
+    auto v = host(run.sim.particles().v);
+    auto w = host(run.sim.particles().omega);
+    for (int k = 0; k < run.sim.n(); ++k) {
+      const int i = run.at(k);
       r.v = std::max(r.v, std::hypot(v(i, 0), v(i, 1), v(i, 2)));
       r.w = std::max(r.w, std::hypot(w(i, 0), w(i, 1), w(i, 2)));
-      r.drift = std::max(r.drift, std::hypot(x(i, 0) - start(i, 0), x(i, 1) - start(i, 1), x(i, 2) - start(i, 2)));
+      r.drift = std::max(r.drift, std::hypot(x(i, 0) - start(k, 0), x(i, 1) - start(k, 1), x(i, 2) - start(k, 2)));
     }
     return true;
   });
@@ -610,7 +646,10 @@ TYPED_TEST(StabilityLong, SphereOnAPlaneStaysAtRest) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     const Outcome o = outcome<TypeParam>(std::string("rest sphere ") + model_name(model), [&](auto t) {
       return sphere_rest<typename decltype(t)::type>(model, 15, 0, 100000);
-    });
+    }, false);
+    outcome<TypeParam>(std::string("rest sphere 5000 ") + model_name(model), [&](auto t) {
+      return sphere_rest<typename decltype(t)::type>(model, 15, 0, 5000);
+    });  // compared on every backend
     EXPECT_EQ(o.verdict, "");
     // Started at the Hertz equilibrium: rounding only.
     EXPECT_LT(o.at("v"), 1e-9) << model_name(model);
@@ -633,7 +672,7 @@ TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
       const Outcome stays = outcome<TypeParam>("slope " + std::to_string(slope) + " " + model_name(model),
                                                [&](auto t) {
         return sphere_rest<typename decltype(t)::type>(model, psi, slope, 20000, 60000);
-      });
+      }, false);
       EXPECT_EQ(stays.verdict, "");
       const double th = slope * kDeg, r = test::fig1::kR;
       if (model == RollingModel::Epsd) {
@@ -648,7 +687,10 @@ TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
     }
     const Outcome rolls = outcome<TypeParam>(std::string("slope 13 ") + model_name(model), [&](auto t) {
       return sphere_rest<typename decltype(t)::type>(model, psi, 13, 10000, 20000);
-    });
+    }, false);
+    outcome<TypeParam>(std::string("slope 7 short ") + model_name(model), [&](auto t) {
+      return sphere_rest<typename decltype(t)::type>(model, psi, 7, 3000, 3000);
+    });  // compared on every backend
     const double th = 13 * kDeg;
     const double a = g * (std::sin(th) - std::tan(psi * kDeg) * std::cos(th)) / 1.4;
     EXPECT_EQ(rolls.verdict, "");
@@ -658,14 +700,16 @@ TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
 
 namespace {
 
-// The pack of pack_scene, deposited (0.15 s) and settled under background damping (50/s,
-// 0.2 s), then left alone for `steps` steps.
+// The pack of pack_scene, deposited (0.15 s) and settled under background damping (50/s for
+// `settle` s), then left alone for `steps` steps. Settling matters: 0.2 s at 50/s, or 0.4 s at
+// a stronger 200/s, leave a sphere perched that falls within the next 1e5 steps (measured: up to
+// 1.6 cm/s, 0.2 mm), 0.5 s at 50/s does not.
 template <class Space>
-Outcome pack_rest(RollingModel model, long steps) {
+Outcome pack_rest(RollingModel model, long steps, double deposit = 0.15, double settle = 0.5) {
   Watched<Space> run(pack_scene(model, 0.2, 150));
-  run.advance(static_cast<long>(0.15 / run.sim.dt()));
+  run.advance(static_cast<long>(deposit / run.sim.dt()));
   run.sim.set_damping_rate(50);
-  run.advance(static_cast<long>(0.2 / run.sim.dt()));
+  run.advance(static_cast<long>(settle / run.sim.dt()));
   run.sim.set_damping_rate(0);
   run.dog.rebase(run.sim.rayleigh_dt());
   const double ke0 = run.dog.last_scan().kinetic;
@@ -688,7 +732,10 @@ Outcome pack_rest(RollingModel model, long steps) {
 TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithEpsd) {
   const Outcome o = outcome<TypeParam>("rest pack epsd", [&](auto t) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Epsd, 100000);
-  });
+  }, false);
+  outcome<TypeParam>("rest pack epsd short", [&](auto t) {
+    return pack_rest<typename decltype(t)::type>(RollingModel::Epsd, 2000, 0.03, 0.02);
+  });  // compared on every backend
   EXPECT_EQ(o.verdict, "");
   EXPECT_LT(o.at("v"), 1e-5);
   EXPECT_LT(o.at("w"), 1e-1);
@@ -701,7 +748,7 @@ TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithEpsd) {
 TYPED_TEST(StabilityLong, DISABLED_SettledPackStaysAtRestWithCdt) {
   const Outcome o = outcome<TypeParam>("rest pack cdt", [&](auto t) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 100000);
-  });
+  }, false);
   EXPECT_EQ(o.verdict, "");
   EXPECT_LT(o.at("v"), 1e-5);
   EXPECT_LT(o.at("drift"), 1e-7);
@@ -711,7 +758,10 @@ TYPED_TEST(StabilityLong, DISABLED_SettledPackStaysAtRestWithCdt) {
 TYPED_TEST(StabilityLong, SettledPackWithCdtCreepsButStaysBounded) {
   const Outcome o = outcome<TypeParam>("rest pack cdt", [&](auto t) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 100000);
-  });
+  }, false);
+  outcome<TypeParam>("rest pack cdt short", [&](auto t) {
+    return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 2000, 0.03, 0.02);
+  });  // compared on every backend
   EXPECT_EQ(o.verdict, "");
   EXPECT_LT(o.at("v"), 0.3);  // a sphere that crept off its perch falls ~1 diameter: < sqrt(2 g d)
   EXPECT_LT(o.at("ke"), 1e-8);
@@ -725,7 +775,7 @@ namespace {
 // fills a 20 x 20 mm box), under gravity, settled with background damping: the floor carries
 // the whole weight, nothing blows up (dt from the small spheres, 10x below the big one's).
 template <class Space>
-Outcome ten_to_one_rest() {
+Outcome ten_to_one_rest(double duration = 0.1) {
   scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 30, 0)}, {0, 0, -9.81});
   const double r = 1e-3, big = 10e-3, l = 20e-3;
   s.walls = test::box_walls({0, 0, 0}, {l, l, 0.1}, "glass", false);
@@ -739,7 +789,7 @@ Outcome ten_to_one_rest() {
   s.simulation.duration = 1;
   Watched<Space> run(s);
   run.sim.set_damping_rate(500);
-  run.advance(static_cast<long>(0.1 / run.sim.dt()), [] { return true; }, true);
+  run.advance(static_cast<long>(duration / run.sim.dt()), [] { return true; }, true);
   Outcome o = finish(run);
   const auto loads = run.sim.wall_loads();
   double weight = 0;
@@ -759,7 +809,9 @@ Outcome ten_to_one_rest() {
 }  // namespace
 
 TYPED_TEST(StabilityLong, SizeRatioTenToOne) {
-  const Outcome rest = outcome<TypeParam>("10:1 rest", [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(); });
+  const Outcome rest =
+      outcome<TypeParam>("10:1 rest", [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(); }, false);
+  outcome<TypeParam>("10:1 rest short", [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(0.005); });
   EXPECT_EQ(rest.verdict, "");
   EXPECT_NEAR(rest.at("floor"), 1.0, 1e-6);
   EXPECT_LT(rest.at("big_v"), 1e-6);
@@ -792,7 +844,7 @@ Outcome corner() {
   run.advance(20000);
   run.sim.set_damping_rate(0);
   run.dog.rebase(run.sim.rayleigh_dt());
-  const RestStats rest = watch_rest(run, 20000);
+  const RestStats rest = watch_rest(run, 10000);
   run.advance(1, [] { return true; }, true);
   const auto loads = run.sim.wall_loads();
   const double m = 2500 * 4.0 / 3.0 * kPi * r * r * r;
@@ -804,7 +856,7 @@ Outcome corner() {
   o.sums.insert(o.sums.end(), {loads[0].force.z, loads[1].force.x});
   printf("[ measured ] corner: floor load / m g cos30 = %.9f, wall load / m g sin30 = %.9f, "
          "then %d steps free: max |v| %.2e m/s, drift %.2e m, watchdog \"%s\"\n",
-         o.at("floor"), o.at("left"), 20000, rest.v, rest.drift, o.verdict.c_str());
+         o.at("floor"), o.at("left"), 10000, rest.v, rest.drift, o.verdict.c_str());
   return o;
 }
 

@@ -215,5 +215,5 @@ TEST(WatchdogMessage, BlamesALargeTimeStep) {
             "watchdog stopped the run at step 1200, t = 0.0123 s (stage \"push\"): particle 9 force fz "
             "= inf is not a finite number. Likely cause: dt = 4.1e-06 s is 1.1x the Rayleigh time "
             "3.7e-06 s of the smallest particle (at this stage's moduli), and packs go unstable from "
-            "about 1.4x it (docs/results.md); use dt = \"auto\" (dt_fraction 0.2).");
+            "about 1.5x it (docs/results.md); use dt = \"auto\" (dt_fraction 0.2).");
 }
