@@ -292,9 +292,14 @@ private:
                    st.name.c_str(), settled ? "settled" : "WARNING: not settled within duration",
                    sim_.time(), sim_.kinetic_energy(), run.settle_energy);
     if (options_.watchdog) {
-      std::fprintf(stderr, "[%s] watchdog: %ld checks, deepest overlap %.3g of the smaller radius (limit %.3g)\n",
+      // Its cost, as a share of this (part of the) stage's wall time: informative, not saved.
+      const double stage_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      std::fprintf(stderr,
+                   "[%s] watchdog: %ld checks, deepest overlap %.3g of the smaller radius (limit %.3g); "
+                   "checks took %.3g s, %.2f%% of the stage's %.3g s\n",
                    st.name.c_str(), stage_checks_, stage_max_overlap_,
-                   watchdog_.settings().max_overlap_fraction);
+                   watchdog_.settings().max_overlap_fraction, watch_seconds_,
+                   stage_seconds > 0 ? 100 * watch_seconds_ / stage_seconds : 0.0, stage_seconds);
       max_overlap_ = std::max(max_overlap_, stage_max_overlap_);
       extra_["watchdog_checks"] = num("%.0f", static_cast<double>(checks_));
       extra_["max_overlap_fraction"] = num("%.6g", max_overlap_);
@@ -445,6 +450,7 @@ private:
     watchdog_.rebase(sim_.rayleigh_dt() / std::sqrt(st.modulus_scale), st.name);
     stage_checks_ = 0;
     stage_max_overlap_ = 0;
+    watch_seconds_ = 0;
   }
 
   // Runs the watchdog; on a failure saves the last good state and throws WatchdogError. A
@@ -453,7 +459,9 @@ private:
   // of an uninterrupted one.
   void guard(bool peek = false) {
     if (!options_.watchdog) return;
+    const auto t0 = std::chrono::steady_clock::now();
     auto failure = watchdog_.check(sim_, !peek);
+    watch_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!failure) {
       if (!peek) {
         ++stage_checks_;
@@ -603,6 +611,7 @@ private:
   int moved_wall_ = -1;
   double peak_pressure_ = 0;
   long checks_ = 0, stage_checks_ = 0;              // watchdog checks in the run, in the stage
+  double watch_seconds_ = 0;                        // wall time of this stage's checks
   double stage_max_overlap_ = 0, max_overlap_ = 0;  // deepest overlap fraction seen by checks
   std::string pack_path_;
   std::map<std::string, std::string> extra_;
