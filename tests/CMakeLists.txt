@@ -10,6 +10,9 @@ function(rolldem_add_kernel_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE rolldem_test_main rolldem_warnings)
   add_test(NAME ${name} COMMAND ${name})
+  # Tiny scenes over 1e5 steps: spinning OpenMP waits make them 10x slower on a shared machine
+  # (test_rolling_sphere took 701 s at load 8 with them); results are the same either way.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endfunction()
 
 function(rolldem_add_host_test name)
