@@ -19,7 +19,7 @@ find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 add_executable(fuzz_scene fuzz_scene.cpp
   ${rolldem_root}/scene/parse_scene.cpp ${rolldem_root}/scene/validate_geometry.cpp
   ${rolldem_root}/scene/pack_io.cpp ${rolldem_root}/scene/generate_particles.cpp
-  ${rolldem_root}/scene/memory_check.cpp)
+  ${rolldem_root}/scene/memory_check.cpp ${rolldem_root}/scene/toml_characters.cpp)
 target_include_directories(fuzz_scene PRIVATE ${rolldem_root} ${TOMLPP_INCLUDE_DIR})
 target_compile_definitions(fuzz_scene PRIVATE TOML_HEADER_ONLY=1
   ROLLDEM_FUZZ_SCENE_DIR="${rolldem_root}/tests/scenes/bad")

@@ -3,6 +3,7 @@
 // Each input is parsed as given and with the [quick] overlay. Relative [pack] files resolve in
 // tests/scenes/bad, so the corpus's ../packs/*.csv references reach real (good and broken) packs.
 #include "scene/scene.hpp"
+#include "scene/toml_characters.hpp"
 
 #include <toml++/toml.h>
 
@@ -18,6 +19,8 @@ constexpr std::int64_t kMaxGenerated = 20000;
 
 bool too_big(const std::string& text) {
   try {
+    // toml++ 3.3 must not see what check_toml_characters refuses (see scene/toml_characters.hpp).
+    rolldem::scene::check_toml_characters(text, "fuzz");
     const toml::table root = toml::parse(text);
     for (const toml::table* t : {&root, root["quick"].as_table()}) {
       if (!t) continue;
@@ -25,6 +28,7 @@ bool too_big(const std::string& text) {
         return true;
     }
   } catch (const toml::parse_error&) {
+  } catch (const rolldem::scene::SceneError&) {
   }
   return false;
 }

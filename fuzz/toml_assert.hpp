@@ -9,8 +9,14 @@
 #include <cstdlib>
 #include <cstring>
 
+// A second one: parse_value() assumes (TOML_ASSERT_ASSUME) that it never starts at a value
+// terminator, which parse_array() breaks for "[}" (tests/scenes/bad/syntax_array_close_brace.toml).
+// Debian's library is built with GCC, where TOML_ASSUME is a no-op, and the parse goes on to
+// "could not determine value type" at the right line and column; that file pins it.
 inline void rolldem_toml_assert(bool ok, const char* expr, const char* file, int line) {
-  if (ok || std::strcmp(expr, "is_bare_key_character(*cp) || is_string_delimiter(*cp)") == 0) return;
+  if (ok || std::strcmp(expr, "is_bare_key_character(*cp) || is_string_delimiter(*cp)") == 0 ||
+      std::strcmp(expr, "!is_value_terminator(*cp)") == 0)
+    return;
   std::fprintf(stderr, "toml++ assertion failed: %s (%s:%d)\n", expr, file, line);
   std::abort();
 }

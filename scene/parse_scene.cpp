@@ -5,6 +5,7 @@
 #include "scene/memory_check.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
+#include "scene/toml_characters.hpp"
 #include "scene/validate_geometry.hpp"
 
 #include <toml++/toml.h>
@@ -1160,6 +1161,7 @@ private:
 Scene parse_scene_string(const std::string& text, const std::string& source_name, bool quick) {
   const Reporter rep(source_name);
   toml::table root;
+  check_toml_characters(text, source_name); // before toml++: see toml_characters.hpp
   try {
     root = toml::parse(std::string_view(text), std::string_view(source_name));
   } catch (const toml::parse_error& e) {

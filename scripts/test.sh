@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: Release build + ctest (slow tests included), then a Debug build with
 # address and undefined-behaviour sanitizers running the tests not labelled slow, then (if clang
-# is installed) the scene-parser fuzzer for ROLLDEM_FUZZ_SECONDS (default 30 here).
+# is installed) the scene-parser fuzzer: its regression inputs and a reproducible 40,000-input run.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/scripts/build.sh"
@@ -19,7 +19,8 @@ if ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "inst
 fi
 if command -v clang++-14 >/dev/null || command -v clang++ >/dev/null; then
   echo "[test] fuzzing the scene parser"
-  ROLLDEM_FUZZ_SECONDS=${ROLLDEM_FUZZ_SECONDS:-30} bash "$here/scripts/fuzz.sh"
+  # A fixed seed and input count: the same inputs on every run (about 30 s here).
+  ROLLDEM_FUZZ_RUNS=${ROLLDEM_FUZZ_RUNS:-40000} bash "$here/scripts/fuzz.sh"
 else
   echo "[test] no clang++ and not root: scene-parser fuzzing skipped (apt-get install clang-14)"
 fi

@@ -4,6 +4,7 @@
 #include "scene/generate_particles.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
+#include "scene/toml_characters.hpp"
 #include "scene/validate_geometry.hpp"
 
 #include <gtest/gtest.h>
@@ -291,6 +292,52 @@ TEST(SceneParse, MessageFormat) {
   const std::string syntax = error_of("[simulation]\nduration = = 1\n", "bad.toml");
   EXPECT_EQ(syntax.rfind("bad.toml:2:", 0), 0u) << syntax;
   EXPECT_NE(syntax.find("TOML syntax error"), std::string::npos) << syntax;
+}
+
+// Non-ASCII text stays legal where TOML allows it (strings, comments, a byte-order mark), and is
+// refused with its position where toml++ 3.3 would reach undefined behaviour (toml_characters.hpp).
+TEST(SceneParse, NonAsciiCharactersOnlyWhereTomlAllowsThem) {
+  std::string ok = std::string("\xEF\xBB\xBF# 30\xC2\xB0 friction, \xCF\x88 = 0\n") + kMinimal;
+  for (const char* from : {"name = \"glass\"", "material = \"glass\""}) {
+    const std::string f = from;
+    const std::string to = f.substr(0, f.size() - 1) + " \xC3\xB8 2 mm \xE3\x80\x81\"";
+    ok.replace(ok.find(f), f.size(), to);
+  }
+  const std::string extra = "[notes]\n"
+                            "a = '\xE2\x80\x83'\n"
+                            "ml = \"\"\"\n\xC2\xA7 \\\"\xC2\xA7\\\n   x\xC2\xA7 \"\"\"\"\n"
+                            "ml2 = '''\xEF\xB1\xBF''''\n";
+  // Only the characters are checked here: [notes] is not a scene table.
+  EXPECT_NO_THROW(check_toml_characters(ok + extra, "ok.toml"));
+  const Scene s = parse_scene_string(ok, "ok.toml");
+  EXPECT_EQ(s.materials.at(0).name, "glass \xC3\xB8 2 mm \xE3\x80\x81");
+
+  const auto check = [](const std::string& text, const std::string& expect) {
+    try {
+      check_toml_characters(text, "t.toml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const SceneError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(expect, 0), 0u) << e.what();
+    }
+  };
+  check("a = 1\xCC\xAA\n", "t.toml:1:6: character U+032A outside a string or comment");
+  check("x = \"\xC2\xA7\"\nb = \xEF\xB1\xBF\n", "t.toml:2:5: character U+FC7F");
+  check("# \xC2\xB0\n\xC2\xB0 = 1\n", "t.toml:2:1: character U+00B0");
+  check("s = \"\"\"\\\n  \xC2\xA7\"\"\"\n", "t.toml:2:3: character U+00A7 right after a line-ending backslash");
+  check("s = \"\"\"\\\xC2\xA7\"\"\"\n", "t.toml:1:9: character U+00A7 after a backslash is not a TOML escape");
+  check("s = \"\"\"a\"\"\"\"\xC2\xA7\n", "t.toml:1:13: character U+00A7 outside");
+  check("s = 'a\xED\xA0\x80'\n", "t.toml:1:7: malformed UTF-8"); // a surrogate
+  check("s = 'a\xC0\xAF'\n", "t.toml:1:7: malformed UTF-8");     // overlong '/'
+  check("s = 'a\xE2\x80'", "t.toml:1:7: malformed UTF-8");       // truncated
+  // A quote escaped in a basic string does not end it, so the degree sign is still inside.
+  EXPECT_NO_THROW(check_toml_characters("s = \"\\\"\xC2\xB0\"\n", "t.toml"));
+  // A quote opens a string only where TOML can start one; mid-token toml++ reads on as a bare
+  // value and classifies what follows (found by the fuzzer: fuzz/regressions/).
+  check("s =0\"0-\\\xC2\xA7\n\"", "t.toml:1:9: character U+00A7 outside");
+  check("v = 1.\"\xC2\xA7\"\n", "t.toml:1:8: character U+00A7 outside");
+  EXPECT_NO_THROW(check_toml_characters(
+      "a.\"\xC2\xA7\" = 1\n[t.'\xC2\xB0']\nx = [\"\xC2\xB0\",\n  {k.\"\xC2\xB0\" = '\xC2\xB0'}, \"\xC2\xB0\"]\n",
+      "t.toml"));
 }
 
 TEST(SceneParse, MissingFileIsASceneError) {
