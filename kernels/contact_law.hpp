@@ -18,7 +18,7 @@ struct ContactKinematics {
   real lever;         // distance from i's centre to the contact point (its radius)
   real r_eff;         // R* = r_i r_j / (r_i + r_j) (wall: r_i); also the rolling radius r_ij
   real m_eff;         // m* (wall: m_i)
-  real inertia_eff;   // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT step limiter
+  real inertia_eff;   // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT dashpot (relative spin)
   real inertia_roll;  // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
   Vec3 dv;            // v_i - v_j at t + dt/2 (velocity Verlet's half step)
   Vec3 w_lever;       // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
@@ -51,19 +51,46 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
   return m1 > 0 ? math::sqrt(m0 / m1) * h : Vec3{0, 0, 0};
 }
 
-// CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n|. Regularised so it never reverses
-// w_rel within one step: its magnitude is capped by the torque that would just stop the
-// relative rotation in this step, I_eff |w_rel| / dt. Hence M . w_rel <= 0 always (it can
-// only dissipate), M -> 0 smoothly as w_rel -> 0, and a particle at rest gets no torque.
-// Written as M = -k w_rel with k = min(m_plastic / |w_rel|, I_eff / dt): the square root is
-// needed only on the plastic branch.
+// CDT's stick spring: k_r = I_eff / (kCdtStepsPerRadian dt)^2 (see cdt_moment).
+constexpr real kCdtStepsPerRadian = 5;
+constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
+
+// CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n| while the pair rolls; a pair that has
+// stopped rolling holds any moment up to that limit without turning (rigid-plastic, as Coulomb
+// friction is for sliding). Integrated as an elastic-plastic spring on the whole w_rel (twist
+// included, as in eq. (5)): the spring moment advances by -k_r dt w_rel and is capped at
+// mu_r r_ij |F_n|. While the pair rolls it sits on the cap against w_rel, so M is eq. (5) exactly
+// for a steady rolling direction (the Fig. 1 sphere); when it stops, the spring keeps the moment,
+// so a sub-limit load holds still at any wall speed and any dt.
+// The spring is a numerical stand-in for rigidity, as stiff as the step allows:
+// k_r = I_eff / (25 dt^2), a rocking period of 2 pi 5 dt per contact. So the rotation before
+// yield, 25 mu_r r_ij |F_n| dt^2 / I_eff, vanishes as dt -> 0 (eq. (5) is the limit), and stays
+// above the Hertz-Mindlin S_t r_ij^2 at the default dt (8x for the Fig. 1 sphere). Stability: Z such contacts on one body, with the dashpot
+// below, give the recurrence of w the bound Z (1/25 + 4 eta_r/5) < 4, i.e. up to 14 contacts at
+// eta_r = 0.3 (Z contacts to bodies at rest; I_eff <= I_i).
+// Below the cap a dashpot of eta_r (rolling_damping_ratio) of critical damping,
+// 2 eta_r sqrt(I_eff k_r) = 0.4 eta_r I_eff / dt, damps the elastic rocking; the total is capped at
+// the limit too, and the dashpot is off while the spring is at the cap.
+// The spring is kept in the lab frame (w_rel has a twist part, so it cannot follow the tangent
+// plane as the tangential history does): while a contact sticks, its moment turns with the pair
+// late by the pair's rotation since it stuck.
+// (Replaces M = -min(mu_r r_ij |F_n| / |w|, I_eff / dt) w_rel, which has no stick state: a
+// contact under a steady sub-limit torque T crept at w = T dt / I_eff, so the retaining-wall
+// pressure depended on the wall speed and on dt.)
 KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
-                                       real dt) {
-  const real w2 = dot(c.w_rel, c.w_rel);
+                                       real dt, real dt_hist, Vec3& spring) {
+  const real k_r = c.inertia_eff / (kCdtStepsPerRadian2 * dt * dt);
+  spring += (-k_r * dt_hist) * c.w_rel;
   const real m_plastic = p.mu_r * c.r_eff * fn;
-  const real k_stop = c.inertia_eff / dt;
-  const real k = k_stop * k_stop * w2 <= m_plastic * m_plastic ? k_stop : m_plastic / math::sqrt(w2);
-  return (-k) * c.w_rel;
+  const real h2 = dot(spring, spring);
+  if (h2 > m_plastic * m_plastic) {
+    spring = (m_plastic / math::sqrt(h2)) * spring;
+    return spring;
+  }
+  const real c_r = p.rolling_damping * (2 / kCdtStepsPerRadian) * c.inertia_eff / dt;  // 2 eta sqrt(I k_r)
+  const Vec3 total = spring + (-c_r) * c.w_rel;
+  const real t2 = dot(total, total);
+  return t2 > m_plastic * m_plastic ? (m_plastic / math::sqrt(t2)) * total : total;
 }
 
 // EPSD (Ai et al. 2011, model C; stiffness of Iwashita & Oda form k_r = 2.25 S_n mu_r^2 r_ij^2):
@@ -93,9 +120,10 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactK
 }
 
 // shear: tangential spring displacement of this contact (history, updated in place);
-// spring: EPSD rolling spring moment (history, updated in place; unused otherwise).
-// dt: the time step (CDT limiter); dt_hist: the time the histories advance by, dt in a step
-// and 0 when the forces of the current state are re-evaluated (set-up, stage changes).
+// spring: the rolling spring moment of CDT or EPSD (history, updated in place; unused otherwise).
+// dt: the time step (it sets CDT's stick stiffness); dt_hist: the time the histories advance
+// by, dt in a step and 0 when the forces of the current state are re-evaluated (set-up, stage
+// changes).
 template <bool Friction, bool Damping, int Rolling>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
                                                    real dt, real dt_hist, Vec3& shear,
@@ -116,11 +144,11 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, con
   out.rolling = {0, 0, 0};
 
   if constexpr (Friction) {
+    const real s_t = 8 * p.g_star * sqrt_rd;
     const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
     const Vec3 v_t = v_c - dot(v_c, c.n) * c.n;
     shear = rotate_into_plane(shear, c.n);
     shear += dt_hist * v_t;
-    const real s_t = 8 * p.g_star * sqrt_rd;
     Vec3 f_damp{0, 0, 0};
     // sqrt(m* S_t) = sqrt(m* S_n) sqrt(4 G*/E*): the second factor is a pair constant.
     if constexpr (Damping) {
@@ -143,14 +171,15 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, con
   }
 
   if constexpr (Rolling == kPolicyCdt) {
-    out.rolling = cdt_moment(p, c, fn, dt);
+    out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
   } else if constexpr (Rolling == kPolicyEpsd) {
     out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else if constexpr (Rolling == kPolicyMixed) {
-    if (p.rolling == kRollingCdt) out.rolling = cdt_moment(p, c, fn, dt);
+    if (p.rolling == kRollingCdt) out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
     else if (p.rolling == kRollingEpsd) out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else {
     (void)spring;
+    (void)dt;
   }
   return out;
 }

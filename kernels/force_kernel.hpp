@@ -44,7 +44,7 @@ struct ForceViews {
 template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record,
           bool Atomic>
 struct ForceKernel {
-  static constexpr bool kSpring = Rolling == kPolicyEpsd || Rolling == kPolicyMixed;
+  static constexpr bool kSpring = Rolling != kPolicyNone;  // CDT and EPSD keep a rolling spring
   ForceViews<ExecSpace> s;
 
   struct PerSlab {};      // coloured launch: one work item walks one slab of the colour

@@ -25,7 +25,7 @@ public:
     int_view count;      // (n) neighbours in each row
     int_view neighbors;  // (capacity) neighbour indices, row after row
     hist_view shear;     // (capacity) tangential spring per slot
-    hist_view spring;    // (capacity) EPSD rolling spring moment per slot (extent 0 when unused)
+    hist_view spring;    // (capacity) rolling spring moment (CDT, EPSD) per slot (extent 0 when unused)
   };
 
   Buffers cur, old;
@@ -35,7 +35,7 @@ public:
   int capacity = 0;  // slots allocated in cur (>= pairs)
   int pairs = 0;     // slots in use
   long builds = 0;
-  bool rolling_history = false;  // allocate/transfer the EPSD spring
+  bool rolling_history = false;  // allocate/transfer the rolling spring (CDT, EPSD)
 
   // Rebuild when some particle moved more than half the skin since the last build: then no
   // pair can have come from beyond r_i + r_j + skin into contact.

@@ -111,7 +111,7 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   auto host = Kokkos::create_mirror_view(pairs_);
   for (size_t k = 0; k < table_.pairs.size(); ++k) host(k) = table_.pairs[k];
   Kokkos::deep_copy(pairs_, host);
-  const bool spring = features_.epsd;
+  const bool spring = features_.cdt || features_.epsd;  // both rolling models keep a spring
   if (spring != neighbors_.rolling_history) {
     neighbors_.rolling_history = spring;
     neighbors_.invalidate();  // the next build allocates (or drops) the rolling springs

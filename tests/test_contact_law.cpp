@@ -482,28 +482,34 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   const double fn = hertz(ref, base.delta);
   const double m_plastic = p.mu_r * ref.r_roll * fn;
   const double i_eff = 1 / (1 / a.inertia() + 1 / b.inertia());
+  const double k_r = i_eff / (25 * dt * dt);  // CDT's stick spring: 5 steps per radian
+  const double c_r = p.rolling_damping * 2 * std::sqrt(i_eff * k_r);
+  EXPECT_LT(rel(base.inertia_eff, i_eff), kRound);
 
-  // Large relative spin: paper eq. (5), M = -w_rel/|w_rel| tan(psi) r_ij F_n.
+  // Rolling: paper eq. (5), M = -w_rel/|w_rel| tan(psi) r_ij F_n, from the first step on.
   {
     ContactKinematics c = base;
     c.w_rel = {3e4, -2e4, 5e4};  // includes a twist component along n: eq. (5) uses all of w
-    ASSERT_GT(i_eff * norm(c.w_rel) / dt, 10 * m_plastic);
+    ASSERT_GT(k_r * dt * norm(c.w_rel), 10 * m_plastic);
     const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt);
     EXPECT_LT(rel(o.torque, (-m_plastic / norm(c.w_rel)) * c.w_rel), kRound);
     EXPECT_LT(rel(norm(o.torque), p.mu_r * ref.r_roll * o.r.fn), kRound);
+    EXPECT_LT(rel(o.spring, o.torque), kRound);  // the spring sits on the cap
   }
-  // Exactly zero at w_rel = 0 (no NaN, no torque on a pair at rest).
+  // At rest with an unloaded spring: exactly no moment. With a loaded one: the spring's moment,
+  // held without any rotation (the stick state the viscous CDT lacked).
   {
     ContactKinematics c = base;
     c.w_rel = {0, 0, 0};
     const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt);
-    EXPECT_EQ(o.torque.x, 0.0);
-    EXPECT_EQ(o.torque.y, 0.0);
-    EXPECT_EQ(o.torque.z, 0.0);
+    EXPECT_EQ(norm(o.torque), 0.0);
+    const Vec3 held = (0.7 * m_plastic) * unit({1, -2, 0.5});
+    const Outcome h = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt, {}, held);
+    EXPECT_EQ(norm(h.torque - held), 0.0);
+    EXPECT_EQ(norm(h.spring - held), 0.0);
   }
-  // A random sample over 14 decades of |w_rel| and all directions:
-  //   |M| = min(mu_r r_ij F_n, I_eff |w| / dt),  M . w <= 0 (only dissipates),
-  //   w + dt M / I_eff (the relative spin after one step of this moment alone) never reverses.
+  // A random sample over 14 decades of |w_rel| and all directions, from an unloaded spring:
+  //   elastic: M = -(k_r dt + c_r) w, capped at mu_r r_ij F_n (plastic: along -w), M . w <= 0.
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1, 1), lg(-7, 7);
   std::vector<ContactKinematics> kin;
@@ -516,20 +522,96 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   }
   std::vector<Vec3> zero(kin.size(), Vec3{0, 0, 0});
   const auto out = evaluate<TypeParam, false, false, kPolicyCdt>(p, kin, dt, zero, zero);
-  int capped = 0, plastic = 0;
+  int elastic = 0, plastic = 0;
   for (size_t k = 0; k < kin.size(); ++k) {
     const Vec3 w = kin[k].w_rel, m = out[k].torque;
-    const double expect = std::fmin(m_plastic, i_eff * norm(w) / dt);
-    (expect < m_plastic ? capped : plastic)++;
-    ASSERT_LT(rel(norm(m), expect), kRound) << "|w| " << norm(w);
+    const double expect = std::fmin(m_plastic, (k_r * dt + c_r) * norm(w));
+    (expect < m_plastic ? elastic : plastic)++;
+    ASSERT_LT(rel(m, (-expect / norm(w)) * w), 1e-12) << "|w| " << norm(w);
     ASSERT_LE(dot(m, w), 0.0) << "|w| " << norm(w);
-    ASSERT_LT(rel(m, (-expect / norm(w)) * w), kRound) << "|w| " << norm(w);
-    const Vec3 w1 = w + (dt / i_eff) * m;
-    ASSERT_GE(dot(w1, w), -1e-12 * dot(w, w)) << "reversal at |w| " << norm(w);
-    ASSERT_LE(norm(w1), norm(w) * (1 + 1e-15)) << "|w| " << norm(w);
+    const double spring = std::fmin(m_plastic, k_r * dt * norm(w));
+    ASSERT_LT(rel(out[k].spring, (-spring / norm(w)) * w), 1e-12) << "|w| " << norm(w);
   }
-  EXPECT_GT(capped, 100);  // both regimes are sampled
+  EXPECT_GT(elastic, 100);  // both regimes are sampled
   EXPECT_GT(plastic, 100);
+  // Unloading from the cap is elastic: reversing the spin for one step takes k_r dt |w| off the
+  // spring, and the dashpot (on again below the cap) adds its part.
+  {
+    ContactKinematics c = base;
+    c.w_rel = 0.05 * m_plastic / (k_r * dt) * unit({1, 1, 0});
+    const Vec3 capped = (-m_plastic) * unit(c.w_rel);
+    ContactKinematics back = c;
+    back.w_rel = (-1.0) * c.w_rel;
+    const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, back, dt, {}, capped);
+    const Vec3 spring1 = capped + (-k_r * dt) * back.w_rel;
+    EXPECT_LT(rel(o.spring, spring1), 1e-12);
+    EXPECT_LT(rel(o.torque, spring1 + (-c_r) * back.w_rel), 1e-12);
+    EXPECT_NEAR(norm(o.spring), 0.95 * m_plastic, 1e-12 * m_plastic);
+  }
+}
+
+// One sphere on a fixed plane under a steady external torque T about a tangent axis, its spin
+// integrated with the contact's rolling moment (as the integrator does: w += dt (T + M) / I,
+// theta += dt w), on the device:
+//  - T = 0.6 of the limit: the sphere turns by the spring's T / k_r (k_r = I / (25 dt^2)) and
+//    stops, at dt and at dt / 2 (the viscous CDT crept on at w = T dt / I forever, so its angle
+//    grew with time, the faster the larger dt);
+//  - T = 1.5 of the limit: it rolls with the angular acceleration (T - limit) / I of eq. (5).
+TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
+  using Space = TypeParam;
+  using Dev = Kokkos::Device<Space, typename Space::memory_space>;
+  const PairParams p = mixed_pair();
+  const Body s = sphere(kRa, 2500, {0, 0, 0});
+  ContactKinematics c{};
+  c.n = {0, 0, -1};
+  c.delta = 2e-8;
+  c.lever = c.r_eff = s.r;
+  c.m_eff = s.m;
+  c.inertia_eff = s.inertia();
+  c.inertia_roll = s.inertia() + s.m * s.r * s.r;
+  // Material a on a wall of material b: F_n and the limit of that contact.
+  const Outcome rest = evaluate1<Space, false, false, kPolicyCdt>(p, c, 1e-7);
+  const double m_plastic = p.mu_r * s.r * rest.r.fn;
+
+  struct Run {
+    double theta, w, torque;
+  };
+  auto run = [&](double load, double dt, long steps) {
+    Kokkos::View<Run*, Dev> out("out", 1);
+    const double inertia = s.inertia(), t_ext = load * m_plastic;
+    Kokkos::parallel_for(
+        "test::cdt_rotor", Kokkos::RangePolicy<Space>(0, 1), KOKKOS_LAMBDA(int) {
+          ContactKinematics k = c;
+          Vec3 shear{0, 0, 0}, spring{0, 0, 0};
+          double w = 0, theta = 0, m = 0;
+          for (long i = 0; i < steps; ++i) {
+            k.w_rel = {0, w, 0};
+            const ContactResult r = contact_force<false, false, kPolicyCdt>(p, k, dt, shear, spring);
+            m = r.rolling.y;
+            w += dt * (t_ext + m) / inertia;
+            theta += dt * w;
+          }
+          out(0) = Run{theta, w, m};
+        });
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
+    return h(0);
+  };
+  const double dt = 1e-7;
+  const long hold = 20000;  // 20,000 steps: ~640 rocking periods, ~150 decay times
+  for (const auto& [h, step] : {std::pair{run(0.6, dt, hold), dt}, std::pair{run(0.6, dt / 2, 2 * hold), dt / 2},
+                                std::pair{run(0.6, dt, 2 * hold), dt}}) {
+    const double theta_spring = 0.6 * m_plastic * 25 * step * step / s.inertia();
+    EXPECT_LT(rel(h.theta, theta_spring), 1e-9) << "dt " << step;
+    EXPECT_LT(std::fabs(h.w) * 5 * step, 1e-9 * theta_spring) << "dt " << step;
+    EXPECT_LT(rel(-h.torque, 0.6 * m_plastic), 1e-9) << "dt " << step;
+    // For scale: the viscous CDT would have crept by T dt / I_eff per unit time, here
+    EXPECT_GT(0.6 * m_plastic * step / s.inertia() * (hold * dt), 100 * theta_spring);
+  }
+  // Rolling: once the spring is on the cap (within a few steps), the spin grows at exactly
+  // (T - limit) / I.
+  const Run r1 = run(1.5, dt, 1000), r2 = run(1.5, dt, 2000);
+  EXPECT_LT(rel((r2.w - r1.w) / (1000 * dt), 0.5 * m_plastic / s.inertia()), 1e-9);
+  EXPECT_LT(rel(-r2.torque, m_plastic), 1e-12);
 }
 
 TYPED_TEST(ContactLaw, EpsdMoment) {

@@ -29,11 +29,13 @@ struct Track {
 };
 
 // Time after the stop before "at rest" is checked. The tangential spring's oscillation decays in
-// ~1 ms (e = 0.75, period ~0.7 ms): 10 ms. EPSD adds the rocking mode of the rolling spring,
+// ~1 ms (e = 0.75, period ~0.7 ms): 10 ms. CDT's stick spring holds the spin nearly still, so the
+// stop leaves the sphere rocking on the tangential spring alone, which decays in ~3 ms (measured:
+// 7e-4 -> 2.5e-5 m/s over 10 ms): 30 ms. EPSD adds the rocking mode of the rolling spring,
 // w_r = sqrt(k_r / I_r) with k_r = 2.25 S_n mu_r^2 r^2, I_r = I + m r^2 = 1.4 m r^2, damped at
 // eta_r = 0.3 of critical: envelope time 1/(eta_r w_r) (6 ms at psi = 5); wait 10 of them.
 double settle_time(double psi_deg, scene::RollingModel model) {
-  double settle = 0.01;
+  double settle = model == scene::RollingModel::Cdt ? 0.03 : 0.01;
   if (model == scene::RollingModel::Epsd) {
     const double mu_r = std::tan(psi_deg * kDeg);
     const double s_n = 2 * (1 / (2 * (1 - kNu * kNu) / kE)) * std::sqrt(kR * kDeltaEq);

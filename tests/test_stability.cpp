@@ -660,11 +660,9 @@ TYPED_TEST(StabilityLong, SphereOnAPlaneStaysAtRest) {
 
 // Rolling starts where gravity's moment about the contact, m g sin(theta) r, beats the rolling
 // resistance tan(psi) r m g cos(theta): theta > psi. Then a = g (sin theta - tan psi cos theta)
-// / 1.4 (no slip: friction 30 deg holds far beyond). Below psi, EPSD's rolling spring takes the
-// moment up elastically and holds; CDT's moment is capped by I |w| / dt (the torque that stops
-// the rotation in one step), a viscous law at low spin, so under a sub-psi load it creeps at
-// the spin where I w / dt balances the load m g sin(theta) r: w* = m g sin(theta) r dt / I,
-// a creep that vanishes with dt but never stops (docs/results.md).
+// / 1.4 (no slip: friction 30 deg holds far beyond). Below psi, both models' rolling springs
+// take the moment up elastically and hold: nothing creeps (the viscous CDT of before crept at
+// w* = m g sin(theta) r dt / I, 3e-5 m/s on the 7 deg slope).
 TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
   const double psi = 10, g = test::fig1::kG;
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
@@ -674,16 +672,9 @@ TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
         return sphere_rest<typename decltype(t)::type>(model, psi, slope, 20000, 60000);
       }, false);
       EXPECT_EQ(stays.verdict, "");
-      const double th = slope * kDeg, r = test::fig1::kR;
-      if (model == RollingModel::Epsd) {
-        EXPECT_LT(stays.at("late_drift"), 1e-12) << slope;
-        EXPECT_LT(stays.at("late_v"), 1e-12) << slope;
-      } else {
-        // I = 2/5 m r^2: w* = g sin(theta) dt / (0.4 r), v = w* r.
-        const double creep = g * std::sin(th) * stays.at("dt") / 0.4;
-        EXPECT_NEAR(stays.at("late_v"), creep, 1e-3 * creep) << slope;
-        EXPECT_NEAR(stays.at("late_w") * r, creep, 1e-3 * creep) << slope;
-      }
+      EXPECT_LT(stays.at("late_drift"), 1e-12) << slope << " " << model_name(model);
+      EXPECT_LT(stays.at("late_v"), 1e-12) << slope << " " << model_name(model);
+      EXPECT_LT(stays.at("late_w") * test::fig1::kR, 1e-12) << slope << " " << model_name(model);
     }
     const Outcome rolls = outcome<TypeParam>(std::string("slope 13 ") + model_name(model), [&](auto t) {
       return sphere_rest<typename decltype(t)::type>(model, psi, 13, 10000, 20000);
@@ -742,20 +733,9 @@ TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithEpsd) {
   EXPECT_LT(o.at("drift"), 1e-7);
 }
 
-// CDT cannot hold a sub-psi moment (its regularisation creeps, see the slope test): spheres
-// perched in the pack's surface creep off and fall. Kept as the requirement, disabled until the
-// CDT law gets a static branch; run with --gtest_also_run_disabled_tests to see it.
-TYPED_TEST(StabilityLong, DISABLED_SettledPackStaysAtRestWithCdt) {
-  const Outcome o = outcome<TypeParam>("rest pack cdt", [&](auto t) {
-    return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 100000);
-  }, false);
-  EXPECT_EQ(o.verdict, "");
-  EXPECT_LT(o.at("v"), 1e-5);
-  EXPECT_LT(o.at("drift"), 1e-7);
-}
-
-// What CDT does guarantee in a pack: no blow-up, the energy stays at the settled level.
-TYPED_TEST(StabilityLong, SettledPackWithCdtCreepsButStaysBounded) {
+// CDT holds a pack as EPSD does (its stick spring; the viscous CDT of before let spheres perched
+// in the surface creep off and fall: max |v| 7.5e-2 m/s over these 1e5 steps).
+TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithCdt) {
   const Outcome o = outcome<TypeParam>("rest pack cdt", [&](auto t) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 100000);
   }, false);
@@ -763,8 +743,9 @@ TYPED_TEST(StabilityLong, SettledPackWithCdtCreepsButStaysBounded) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 2000, 0.03, 0.02);
   });  // compared on every backend
   EXPECT_EQ(o.verdict, "");
-  EXPECT_LT(o.at("v"), 0.3);  // a sphere that crept off its perch falls ~1 diameter: < sqrt(2 g d)
-  EXPECT_LT(o.at("ke"), 1e-8);
+  EXPECT_LT(o.at("v"), 1e-5);
+  EXPECT_LT(o.at("w"), 1e-1);
+  EXPECT_LT(o.at("drift"), 1e-7);
 }
 
 // --- hard cases -----------------------------------------------------------------------------
