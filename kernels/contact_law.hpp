@@ -62,10 +62,11 @@ constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
 // mu_r r_ij |F_n|. While the pair rolls it sits on the cap against w_rel, so M is eq. (5) exactly
 // for a steady rolling direction (the Fig. 1 sphere); when it stops, the spring keeps the moment,
 // so a sub-limit load holds still at any wall speed and any dt.
-// The spring is a numerical stand-in for rigidity, as stiff as the step allows:
-// k_r = I_eff / (25 dt^2), a rocking period of 2 pi 5 dt per contact. So the rotation before
-// yield, 25 mu_r r_ij |F_n| dt^2 / I_eff, vanishes as dt -> 0 (eq. (5) is the limit), and stays
-// above the Hertz-Mindlin S_t r_ij^2 at the default dt (8x for the Fig. 1 sphere). Stability: Z such contacts on one body, with the dashpot
+// The spring is a numerical stand-in for rigidity, as stiff as the default step allows:
+// k_r = I_eff / (25 dt_s^2), a rocking period of 2 pi 5 dt_s per contact, with dt_s the default
+// step 0.2 t_R (or dt if larger: Simulation::stick_dt). The rotation before yield,
+// 25 mu_r r_ij |F_n| dt_s^2 / I_eff, is then tiny (8x below the Hertz-Mindlin S_t r_ij^2 one for the
+// Fig. 1 sphere) and does not change with finer steps, which converge to one model. Stability: Z such contacts on one body, with the dashpot
 // below, give the recurrence of w the bound Z (1/25 + 4 eta_r/5) < 4, i.e. up to 14 contacts at
 // eta_r = 0.3 (Z contacts to bodies at rest; I_eff <= I_i).
 // Below the cap a dashpot of eta_r (rolling_damping_ratio) of critical damping,
@@ -121,7 +122,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactK
 
 // shear: tangential spring displacement of this contact (history, updated in place);
 // spring: the rolling spring moment of CDT or EPSD (history, updated in place; unused otherwise).
-// dt: the time step (it sets CDT's stick stiffness); dt_hist: the time the histories advance
+// dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the histories advance
 // by, dt in a step and 0 when the forces of the current state are re-evaluated (set-up, stage
 // changes).
 template <bool Friction, bool Damping, int Rolling>

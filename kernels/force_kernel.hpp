@@ -28,6 +28,7 @@ struct ForceViews {
   WallSet walls;
   Vec3 gravity;
   real dt;
+  real stick_dt;  // the step CDT's stick spring is sized for (Simulation::stick_dt)
   real advance;  // 1 in a step; 0 to re-evaluate the current state (histories stay, v is final)
   // Coloured launch (CPUs): the slabs of this colour are first_slab, first_slab + 3, ...
   Kokkos::View<const int*, device_type> order;        // SlabColouring::order
@@ -122,7 +123,7 @@ struct ForceKernel {
       const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
       Vec3 shear = Friction ? load3(s.nb.shear, k) : none;
       Vec3 spring = kSpring ? load3(s.nb.spring, k) : none;
-      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
+      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.stick_dt, dt_hist, shear, spring);
       if constexpr (Friction) store3(s.nb.shear, k, shear);
       if constexpr (kSpring) store3(s.nb.spring, k, spring);
       f += r.force;
@@ -170,7 +171,7 @@ struct ForceKernel {
       const bool had = touched & bit;
       Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
       Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
-      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.dt, dt_hist, shear, spring);
+      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.stick_dt, dt_hist, shear, spring);
       if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
       if constexpr (kSpring) store3_hist(s.wall_spring, i, w, spring);
       f += r.force;

@@ -2,6 +2,7 @@
 // its contact history, the walls and the contact table, advanced by velocity Verlet.
 // Explicitly instantiated for every enabled backend (simulation_<backend>.cpp).
 #pragma once
+#include <algorithm>
 #include "contact_table.hpp"
 #include "force_kernel.hpp"
 #include "neighbor_list.hpp"
@@ -98,6 +99,11 @@ public:
 
   double dt() const { return dt_; }
   double rayleigh_dt() const { return rayleigh_; }  // Rayleigh time of the smallest particle
+  // The step CDT's stick spring is sized for (kernels/contact_law.hpp): the default step,
+  // 0.2 Rayleigh times, or dt if larger. So its stiffness is a property of the scene, not of
+  // dt_fraction (finer steps converge to one model), and a coarser step stays stable.
+  double stick_dt() const { return std::max(dt_, kStickRayleighFraction * rayleigh_); }
+  static constexpr double kStickRayleighFraction = 0.2;
   double time() const { return time_; }
   long steps() const { return steps_; }
   int n() const { return particles_.n; }

@@ -3,6 +3,7 @@
 #pragma once
 #include "force_dispatch.hpp"
 #include "integrator.hpp"
+#include "particle_snapshot.hpp"
 #include "spatial_sort.hpp"
 #include "simulation.hpp"
 
@@ -143,7 +144,7 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
-                          wall_touch_, pairs_, table_.n_materials, walls_, gravity_, dt_, advance ? 1.0 : 0.0,
+                          wall_touch_, pairs_, table_.n_materials, walls_, gravity_, dt_, stick_dt(), advance ? 1.0 : 0.0,
                           neighbors_.slabs.order, neighbors_.slabs.slab_offset,
                           neighbors_.slabs.n_slabs, 0};
   // The kernel adds into force and torque; in a step kick_drift has cleared them.
@@ -279,29 +280,7 @@ std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
 
 template <class ExecSpace>
 std::vector<scene::Particle> Simulation<ExecSpace>::snapshot() const {
-  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.x);
-  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.v);
-  auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.omega);
-  auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.radius);
-  auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.material);
-  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
-  std::vector<int> by_id(particles_.n);
-  for (int i = 0; i < particles_.n; ++i) by_id[i] = i;
-  std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
-  std::vector<scene::Particle> out(particles_.n);
-  for (int k = 0; k < particles_.n; ++k) {
-    const int i = by_id[k];
-    auto& p = out[k];
-    p.name = scene_.particles[id(i)].name;
-    p.material = scene_.materials[mat(i)].name;
-    p.radius = r(i);
-    for (int d = 0; d < 3; ++d) {
-      p.position[d] = x(i, d);
-      p.velocity[d] = v(i, d);
-      p.angular_velocity[d] = w(i, d);
-    }
-  }
-  return out;
+  return particles_in_id_order(particles_, scene_);
 }
 
 template <class ExecSpace>

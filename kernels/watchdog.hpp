@@ -4,6 +4,7 @@
 // Cost: one pass over the particles and their Verlet rows (no force evaluation) and three
 // N x 3 copies, every kWatchdogEvery steps and on output steps.
 #pragma once
+#include "particle_snapshot.hpp"
 #include "scene/pack_io.hpp"
 #include "simulation.hpp"
 #include "watchdog_rules.hpp"
@@ -76,29 +77,7 @@ public:
     scene::Pack pack;
     pack.scene_name = sc.name;
     pack.time = good_time_;
-    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.x);
-    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.v);
-    auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.omega);
-    auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.radius);
-    auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.material);
-    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), good_.id);
-    // In id (input) order, as Simulation::snapshot(): the memory order is the spatial sort's.
-    std::vector<int> by_id(good_.n);
-    for (int i = 0; i < good_.n; ++i) by_id[i] = i;
-    std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
-    pack.particles.resize(good_.n);
-    for (int k = 0; k < good_.n; ++k) {
-      const int i = by_id[k];
-      auto& p = pack.particles[k];
-      p.name = sc.particles[id(i)].name;
-      p.material = sc.materials[mat(i)].name;
-      p.radius = r(i);
-      for (int d = 0; d < 3; ++d) {
-        p.position[d] = x(i, d);
-        p.velocity[d] = v(i, d);
-        p.angular_velocity[d] = w(i, d);
-      }
-    }
+    pack.particles = particles_in_id_order(good_, sc);
     for (size_t k = 0; k < sc.walls.size(); ++k) {
       const Vec3 pt = good_walls_.w[k].point;
       pack.walls.push_back({sc.walls[k].name, {pt.x, pt.y, pt.z}});

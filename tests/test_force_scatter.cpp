@@ -107,7 +107,7 @@ void check(scene::RollingModel model) {
   }
   NeighborList<Space> nl;
   nl.skin = 0.2e-3;
-  nl.rolling_history = Rolling == kPolicyEpsd;
+  nl.rolling_history = Rolling != kPolicyNone;  // CDT and EPSD keep a rolling spring
   nl.build(p.x, p.radius, n, 1.15e-3);
   Kokkos::View<PairParams*, Dev> pairs("pairs", 1);
   Kokkos::deep_copy(pairs, pp);
@@ -121,6 +121,7 @@ void check(scene::RollingModel model) {
                        1,
                        WallSet{},
                        Vec3{0, 0, -9.81},
+                       dt,
                        dt,
                        1.0,
                        nl.slabs.order,

@@ -306,24 +306,30 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
       const Outcome o = outcome<TypeParam>(
           std::string("rolling ") + model_name(model) + " " + std::to_string(f),
           [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); }, f == 3.0);
-      // The DEM sphere's stopping distance converges to the rigid-body one (4e-4 measured at 3
-      // t_R for EPSD, whose rolling spring stores ~2e-4 of it).
-      EXPECT_LT(std::fabs(o.at("distance_error")), 1e-3) << model_name(model) << " f " << f;
+      // The DEM sphere's stopping distance converges to the rigid-body one: EPSD's rolling spring
+      // stores ~2e-4 of it (4e-4 measured at 3 t_R); CDT's stick spring, k_r = I / (5 dt_s)^2,
+      // takes ~4 steps to reach the cap while the sphere spins up: measured 6.6e-5 at 0.05 t_R and
+      // 7.2e-5 at 0.2 (dt_s = 0.2 t_R for both), then first order in dt (3.6e-4 at 1, 1.09e-3 at 3).
+      EXPECT_LT(std::fabs(o.at("distance_error")), f <= 2.0 ? 1e-3 : 1.5e-3) << model_name(model) << " f " << f;
       EXPECT_GT(o.at("t_stop"), 0) << model_name(model) << " f " << f;
       EXPECT_EQ(o.verdict, "") << model_name(model) << " f " << f;
     }
-    // At 5 t_R the tangential spring (period ~ 4.8 t_R x 2 pi / 2 here) is past its stability
-    // limit: the Coulomb cap keeps it bounded, but the sphere never comes to rest.
+    // At 5 t_R (EPSD) or 7 t_R (CDT, whose stiff stick spring holds the spin and so the
+    // rocking on the tangential spring down) the tangential spring (period ~ 4.8 t_R x 2 pi / 2
+    // here) is past its stability limit: the Coulomb cap keeps it bounded, but the sphere never
+    // comes to rest.
+    const double past = model == RollingModel::Cdt ? 6.5 : 5.0;
     const Outcome o = outcome<TypeParam>(
-        std::string("rolling ") + model_name(model) + " 5",
-        [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, 5.0); }, false);
+        std::string("rolling ") + model_name(model) + " past",
+        [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, past); }, false);
     EXPECT_LT(o.at("t_stop"), 0) << model_name(model);
     EXPECT_LE(o.at("v_max"), test::fig1::kV0 * (1 + 1e-9)) << model_name(model);
   }
 }
 
-// Beyond: the tangential spring's limit (~4.8 t_R) and the normal one (~8 t_R, where the
-// sphere starts to bounce and the watchdog stops it).
+// Beyond: the tangential spring's limit (~4.8 t_R; CDT's stick spring damps the rocking it
+// drives until ~6.5 t_R) and the normal one (~8 t_R, where the sphere starts to bounce and the
+// watchdog stops it).
 TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     double creeps = -1, stopped = -1;
@@ -340,7 +346,7 @@ TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
     printf("[ measured ] rolling sphere %s: never comes to rest from dt = %.1f t_R, stopped by the "
            "watchdog from %.1f t_R\n", model_name(model), creeps, stopped);
     EXPECT_GT(creeps, 3.0) << model_name(model);
-    EXPECT_LE(creeps, 5.0) << model_name(model);
+    EXPECT_LE(creeps, model == RollingModel::Cdt ? 7.0 : 5.0) << model_name(model);
     EXPECT_GT(stopped, 0) << model_name(model) << ": not stopped up to 12 t_R";
   }
 }
@@ -656,6 +662,33 @@ TYPED_TEST(StabilityLong, SphereOnAPlaneStaysAtRest) {
     EXPECT_LT(o.at("w"), 1e-7) << model_name(model);
     EXPECT_LT(o.at("drift"), 1e-12) << model_name(model);
   }
+}
+
+// CDT's stick spring is sized for the default step (0.2 t_R, Simulation::stick_dt), not for dt:
+// a sphere held on a 7 deg slope (psi = 10) settles to the same elastic deflection at dt = 0.2
+// and 0.1 t_R (had the stiffness followed dt, k_r ~ 1/dt^2, the rolling part of the deflection
+// would shrink 4x: ~8 % of the whole here); from 0.4 t_R on it follows dt (stability).
+TYPED_TEST(Stability, CdtStickSpringIsTheSameAtFinerSteps) {
+  auto settle = [](double f) {
+    scene::Scene s = sphere_on_plane(RollingModel::Cdt, 10, 7);
+    s.simulation.dt_rayleigh_fraction = f;
+    Simulation<TypeParam> sim(s);
+    const double x0 = by_id(sim, sim.particles().x)(0, 0);
+    while (sim.time() < 0.05) sim.step();
+    EXPECT_LT(std::fabs(by_id(sim, sim.particles().v)(0, 0)), 1e-9) << "f " << f;
+    return std::pair{by_id(sim, sim.particles().x)(0, 0) - x0, sim.stick_dt() / sim.rayleigh_dt()};
+  };
+  const auto [d2, s2] = settle(0.2);
+  const auto [d1, s1] = settle(0.1);
+  const auto [d4, s4] = settle(0.4);
+  printf("[ measured ] CDT on a 7 deg slope: settled deflection %.4e m (dt 0.2 t_R), %.4e m (0.1), "
+         "%.4e m (0.4)\n", d2, d1, d4);
+  EXPECT_GT(d2, 0);
+  EXPECT_LT(std::fabs(d1 / d2 - 1), 2e-3);
+  EXPECT_NEAR(s2, 0.2, 1e-12);
+  EXPECT_NEAR(s1, 0.2, 1e-12);
+  EXPECT_NEAR(s4, 0.4, 1e-12);
+  EXPECT_GT(d4 / d2 - 1, 1e-2);  // the softer spring of the coarser step deflects more
 }
 
 // Rolling starts where gravity's moment about the contact, m g sin(theta) r, beats the rolling
