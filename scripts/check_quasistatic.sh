@@ -5,7 +5,8 @@
 # its printed inertial number, and the change of the peak from one speed to the next.
 # The start-up ramp covers the same wall travel at every speed (ramp time x 2 at V/2).
 #   bash scripts/check_quasistatic.sh [OUT=out/quasistatic] [DIST=0.003] [SPEEDS="0.05 0.025 0.0125"]
-# Needs out/retaining_wall/pack.csv (the main job's saved pack) and a built rolldem.
+# Needs out/retaining_wall/pack.csv (the main job's saved pack) and a built rolldem
+# (ROLLDEM_BIN=path to use another build than build/app/rolldem).
 # QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
 # from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
@@ -15,7 +16,7 @@ dist=${2:-0.003}
 # VARIANT=psi0 pushes the other variant; MODEL=epsd swaps the scene's CDT rolling model for EPSD.
 variant=${VARIANT:-psi30}
 model=${MODEL:-cdt}
-bin=$here/build/app/rolldem
+bin=${ROLLDEM_BIN:-$here/build/app/rolldem}
 if [ "${QUICK:-0}" = 1 ]; then
   speeds=${3:-0.1 0.05 0.025 0.0125 0.00625}
   v0=0.1 ramp0=0.005 dist0=0.004 quick=--quick
