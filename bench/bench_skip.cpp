@@ -177,9 +177,7 @@ int run(const Options& o) {
         Kokkos::fence();
         plain += t.seconds();
         plain_cpu += bench::process_cpu_seconds() - c0;
-        for (const auto& [k, n] : counters.counts().kernels) plain_counts.kernels[k] += n;
-        plain_counts.deep_copies += counters.counts().deep_copies;
-        plain_counts.deep_copy_bytes += counters.counts().deep_copy_bytes;
+        plain_counts.add_launches_and_copies(counters.counts());
         counters.reset();
         c0 = bench::process_cpu_seconds();
         t.reset();
@@ -191,9 +189,7 @@ int run(const Options& o) {
         Kokkos::fence();
         record += t.seconds();
         record_cpu += bench::process_cpu_seconds() - c0;
-        for (const auto& [k, n] : counters.counts().kernels) record_counts.kernels[k] += n;
-        record_counts.deep_copies += counters.counts().deep_copies;
-        record_counts.deep_copy_bytes += counters.counts().deep_copy_bytes;
+        record_counts.add_launches_and_copies(counters.counts());
       }
     }
     const double per = 1e9 / (static_cast<double>(o.steps) * sim.n());

@@ -24,6 +24,12 @@ struct KokkosCounts {
     for (const auto& [name, k] : kernels) n += k;
     return n;
   }
+  // Adds another interval's launches and copies (summing the counts of many timed steps).
+  void add_launches_and_copies(const KokkosCounts& o) {
+    for (const auto& [name, k] : o.kernels) kernels[name] += k;
+    deep_copies += o.deep_copies;
+    deep_copy_bytes += o.deep_copy_bytes;
+  }
 };
 
 class KokkosCounters {

@@ -51,6 +51,20 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
   return m1 > 0 ? math::sqrt(m0 / m1) * h : Vec3{0, 0, 0};
 }
 
+// The plastic limit both rolling springs share: a spring beyond mu_r r_ij |F_n| is cut back to it
+// and is then the moment (perfectly plastic, dashpot off); below it the moment is spring +
+// dashpot, that total capped at the limit too.
+KOKKOS_FORCEINLINE_FUNCTION Vec3 capped_rolling_moment(Vec3& spring, Vec3 dashpot, real m_plastic) {
+  const real h2 = dot(spring, spring);
+  if (h2 > m_plastic * m_plastic) {
+    spring = (m_plastic / math::sqrt(h2)) * spring;
+    return spring;
+  }
+  const Vec3 total = spring + dashpot;
+  const real t2 = dot(total, total);
+  return t2 > m_plastic * m_plastic ? (m_plastic / math::sqrt(t2)) * total : total;
+}
+
 // CDT's stick spring: k_r = I_eff / (kCdtStepsPerRadian dt)^2 (see cdt_moment).
 constexpr real kCdtStepsPerRadian = 5;
 constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
@@ -82,16 +96,8 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKi
                                        real dt, real dt_hist, Vec3& spring) {
   const real k_r = c.inertia_eff / (kCdtStepsPerRadian2 * dt * dt);
   spring += (-k_r * dt_hist) * c.w_rel;
-  const real m_plastic = p.mu_r * c.r_eff * fn;
-  const real h2 = dot(spring, spring);
-  if (h2 > m_plastic * m_plastic) {
-    spring = (m_plastic / math::sqrt(h2)) * spring;
-    return spring;
-  }
   const real c_r = p.rolling_damping * (2 / kCdtStepsPerRadian) * c.inertia_eff / dt;  // 2 eta sqrt(I k_r)
-  const Vec3 total = spring + (-c_r) * c.w_rel;
-  const real t2 = dot(total, total);
-  return t2 > m_plastic * m_plastic ? (m_plastic / math::sqrt(t2)) * total : total;
+  return capped_rolling_moment(spring, (-c_r) * c.w_rel, p.mu_r * c.r_eff * fn);
 }
 
 // EPSD (Ai et al. 2011, model C; stiffness of Iwashita & Oda form k_r = 2.25 S_n mu_r^2 r_ij^2):
@@ -108,16 +114,8 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactK
   const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
   spring = rotate_into_plane(spring, c.n);
   spring += (-k_r * dt_hist) * w_roll;
-  const real m_plastic = p.mu_r * c.r_eff * fn;
-  const real m = norm(spring);
-  if (m > m_plastic) {
-    spring = (m_plastic / m) * spring;
-    return spring;
-  }
   const real c_r = p.rolling_damping * 2 * math::sqrt(c.inertia_roll * k_r);
-  const Vec3 total = spring + (-c_r) * w_roll;
-  const real t2 = dot(total, total);
-  return t2 > m_plastic * m_plastic ? (m_plastic / math::sqrt(t2)) * total : total;
+  return capped_rolling_moment(spring, (-c_r) * w_roll, p.mu_r * c.r_eff * fn);
 }
 
 // shear: tangential spring displacement of this contact (history, updated in place);
