@@ -103,6 +103,14 @@ private:
     if (ch >= 0x80)
       fail(hex(ch) + " outside a string or comment (TOML allows only ASCII between keys and "
                      "values)");
+    // Inside a bare value (a number, date, true...) toml++ reads on to a value terminator, so
+    // '=', '[', '{' and quotes there are part of the token, not structure.
+    if (in_value_token_) {
+      const bool ends = ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n' || ch == ',' ||
+                        ch == ']' || ch == '}' || ch == '#';
+      if (!ends) return State::Normal;
+      in_value_token_ = false;
+    }
     if (ch == ' ' || ch == '\t' || ch == '\r')
       return State::Normal;
     const char prev = prev_;
@@ -122,7 +130,9 @@ private:
       if (ch == '"') return opens_triple('"') ? State::MultiBasic : State::Basic;
       return opens_triple('\'') ? State::MultiLiteral : State::Literal;
     }
-    default: return State::Normal;
+    default:
+      in_value_token_ = !key_context_;
+      return State::Normal;
     }
   }
   void advance(const CodePoint& c) {
@@ -171,6 +181,7 @@ private:
   std::size_t i_ = 0;
   char prev_ = '\n';       // the last character outside strings and comments, blanks skipped
   bool key_context_ = true; // a key may come next (not a value)
+  bool in_value_token_ = false;  // inside a bare value, up to its terminator
   std::string open_;        // the arrays and inline tables open in value context
   int line_ = 1, column_ = 1;
 };
