@@ -5,13 +5,14 @@
 # and stills, summary.json without its wall-clock lines).
 #   bash scripts/check_identical.sh OLD_BIN NEW_BIN [WORKDIR]
 # OLD_BIN is typically a build of the commit before the change (git worktree + build.sh).
-# Exit 0 when everything matches, 1 otherwise (the differing files are listed).
+# Exit 0 when everything matches, 1 otherwise (the differing files are listed). OLD_BIN's
+# outputs are kept in ${ROLLDEM_IDENTICAL_CACHE:-/tmp/rolldem-identical}/<its sha256> and reused.
 set -euo pipefail
 old=$1
 new=$2
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 work=${3:-$(mktemp -d)}
-mkdir -p "$work"
+mkdir -p "$work/new"
 # name|arguments after `run` (paths relative to the source tree)
 cases=(
   "rolling_sphere|examples/rolling_sphere.toml"
@@ -19,14 +20,21 @@ cases=(
   "resume|tests/scenes/resume.toml"
   "retaining_wall_quick|examples/retaining_wall.toml --quick"
 )
+cache=${ROLLDEM_IDENTICAL_CACHE:-/tmp/rolldem-identical}/$(sha256sum "$old" | cut -c1-16)
+mkdir -p "$cache"
 status=0
 for c in "${cases[@]}"; do
   name=${c%%|*}
   args=${c#*|}
   for which in old new; do
     bin=$old
-    [ "$which" = new ] && bin=$new
-    out="$work/$which/$name"
+    out="$cache/$name"
+    if [ "$which" = new ]; then
+      bin=$new
+      out="$work/new/$name"
+    elif [ -f "$cache/$name.done" ]; then
+      continue
+    fi
     rm -rf "$out"
     # shellcheck disable=SC2086  # args is a word list
     (cd "$src" && "$bin" run $args --out "$out" --backend serial --quiet) >"$work/$which-$name.log" 2>&1 || {
@@ -35,8 +43,9 @@ for c in "${cases[@]}"; do
     }
     # Wall-clock figures differ between any two runs: drop them before comparing.
     find "$out" -name summary.json -exec sed -i -E '/"(wall_seconds|ns_per_particle_step)"/d' {} +
+    [ "$which" = old ] && touch "$cache/$name.done"
   done
-  (cd "$work/old/$name" && find . -type f ! -name checkpoint.bin | sort) >"$work/$name.old.list"
+  (cd "$cache/$name" && find . -type f ! -name checkpoint.bin | sort) >"$work/$name.old.list"
   (cd "$work/new/$name" && find . -type f ! -name checkpoint.bin | sort) >"$work/$name.new.list"
   if ! diff -q "$work/$name.old.list" "$work/$name.new.list" >/dev/null; then
     echo "DIFF: $name writes other files:"
@@ -47,7 +56,7 @@ for c in "${cases[@]}"; do
   while read -r f; do
     [ -f "$work/new/$name/$f" ] || continue
     files=$((files + 1))
-    if ! cmp -s "$work/old/$name/$f" "$work/new/$name/$f"; then
+    if ! cmp -s "$cache/$name/$f" "$work/new/$name/$f"; then
       echo "DIFF: $name/$f"
       status=1
     fi
