@@ -36,6 +36,7 @@ endif()
 
 add_subdirectory(scene)
 add_subdirectory(kernels)
+add_subdirectory(setup)
 add_subdirectory(render)
 add_subdirectory(app)
 if(ROLLDEM_ENABLE_TESTS)

@@ -1,8 +1,8 @@
-add_library(rolldem_app STATIC run_driver.cpp stage_control.cpp series_writer.cpp atomic_file.cpp
+add_library(rolldem_app STATIC run_driver.cpp run_report.cpp series_writer.cpp atomic_file.cpp
   interrupt.cpp run_checkpoint.cpp
   render_command.cpp)
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rolldem_app PUBLIC rolldem_core rolldem_render PRIVATE rolldem_warnings)
+target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render PRIVATE rolldem_warnings)
 
 add_executable(rolldem main.cpp)
 target_link_libraries(rolldem PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)

@@ -29,8 +29,9 @@ void render_box(const Simulation<ExecSpace>& sim, scene::Vec3d& lo, scene::Vec3d
 }
 
 template <class ExecSpace>
-std::vector<scene::Wall> current_walls(const Simulation<ExecSpace>& sim) {
-  std::vector<scene::Wall> walls = sim.scene().walls;
+std::vector<scene::Wall> current_walls(const Simulation<ExecSpace>& sim,
+                                       const std::vector<scene::Wall>& scene_walls) {
+  std::vector<scene::Wall> walls = scene_walls;
   for (size_t w = 0; w < walls.size(); ++w) {
     const Vec3 p = sim.walls().w[w].point;
     walls[w].point = {p.x, p.y, p.z};
@@ -41,12 +42,13 @@ std::vector<scene::Wall> current_walls(const Simulation<ExecSpace>& sim) {
 template <class ExecSpace>
 class FrameWriter {
 public:
-  FrameWriter(const Simulation<ExecSpace>& sim, const std::string& dir) : dir_(dir + "/frames") {
-    const auto& settings = sim.scene().render;
+  FrameWriter(const Simulation<ExecSpace>& sim, const scene::Scene& scene, const std::string& dir)
+      : dir_(dir + "/frames"), walls_(scene.walls) {
+    const auto& settings = scene.render;
     if (!settings.enabled) return;
     scene::Vec3d lo, hi;
     render_box(sim, lo, hi);
-    renderer_ = std::make_unique<render::Renderer>(settings, lo, hi, sim.scene().walls);
+    renderer_ = std::make_unique<render::Renderer>(settings, lo, hi, walls_);
     std::filesystem::create_directories(dir_);
     every_ = settings.every;
     next_ = sim.time();
@@ -58,7 +60,7 @@ public:
 
   void write(const Simulation<ExecSpace>& sim) {
     const ProfilingRegion region("rolldem::render_frame");
-    renderer_->set_walls(current_walls(sim));
+    renderer_->set_walls(current_walls(sim, walls_));
     const auto image = renderer_->render_frame(sim.particles(), sim.time());
     char name[64];
     std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
@@ -76,6 +78,7 @@ public:
 
 private:
   std::string dir_;
+  std::vector<scene::Wall> walls_;  // the scene's, at their initial points
   std::unique_ptr<render::Renderer> renderer_;
   double every_ = 0, next_ = 0;
   int index_ = 0;
@@ -84,15 +87,15 @@ private:
 // One still image of the current state coloured by `field` with `colormap` (e.g. the paper's
 // Fig. 3: "layers"; Fig. 4: "uz" in gray), with the scene's camera settings.
 template <class ExecSpace>
-void write_still(const Simulation<ExecSpace>& sim, const std::string& field,
+void write_still(const Simulation<ExecSpace>& sim, const scene::Scene& scene, const std::string& field,
                  const std::string& colormap, const std::string& path) {
-  scene::RenderSection settings = sim.scene().render;
+  scene::RenderSection settings = scene.render;
   settings.field = field;
   settings.colormap = colormap;
   settings.range.reset();
   scene::Vec3d lo, hi;
   render_box(sim, lo, hi);
-  render::Renderer r(settings, lo, hi, current_walls(sim));
+  render::Renderer r(settings, lo, hi, current_walls(sim, scene.walls));
   render::write_png(path, r.render_frame(sim.particles(), sim.time()));
 }
 

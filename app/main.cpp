@@ -4,7 +4,7 @@
 // when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
 #include "interrupt.hpp"
 #include "kernels/checkpoint.hpp"
-#include "kokkos_session.hpp"
+#include "kernels/kokkos_session.hpp"
 #include "render_command.hpp"
 #include "run_checkpoint.hpp"
 #include "run_driver.hpp"

@@ -1,11 +1,11 @@
-# Benchmarks (issue 5).
+# Benchmarks: they link the setup layer and the kernels (and the renderer), not app/ sources.
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE rolldem_render rolldem_warnings)
 add_executable(bench_push bench_push.cpp)
-target_link_libraries(bench_push PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)
+target_link_libraries(bench_push PRIVATE rolldem_setup CLI11::CLI11 rolldem_warnings)
 add_executable(export_liggghts liggghts/export_liggghts.cpp)
-target_link_libraries(export_liggghts PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)
+target_link_libraries(export_liggghts PRIVATE rolldem_setup CLI11::CLI11 rolldem_warnings)
 add_executable(bench_backends bench_backends.cpp)
-target_link_libraries(bench_backends PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)
+target_link_libraries(bench_backends PRIVATE rolldem_setup rolldem_render CLI11::CLI11 rolldem_warnings)
 add_executable(bench_skip bench_skip.cpp)
-target_link_libraries(bench_skip PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)
+target_link_libraries(bench_skip PRIVATE rolldem_setup CLI11::CLI11 rolldem_warnings)

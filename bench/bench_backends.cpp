@@ -24,8 +24,9 @@
 // Agreement: after the timed steps each backend writes x, v, omega by particle id; the parent
 // reports the largest difference from Serial. Serial and OpenMP are designed to agree bit for bit
 // (tolerance 0); backends with atomic scatter (GPUs) sum in another order, tolerance 1e-9 m in x.
+#include "setup/simulation_config.hpp"
 #include "app/frame_writer.hpp"
-#include "app/kokkos_session.hpp"
+#include "kernels/kokkos_session.hpp"
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
 #include "bench/push_scene.hpp"
@@ -134,7 +135,7 @@ int worker(const Options& o) {
   // Sees the profiling regions through the Kokkos Tools interface, as an external tool would.
   bench::KokkosCounters tool;
   // The run every backend is compared on.
-  Simulation<Exec> sim(ps.scene);
+  Simulation<Exec> sim(simulation_config(ps.scene));
   bench::start_push(sim, ps);
   const Timed full = run_steps(sim, o.warmup, steps, "rolldem::bench::steps");
   write_state(sim, o.state);
@@ -204,7 +205,7 @@ int worker(const Options& o) {
     settings.enabled = true;
     scene::Vec3d lo, hi;
     render_box(sim, lo, hi);
-    render::Renderer r(settings, lo, hi, current_walls(sim));
+    render::Renderer r(settings, lo, hi, current_walls(sim, ps.scene.walls));
     const std::string png = "/tmp/bench_backends_" + std::to_string(getpid()) + ".png";
     render::write_png(png, r.render_frame(sim.particles(), sim.time()));  // warm-up (shaders)
     double frame = 1e300, write = 1e300;
@@ -228,9 +229,9 @@ int worker(const Options& o) {
     ContactTable no_rolling = ps.table;
     for (auto& p : no_rolling.pairs) {
       p.mu_r = 0;
-      p.rolling = kRollingNone;
+      p.rolling = RollingModel::None;
     }
-    Simulation<Exec> s2(ps.scene);
+    Simulation<Exec> s2(simulation_config(ps.scene));
     bench::start_push(s2, ps, no_rolling);
     const Timed t = run_steps(s2, o.warmup, steps, "rolldem::bench::steps_no_rolling");
     out("rolling", (full.profile.forces - t.profile.forces) * per);
@@ -241,7 +242,7 @@ int worker(const Options& o) {
     bench::PushScene bare = ps;
     bare.scene.walls.clear();
     bare.wall = -1;
-    Simulation<Exec> s3(bare.scene);
+    Simulation<Exec> s3(simulation_config(bare.scene));
     bench::start_push(s3, bare);
     const Timed t = run_steps(s3, o.warmup, steps, "rolldem::bench::steps_no_walls");
     out("walls", (full.profile.forces - t.profile.forces) * per);

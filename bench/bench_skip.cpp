@@ -13,7 +13,8 @@
 //
 //   bench_skip SCENE PACK [--steps 400] [--chunk 50] [--warmup 50] [--backend serial|openmp]
 //              [--threads N]
-#include "app/kokkos_session.hpp"
+#include "setup/simulation_config.hpp"
+#include "kernels/kokkos_session.hpp"
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
 #include "bench/push_scene.hpp"
@@ -81,7 +82,7 @@ void print_ratio(const char* what, const Cost& num, const Cost& den) {
 
 template <class Exec>
 Case<Exec> make(const std::string& label, const bench::PushScene& ps, const ContactTable& table, bool moving) {
-  Case<Exec> c{label, std::make_unique<Simulation<Exec>>(ps.scene)};
+  Case<Exec> c{label, std::make_unique<Simulation<Exec>>(simulation_config(ps.scene))};
   c.sim->set_contact_table(table);
   c.sim->set_dt(ps.dt);
   if (moving && ps.wall >= 0) c.sim->set_wall_velocity(ps.wall, ps.wall_velocity);
@@ -110,7 +111,7 @@ int run(const Options& o) {
     for (auto& p : frictionless.pairs) {
       p.mu = 0;
       p.mu_r = 0;
-      p.rolling = kRollingNone;
+      p.rolling = RollingModel::None;
     }
     auto a = make<Exec>("packing (frictionless, fixed walls)", p30, frictionless, false);
     auto b = make<Exec>("push psi=30 (friction, CDT, moving)", p30, p30.table, true);
@@ -122,9 +123,9 @@ int run(const Options& o) {
   {
     ContactTable forced = p0.table;
     for (size_t k = 0; k < forced.pairs.size(); ++k)
-      if (p30.table.pairs[k].rolling == kRollingCdt) {
+      if (p30.table.pairs[k].rolling == RollingModel::Cdt) {
         forced.pairs[k].mu_r = 1e-12;
-        forced.pairs[k].rolling = kRollingCdt;
+        forced.pairs[k].rolling = RollingModel::Cdt;
       }
     auto a = make<Exec>("psi=0 (rolling none)", p0, p0.table, true);
     auto b = make<Exec>("psi=0 through CDT (tan psi=1e-12)", p0, forced, true);
@@ -161,7 +162,7 @@ int run(const Options& o) {
 
   std::printf("(d) steps that write nothing do no output work and no copies\n");
   {
-    Simulation<Exec> sim(p30.scene);
+    Simulation<Exec> sim(simulation_config(p30.scene));
     bench::start_push(sim, p30);
     for (long s = 0; s < o.warmup; ++s) sim.step(false);
     double plain = 0, record = 0, plain_cpu = 0, record_cpu = 0;

@@ -2,7 +2,7 @@
 // the stage's physics (friction, the variant's rolling resistance, the wall at full speed from
 // the first step: no ramp, so every timed step does the same work).
 #pragma once
-#include "app/stage_control.hpp"
+#include "setup/stage_physics.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"

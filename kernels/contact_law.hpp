@@ -3,13 +3,10 @@
 // (none / CDT = paper eq. (5) / EPSD = Ai et al. 2011 model C). Compile-time switches remove
 // the code a scene does not need; the same function serves particle pairs and walls.
 #pragma once
-#include "contact_table.hpp"
+#include "pair_params.hpp"
 #include "types.hpp"
 
 namespace rolldem {
-
-// Rolling policy chosen once on the host: kRollingNone/Cdt/Epsd, or Mixed (per-pair switch).
-enum RollingPolicy : int { kPolicyNone = 0, kPolicyCdt = 1, kPolicyEpsd = 2, kPolicyMixed = 3 };
 
 // Geometry and kinematics of one contact seen from body i.
 struct ContactKinematics {
@@ -123,7 +120,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactK
 // dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the histories advance
 // by, dt in a step and 0 when the forces of the current state are re-evaluated (set-up, stage
 // changes).
-template <bool Friction, bool Damping, int Rolling>
+template <bool Friction, bool Damping, RollingModels Rolling>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
                                                    real dt, real dt_hist, Vec3& shear,
                                                    Vec3& spring) {
@@ -169,13 +166,13 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, con
     (void)shear;
   }
 
-  if constexpr (Rolling == kPolicyCdt) {
+  if constexpr (Rolling == kCdtBit) {
     out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
-  } else if constexpr (Rolling == kPolicyEpsd) {
+  } else if constexpr (Rolling == kEpsdBit) {
     out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
-  } else if constexpr (Rolling == kPolicyMixed) {
-    if (p.rolling == kRollingCdt) out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
-    else if (p.rolling == kRollingEpsd) out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
+  } else if constexpr (Rolling == kCdtAndEpsd) {  // both: the pair's model decides
+    if (p.rolling == RollingModel::Cdt) out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
+    else if (p.rolling == RollingModel::Epsd) out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else {
     (void)spring;
     (void)dt;
@@ -184,7 +181,7 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, con
 }
 
 // A step's evaluation: the histories advance by dt.
-template <bool Friction, bool Damping, int Rolling>
+template <bool Friction, bool Damping, RollingModels Rolling>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
                                                    real dt, Vec3& shear, Vec3& spring) {
   return contact_force<Friction, Damping, Rolling>(p, c, dt, dt, shear, spring);

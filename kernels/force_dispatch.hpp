@@ -14,7 +14,7 @@ template <class ExecSpace>
 constexpr bool kColouredScatter =
     Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
 
-template <class ExecSpace, bool F, bool D, int R, bool M, bool Rec, bool Atomic = !kColouredScatter<ExecSpace>>
+template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec, bool Atomic = !kColouredScatter<ExecSpace>>
 void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
   using Kernel = ForceKernel<ExecSpace, F, D, R, M, Rec, Atomic>;
   if constexpr (Atomic) {
@@ -39,49 +39,43 @@ template <class ExecSpace>
 using ForceFnPtr = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
 
 namespace detail {
-template <class E, bool F, bool D, int R, bool M>
+template <class E, bool F, bool D, RollingModels R, bool M>
 ForceFnPtr<E> pick_record(bool rec) {
   return rec ? &run_force_kernel<E, F, D, R, M, true> : &run_force_kernel<E, F, D, R, M, false>;
 }
-template <class E, bool F, bool D, int R>
+template <class E, bool F, bool D, RollingModels R>
 ForceFnPtr<E> pick_moving(bool moving, bool rec) {
   return moving ? pick_record<E, F, D, R, true>(rec) : pick_record<E, F, D, R, false>(rec);
 }
 template <class E, bool F, bool D>
-ForceFnPtr<E> pick_rolling(int policy, bool moving, bool rec) {
-  switch (policy) {
-  case kPolicyCdt: return pick_moving<E, F, D, kPolicyCdt>(moving, rec);
-  case kPolicyEpsd: return pick_moving<E, F, D, kPolicyEpsd>(moving, rec);
-  case kPolicyMixed: return pick_moving<E, F, D, kPolicyMixed>(moving, rec);
-  default: return pick_moving<E, F, D, kPolicyNone>(moving, rec);
+ForceFnPtr<E> pick_rolling(RollingModels models, bool moving, bool rec) {
+  switch (models) {
+  case kCdtBit: return pick_moving<E, F, D, kCdtBit>(moving, rec);
+  case kEpsdBit: return pick_moving<E, F, D, kEpsdBit>(moving, rec);
+  case kCdtAndEpsd: return pick_moving<E, F, D, kCdtAndEpsd>(moving, rec);
+  default: return pick_moving<E, F, D, kNoRolling>(moving, rec);
   }
 }
 template <class E, bool F>
-ForceFnPtr<E> pick_damping(bool damping, int policy, bool moving, bool rec) {
+ForceFnPtr<E> pick_damping(bool damping, RollingModels policy, bool moving, bool rec) {
   return damping ? pick_rolling<E, F, true>(policy, moving, rec)
                  : pick_rolling<E, F, false>(policy, moving, rec);
 }
 }  // namespace detail
 
-inline int rolling_policy(const SceneFeatures& f) {
-  if (f.cdt && f.epsd) return kPolicyMixed;
-  if (f.cdt) return kPolicyCdt;
-  if (f.epsd) return kPolicyEpsd;
-  return kPolicyNone;
-}
-
 template <class ExecSpace>
 ForceFnPtr<ExecSpace> pick_force_kernel(const SceneFeatures& f, bool record) {
-  const int policy = rolling_policy(f);
+  const RollingModels policy = f.rolling();
   return f.friction ? detail::pick_damping<ExecSpace, true>(f.damping, policy, f.moving_walls, record)
                     : detail::pick_damping<ExecSpace, false>(f.damping, policy, f.moving_walls, record);
 }
 
 // Human-readable name of the instantiation, printed by runs and benchmarks.
 inline std::string force_kernel_name(const SceneFeatures& f) {
-  static const char* policies[] = {"none", "cdt", "epsd", "mixed"};
+  const RollingModels r = f.rolling();
+  const char* rolling = r == kCdtAndEpsd ? "mixed" : r == kCdtBit ? "cdt" : r == kEpsdBit ? "epsd" : "none";
   return std::string("contact<friction=") + (f.friction ? "on" : "off") +
-         ",damping=" + (f.damping ? "on" : "off") + ",rolling=" + policies[rolling_policy(f)] +
+         ",damping=" + (f.damping ? "on" : "off") + ",rolling=" + rolling +
          ",walls=" + (f.moving_walls ? "moving" : "fixed") + ">";
 }
 

@@ -42,10 +42,10 @@ struct ForceViews {
 // Scatter: how the reaction on j (and the row's own sum on i) reaches memory. Plain adds where
 // the launch order guarantees no two threads touch a particle (SlabColouring on CPUs), atomic
 // adds where it does not (GPUs).
-template <class ExecSpace, bool Friction, bool Damping, int Rolling, bool MovingWalls, bool Record,
+template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling, bool MovingWalls, bool Record,
           bool Atomic>
 struct ForceKernel {
-  static constexpr bool kSpring = Rolling != kPolicyNone;  // CDT and EPSD keep a rolling spring
+  static constexpr bool kSpring = Rolling != 0;  // CDT and EPSD keep a rolling spring
   ForceViews<ExecSpace> s;
 
   struct PerSlab {};      // coloured launch: one work item walks one slab of the colour

@@ -1,8 +1,7 @@
-// Particles copied to the host as scene particles (name, material, radius, x, v, omega), in id
-// order: the memory order is the spatial sort's, the id is the scene's input order. Used for
-// packs, final states and the watchdog's last good state.
+//! Particles copied to the host in id order (the memory order is the spatial sort's; the id is
+//! the input order). Used for packs, final states and the watchdog's last good state.
 #pragma once
-#include "scene/scene.hpp"
+#include "simulation_config.hpp"
 
 #include <Kokkos_Core.hpp>
 
@@ -11,10 +10,10 @@
 
 namespace rolldem {
 
-// Particles: ParticleViews, or any struct with its members n, x, v, omega, radius, material, id
-// (the watchdog's copy of the last good state).
+//! Particles: ParticleViews, or any struct with its members n, x, v, omega, radius, material, id
+//! (the watchdog's copy of the last good state).
 template <class Particles>
-std::vector<scene::Particle> particles_in_id_order(const Particles& p, const scene::Scene& sc) {
+std::vector<ParticleState> particles_in_id_order(const Particles& p) {
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.v);
   auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.omega);
@@ -24,12 +23,12 @@ std::vector<scene::Particle> particles_in_id_order(const Particles& p, const sce
   std::vector<int> by_id(p.n);
   for (int i = 0; i < p.n; ++i) by_id[i] = i;
   std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
-  std::vector<scene::Particle> out(p.n);
+  std::vector<ParticleState> out(p.n);
   for (int k = 0; k < p.n; ++k) {
     const int i = by_id[k];
     auto& q = out[k];
-    q.name = sc.particles[id(i)].name;
-    q.material = sc.materials[mat(i)].name;
+    q.id = id(i);
+    q.material = mat(i);
     q.radius = r(i);
     for (int d = 0; d < 3; ++d) {
       q.position[d] = x(i, d);
@@ -40,4 +39,4 @@ std::vector<scene::Particle> particles_in_id_order(const Particles& p, const sce
   return out;
 }
 
-}  // namespace rolldem
+} // namespace rolldem

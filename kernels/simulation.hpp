@@ -2,14 +2,15 @@
 // its contact history, the walls and the contact table, advanced by velocity Verlet.
 // Explicitly instantiated for every enabled backend (simulation_<backend>.cpp).
 #pragma once
-#include <algorithm>
 #include "contact_table.hpp"
 #include "force_kernel.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
-#include "scene/scene.hpp"
-#include "time_step.hpp"
+#include "simulation_config.hpp"
+#include "wall_load.hpp"
 #include "walls.hpp"
+
+#include <algorithm>
 
 #include <iosfwd>
 #include <string>
@@ -17,7 +18,6 @@
 
 namespace rolldem {
 
-// Loads on one wall, from the last step that recorded them.
 // Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
 // fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
 struct StepProfile {
@@ -29,11 +29,6 @@ struct StepProfile {
   double total() const { return integrate + neighbor + forces; }
 };
 
-struct WallLoad {
-  Vec3 force{0, 0, 0};  // sum of the contact forces the particles exert on the wall [N]
-  real max_contact_z = 0;  // highest contact point's z [m] (0 if no contact)
-  int contacts = 0;
-};
 
 
 template <class ExecSpace>
@@ -42,7 +37,8 @@ public:
   using execution_space = ExecSpace;
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
 
-  explicit Simulation(const scene::Scene& scene, ExecSpace space = ExecSpace());
+  //! Uploads the config's particles, walls and contact table (setup/simulation_config.hpp).
+  explicit Simulation(const SimulationConfig& config, ExecSpace space = ExecSpace());
 
   // Advances one step. With record_loads, the step also fills the per-wall loads.
   void step(bool record_loads = false);
@@ -72,9 +68,9 @@ public:
   // Current index of every particle id (input order), -1 for removed ones.
   std::vector<int> index_of_ids() const;
 
-  // Host copy of the current state as scene particles (names and materials by name), in id
-  // (input) order whatever the current memory order; for pack files and checkpoints.
-  std::vector<scene::Particle> snapshot() const;
+  //! Host copy of the current state in id (input) order, whatever the current memory order;
+  //! setup::scene_particles names it for pack files.
+  std::vector<ParticleState> snapshot() const;
   double total_mass() const;  // [kg]
 
   // Per-phase timing of step() (fenced); for benchmarks.
@@ -95,7 +91,12 @@ public:
   const Vec3& gravity() const { return gravity_; }
   const SceneFeatures& features() const { return features_; }
   const std::string& kernel_name() const { return kernel_name_; }
-  const scene::Scene& scene() const { return scene_; }
+  //! Names of particles (by id) and walls, for messages.
+  const SimulationLabels& labels() const { return labels_; }
+  //! The watchdog limits the config gave (kernels/watchdog.hpp).
+  const WatchdogSettings& watchdog_settings() const { return watchdog_settings_; }
+  //! Particles the simulation started with (ids run 0 .. initial_particles() - 1).
+  int initial_particles() const { return n_ids_; }
 
   double dt() const { return dt_; }
   double rayleigh_dt() const { return rayleigh_; }  // Rayleigh time of the smallest particle
@@ -124,13 +125,16 @@ private:
   static void checkpoint_fields(Self& self, Archive& ar);
   void pick_kernels();
   void compute_forces(bool record, bool advance);
-  void upload_particles(const std::vector<scene::Particle>& list);
+  void upload_particles(const ParticleArrays& list, const std::vector<double>& density);
   void allocate_wall_history();
   void sort_particles();
   void rebuild_neighbors();  // spatial sort if due, then the list build
 
   ExecSpace space_;
-  scene::Scene scene_;
+  SimulationLabels labels_;
+  WatchdogSettings watchdog_settings_;
+  int n_ids_ = 0;        // particles at construction: ids are 0 .. n_ids_ - 1
+  int n_materials_ = 0;  // of the contact table at construction
   ParticleViews<device_type> particles_;
   NeighborList<ExecSpace> neighbors_;
   ContactTable table_;

@@ -89,8 +89,9 @@ void Simulation<ExecSpace>::write_checkpoint(std::ostream& out) const {
   w.put_string(detail::kSimulationMagic);
   w.put(detail::kSimulationVersion);
   // Sizes of the scene the state belongs to: reading checks them before anything else.
-  const std::uint64_t scene_sizes[3] = {scene_.particles.size(), scene_.materials.size(),
-                                        scene_.walls.size()};
+  const std::uint64_t scene_sizes[3] = {static_cast<std::uint64_t>(n_ids_),
+                                        static_cast<std::uint64_t>(n_materials_),
+                                        static_cast<std::uint64_t>(walls_.n)};
   w("scene_sizes", scene_sizes);
   checkpoint_fields(*this, w);
   if (!out)
@@ -108,13 +109,13 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
                             std::to_string(detail::kSimulationVersion));
   std::uint64_t sizes[3];
   r("scene_sizes", sizes);
-  if (sizes[0] != scene_.particles.size() || sizes[1] != scene_.materials.size() ||
-      sizes[2] != scene_.walls.size())
+  const std::uint64_t n_ids = n_ids_, n_mat = n_materials_, n_walls = walls_.n;
+  if (sizes[0] != n_ids || sizes[1] != n_mat || sizes[2] != n_walls)
     throw checkpoint::Error(
         "checkpoint: written for a scene of " + std::to_string(sizes[0]) + " particles, " +
         std::to_string(sizes[1]) + " materials and " + std::to_string(sizes[2]) +
-        " walls; this scene has " + std::to_string(scene_.particles.size()) + ", " +
-        std::to_string(scene_.materials.size()) + " and " + std::to_string(scene_.walls.size()));
+        " walls; this scene has " + std::to_string(n_ids) + ", " + std::to_string(n_mat) +
+        " and " + std::to_string(n_walls));
   // Read into a copy (Views are replaced, not overwritten), so a failure leaves *this intact.
   Simulation next(*this);
   checkpoint_fields(next, r);
@@ -150,14 +151,14 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
   if (next.walls_.n != walls_.n || next.wall_shear_.extent(1) != static_cast<size_t>(walls_.n))
     fail("the checkpoint has " + std::to_string(next.walls_.n) + " walls, the scene " +
          std::to_string(walls_.n));
-  if (next.table_.n_materials != static_cast<int>(scene_.materials.size()) ||
-      next.table_.pairs.size() != scene_.materials.size() * scene_.materials.size())
-    fail("the contact table does not match the scene's " + std::to_string(scene_.materials.size()) +
+  if (next.table_.n_materials != n_materials_ ||
+      next.table_.pairs.size() != static_cast<size_t>(n_materials_) * n_materials_)
+    fail("the contact table does not match the scene's " + std::to_string(n_materials_) +
          " materials");
   const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
   const auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
   for (size_t i = 0; i < n; ++i)
-    if (id(i) < 0 || static_cast<size_t>(id(i)) >= scene_.particles.size() || mat(i) < 0 ||
+    if (id(i) < 0 || id(i) >= n_ids_ || mat(i) < 0 ||
         mat(i) >= next.table_.n_materials)
       fail("particle " + std::to_string(i) + " has an id or material outside the scene");
 

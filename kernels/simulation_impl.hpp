@@ -15,35 +15,24 @@
 namespace rolldem {
 
 template <class ExecSpace>
-Simulation<ExecSpace>::Simulation(const scene::Scene& scene, ExecSpace space)
-    : space_(space), scene_(scene) {
-  if (scene.walls.size() > static_cast<size_t>(kMaxWalls))
-    throw scene::SceneError(scene.source + ": at most " + std::to_string(kMaxWalls) + " walls");
-  gravity_ = {scene.simulation.gravity[0], scene.simulation.gravity[1], scene.simulation.gravity[2]};
-  walls_.n = static_cast<int>(scene.walls.size());
-  for (int w = 0; w < walls_.n; ++w) {
-    const auto& sw = scene.walls[w];
-    walls_.w[w].point = {sw.point[0], sw.point[1], sw.point[2]};
-    walls_.w[w].normal = {sw.normal[0], sw.normal[1], sw.normal[2]};
-    walls_.w[w].velocity = {sw.velocity[0], sw.velocity[1], sw.velocity[2]};
-    walls_.w[w].material = scene.material_index(sw.material);
-  }
-  upload_particles(scene.particles);
-  // dt: explicit, or a fraction of the smallest Rayleigh time over all particles.
-  rayleigh_ = std::numeric_limits<double>::infinity();
-  for (const auto& sp : scene.particles) {
-    const auto& m = scene.materials[scene.material_index(sp.material)];
-    rayleigh_ = std::min(rayleigh_, rayleigh_time(sp.radius, m.density, m.youngs_modulus,
-                                                   m.poisson_ratio));
-  }
-  dt_ = scene.simulation.dt ? *scene.simulation.dt : scene.simulation.dt_rayleigh_fraction * rayleigh_;
-  neighbors_.skin = scene.simulation.skin_fraction * r_min_;
-  set_contact_table(build_contact_table(scene));
+Simulation<ExecSpace>::Simulation(const SimulationConfig& config, ExecSpace space)
+    : space_(space), labels_(config.labels), watchdog_settings_(config.watchdog),
+      n_ids_(config.particles.size()), n_materials_(config.table.n_materials) {
+  if (config.walls.n > kMaxWalls)
+    throw std::invalid_argument("Simulation: at most " + std::to_string(kMaxWalls) + " walls");
+  gravity_ = config.gravity;
+  walls_ = config.walls;
+  upload_particles(config.particles, config.density);
+  rayleigh_ = config.rayleigh_time;
+  dt_ = config.dt;
+  neighbors_.skin = config.skin_fraction * r_min_;
+  set_contact_table(config.table);
 }
 
 template <class ExecSpace>
-void Simulation<ExecSpace>::upload_particles(const std::vector<scene::Particle>& list) {
-  const int n = static_cast<int>(list.size());
+void Simulation<ExecSpace>::upload_particles(const ParticleArrays& list,
+                                             const std::vector<double>& density) {
+  const int n = list.size();
   particles_.allocate(n);
   auto x = Kokkos::create_mirror_view(particles_.x);
   auto v = Kokkos::create_mirror_view(particles_.v);
@@ -57,23 +46,23 @@ void Simulation<ExecSpace>::upload_particles(const std::vector<scene::Particle>&
   r_max_ = 0;
   r_min_ = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
-    const auto& sp = list[i];
-    const int mi = scene_.material_index(sp.material);
-    const double rho = scene_.materials[mi].density;
-    const double mass = rho * 4.0 / 3.0 * M_PI * sp.radius * sp.radius * sp.radius;
+    const int mi = list.material[i];
+    const double radius = list.radius[i];
+    const double rho = density[mi];
+    const double mass = rho * 4.0 / 3.0 * M_PI * radius * radius * radius;
     for (int d = 0; d < 3; ++d) {
-      x(i, d) = sp.position[d];
-      v(i, d) = sp.velocity[d];
-      w(i, d) = sp.angular_velocity[d];
+      x(i, d) = list.position[i][d];
+      v(i, d) = list.velocity[i][d];
+      w(i, d) = list.angular_velocity[i][d];
     }
-    r(i) = sp.radius;
+    r(i) = radius;
     m(i) = mass;
     im(i) = 1 / mass;
-    ii(i) = 1 / (0.4 * mass * sp.radius * sp.radius);
+    ii(i) = 1 / (0.4 * mass * radius * radius);
     mat(i) = mi;
     id(i) = i;
-    r_max_ = std::max(r_max_, sp.radius);
-    r_min_ = std::min(r_min_, sp.radius);
+    r_max_ = std::max(r_max_, radius);
+    r_min_ = std::min(r_min_, radius);
   }
   Kokkos::deep_copy(particles_.x, x);
   Kokkos::deep_copy(particles_.x_ref, x);
@@ -229,7 +218,7 @@ void Simulation<ExecSpace>::sort_particles() {
 template <class ExecSpace>
 std::vector<int> Simulation<ExecSpace>::index_of_ids() const {
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
-  std::vector<int> out(scene_.particles.size(), -1);
+  std::vector<int> out(n_ids_, -1);
   for (int i = 0; i < particles_.n; ++i) out[id(i)] = i;
   return out;
 }
@@ -279,8 +268,8 @@ std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
 }
 
 template <class ExecSpace>
-std::vector<scene::Particle> Simulation<ExecSpace>::snapshot() const {
-  return particles_in_id_order(particles_, scene_);
+std::vector<ParticleState> Simulation<ExecSpace>::snapshot() const {
+  return particles_in_id_order(particles_);
 }
 
 template <class ExecSpace>

@@ -5,7 +5,6 @@
 // N x 3 copies, every kWatchdogEvery steps and on output steps.
 #pragma once
 #include "particle_snapshot.hpp"
-#include "scene/pack_io.hpp"
 #include "simulation.hpp"
 #include "watchdog_rules.hpp"
 
@@ -22,12 +21,11 @@ public:
   using device_type = typename Simulation<ExecSpace>::device_type;
 
   Watchdog(const Simulation<ExecSpace>& sim, const WatchdogSettings& settings)
-      : settings_(settings) {
-    for (const auto& w : sim.scene().walls) wall_names_.push_back(w.name);
+      : settings_(settings), wall_names_(sim.labels().walls) {
     rebase(sim.rayleigh_dt());
   }
-  explicit Watchdog(const Simulation<ExecSpace>& sim)
-      : Watchdog(sim, watchdog_settings(sim.scene())) {}
+  //! With the limits the simulation's config gave.
+  explicit Watchdog(const Simulation<ExecSpace>& sim) : Watchdog(sim, sim.watchdog_settings()) {}
 
   // Starts a new energy baseline: the next check only records. Call when the physics changes
   // between two checks (a stage's contact table, moduli, dt or particles).
@@ -70,19 +68,14 @@ public:
   long good_step() const { return good_step_; }
   double good_time() const { return good_time_; }
 
-  // The last state that passed a check, as a pack (particles by name and material, walls'
-  // points).
-  scene::Pack failure_state(const Simulation<ExecSpace>& sim) const {
-    const scene::Scene& sc = sim.scene();
-    scene::Pack pack;
-    pack.scene_name = sc.name;
-    pack.time = good_time_;
-    pack.particles = particles_in_id_order(good_, sc);
-    for (size_t k = 0; k < sc.walls.size(); ++k) {
-      const Vec3 pt = good_walls_.w[k].point;
-      pack.walls.push_back({sc.walls[k].name, {pt.x, pt.y, pt.z}});
-    }
-    return pack;
+  //! The last state that passed a check.
+  WatchdogGoodState failure_state() const {
+    WatchdogGoodState g;
+    g.time = good_time_;
+    g.step = good_step_;
+    g.particles = particles_in_id_order(good_);
+    for (int k = 0; k < good_walls_.n; ++k) g.wall_points.push_back(good_walls_.w[k].point);
+    return g;
   }
 
 private:
@@ -107,7 +100,7 @@ private:
     const auto& p = sim.particles();
     o.index = i;
     o.id = element(p.id, i);
-    o.name = sim.scene().particles.at(o.id).name;
+    o.name = sim.labels().particles.at(o.id);
     o.radius = element(p.radius, i);
     o.x = {element(p.x, i, 0), element(p.x, i, 1), element(p.x, i, 2)};
     o.v = {element(p.v, i, 0), element(p.v, i, 1), element(p.v, i, 2)};

@@ -48,46 +48,6 @@ std::string dt_ok(const WatchContext& c) {
 
 }  // namespace
 
-WatchdogSettings watchdog_settings(const scene::Scene& scene) {
-  WatchdogSettings s;
-  s.max_overlap_fraction = scene.simulation.max_overlap_fraction;
-  if (scene.simulation.domain_min && scene.simulation.domain_max) {
-    const auto &lo = *scene.simulation.domain_min, &hi = *scene.simulation.domain_max;
-    s.domain_lo = {lo[0], lo[1], lo[2]};
-    s.domain_hi = {hi[0], hi[1], hi[2]};
-    return s;
-  }
-  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  double v_max = 0, wall_v = 0;
-  for (const auto& p : scene.particles) {
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], p.position[d] - p.radius);
-      hi[d] = std::max(hi[d], p.position[d] + p.radius);
-    }
-    v_max = std::max(v_max, std::hypot(p.velocity[0], p.velocity[1], p.velocity[2]));
-  }
-  for (const auto& w : scene.walls) {
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], w.point[d]);
-      hi[d] = std::max(hi[d], w.point[d]);
-    }
-    wall_v = std::max(wall_v, std::hypot(w.velocity[0], w.velocity[1], w.velocity[2]));
-  }
-  double duration = scene.simulation.duration, staged = 0;
-  for (const auto& st : scene.stages) {
-    staged += st.duration;
-    wall_v = std::max(wall_v, std::hypot(st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]));
-  }
-  duration = std::max(duration, staged);
-  const auto& g = scene.simulation.gravity;
-  const double edge = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  const double margin =
-      edge + (v_max + wall_v) * duration + 0.5 * std::hypot(g[0], g[1], g[2]) * duration * duration;
-  s.domain_lo = {lo[0] - margin, lo[1] - margin, lo[2] - margin};
-  s.domain_hi = {hi[0] + margin, hi[1] + margin, hi[2] + margin};
-  return s;
-}
-
 double energy_allowance(const WatchScan& now, const WatchBaseline& before, double now_time,
                         const std::vector<double>& wall_speeds, int n_walls) {
   const double interval = now_time - before.time;

@@ -3,7 +3,7 @@
 // the step, time, particle, quantity and likely cause. The rules are documented in
 // docs/scene-file.md ("Run-time watchdog"); the scan that feeds them is watchdog_scan.hpp.
 #pragma once
-#include "scene/scene.hpp"
+#include "simulation_config.hpp"
 #include "types.hpp"
 #include "walls.hpp"
 #include "watchdog_scan.hpp"
@@ -22,16 +22,15 @@ constexpr long kWatchdogEvery = 100;
 constexpr double kDtSuspectFraction = 0.5;
 constexpr double kDtPackOnset = 1.5;
 
-struct WatchdogSettings {
-  double max_overlap_fraction = 0.1;  // of the smaller radius of the pair
-  Vec3 domain_lo{0, 0, 0}, domain_hi{0, 0, 0};
-};
 
-// simulation.max_overlap_fraction, and simulation.domain_min/max or else the automatic domain:
-// the bounding box of the particles (spheres) and the wall points, enlarged on every side by
-// its longest edge plus the farthest a particle could fly in the run, v T + |g| T^2 / 2 (v the
-// largest initial particle speed plus the largest wall speed, T the total duration).
-WatchdogSettings watchdog_settings(const scene::Scene& scene);
+//! The last state that passed a check: particles in id order and the walls' points then.
+//! The app saves it as a pack file (failure_state.csv).
+struct WatchdogGoodState {
+  double time = -1;
+  long step = -1;
+  std::vector<ParticleState> particles;
+  std::vector<Vec3> wall_points;
+};
 
 // A particle the message names.
 struct WatchOffender {

@@ -4,7 +4,7 @@
 // the domain; and the energies the kinetic-energy guard balances (kinetic, gravitational,
 // Hertz elastic) with the normal force on each wall. The rules that judge it: watchdog.hpp.
 #pragma once
-#include "contact_table.hpp"
+#include "pair_params.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
 #include "walls.hpp"

@@ -1,6 +1,8 @@
 // A parsed and validated scene: plain host data, independent of Kokkos.
 // The TOML format is documented in docs/scene-file.md (a public contract).
 #pragma once
+#include "kernels/rolling_model.hpp"
+
 #include <array>
 #include <optional>
 #include <stdexcept>
@@ -11,7 +13,7 @@ namespace rolldem::scene {
 
 using Vec3d = std::array<double, 3>;
 
-enum class RollingModel { None, Cdt, Epsd };
+using RollingModel = rolldem::RollingModel; // one enum: kernels/rolling_model.hpp
 
 struct Material {
   std::string name;

@@ -37,10 +37,11 @@ for c in "${cases[@]}"; do
     fi
     rm -rf "$out"
     # shellcheck disable=SC2086  # args is a word list
-    (cd "$src" && "$bin" run $args --out "$out" --backend serial --quiet) >"$work/$which-$name.log" 2>&1 || {
-      echo "FAIL: $which binary on $name (log: $work/$which-$name.log)"
-      status=1
-    }
+    # A run may stop on purpose (the watchdog's exit 3): its status is compared like a file.
+    rc=0
+    (cd "$src" && "$bin" run $args --out "$out" --backend serial --quiet) >"$work/$which-$name.log" 2>&1 || rc=$?
+    mkdir -p "$out"
+    echo "$rc" >"$out/exit_status"
     # Wall-clock figures differ between any two runs: drop them before comparing.
     find "$out" -name summary.json -exec sed -i -E '/"(wall_seconds|ns_per_particle_step)"/d' {} +
     [ "$which" = old ] && touch "$cache/$name.done"

@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(rolldem_test_main STATIC kokkos_test_main.cpp)
-target_link_libraries(rolldem_test_main PUBLIC rolldem_core GTest::gtest)
+target_link_libraries(rolldem_test_main PUBLIC rolldem_setup GTest::gtest)
 
 function(rolldem_add_kernel_test name)
   add_executable(${name} ${ARGN})

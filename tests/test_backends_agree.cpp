@@ -6,6 +6,8 @@
 // positions must agree bit for bit; the assertion allows 1e-12 m (1e-9 of a radius) only so that
 // a failure message shows the size of any difference. Quantities built by parallel reductions
 // (kinetic energy, wall loads) may differ in the order of additions: 1e-12 relative.
+#include "setup/mixing_rules.hpp"
+#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "scene_builders.hpp"
 #include "kernels/contact_table.hpp"
@@ -42,7 +44,7 @@ struct State {
 // Final state in particle id order (spatial sorting renumbers the particles in memory).
 template <class Space>
 State run(const scene::Scene& s, int steps, long sort_interval = -1) {
-  Simulation<Space> sim(s);
+  Simulation<Space> sim(simulation_config(s));
   if (sort_interval >= 0) sim.set_sort_interval(sort_interval);
   State st;
   st.kernel = sim.kernel_name();
@@ -126,7 +128,7 @@ TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
   // The run is not trivial: the list was rebuilt, particles touch walls, energy was dissipated.
   EXPECT_GT(a.builds, 2);
   EXPECT_GT(wall_contacts, 20);
-  Simulation<Kokkos::Serial> fresh(s);
+  Simulation<Kokkos::Serial> fresh(simulation_config(s));
   EXPECT_LT(a.ke, 0.9 * fresh.kinetic_energy());
 #else
   GTEST_SKIP() << "OpenMP is not enabled in this Kokkos";
@@ -135,7 +137,7 @@ TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
 
 TYPED_TEST(Dispatch, ElasticFrictionlessSceneUsesThePlainKernel) {
   const scene::Scene s = two_spheres({material("m", 0, scene::RollingModel::None, 1.0, 0)});
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   EXPECT_EQ(sim.kernel_name(), "contact<friction=off,damping=off,rolling=none,walls=fixed>");
   EXPECT_FALSE(sim.features().friction);
   EXPECT_FALSE(sim.features().damping);
@@ -143,28 +145,28 @@ TYPED_TEST(Dispatch, ElasticFrictionlessSceneUsesThePlainKernel) {
   scene::Scene sw = s;
   sw.walls = {wall("floor", {0, 0, -2e-3}, {0, 0, 1})};
   sw.materials.push_back(material("wall", 0, scene::RollingModel::None, 1.0, 0));
-  Simulation<TypeParam> moving(sw);
+  Simulation<TypeParam> moving(simulation_config(sw));
   EXPECT_EQ(moving.kernel_name(), "contact<friction=off,damping=off,rolling=none,walls=fixed>");
   moving.set_wall_velocity(0, {0, 0, 0.01});
   EXPECT_EQ(moving.kernel_name(), "contact<friction=off,damping=off,rolling=none,walls=moving>");
   sw.walls[0].velocity = {0.01, 0, 0};
-  Simulation<TypeParam> moving2(sw);
+  Simulation<TypeParam> moving2(simulation_config(sw));
   EXPECT_EQ(moving2.kernel_name(), "contact<friction=off,damping=off,rolling=none,walls=moving>");
 }
 
 TYPED_TEST(Dispatch, FeaturesPickTheInstantiation) {
   {
-    Simulation<TypeParam> sim(two_spheres({material("m", 0, scene::RollingModel::None, 0.5, 0)}));
+    Simulation<TypeParam> sim(simulation_config(two_spheres({material("m", 0, scene::RollingModel::None, 0.5, 0)})));
     EXPECT_EQ(sim.kernel_name(), "contact<friction=off,damping=on,rolling=none,walls=fixed>");
   }
   {
-    Simulation<TypeParam> sim(two_spheres({material("m", 10, scene::RollingModel::Cdt, 1.0, 30)}));
+    Simulation<TypeParam> sim(simulation_config(two_spheres({material("m", 10, scene::RollingModel::Cdt, 1.0, 30)})));
     EXPECT_EQ(sim.kernel_name(), "contact<friction=on,damping=off,rolling=cdt,walls=fixed>");
     // A stage switching friction off and rolling to EPSD re-picks the kernel.
     ContactTable t = sim.contact_table();
     for (auto& p : t.pairs) {
       p.mu = 0;
-      p.rolling = kRollingEpsd;
+      p.rolling = RollingModel::Epsd;
     }
     sim.set_contact_table(t);
     EXPECT_EQ(sim.kernel_name(), "contact<friction=off,damping=off,rolling=epsd,walls=fixed>");
@@ -177,7 +179,7 @@ TYPED_TEST(Dispatch, FeaturesPickTheInstantiation) {
     in.materials = {"a", "b"};
     in.rolling_model = scene::RollingModel::Cdt;
     s.interactions = {in};
-    Simulation<TypeParam> sim(s);
+    Simulation<TypeParam> sim(simulation_config(s));
     EXPECT_EQ(sim.kernel_name(), "contact<friction=on,damping=on,rolling=mixed,walls=fixed>");
   }
 }
@@ -195,7 +197,7 @@ TEST(Features, MixedTables) {
   {  // elastic, frictionless, no rolling
     const auto f = features_of(table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::Cdt, 1, 0)}));
     EXPECT_FALSE(f.friction || f.damping || f.cdt || f.epsd || f.moving_walls);
-    EXPECT_EQ(rolling_policy(f), kPolicyNone);
+    EXPECT_EQ(f.rolling(), kNoRolling);
   }
   {  // friction on one material only: the mixed pair has mu = tan(30)/2 > 0
     const auto t = table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::None, 1, 30)});
@@ -211,17 +213,17 @@ TEST(Features, MixedTables) {
   }
   {  // psi > 0 with no model: no rolling resistance
     const auto t = table({material("a", 20, RM::None)});
-    EXPECT_EQ(t.at(0, 0).rolling, kRollingNone);
+    EXPECT_EQ(t.at(0, 0).rolling, RollingModel::None);
     EXPECT_FALSE(features_of(t).cdt || features_of(t).epsd);
   }
   {  // a psi = 0 side does not vote: cdt (psi 10) with epsd (psi 0) -> the pair is CDT
     const auto t = table({material("a", 10, RM::Cdt), material("b", 0, RM::Epsd)});
-    EXPECT_EQ(t.at(0, 1).rolling, kRollingCdt);
-    EXPECT_EQ(t.at(1, 1).rolling, kRollingNone);
+    EXPECT_EQ(t.at(0, 1).rolling, RollingModel::Cdt);
+    EXPECT_EQ(t.at(1, 1).rolling, RollingModel::None);
     const auto f = features_of(t);
     EXPECT_TRUE(f.cdt);
     EXPECT_FALSE(f.epsd);
-    EXPECT_EQ(rolling_policy(f), kPolicyCdt);
+    EXPECT_EQ(f.rolling(), kCdtBit);
   }
   {  // two models with psi > 0 need an interaction; with it the table is mixed
     EXPECT_THROW(table({material("a", 10, RM::Cdt), material("b", 10, RM::Epsd)}),
@@ -230,12 +232,12 @@ TEST(Features, MixedTables) {
     in.materials = {"b", "a"};
     in.rolling_model = RM::Epsd;
     const auto t = table({material("a", 10, RM::Cdt), material("b", 10, RM::Epsd)}, {in});
-    EXPECT_EQ(t.at(0, 0).rolling, kRollingCdt);
-    EXPECT_EQ(t.at(1, 1).rolling, kRollingEpsd);
-    EXPECT_EQ(t.at(0, 1).rolling, kRollingEpsd);
+    EXPECT_EQ(t.at(0, 0).rolling, RollingModel::Cdt);
+    EXPECT_EQ(t.at(1, 1).rolling, RollingModel::Epsd);
+    EXPECT_EQ(t.at(0, 1).rolling, RollingModel::Epsd);
     const auto f = features_of(t);
     EXPECT_TRUE(f.cdt && f.epsd);
-    EXPECT_EQ(rolling_policy(f), kPolicyMixed);
+    EXPECT_EQ(f.rolling(), kCdtAndEpsd);
     EXPECT_EQ(force_kernel_name(f), "contact<friction=on,damping=on,rolling=mixed,walls=fixed>");
   }
   {  // an interaction can switch friction and rolling off for one pair only
@@ -245,9 +247,9 @@ TEST(Features, MixedTables) {
     in.rolling_angle_deg = 0.0;
     const auto t = table({material("a", 10, RM::Cdt), material("b", 10, RM::Cdt)}, {in});
     EXPECT_EQ(t.at(0, 1).mu, 0.0);
-    EXPECT_EQ(t.at(0, 1).rolling, kRollingNone);
+    EXPECT_EQ(t.at(0, 1).rolling, RollingModel::None);
     EXPECT_GT(t.at(0, 0).mu, 0.0);
-    EXPECT_EQ(t.at(1, 1).rolling, kRollingCdt);
+    EXPECT_EQ(t.at(1, 1).rolling, RollingModel::Cdt);
   }
 }
 

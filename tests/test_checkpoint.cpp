@@ -2,6 +2,7 @@
 // wrote it, on every backend (OpenMP included: rows are summed in a fixed order, so a run is
 // deterministic for a given thread count), and a checkpoint of another backend reads the same.
 // Broken checkpoints are errors that leave the simulation as it was.
+#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
@@ -118,7 +119,7 @@ TYPED_TEST_SUITE(Checkpoint, rolldem::test::Backends, BackendNames);
 TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
   const scene::Scene s = pushed_box();
   const int n_steps = 600, m_steps = 600; // the list is rebuilt in both parts
-  Simulation<TypeParam> a(s);
+  Simulation<TypeParam> a(simulation_config(s));
   a.set_damping_rate(2.0);
   a.set_sort_interval(150); // spatial sorts (renumbering, history moved) on both sides
   advance(a, n_steps);
@@ -128,7 +129,7 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
   const long sorts_at_checkpoint = a.sorts();
   advance(a, m_steps);
 
-  Simulation<TypeParam> b(s); // fresh: no damping, wall at rest, t = 0
+  Simulation<TypeParam> b(simulation_config(s)); // fresh: no damping, wall at rest, t = 0
   b.read_checkpoint(ckpt);
   EXPECT_EQ(b.steps(), n_steps);
   EXPECT_EQ(b.neighbors().builds, builds_at_checkpoint);
@@ -141,7 +142,7 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
   printf("[ measured ] %ld neighbour builds and %ld sorts before the checkpoint, %ld and %ld after\n",
          builds_at_checkpoint, sorts_at_checkpoint, a.neighbors().builds - builds_at_checkpoint,
          a.sorts() - sorts_at_checkpoint);
-  Simulation<TypeParam> fresh(s);
+  Simulation<TypeParam> fresh(simulation_config(s));
   EXPECT_FALSE(same(a.particles().x, fresh.particles().x));
   const auto slots = active_slots(a);
   int nonzero_history = 0;
@@ -152,13 +153,13 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
 
 TYPED_TEST(Checkpoint, BrokenCheckpointsAreErrorsAndChangeNothing) {
   const scene::Scene s = pushed_box();
-  Simulation<TypeParam> a(s);
+  Simulation<TypeParam> a(simulation_config(s));
   advance(a, 50);
   std::stringstream ckpt;
   a.write_checkpoint(ckpt);
   const std::string bytes = ckpt.str();
 
-  Simulation<TypeParam> b(s);
+  Simulation<TypeParam> b(simulation_config(s));
   const std::string before = stored(b.particles().x);
   for (const size_t cut : {size_t(0), size_t(10), bytes.size() / 2, bytes.size() - 1}) {
     std::istringstream truncated(bytes.substr(0, cut));
@@ -174,7 +175,7 @@ TYPED_TEST(Checkpoint, BrokenCheckpointsAreErrorsAndChangeNothing) {
   // A checkpoint of another scene (one particle fewer) is refused with the sizes named.
   scene::Scene other = s;
   other.particles.pop_back();
-  Simulation<TypeParam> c(other);
+  Simulation<TypeParam> c(simulation_config(other));
   std::istringstream in(bytes);
   try {
     c.read_checkpoint(in);
@@ -190,12 +191,12 @@ TYPED_TEST(Checkpoint, BrokenCheckpointsAreErrorsAndChangeNothing) {
 TEST(CheckpointAcrossBackends, OpenMPCheckpointContinuesOnSerial) {
 #ifdef KOKKOS_ENABLE_OPENMP
   const scene::Scene s = pushed_box();
-  Simulation<Kokkos::OpenMP> a(s);
+  Simulation<Kokkos::OpenMP> a(simulation_config(s));
   advance(a, 500);
   std::stringstream ckpt;
   a.write_checkpoint(ckpt);
   advance(a, 500);
-  Simulation<Kokkos::Serial> b(s);
+  Simulation<Kokkos::Serial> b(simulation_config(s));
   b.read_checkpoint(ckpt);
   advance(b, 500);
   expect_same_state(a, b);

@@ -6,6 +6,7 @@
 // integration with ~25 steps per contact (velocity Verlet, O((dt/T)^2) ~ 0.2 %, and the damping
 // seen with the half-step velocity); momentum to 1e-12 relative is rounding: the pair forces are
 // equal and opposite bit for bit, so nothing but the additions of the velocity updates can err.
+#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "scene_builders.hpp"
 #include "kernels/restitution.hpp"
@@ -84,7 +85,7 @@ Measured pair_collision(double e, double r1, double r2, double v0, double dt_fra
   const double gap = 1e-5;  // ~10 steps of free flight before the contact
   s.particles = {ball(r1, {-r1 - gap / 2, 0, 0}, {v0 / 2, 0, 0}),
                  ball(r2, {r2 + gap / 2, 0, 0}, {-v0 / 2, 0, 0})};
-  Simulation<Space> sim(s);
+  Simulation<Space> sim(simulation_config(s));
   const double m1 = mass_of(r1), m2 = mass_of(r2);
   Measured out;
   out.dt = sim.dt();
@@ -115,7 +116,7 @@ Measured wall_collision(double e, double r, double v0) {
   scene::Scene s = empty_scene(e);
   s.walls = {test::plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass")};
   s.particles = {ball(r, {0, 0, r + 1e-5}, {0, 0, -v0})};
-  Simulation<Space> sim(s);
+  Simulation<Space> sim(simulation_config(s));
   Measured out;
   out.dt = sim.dt();
   ContactClock clock{e < 1, sim.dt()};

@@ -6,6 +6,7 @@
 // different order of operations, so they agree to rounding; 1e-13 relative (~500 ulp) is far
 // below any modelling error (a wrong factor, power or sign shows up at O(1)). Where the design
 // promises bitwise identity (antisymmetry) the test compares with ==.
+#include "setup/mixing_rules.hpp"
 #include "backends.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/contact_table.hpp"
@@ -32,7 +33,7 @@ struct Outcome {
 };
 
 // Runs contact_force<F, D, R> on `Space` for every kinematics entry (one thread each).
-template <class Space, bool F, bool D, int R>
+template <class Space, bool F, bool D, RollingModels R>
 std::vector<Outcome> evaluate(const PairParams& p, const std::vector<ContactKinematics>& kin,
                               double dt, const std::vector<Vec3>& shear,
                               const std::vector<Vec3>& spring) {
@@ -65,7 +66,7 @@ std::vector<Outcome> evaluate(const PairParams& p, const std::vector<ContactKine
   return res;
 }
 
-template <class Space, bool F, bool D, int R>
+template <class Space, bool F, bool D, RollingModels R>
 Outcome evaluate1(const PairParams& p, const ContactKinematics& kin, double dt, Vec3 shear = {0, 0, 0},
                   Vec3 spring = {0, 0, 0}) {
   return evaluate<Space, F, D, R>(p, {kin}, dt, {shear}, {spring})[0];
@@ -194,7 +195,7 @@ TYPED_TEST(ContactLaw, TableMixesTwoMaterials) {
   EXPECT_EQ(p.gamma_n, damping_for_restitution(0.5 * (0.75 + 0.9)));
   EXPECT_LT(rel(p.mu, 0.5 * (std::tan(30 * kDeg) + std::tan(20 * kDeg))), kRound);
   EXPECT_LT(rel(p.mu_r, 0.5 * (std::tan(10 * kDeg) + std::tan(20 * kDeg))), kRound);
-  EXPECT_EQ(p.rolling, kRollingCdt);
+  EXPECT_EQ(p.rolling, RollingModel::Cdt);
   // The table is symmetric.
   scene::Scene s;
   s.source = "test";
@@ -216,7 +217,7 @@ TYPED_TEST(ContactLaw, HertzNormalForce) {
     kin.push_back(pair_kinematics(a, b));
   }
   std::vector<Vec3> zero(kin.size(), Vec3{0, 0, 0});
-  const auto out = evaluate<TypeParam, false, false, kPolicyNone>(p, kin, 1e-7, zero, zero);
+  const auto out = evaluate<TypeParam, false, false, kNoRolling>(p, kin, 1e-7, zero, zero);
   for (size_t k = 0; k < kin.size(); ++k) {
     // Geometry of the constructed pair is itself only good to rounding of the positions.
     const double d = kin[k].delta;
@@ -251,7 +252,7 @@ TYPED_TEST(ContactLaw, NormalDampingAndNoAttraction) {
     kin.push_back(pair_kinematics(a, b));
   }
   std::vector<Vec3> zero(kin.size(), Vec3{0, 0, 0});
-  const auto out = evaluate<TypeParam, false, true, kPolicyNone>(p, kin, 1e-7, zero, zero);
+  const auto out = evaluate<TypeParam, false, true, kNoRolling>(p, kin, 1e-7, zero, zero);
   for (size_t k = 0; k < vns.size(); ++k) {
     const double d = kin[k].delta;
     const double s_n = 2 * ref.e_star * std::sqrt(ref.r_star * d);
@@ -279,8 +280,8 @@ TYPED_TEST(ContactLaw, NormalDampingAndNoAttraction) {
   a.w = {100, -50, 30};
   const ContactKinematics c = pair_kinematics(a, b);
   const Vec3 xi = 1e-6 * t1;
-  const Outcome cdt = evaluate1<TypeParam, true, true, kPolicyCdt>(p, c, 1e-7, xi);
-  const Outcome epsd = evaluate1<TypeParam, true, true, kPolicyEpsd>(p, c, 1e-7, xi, 1e-4 * t2);
+  const Outcome cdt = evaluate1<TypeParam, true, true, kCdtBit>(p, c, 1e-7, xi);
+  const Outcome epsd = evaluate1<TypeParam, true, true, kEpsdBit>(p, c, 1e-7, xi, 1e-4 * t2);
   for (const Outcome& o : {cdt, epsd}) {
     EXPECT_EQ(o.r.fn, 0.0);
     EXPECT_EQ(norm(o.r.force), 0.0);
@@ -299,7 +300,7 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   const double s_t = 8 * ref.g_star * std::sqrt(ref.r_star * c.delta);
   const double fn = hertz(ref, c.delta);
   const Vec3 xi = (0.2 * p.mu * fn / s_t) * unit(0.6 * t1 - 0.8 * t2);  // 20 % of the cap
-  const Outcome o = evaluate1<TypeParam, true, false, kPolicyNone>(p, c, 1e-7, xi);
+  const Outcome o = evaluate1<TypeParam, true, false, kNoRolling>(p, c, 1e-7, xi);
   EXPECT_LT(rel(o.shear, xi), kRound);  // at rest: the spring is unchanged
   const Vec3 ft = (-s_t) * xi;
   EXPECT_LT(rel(o.r.force - (-fn) * c.n, ft), 1e-11);  // (normal part subtracted: |ft| ~ 0.1 fn)
@@ -314,7 +315,7 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   b.w = {-3, 8, 12};
   const ContactKinematics cm = pair_kinematics(a, b);
   const double dt = 1e-9;  // keeps dt |v_t| s_t below the cap
-  const Outcome om = evaluate1<TypeParam, true, false, kPolicyNone>(p, cm, dt, xi);
+  const Outcome om = evaluate1<TypeParam, true, false, kNoRolling>(p, cm, dt, xi);
   const Vec3 vc = (a.v + cross(a.w, kRa * n)) - (b.v + cross(b.w, (-kRb) * n));
   const Vec3 vt = vc - dot(vc, n) * n;
   const Vec3 xi1 = xi + dt * vt;
@@ -334,7 +335,7 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   w.w_lever = 0.01 * Vec3{0, 0.8 / 0.01, 0};
   w.dv_pred = w.dv;
   w.w_lever_pred = w.w_lever;
-  const Outcome ow = evaluate1<TypeParam, true, true, kPolicyNone>(p, w, 1e-5);
+  const Outcome ow = evaluate1<TypeParam, true, true, kNoRolling>(p, w, 1e-5);
   EXPECT_LT(norm(ow.shear), 1e-15 * 0.8 * 1e-5);  // a few ulp of v, times dt
   EXPECT_LT(std::fabs(ow.r.force.x), 1e-12 * ow.r.fn);
 }
@@ -356,7 +357,7 @@ TYPED_TEST(ContactLaw, CoulombCap) {
 
   // Without damping.
   {
-    const Outcome o = evaluate1<TypeParam, true, false, kPolicyNone>(p, c, dt);
+    const Outcome o = evaluate1<TypeParam, true, false, kNoRolling>(p, c, dt);
     const double fn = hertz(ref, c.delta);
     ASSERT_GT(s_t * dt * norm(vt), 10 * p.mu * fn);
     EXPECT_LT(rel(o.r.fn, fn), kRound);
@@ -369,16 +370,16 @@ TYPED_TEST(ContactLaw, CoulombCap) {
     // ... so that the next step (no more slip) starts exactly at the cap, still opposite to it.
     ContactKinematics still = c;
     still.dv = {0, 0, 0};
-    const Outcome o2 = evaluate1<TypeParam, true, false, kPolicyNone>(p, still, dt, o.shear);
+    const Outcome o2 = evaluate1<TypeParam, true, false, kNoRolling>(p, still, dt, o.shear);
     const Vec3 ft2 = o2.r.force + o2.r.fn * c.n;
     EXPECT_LT(rel(ft2, ft), 1e-12);
     // Repeated sliding in the same direction keeps |F_t| at the cap (no growth of the spring).
-    const Outcome o3 = evaluate1<TypeParam, true, false, kPolicyNone>(p, c, dt, o.shear);
+    const Outcome o3 = evaluate1<TypeParam, true, false, kNoRolling>(p, c, dt, o.shear);
     EXPECT_LT(rel(o3.shear, o.shear), 1e-12);
     // Reversing the slip reverses the force in one (large) step.
     ContactKinematics back = c;
     back.dv = (-1.0) * c.dv;
-    const Outcome o4 = evaluate1<TypeParam, true, false, kPolicyNone>(p, back, dt, o.shear);
+    const Outcome o4 = evaluate1<TypeParam, true, false, kNoRolling>(p, back, dt, o.shear);
     const Vec3 ft4 = o4.r.force + o4.r.fn * c.n;
     EXPECT_LT(rel(norm(ft4), p.mu * o4.r.fn), 1e-12);
     EXPECT_GT(dot(ft4, unit(vt)) / norm(ft4), 1 - 1e-12);
@@ -386,7 +387,7 @@ TYPED_TEST(ContactLaw, CoulombCap) {
   // With damping: F_t = -S_t xi - gamma_n sqrt(m* S_t) v_t before the cap; capped the same way,
   // and the spring is reset so that -S_t xi + f_damp = capped F_t.
   {
-    const Outcome o = evaluate1<TypeParam, true, true, kPolicyNone>(p, c, dt);
+    const Outcome o = evaluate1<TypeParam, true, true, kNoRolling>(p, c, dt);
     const double s_n = 2 * ref.e_star * std::sqrt(ref.r_star * c.delta);
     const double fn = hertz(ref, c.delta) + p.gamma_n * std::sqrt(c.m_eff * s_n) * dot(c.dv, c.n);
     EXPECT_LT(rel(o.r.fn, fn), kRound);
@@ -434,7 +435,7 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     const Vec3 n{std::sin(th), 0, std::cos(th)};
     auto [a, b] = overlapping_pair(1e-5, n);
     const ContactKinematics c = pair_kinematics(a, b);
-    const Outcome o = evaluate1<TypeParam, true, false, kPolicyNone>(p, c, 1e-7, xi);
+    const Outcome o = evaluate1<TypeParam, true, false, kNoRolling>(p, c, 1e-7, xi);
     xi = o.shear;
     const Vec3 expect{s0 * std::cos(th), 0, -s0 * std::sin(th)};
     ASSERT_LT(rel(xi, expect), tol) << "step " << k;
@@ -450,7 +451,7 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     const Vec3 n{std::sin(th), 0, std::cos(th)};
     auto [a, b] = overlapping_pair(1e-5, n);
     const ContactKinematics c = pair_kinematics(a, b);
-    const Outcome o = evaluate1<TypeParam, true, false, kPolicyNone>(p, c, 1e-7, {s1, s2, 0});
+    const Outcome o = evaluate1<TypeParam, true, false, kNoRolling>(p, c, 1e-7, {s1, s2, 0});
     const double cs = std::cos(th), sn = std::sin(th);
     const double scale = std::sqrt(s1 * s1 + s2 * s2) / std::sqrt(s1 * s1 * cs * cs + s2 * s2);
     const Vec3 expect = scale * Vec3{s1 * cs * cs, s2, -s1 * sn * cs};
@@ -465,7 +466,7 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     auto [a, b] = overlapping_pair(1e-5, n);
     const ContactKinematics c = pair_kinematics(a, b);
     const double m0 = 1e-7;  // below the plastic limit mu_r r_ij F_n ~ 1e-4 N m
-    const Outcome o = evaluate1<TypeParam, false, false, kPolicyEpsd>(pe, c, 1e-7, {}, {m0, 0, 0});
+    const Outcome o = evaluate1<TypeParam, false, false, kEpsdBit>(pe, c, 1e-7, {}, {m0, 0, 0});
     const Vec3 expect{m0 * std::cos(th), 0, -m0 * std::sin(th)};
     EXPECT_LT(rel(o.spring, expect), 1e-12);
     EXPECT_LT(rel(o.torque, expect), 1e-12);
@@ -491,7 +492,7 @@ TYPED_TEST(ContactLaw, CdtMoment) {
     ContactKinematics c = base;
     c.w_rel = {3e4, -2e4, 5e4};  // includes a twist component along n: eq. (5) uses all of w
     ASSERT_GT(k_r * dt * norm(c.w_rel), 10 * m_plastic);
-    const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt);
+    const Outcome o = evaluate1<TypeParam, false, false, kCdtBit>(p, c, dt);
     EXPECT_LT(rel(o.torque, (-m_plastic / norm(c.w_rel)) * c.w_rel), kRound);
     EXPECT_LT(rel(norm(o.torque), p.mu_r * ref.r_roll * o.r.fn), kRound);
     EXPECT_LT(rel(o.spring, o.torque), kRound);  // the spring sits on the cap
@@ -501,10 +502,10 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   {
     ContactKinematics c = base;
     c.w_rel = {0, 0, 0};
-    const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt);
+    const Outcome o = evaluate1<TypeParam, false, false, kCdtBit>(p, c, dt);
     EXPECT_EQ(norm(o.torque), 0.0);
     const Vec3 held = (0.7 * m_plastic) * unit({1, -2, 0.5});
-    const Outcome h = evaluate1<TypeParam, false, false, kPolicyCdt>(p, c, dt, {}, held);
+    const Outcome h = evaluate1<TypeParam, false, false, kCdtBit>(p, c, dt, {}, held);
     EXPECT_EQ(norm(h.torque - held), 0.0);
     EXPECT_EQ(norm(h.spring - held), 0.0);
   }
@@ -521,7 +522,7 @@ TYPED_TEST(ContactLaw, CdtMoment) {
     kin.push_back(c);
   }
   std::vector<Vec3> zero(kin.size(), Vec3{0, 0, 0});
-  const auto out = evaluate<TypeParam, false, false, kPolicyCdt>(p, kin, dt, zero, zero);
+  const auto out = evaluate<TypeParam, false, false, kCdtBit>(p, kin, dt, zero, zero);
   int elastic = 0, plastic = 0;
   for (size_t k = 0; k < kin.size(); ++k) {
     const Vec3 w = kin[k].w_rel, m = out[k].torque;
@@ -542,7 +543,7 @@ TYPED_TEST(ContactLaw, CdtMoment) {
     const Vec3 capped = (-m_plastic) * unit(c.w_rel);
     ContactKinematics back = c;
     back.w_rel = (-1.0) * c.w_rel;
-    const Outcome o = evaluate1<TypeParam, false, false, kPolicyCdt>(p, back, dt, {}, capped);
+    const Outcome o = evaluate1<TypeParam, false, false, kCdtBit>(p, back, dt, {}, capped);
     const Vec3 spring1 = capped + (-k_r * dt) * back.w_rel;
     EXPECT_LT(rel(o.spring, spring1), 1e-12);
     EXPECT_LT(rel(o.torque, spring1 + (-c_r) * back.w_rel), 1e-12);
@@ -570,7 +571,7 @@ TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
   c.inertia_eff = s.inertia();
   c.inertia_roll = s.inertia() + s.m * s.r * s.r;
   // Material a on a wall of material b: F_n and the limit of that contact.
-  const Outcome rest = evaluate1<Space, false, false, kPolicyCdt>(p, c, 1e-7);
+  const Outcome rest = evaluate1<Space, false, false, kCdtBit>(p, c, 1e-7);
   const double m_plastic = p.mu_r * s.r * rest.r.fn;
 
   struct Run {
@@ -586,7 +587,7 @@ TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
           double w = 0, theta = 0, m = 0;
           for (long i = 0; i < steps; ++i) {
             k.w_rel = {0, w, 0};
-            const ContactResult r = contact_force<false, false, kPolicyCdt>(p, k, dt, shear, spring);
+            const ContactResult r = contact_force<false, false, kCdtBit>(p, k, dt, shear, spring);
             m = r.rolling.y;
             w += dt * (t_ext + m) / inertia;
             theta += dt * w;
@@ -616,7 +617,7 @@ TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
 
 TYPED_TEST(ContactLaw, EpsdMoment) {
   PairParams p = mixed_pair(scene::RollingModel::Epsd);
-  ASSERT_EQ(p.rolling, kRollingEpsd);
+  ASSERT_EQ(p.rolling, RollingModel::Epsd);
   const Reference ref = reference();
   const double dt = 1e-7;
   const Vec3 n = unit({1, 2, 2});
@@ -641,8 +642,8 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
   const int n_el = 20;
   ASSERT_LT(k_r * n_el * dt * norm(w_roll), 0.5 * m_plastic);
   for (int k = 1; k <= n_el; ++k) {
-    const Outcome o = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c, dt, {}, spring);
-    const Outcome o0 = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c0, dt, {}, spring0);
+    const Outcome o = evaluate1<TypeParam, false, false, kEpsdBit>(p, c, dt, {}, spring);
+    const Outcome o0 = evaluate1<TypeParam, false, false, kEpsdBit>(p, c0, dt, {}, spring0);
     spring = o.spring;
     spring0 = o0.spring;
     const Vec3 expect = (-k_r * k * dt) * w_roll;
@@ -655,7 +656,7 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
   const double dt_sat = 3 * m_plastic / (30 * k_r * norm(w_roll));
   Outcome o{};
   for (int k = 0; k < 30; ++k) {
-    o = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c, dt_sat, {}, spring);
+    o = evaluate1<TypeParam, false, false, kEpsdBit>(p, c, dt_sat, {}, spring);
     spring = o.spring;
   }
   EXPECT_LT(rel(norm(o.torque), m_plastic), kRound);
@@ -665,7 +666,7 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
   {
     ContactKinematics back = c;
     back.w_rel = (-1.0) * w_roll;
-    const Outcome u = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, back, dt_sat, {}, spring);
+    const Outcome u = evaluate1<TypeParam, false, false, kEpsdBit>(p, back, dt_sat, {}, spring);
     EXPECT_LT(rel(norm(u.torque), m_plastic - k_r * dt_sat * norm(w_roll)), 1e-12);
   }
   // Damping: in the elastic range M = spring - eta_r 2 sqrt(I_r k_r) w_roll; at the plastic limit
@@ -673,12 +674,12 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
   p.rolling_damping = 0.3;
   {
     const Vec3 small = (0.3 * m_plastic / norm(w_roll)) * (-1.0 * w_roll);  // a loaded spring
-    const Outcome e = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c, dt, {}, small);
+    const Outcome e = evaluate1<TypeParam, false, false, kEpsdBit>(p, c, dt, {}, small);
     const Vec3 spring1 = small + (-k_r * dt) * w_roll;
     const double c_r = 0.3 * 2 * std::sqrt(base.inertia_roll * k_r);
     EXPECT_LT(rel(e.spring, spring1), 1e-12);
     EXPECT_LT(rel(e.torque, spring1 + (-c_r) * w_roll), 1e-12);
-    const Outcome s = evaluate1<TypeParam, false, false, kPolicyEpsd>(p, c, dt, {}, spring);
+    const Outcome s = evaluate1<TypeParam, false, false, kEpsdBit>(p, c, dt, {}, spring);
     EXPECT_LT(rel(norm(s.torque), m_plastic), kRound);
     EXPECT_LT(rel(s.torque, s.spring), kRound);
   }
@@ -691,18 +692,18 @@ TYPED_TEST(ContactLaw, MixedPolicyFollowsThePairsModel) {
   const PairParams cdt = mixed_pair(scene::RollingModel::Cdt);
   const PairParams epsd = mixed_pair(scene::RollingModel::Epsd);
   PairParams none = cdt;
-  none.rolling = kRollingNone;
+  none.rolling = RollingModel::None;
   auto [a, b] = overlapping_pair(1e-5, unit({0, 1, 1}));
   a.w = {10, 20, -30};
   const ContactKinematics c = pair_kinematics(a, b);
   const double dt = 1e-6;
   const Vec3 spring{1e-6, 0, 0};
-  const auto mc = evaluate1<TypeParam, true, true, kPolicyMixed>(cdt, c, dt, {}, spring);
-  const auto rc = evaluate1<TypeParam, true, true, kPolicyCdt>(cdt, c, dt, {}, spring);
-  const auto me = evaluate1<TypeParam, true, true, kPolicyMixed>(epsd, c, dt, {}, spring);
-  const auto re = evaluate1<TypeParam, true, true, kPolicyEpsd>(epsd, c, dt, {}, spring);
-  const auto mn = evaluate1<TypeParam, true, true, kPolicyMixed>(none, c, dt, {}, spring);
-  const auto rn = evaluate1<TypeParam, true, true, kPolicyNone>(none, c, dt, {}, spring);
+  const auto mc = evaluate1<TypeParam, true, true, kCdtAndEpsd>(cdt, c, dt, {}, spring);
+  const auto rc = evaluate1<TypeParam, true, true, kCdtBit>(cdt, c, dt, {}, spring);
+  const auto me = evaluate1<TypeParam, true, true, kCdtAndEpsd>(epsd, c, dt, {}, spring);
+  const auto re = evaluate1<TypeParam, true, true, kEpsdBit>(epsd, c, dt, {}, spring);
+  const auto mn = evaluate1<TypeParam, true, true, kCdtAndEpsd>(none, c, dt, {}, spring);
+  const auto rn = evaluate1<TypeParam, true, true, kNoRolling>(none, c, dt, {}, spring);
   // Bitwise on what the kernel stores: the rolling moment and the friction direction.
   EXPECT_EQ(norm(mc.r.rolling - rc.r.rolling), 0.0);
   EXPECT_EQ(norm(me.r.rolling - re.r.rolling), 0.0);
@@ -743,12 +744,12 @@ TYPED_TEST(ContactLaw, AntisymmetryOfAPair) {
     bodies.push_back({a, b});
   }
   const double dt = 2e-7;
-  const auto ci = evaluate<TypeParam, true, true, kPolicyCdt>(pc, from_i, dt, sh_i, sp_i);
-  const auto cj = evaluate<TypeParam, true, true, kPolicyCdt>(pc, from_j, dt, sh_j, sp_j);
-  const auto ei = evaluate<TypeParam, true, true, kPolicyEpsd>(pe, from_i, dt, sh_i, sp_i);
-  const auto ej = evaluate<TypeParam, true, true, kPolicyEpsd>(pe, from_j, dt, sh_j, sp_j);
-  const auto fi = evaluate<TypeParam, true, true, kPolicyNone>(pc, from_i, dt, sh_i, sp_i);
-  const auto fj = evaluate<TypeParam, true, true, kPolicyNone>(pc, from_j, dt, sh_j, sp_j);
+  const auto ci = evaluate<TypeParam, true, true, kCdtBit>(pc, from_i, dt, sh_i, sp_i);
+  const auto cj = evaluate<TypeParam, true, true, kCdtBit>(pc, from_j, dt, sh_j, sp_j);
+  const auto ei = evaluate<TypeParam, true, true, kEpsdBit>(pe, from_i, dt, sh_i, sp_i);
+  const auto ej = evaluate<TypeParam, true, true, kEpsdBit>(pe, from_j, dt, sh_j, sp_j);
+  const auto fi = evaluate<TypeParam, true, true, kNoRolling>(pc, from_i, dt, sh_i, sp_i);
+  const auto fj = evaluate<TypeParam, true, true, kNoRolling>(pc, from_j, dt, sh_j, sp_j);
   int sliding = 0;
   for (size_t k = 0; k < from_i.size(); ++k) {
     const double ri = bodies[k].first.r, rj = bodies[k].second.r;

@@ -4,6 +4,7 @@
 // rolling moment) must give every particle the force and torque of its full set of contacts.
 // Both launches are checked: the slab-coloured one (CPUs, plain adds) and the atomic one (GPUs),
 // which must also agree with each other and store the same contact histories.
+#include "setup/mixing_rules.hpp"
 #include "backends.hpp"
 #include "scene_builders.hpp"
 #include "kernels/contact_table.hpp"
@@ -70,7 +71,7 @@ ContactKinematics kinematics(const Body& a, const Body& b) {
   return c;
 }
 
-template <class Space, int Rolling>
+template <class Space, RollingModels Rolling>
 void check(scene::RollingModel model) {
   using Dev = Kokkos::Device<Space, typename Space::memory_space>;
   const auto bodies = cloud(11);
@@ -107,7 +108,7 @@ void check(scene::RollingModel model) {
   }
   NeighborList<Space> nl;
   nl.skin = 0.2e-3;
-  nl.rolling_history = Rolling != kPolicyNone;  // CDT and EPSD keep a rolling spring
+  nl.rolling_history = Rolling != kNoRolling;  // CDT and EPSD keep a rolling spring
   nl.build(p.x, p.radius, n, 1.15e-3);
   Kokkos::View<PairParams*, Dev> pairs("pairs", 1);
   Kokkos::deep_copy(pairs, pp);
@@ -184,5 +185,5 @@ void check(scene::RollingModel model) {
 
 }  // namespace
 
-TYPED_TEST(ForceScatter, HalfListEqualsAllContactsCdt) { check<TypeParam, kPolicyCdt>(scene::RollingModel::Cdt); }
-TYPED_TEST(ForceScatter, HalfListEqualsAllContactsEpsd) { check<TypeParam, kPolicyEpsd>(scene::RollingModel::Epsd); }
+TYPED_TEST(ForceScatter, HalfListEqualsAllContactsCdt) { check<TypeParam, kCdtBit>(scene::RollingModel::Cdt); }
+TYPED_TEST(ForceScatter, HalfListEqualsAllContactsEpsd) { check<TypeParam, kEpsdBit>(scene::RollingModel::Epsd); }

@@ -3,6 +3,7 @@
 // well without ever leaving the floor (energy = 25 % of what it would need to lift off). No
 // friction, no damping: a smooth conservative problem, where the scheme must be second order and
 // symplectic (bounded energy error, no drift).
+#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
@@ -67,7 +68,7 @@ double energy(const Simulation<Space>& sim, double* delta_out = nullptr) {
 
 template <class Space>
 double z_after(int steps, double t_end) {
-  Simulation<Space> sim(resting_sphere(t_end / steps));
+  Simulation<Space> sim(simulation_config(resting_sphere(t_end / steps)));
   for (int k = 0; k < steps; ++k) sim.step();
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
   return x(0, 2);
@@ -104,7 +105,7 @@ TYPED_TEST(Integrator, EnergyOfTheUndampedOscillationIsBounded) {
   // The Hertz well is stiffer at larger overlap: use w at the largest overlap reached, and a
   // factor 2 for the anharmonic terms. Over 50 periods the energy must stay inside that band,
   // and the mean over the last 10 periods must equal the mean over the first 10 to 10 % of it.
-  Simulation<TypeParam> sim(resting_sphere(std::nullopt));
+  Simulation<TypeParam> sim(simulation_config(resting_sphere(std::nullopt)));
   const double dt = sim.dt();  // default: 0.2 Rayleigh time
   const double period = 2 * kPi / kOmega0;
   const int per_period = static_cast<int>(period / dt);
@@ -144,7 +145,7 @@ TYPED_TEST(Integrator, EnergyErrorScalesWithTheSquareOfTheStep) {
   double dev[2];
   for (int k = 0; k < 2; ++k) {
     const int n = 40 << k;  // steps per period
-    Simulation<TypeParam> sim(resting_sphere(period / n));
+    Simulation<TypeParam> sim(simulation_config(resting_sphere(period / n)));
     const double e0 = energy(sim);
     dev[k] = 0;
     for (int s = 0; s < 10 * n; ++s) {

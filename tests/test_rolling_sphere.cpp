@@ -5,6 +5,7 @@
 // and rolling springs of ~1e-8 m / 1e-4 rad), i.e. ~1e-5 relative: the stopping distance must
 // match to 0.1 %, the stopping time (resolved to one step, 1e-5 s, and defined by a 1e-6 m/s
 // threshold) to 0.5 %.
+#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "rolling_sphere.hpp"
 #include "kernels/simulation.hpp"
@@ -50,7 +51,7 @@ double settle_time(double psi_deg, scene::RollingModel model) {
 template <class Space>
 std::vector<Track> run_fig1(const std::vector<double>& psis, scene::RollingModel model,
                             const std::vector<long>& rest_steps, std::string* kernel = nullptr) {
-  Simulation<Space> sim(fig1_scene(psis, model));
+  Simulation<Space> sim(simulation_config(fig1_scene(psis, model)));
   if (kernel) *kernel = sim.kernel_name();
   const int n = static_cast<int>(psis.size());
   std::vector<Exact> ex;
@@ -151,7 +152,7 @@ TYPED_TEST(RollingSphere, WithoutRollingResistanceItEndsRollingAtFiveSevenths) {
   // gives v = v0 / (1 + 2/5) = 5/7 v0, independent of the friction details. The sphere does not
   // slow down afterwards.
   scene::Scene s = fig1_scene({0}, scene::RollingModel::Cdt);
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   EXPECT_NE(sim.kernel_name().find("rolling=none"), std::string::npos) << sim.kernel_name();
   const double t_slide = kV0 / (3.5 * kMu * kG);  // 0.0505 s
   double max_dev = 0;

@@ -13,6 +13,7 @@
 // over its first part): the non-Serial ones must give the Serial result bit for bit
 // (per-particle state and the watchdog's verdict; sums by parallel reductions to 1e-12).
 // Measured numbers are printed as "[ measured ]" and summarised in docs/results.md.
+#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/slab_colouring.hpp"
@@ -129,7 +130,7 @@ struct Watched {
   long layout_ = -1;
   std::vector<int> index_;
 
-  explicit Watched(const scene::Scene& s) : sim(s), dog(sim) { check(); }
+  explicit Watched(const scene::Scene& s) : sim(simulation_config(s)), dog(sim) { check(); }
 
   // Current index of particle `id`, cached until the simulation renumbers its particles: for
   // the per-step samples, which must cost far less than a step.
@@ -200,7 +201,7 @@ Outcome finish(const Watched<Space>& run) {
 // The last good state the watchdog keeps (what the app saves as failure_state.csv) is finite.
 template <class Space>
 bool saved_state_is_finite(const Watched<Space>& run) {
-  const scene::Pack pack = run.dog.failure_state(run.sim);
+  const WatchdogGoodState pack = run.dog.failure_state();
   for (const auto& p : pack.particles)
     for (int d = 0; d < 3; ++d)
       if (!std::isfinite(p.position[d]) || !std::isfinite(p.velocity[d]) ||
@@ -672,7 +673,7 @@ TYPED_TEST(Stability, CdtStickSpringIsTheSameAtFinerSteps) {
   auto settle = [](double f) {
     scene::Scene s = sphere_on_plane(RollingModel::Cdt, 10, 7);
     s.simulation.dt_rayleigh_fraction = f;
-    Simulation<TypeParam> sim(s);
+    Simulation<TypeParam> sim(simulation_config(s));
     const double x0 = by_id(sim, sim.particles().x)(0, 0);
     while (sim.time() < 0.05) sim.step();
     EXPECT_LT(std::fabs(by_id(sim, sim.particles().v)(0, 0)), 1e-9) << "f " << f;

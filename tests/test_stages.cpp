@@ -1,6 +1,9 @@
 // Stage logic: wall ramp, per-stage contact tables, trimming, eq. (6) on a hand-built
 // configuration, and the pack round trip through a running Simulation.
-#include "app/stage_control.hpp"
+#include "setup/mixing_rules.hpp"
+#include "setup/simulation_config.hpp"
+#include "setup/state_pack.hpp"
+#include "setup/stage_physics.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
@@ -59,7 +62,7 @@ TEST(StageTable, OverridesFrictionlessAndModulusScale) {
   ContactTable t = stage_contact_table(s, st);
   EXPECT_NEAR(t.at(0, 0).mu, std::tan(10 * M_PI / 180), 1e-15);
   EXPECT_EQ(t.at(0, 0).mu_r, 0);
-  EXPECT_EQ(t.at(0, 0).rolling, kRollingNone);  // psi = 0 means no rolling code
+  EXPECT_EQ(t.at(0, 0).rolling, RollingModel::None);  // psi = 0 means no rolling code
   scene::Stage soft;
   soft.frictionless = true;
   soft.modulus_scale = 0.01;
@@ -107,7 +110,7 @@ TYPED_TEST(Stages, WallPressureOfHandBuiltContacts) {
     s.particles.push_back(
         {"p" + std::to_string(k), r, {0.2 - r + overlaps[k], 0.005, heights[k]}, {0, 0, 0}, {0, 0, 0}, "glass"});
   s.particles.push_back({"free", r, {0.1, 0.005, 0.08}, {0, 0, 0}, {0, 0, 0}, "glass"});
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   const auto loads = sim.wall_loads();
   ASSERT_EQ(loads.size(), 1u);
   const double e_star = 1 / (2 * (1 - 0.25 * 0.25) / 3e9);
@@ -131,13 +134,13 @@ TYPED_TEST(Stages, RemoveAboveTrimsExactlyTheParticlesAboveH) {
     s.particles.push_back({"q" + std::to_string(k), 0.001, {0.003 * (k % 5), 0.0, z}, {0, 0, 0}, {0, 0, 0}, "glass"});
     expected_kept += z <= h ? 1 : 0;
   }
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   const int removed = sim.remove_above(h);
   EXPECT_EQ(removed, 40 - expected_kept);
   EXPECT_EQ(sim.n(), expected_kept);
   for (const auto& p : sim.snapshot()) EXPECT_LE(p.position[2], h);
   // Names (ids) survive the compaction in order.
-  const auto snap = sim.snapshot();
+  const auto snap = scene_particles(sim.snapshot(), s);
   for (int k = 0; k < expected_kept; ++k) EXPECT_EQ(snap[k].name, "q" + std::to_string(k));
 }
 
@@ -147,12 +150,12 @@ TYPED_TEST(Stages, PackRoundTripIsExact) {
   s.walls.push_back(wall("floor", {0, 0, 0}, {0, 0, 1}));
   for (int k = 0; k < 20; ++k)
     s.particles.push_back({"", 0.001 + 1e-5 * k, {0.0025 * k, 0.0, 0.0015 + 0.0001 * k}, {0.01 * k, 0, 0}, {0, 0.3 * k, 0}, "glass"});
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   for (int k = 0; k < 200; ++k) sim.step();
   scene::Pack pack;
   pack.scene_name = "test";
   pack.time = sim.time();
-  pack.particles = sim.snapshot();
+  pack.particles = scene_particles(sim.snapshot(), s);
   const auto path = (std::filesystem::temp_directory_path() /
                      ("rolldem_pack_" + std::string(TypeParam::name()) + ".csv")).string();
   scene::write_pack(path, pack);

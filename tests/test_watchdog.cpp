@@ -3,6 +3,8 @@
 // domain (given and automatic), and what a failure reports: the particle by its input id (also
 // after the spatial sort renumbered it), the quantity, the step and time, and the last good
 // state. The energy rule is exercised by test_stability (unstable steps, moving walls).
+#include "setup/simulation_config.hpp"
+#include "setup/state_pack.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/watchdog.hpp"
@@ -46,7 +48,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TYPED_TEST(WatchdogTest, NonFiniteValueNamesTheParticleByIdAfterSorting) {
-  Simulation<TypeParam> sim(row(20));
+  Simulation<TypeParam> sim(simulation_config(row(20)));
   sim.set_sort_interval(1);
   Watchdog<TypeParam> dog(sim);
   for (int k = 0; k < 3; ++k) sim.step(false);
@@ -73,18 +75,18 @@ TYPED_TEST(WatchdogTest, NonFiniteValueNamesTheParticleByIdAfterSorting) {
 TYPED_TEST(WatchdogTest, FailureStateIsTheLastGoodCheck) {
   scene::Scene s = row(8);
   for (auto& p : s.particles) p.velocity = {0.1, 0, 0};
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   sim.set_sort_interval(1);
   Watchdog<TypeParam> dog(sim);
   for (int k = 0; k < 50; ++k) sim.step(false);
   ASSERT_FALSE(dog.check(sim));
-  const auto good = sim.snapshot();
+  const auto good = scene_particles(sim.snapshot(), s);
   const double t_good = sim.time();
   for (int k = 0; k < 30; ++k) sim.step(false);
   poke_velocity(sim, 5, 0, HUGE_VAL);
   ASSERT_TRUE(dog.check(sim));
   EXPECT_EQ(dog.good_step(), 50);
-  const scene::Pack pack = dog.failure_state(sim);
+  const scene::Pack pack = failure_pack(dog.failure_state(), s);
   EXPECT_EQ(pack.time, t_good);
   ASSERT_EQ(pack.particles.size(), good.size());
   for (size_t k = 0; k < good.size(); ++k) {
@@ -106,7 +108,7 @@ TYPED_TEST(WatchdogTest, OverlapOfAPairBeyondTheLimit) {
                  test::ball(r, {2 * r - delta, 0, 0}, {-0.5, 0, 0}, "glass")};
   s.simulation.duration = 1;
   {
-    Simulation<TypeParam> sim(s);
+    Simulation<TypeParam> sim(simulation_config(s));
     sim.step(false);  // builds the neighbour list the scan walks
     Watchdog<TypeParam> dog(sim);
     const auto f = dog.check(sim);
@@ -119,7 +121,7 @@ TYPED_TEST(WatchdogTest, OverlapOfAPairBeyondTheLimit) {
     EXPECT_TRUE(contains(f->message, "more than simulation.max_overlap_fraction = 0.1")) << f->message;
   }
   s.simulation.max_overlap_fraction = 0.5;
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   Watchdog<TypeParam> dog(sim);
   sim.step(false);
   ASSERT_FALSE(dog.check(sim));
@@ -139,7 +141,7 @@ TYPED_TEST(WatchdogTest, OverlapWithAWallNamesTheWall) {
   s.particles = {test::ball(r, {0, 0, 0.8 * r}, {0, 0, 0}, "glass")};
   s.particles[0].name = "ball";
   s.simulation.duration = 1;
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   Watchdog<TypeParam> dog(sim);
   const auto f = dog.check(sim);
   ASSERT_TRUE(f);
@@ -157,7 +159,7 @@ TYPED_TEST(WatchdogTest, ParticleLeavingTheDomain) {
   s.particles[2].velocity = {0, 0, 1};
   s.simulation.domain_min = scene::Vec3d{-10e-3, -5e-3, -5e-3};
   s.simulation.domain_max = scene::Vec3d{5e-3, 5e-3, 5e-3};
-  Simulation<TypeParam> sim(s);
+  Simulation<TypeParam> sim(simulation_config(s));
   Watchdog<TypeParam> dog(sim);
   std::optional<WatchdogFailure> f;
   while (!f && sim.time() < 0.01) {

@@ -12,7 +12,7 @@
 // DIR/params.in   index variables the run template reads: dt, skin, wall velocity, wall x
 //
 // Material types are the scene's material indices + 1; a wall's material is its type.
-#include "app/stage_control.hpp"
+#include "setup/stage_physics.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/time_step.hpp"
 #include "scene/pack_io.hpp"
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
 
     bool rolling = false;
     for (const auto& p : table.pairs) {
-      if (p.mu_r > 0 && p.rolling != kRollingCdt)
+      if (p.mu_r > 0 && p.rolling != RollingModel::Cdt)
         throw std::runtime_error("only CDT rolling resistance has a LIGGGHTS counterpart here");
       rolling |= p.mu_r > 0;
     }

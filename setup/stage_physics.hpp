@@ -1,8 +1,8 @@
-// Host-side stage logic, independent of Kokkos so it can be unit-tested directly: the wall
-// velocity ramp, the physics a stage runs with, and its end condition.
+//! The physics of a stage (host only): the contact table, dt and materials a stage runs with,
+//! the wall velocity ramp, the stage list, and the wall pressure of eq. (6).
 #pragma once
 #include "kernels/contact_table.hpp"
-#include "kernels/simulation.hpp"
+#include "kernels/wall_load.hpp"
 #include "scene/scene.hpp"
 
 namespace rolldem {

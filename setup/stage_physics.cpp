@@ -1,6 +1,7 @@
-#include "stage_control.hpp"
+#include "setup/stage_physics.hpp"
 
-#include "kernels/simulation.hpp"
+#include "kernels/time_step.hpp"
+#include "setup/mixing_rules.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,7 +58,7 @@ ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& 
     for (auto& p : table.pairs) {
       p.mu = 0;
       p.mu_r = 0;
-      p.rolling = kRollingNone;
+      p.rolling = RollingModel::None;
     }
   return table;
 }
