@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
-# The whole test suite: Release build + ctest (slow tests included), then a Debug build with
+# The whole test suite: Release build, the format check, ctest (slow tests included), then a Debug build with
 # address and undefined-behaviour sanitizers running the tests not labelled slow, then (if clang
 # is installed) the scene-parser fuzzer: its regression inputs and a reproducible 40,000-input run.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bash "$here/scripts/build.sh"
+bash "$here/scripts/build.sh"  # also installs the packages (and refreshes apt's lists if it must)
+# Formatting (seconds): the repository's .clang-format, Debian 12's clang-format 14.
+if ! command -v clang-format-14 >/dev/null && ! command -v clang-format >/dev/null && [ "$(id -u)" = 0 ]; then
+  echo "[test] installing clang-format"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends clang-format >/dev/null
+fi
+if command -v clang-format-14 >/dev/null || command -v clang-format >/dev/null; then
+  bash "$here/scripts/format.sh"
+else
+  echo "[test] no clang-format and not root: format check skipped (apt-get install clang-format)"
+fi
 (cd "$here/build" && ctest --output-on-failure -j1)
 if [ "${ROLLDEM_SKIP_SANITIZE:-0}" != 1 ]; then
   echo "[test] Debug build with sanitizers"
