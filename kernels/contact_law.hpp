@@ -66,29 +66,11 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 capped_rolling_moment(Vec3& spring, Vec3 dashpo
 constexpr real kCdtStepsPerRadian = 5;
 constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
 
-// CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n| while the pair rolls; a pair that has
-// stopped rolling holds any moment up to that limit without turning (rigid-plastic, as Coulomb
-// friction is for sliding). Integrated as an elastic-plastic spring on the whole w_rel (twist
-// included, as in eq. (5)): the spring moment advances by -k_r dt w_rel and is capped at
-// mu_r r_ij |F_n|. While the pair rolls it sits on the cap against w_rel, so M is eq. (5) exactly
-// for a steady rolling direction (the Fig. 1 sphere); when it stops, the spring keeps the moment,
-// so a sub-limit load holds still at any wall speed and any dt.
-// The spring is a numerical stand-in for rigidity, as stiff as the default step allows:
-// k_r = I_eff / (25 dt_s^2), a rocking period of 2 pi 5 dt_s per contact, with dt_s the default
-// step 0.2 t_R (or dt if larger: Simulation::stick_dt). The rotation before yield,
-// 25 mu_r r_ij |F_n| dt_s^2 / I_eff, is then tiny (8x below the Hertz-Mindlin S_t r_ij^2 one for the
-// Fig. 1 sphere) and does not change with finer steps, which converge to one model. Stability: Z such contacts on one body, with the dashpot
-// below, give the recurrence of w the bound Z (1/25 + 4 eta_r/5) < 4, i.e. up to 14 contacts at
-// eta_r = 0.3 (Z contacts to bodies at rest; I_eff <= I_i).
-// Below the cap a dashpot of eta_r (rolling_damping_ratio) of critical damping,
-// 2 eta_r sqrt(I_eff k_r) = 0.4 eta_r I_eff / dt, damps the elastic rocking; the total is capped at
-// the limit too, and the dashpot is off while the spring is at the cap.
-// The spring is kept in the lab frame (w_rel has a twist part, so it cannot follow the tangent
-// plane as the tangential history does): while a contact sticks, its moment turns with the pair
-// late by the pair's rotation since it stuck.
-// (Replaces M = -min(mu_r r_ij |F_n| / |w|, I_eff / dt) w_rel, which has no stick state: a
-// contact under a steady sub-limit torque T crept at w = T dt / I_eff, so the retaining-wall
-// pressure depended on the wall speed and on dt.)
+//! CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n| while the pair rolls, any sub-limit
+//! moment held without turning once it stops. An elastic-plastic spring on the whole w_rel:
+//! spring += -k_r dt_hist w_rel, k_r = I_eff / (5 dt)^2 (dt = Simulation::stick_dt), plus a
+//! dashpot 2 eta_r sqrt(I_eff k_r) below the cap mu_r r_ij |F_n|; kept in the lab frame.
+//! Derivation, stability bound (14 contacts at eta_r = 0.3) and history: docs/design.md.
 KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
                                        real dt, real dt_hist, Vec3& spring) {
   const real k_r = c.inertia_eff / (kCdtStepsPerRadian2 * dt * dt);
@@ -97,14 +79,10 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKi
   return capped_rolling_moment(spring, (-c_r) * c.w_rel, p.mu_r * c.r_eff * fn);
 }
 
-// EPSD (Ai et al. 2011, model C; stiffness of Iwashita & Oda form k_r = 2.25 S_n mu_r^2 r_ij^2):
-// an incremental rolling spring on the rolling part of w_rel (twist excluded), capped at
-// mu_r r_ij |F_n|, plus a dashpot eta_r * 2 sqrt(I_r k_r) that is off while the spring is at
-// its limit (f = 0 in Ai et al.).
-// The total (spring + dashpot) is also capped at mu_r r_ij |F_n|: an uncapped dashpot on the soft
-// spring of a small psi reaches several times the plastic limit while the spring loads, which
-// eq. (5) does not allow (it made the rolling sphere stop 0.1 % short at psi = 5 deg).
-// dt_hist: the time the spring advances by (0 when forces are re-evaluated without a step).
+//! EPSD (Ai et al. 2011, model C): an incremental spring on the rolling part of w_rel (twist
+//! excluded), k_r = 2.25 S_n mu_r^2 r_ij^2 (Iwashita & Oda), plus a dashpot
+//! eta_r 2 sqrt(I_r k_r), the total capped at mu_r r_ij |F_n| (docs/design.md: why the total).
+//! dt_hist: the time the spring advances by (0 when forces are re-evaluated without a step).
 KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c, real fn,
                                         real s_n, real dt_hist, Vec3& spring) {
   const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
