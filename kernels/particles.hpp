@@ -1,55 +1,97 @@
-// Particle state as structure-of-arrays Kokkos Views in one memory space.
+// Particle state as structure-of-arrays Kokkos Views in one memory space, declared by ONE field
+// list (ROLLDEM_PARTICLE_FIELDS) that also drives allocation, host mirrors, the spatial sort's
+// permutation, trimming and checkpoint I/O: adding a field is one line there (docs/design.md).
 // N x 3 Views use the device type's default layout: LayoutRight (x,y,z of one particle
 // adjacent, one cache line) on host backends, LayoutLeft (coalesced) on GPUs.
 #pragma once
 #include "types.hpp"
 #include <string>
+#include <type_traits>
 
 namespace rolldem {
 
+//! Tags of a field on the list (a bit set; 0 = none).
+namespace field {
+constexpr unsigned snapshot = 1;  //!< in a state snapshot: particles_in_id_order, watchdog's good state
+}  // namespace field
+
+//! The particle field list: X(View data type, name, tags) per field, in checkpoint order (the
+//! name is the checkpoint's field name: renaming or reordering needs a kSimulationVersion bump).
+//! Every field has one row per particle (extent 0 = n) and is permuted, trimmed, mirrored and
+//! checkpointed with its particle; any rank and value type a View and the archive support.
+#define ROLLDEM_PARTICLE_FIELDS(X)                                                                \
+  X(real* [3], x, field::snapshot)    /* centre position [m] */                                   \
+  X(real* [3], v, field::snapshot)    /* velocity [m/s] */                                        \
+  X(real* [3], omega, field::snapshot) /* angular velocity [rad/s] */                             \
+  X(real* [3], force, 0)              /* total force of the current step [N] */                   \
+  X(real* [3], torque, 0)             /* total torque of the current step [N m] */                \
+  X(real* [3], force_prev, 0)  /* force, torque of the previous step (swapped with the above */   \
+  X(real* [3], torque_prev, 0) /* each step): predict v(t+dt) for the dashpots, contact_law.hpp */ \
+  X(real* [3], x_ref, 0)  /* reference position for displacement fields (stage or run start) */   \
+  X(real*, radius, field::snapshot)   /* [m] */                                                   \
+  X(real*, mass, 0)                   /* [kg] */                                                  \
+  X(real*, inv_mass, 0)               /* [1/kg] */                                                \
+  X(real*, inv_inertia, 0)            /* 1 / (2/5 m r^2) [1/(kg m^2)] */                          \
+  X(int*, material, field::snapshot)  /* index into the scene's material list */                  \
+  X(int*, id, field::snapshot)        /* stable id (input order); survives trimming and sorting */
+
+//! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.
+template <template <class> class Member>
+struct ParticleFieldSet {
+  int n = 0;
+#define ROLLDEM_FIELD_MEMBER(type, name, tags) Member<type> name;
+  ROLLDEM_PARTICLE_FIELDS(ROLLDEM_FIELD_MEMBER)
+#undef ROLLDEM_FIELD_MEMBER
+};
+
+//! fn(name, ps.field...) for every field of the list, in list order, for field sets `ps` of any
+//! Member (e.g. a ParticleViews and its mirror, zipped); only fields carrying all of `Only`.
+template <unsigned Only = 0, class Fn, class... Sets>
+void for_each_particle_field(Fn&& fn, Sets&... ps) {
+#define ROLLDEM_FIELD_VISIT(type, name, tags) \
+  if constexpr (((tags) & Only) == Only) fn(#name, ps.name...);
+  ROLLDEM_PARTICLE_FIELDS(ROLLDEM_FIELD_VISIT)
+#undef ROLLDEM_FIELD_VISIT
+}
+
 template <class DeviceType>
-struct ParticleViews {
+struct ParticleMembers {
+  template <class T>
+  using view = Kokkos::View<T, DeviceType>;
+  template <class T>
+  using host_mirror = typename Kokkos::View<T, DeviceType>::HostMirror;
+};
+
+template <class DeviceType>
+struct ParticleViews : ParticleFieldSet<ParticleMembers<DeviceType>::template view> {
   using device_type = DeviceType;
   using memory_space = typename DeviceType::memory_space;
   using vec_view = Kokkos::View<real* [3], DeviceType>;
   using scalar_view = Kokkos::View<real*, DeviceType>;
   using int_view = Kokkos::View<int*, DeviceType>;
-
-  int n = 0;
-  vec_view x;        // centre position [m]
-  vec_view v;        // velocity [m/s]
-  vec_view omega;    // angular velocity [rad/s]
-  vec_view force;    // total force of the current step [N]
-  vec_view torque;   // total torque of the current step [N m]
-  vec_view force_prev;   // force and torque of the previous step (swapped with the above each
-  vec_view torque_prev;  // step): predict v(t+dt) for the damping terms, see contact_law.hpp
-  vec_view x_ref;    // reference position for displacement fields (start of a stage or run)
-  scalar_view radius;       // [m]
-  scalar_view mass;         // [kg]
-  scalar_view inv_mass;     // [1/kg]
-  scalar_view inv_inertia;  // 1 / (2/5 m r^2) [1/(kg m^2)]
-  int_view material;        // index into the scene's material list
-  int_view id;              // stable id (input order); survives trimming and sorting
+  using HostMirror = ParticleFieldSet<ParticleMembers<DeviceType>::template host_mirror>;
 
   ParticleViews() = default;
   explicit ParticleViews(int count) { allocate(count); }
 
-  void allocate(int count) {
-    n = count;
-    x = vec_view("x", count);
-    v = vec_view("v", count);
-    omega = vec_view("omega", count);
-    force = vec_view("force", count);
-    torque = vec_view("torque", count);
-    force_prev = vec_view("force_prev", count);
-    torque_prev = vec_view("torque_prev", count);
-    x_ref = vec_view("x_ref", count);
-    radius = scalar_view("radius", count);
-    mass = scalar_view("mass", count);
-    inv_mass = scalar_view("inv_mass", count);
-    inv_inertia = scalar_view("inv_inertia", count);
-    material = int_view("material", count);
-    id = int_view("id", count);
+  //! n = count; each field (with all of `Only`; the others stay empty) a zeroed View labelled
+  //! prefix + its name.
+  template <unsigned Only = 0>
+  void allocate(int count, const std::string& prefix = "") {
+    static_assert(sizeof(ParticleViews) == sizeof(ParticleFieldSet<ParticleMembers<DeviceType>::template view>),
+                  "ParticleViews: declare per-particle data on ROLLDEM_PARTICLE_FIELDS, not as members");
+    this->n = count;
+    for_each_particle_field<Only>(
+        [&](const char* name, auto& v) { v = std::decay_t<decltype(v)>(prefix + name, count); }, *this);
+  }
+
+  //! Host mirrors of every field (create_mirror_view: the Views themselves on host backends).
+  HostMirror create_mirror_view() const {
+    HostMirror h;
+    h.n = this->n;
+    for_each_particle_field([](const char*, auto& m, const auto& v) { m = Kokkos::create_mirror_view(v); },
+                            h, *this);
+    return h;
   }
 };
 

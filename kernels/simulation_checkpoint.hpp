@@ -20,7 +20,8 @@ namespace rolldem {
 
 namespace detail {
 constexpr const char* kSimulationMagic = "rolldem simulation state";
-// Bump when checkpoint_fields changes; older checkpoints are then refused with a clear message.
+// Bump when checkpoint_fields or the particle field list (particles.hpp) changes; older
+// checkpoints are then refused with a clear message.
 constexpr std::uint32_t kSimulationVersion = 2;  // 2: CSR neighbour list, spatial sort
 } // namespace detail
 
@@ -29,20 +30,7 @@ template <class Self, class Archive>
 void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   auto& p = s.particles_;
   ar("n", p.n);
-  ar("x", p.x);
-  ar("v", p.v);
-  ar("omega", p.omega);
-  ar("force", p.force);
-  ar("torque", p.torque);
-  ar("force_prev", p.force_prev);
-  ar("torque_prev", p.torque_prev);
-  ar("x_ref", p.x_ref);
-  ar("radius", p.radius);
-  ar("mass", p.mass);
-  ar("inv_mass", p.inv_mass);
-  ar("inv_inertia", p.inv_inertia);
-  ar("material", p.material);
-  ar("id", p.id);
+  for_each_particle_field(ar, p);  // ar("x", p.x), ... in the list's order
 
   auto& nb = s.neighbors_;
   ar("nb_offset", nb.cur.offset);
@@ -122,11 +110,9 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
   const auto fail = [](const std::string& why) { throw checkpoint::Error("checkpoint: " + why); };
   const auto& p = next.particles_;
   const auto n = static_cast<size_t>(p.n);
-  if (p.n < 0 || p.x.extent(0) != n || p.v.extent(0) != n || p.omega.extent(0) != n ||
-      p.force.extent(0) != n || p.torque.extent(0) != n || p.force_prev.extent(0) != n ||
-      p.torque_prev.extent(0) != n || p.x_ref.extent(0) != n || p.radius.extent(0) != n ||
-      p.mass.extent(0) != n || p.inv_mass.extent(0) != n || p.inv_inertia.extent(0) != n ||
-      p.material.extent(0) != n || p.id.extent(0) != n)
+  bool rows_ok = p.n >= 0;
+  for_each_particle_field([&](const char*, const auto& v) { rows_ok &= v.extent(0) == n; }, p);
+  if (!rows_ok)
     fail("particle arrays do not all hold n = " + std::to_string(p.n) + " particles");
   auto& nb = next.neighbors_;
   const auto cap = static_cast<size_t>(nb.capacity);

@@ -45,15 +45,7 @@ template <class ExecSpace>
 void Simulation<ExecSpace>::upload_particles(const std::vector<scene::Particle>& list) {
   const int n = static_cast<int>(list.size());
   particles_.allocate(n);
-  auto x = Kokkos::create_mirror_view(particles_.x);
-  auto v = Kokkos::create_mirror_view(particles_.v);
-  auto w = Kokkos::create_mirror_view(particles_.omega);
-  auto r = Kokkos::create_mirror_view(particles_.radius);
-  auto m = Kokkos::create_mirror_view(particles_.mass);
-  auto im = Kokkos::create_mirror_view(particles_.inv_mass);
-  auto ii = Kokkos::create_mirror_view(particles_.inv_inertia);
-  auto mat = Kokkos::create_mirror_view(particles_.material);
-  auto id = Kokkos::create_mirror_view(particles_.id);
+  auto h = particles_.create_mirror_view();  // zeroed: force, torque, ... start at 0
   r_max_ = 0;
   r_min_ = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
@@ -62,29 +54,22 @@ void Simulation<ExecSpace>::upload_particles(const std::vector<scene::Particle>&
     const double rho = scene_.materials[mi].density;
     const double mass = rho * 4.0 / 3.0 * M_PI * sp.radius * sp.radius * sp.radius;
     for (int d = 0; d < 3; ++d) {
-      x(i, d) = sp.position[d];
-      v(i, d) = sp.velocity[d];
-      w(i, d) = sp.angular_velocity[d];
+      h.x(i, d) = sp.position[d];
+      h.x_ref(i, d) = sp.position[d];
+      h.v(i, d) = sp.velocity[d];
+      h.omega(i, d) = sp.angular_velocity[d];
     }
-    r(i) = sp.radius;
-    m(i) = mass;
-    im(i) = 1 / mass;
-    ii(i) = 1 / (0.4 * mass * sp.radius * sp.radius);
-    mat(i) = mi;
-    id(i) = i;
+    h.radius(i) = sp.radius;
+    h.mass(i) = mass;
+    h.inv_mass(i) = 1 / mass;
+    h.inv_inertia(i) = 1 / (0.4 * mass * sp.radius * sp.radius);
+    h.material(i) = mi;
+    h.id(i) = i;
     r_max_ = std::max(r_max_, sp.radius);
     r_min_ = std::min(r_min_, sp.radius);
   }
-  Kokkos::deep_copy(particles_.x, x);
-  Kokkos::deep_copy(particles_.x_ref, x);
-  Kokkos::deep_copy(particles_.v, v);
-  Kokkos::deep_copy(particles_.omega, w);
-  Kokkos::deep_copy(particles_.radius, r);
-  Kokkos::deep_copy(particles_.mass, m);
-  Kokkos::deep_copy(particles_.inv_mass, im);
-  Kokkos::deep_copy(particles_.inv_inertia, ii);
-  Kokkos::deep_copy(particles_.material, mat);
-  Kokkos::deep_copy(particles_.id, id);
+  for_each_particle_field([](const char*, auto& v, const auto& m) { Kokkos::deep_copy(v, m); },
+                          particles_, h);
 }
 
 template <class ExecSpace>
@@ -208,12 +193,7 @@ void Simulation<ExecSpace>::sort_particles() {
     }
     last_sort_step_ = steps_;
     if (!identity) {
-      auto& p = particles_;
-      for (auto* v : {&p.x, &p.v, &p.omega, &p.force, &p.torque, &p.force_prev, &p.torque_prev, &p.x_ref})
-        permute_rows(*v, perm, space_);
-      for (auto* v : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia}) permute_rows(*v, perm, space_);
-      permute_rows(p.material, perm, space_);
-      permute_rows(p.id, perm, space_);
+      particles_ = gather_particles(particles_, perm, space_, "rolldem::permute_rows");
       permute_rows(wall_shear_, perm, space_);
       permute_rows(wall_spring_, perm, space_);
       permute_rows(wall_load_, perm, space_);
@@ -300,7 +280,7 @@ void Simulation<ExecSpace>::reset_reference() {
 
 template <class ExecSpace>
 int Simulation<ExecSpace>::remove_above(real z_max) {
-  // Compact on the host: done once per stage, not per step.
+  // Kept rows chosen on the host, then one gather per field: done once per stage, not per step.
   const int n = particles_.n;
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.x);
   std::vector<int> keep;
@@ -309,32 +289,11 @@ int Simulation<ExecSpace>::remove_above(real z_max) {
     if (!(x(i, 2) > z_max)) keep.push_back(i);
   const int removed = n - static_cast<int>(keep.size());
   if (removed == 0) return 0;
-  ParticleViews<device_type> next(static_cast<int>(keep.size()));
   Kokkos::View<int*, device_type> map("keep", keep.size());
   auto map_h = Kokkos::create_mirror_view(map);
   for (size_t k = 0; k < keep.size(); ++k) map_h(k) = keep[k];
   Kokkos::deep_copy(map, map_h);
-  const auto a = particles_;
-  Kokkos::parallel_for(
-      "rolldem::compact", Kokkos::RangePolicy<ExecSpace>(space_, 0, next.n),
-      KOKKOS_LAMBDA(const int k) {
-        const int i = map(k);
-        for (int d = 0; d < 3; ++d) {
-          next.x(k, d) = a.x(i, d);
-          next.v(k, d) = a.v(i, d);
-          next.omega(k, d) = a.omega(i, d);
-          next.force(k, d) = a.force(i, d);
-          next.torque(k, d) = a.torque(i, d);
-          next.x_ref(k, d) = a.x_ref(i, d);
-        }
-        next.radius(k) = a.radius(i);
-        next.mass(k) = a.mass(i);
-        next.inv_mass(k) = a.inv_mass(i);
-        next.inv_inertia(k) = a.inv_inertia(i);
-        next.material(k) = a.material(i);
-        next.id(k) = a.id(i);
-      });
-  particles_ = next;
+  particles_ = gather_particles(particles_, map, space_, "rolldem::compact");
   ++layout_version_;
   neighbors_.invalidate();  // indices changed: history restarts from zero
   allocate_wall_history();

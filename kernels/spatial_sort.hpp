@@ -4,6 +4,7 @@
 // cells across the slab, then the previous index (a stable, deterministic permutation).
 #pragma once
 #include "host_grid.hpp"
+#include "particles.hpp"
 #include "types.hpp"
 
 #include <algorithm>
@@ -51,18 +52,20 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
   return perm;
 }
 
-// v(i, ...) <- v(perm(i), ...) for every row (rank 1 to 3); Views of another extent (e.g. an
-// unused, empty history) are left alone.
-template <class View, class PermView, class ExecSpace>
-void permute_rows(View& v, const PermView& perm, ExecSpace space) {
-  const int n = static_cast<int>(perm.extent(0));
-  if (static_cast<int>(v.extent(0)) != n || n == 0) return;
-  View out(Kokkos::view_alloc(std::string(v.label()), Kokkos::WithoutInitializing), v.layout());
-  const View in = v;
-  const int e1 = static_cast<int>(v.extent(1)), e2 = static_cast<int>(v.extent(2));
+//! out(k, ...) = in(rows(k), ...) for every k < rows.extent(0): a new View of in's type (any
+//! rank 1 to 3, any value type) and label, in kernel `kernel`. Permutes (rows = a permutation)
+//! and compacts (rows = the kept indices, ascending) a per-particle View.
+template <class View, class RowView, class ExecSpace>
+View gather_rows(const View& in, const RowView& rows, ExecSpace space, const char* kernel) {
+  static_assert(View::rank >= 1 && View::rank <= 3, "gather_rows: rank 1 to 3");
+  const int n = static_cast<int>(rows.extent(0));
+  auto layout = in.layout();
+  layout.dimension[0] = n;
+  View out(Kokkos::view_alloc(std::string(in.label()), Kokkos::WithoutInitializing), layout);
+  const int e1 = static_cast<int>(in.extent(1)), e2 = static_cast<int>(in.extent(2));
   Kokkos::parallel_for(
-      "rolldem::permute_rows", Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
-        const int o = perm(i);
+      kernel, Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
+        const int o = rows(i);
         if constexpr (View::rank == 1) {
           out(i) = in(o);
         } else if constexpr (View::rank == 2) {
@@ -72,7 +75,29 @@ void permute_rows(View& v, const PermView& perm, ExecSpace space) {
             for (int d = 0; d < e2; ++d) out(i, k, d) = in(o, k, d);
         }
       });
-  v = out;
+  return out;
+}
+
+//! v(i, ...) <- v(perm(i), ...) for every row; Views of another extent (e.g. an unused, empty
+//! history) are left alone.
+template <class View, class PermView, class ExecSpace>
+void permute_rows(View& v, const PermView& perm, ExecSpace space) {
+  const int n = static_cast<int>(perm.extent(0));
+  if (static_cast<int>(v.extent(0)) != n || n == 0) return;
+  v = gather_rows(v, perm, space, "rolldem::permute_rows");
+}
+
+//! Every field of the list gathered by `rows` (gather_rows, one kernel per field): a
+//! permutation for the spatial sort, the kept indices for a trim. Fields follow their particle.
+template <class Device, class RowView, class ExecSpace>
+ParticleViews<Device> gather_particles(const ParticleViews<Device>& p, const RowView& rows,
+                                       ExecSpace space, const char* kernel) {
+  ParticleViews<Device> out;
+  out.n = static_cast<int>(rows.extent(0));
+  for_each_particle_field(
+      [&](const char*, auto& to, const auto& from) { to = gather_rows(from, rows, space, kernel); },
+      out, p);
+  return out;
 }
 
 }  // namespace rolldem

@@ -124,28 +124,13 @@ private:
 
   void keep_good_state(const Simulation<ExecSpace>& sim) {
     const auto& p = sim.particles();
-    if (good_.n != p.n) good_ = GoodState(p.n);
-    Kokkos::deep_copy(good_.x, p.x);
-    Kokkos::deep_copy(good_.v, p.v);
-    Kokkos::deep_copy(good_.omega, p.omega);
-    Kokkos::deep_copy(good_.radius, p.radius);
-    Kokkos::deep_copy(good_.material, p.material);
-    Kokkos::deep_copy(good_.id, p.id);
+    if (good_.n != p.n) good_.template allocate<field::snapshot>(p.n, "good_");
+    for_each_particle_field<field::snapshot>(
+        [](const char*, auto& to, const auto& from) { Kokkos::deep_copy(to, from); }, good_, p);
     good_walls_ = sim.walls();
     good_time_ = sim.time();
     good_step_ = sim.steps();
   }
-
-  struct GoodState {
-    int n = 0;
-    Kokkos::View<real* [3], device_type> x, v, omega;
-    Kokkos::View<real*, device_type> radius;
-    Kokkos::View<int*, device_type> material, id;
-    GoodState() = default;
-    explicit GoodState(int count)
-        : n(count), x("good_x", count), v("good_v", count), omega("good_omega", count),
-          radius("good_radius", count), material("good_material", count), id("good_id", count) {}
-  };
 
   WatchdogSettings settings_;
   std::vector<std::string> wall_names_;
@@ -154,7 +139,7 @@ private:
   std::optional<WatchBaseline> baseline_;
   WatchScan last_;
   long checks_ = 0;
-  GoodState good_;
+  ParticleViews<device_type> good_;  //!< the field::snapshot fields only (the others empty)
   WallSet good_walls_;
   double good_time_ = -1;
   long good_step_ = -1;

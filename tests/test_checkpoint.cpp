@@ -72,20 +72,8 @@ void expect_same_state(const Simulation<SpaceA>& a, const Simulation<SpaceB>& b)
   const auto& p = a.particles();
   const auto& q = b.particles();
   ASSERT_EQ(a.n(), b.n());
-  EXPECT_TRUE(same(p.x, q.x)) << "x";
-  EXPECT_TRUE(same(p.v, q.v)) << "v";
-  EXPECT_TRUE(same(p.omega, q.omega)) << "omega";
-  EXPECT_TRUE(same(p.force, q.force)) << "force";
-  EXPECT_TRUE(same(p.torque, q.torque)) << "torque";
-  EXPECT_TRUE(same(p.force_prev, q.force_prev)) << "force_prev";
-  EXPECT_TRUE(same(p.torque_prev, q.torque_prev)) << "torque_prev";
-  EXPECT_TRUE(same(p.x_ref, q.x_ref)) << "x_ref";
-  EXPECT_TRUE(same(p.radius, q.radius)) << "radius";
-  EXPECT_TRUE(same(p.mass, q.mass)) << "mass";
-  EXPECT_TRUE(same(p.inv_mass, q.inv_mass)) << "inv_mass";
-  EXPECT_TRUE(same(p.inv_inertia, q.inv_inertia)) << "inv_inertia";
-  EXPECT_TRUE(same(p.material, q.material)) << "material";
-  EXPECT_TRUE(same(p.id, q.id)) << "id";
+  for_each_particle_field(
+      [](const char* name, const auto& f, const auto& g) { EXPECT_TRUE(same(f, g)) << name; }, p, q);
   EXPECT_TRUE(active_slots(a) == active_slots(b)) << "neighbour rows and their histories";
   EXPECT_TRUE(same(a.neighbors().x_build, b.neighbors().x_build)) << "x_build";
   EXPECT_EQ(a.neighbors().builds, b.neighbors().builds);

@@ -3,12 +3,16 @@
 #include "app/stage_control.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
+#include "kernels/spatial_sort.hpp"
 #include "scene/pack_io.hpp"
 #include "scene_builders.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
+#include <random>
+#include <vector>
 
 namespace {
 
@@ -90,6 +94,38 @@ TEST(StageList, ImplicitStageAndPackBranch) {
   EXPECT_EQ(last_pack_stage(list), 1);
 }
 
+// Field f's value at particle i, component c: distinct, and exact in any value type a field
+// may have (int, float, double: below 2^24).
+template <class T>
+T field_tag(int i, int f, int c) {
+  return static_cast<T>(64 * (64 * i + f) + c + 1);
+}
+template <class HostView>
+void put_tags(const HostView& h, int f) {
+  static_assert(HostView::rank == 1 || HostView::rank == 2, "particle fields: rank 1 or 2");
+  using T = typename HostView::non_const_value_type;
+  for (int i = 0; i < static_cast<int>(h.extent(0)); ++i)
+    for (int c = 0; c < static_cast<int>(h.extent(1)); ++c) {
+      if constexpr (HostView::rank == 1) h(i) = field_tag<T>(i, f, 0);
+      else h(i, c) = field_tag<T>(i, f, c);
+    }
+}
+// Rows k of h whose values are not those of particle from[k].
+template <class HostView>
+int wrong_rows(const HostView& h, int f, const std::vector<int>& from) {
+  using T = typename HostView::non_const_value_type;
+  int wrong = 0;
+  for (int k = 0; k < static_cast<int>(h.extent(0)); ++k) {
+    bool ok = true;
+    for (int c = 0; c < static_cast<int>(h.extent(1)); ++c) {
+      if constexpr (HostView::rank == 1) ok &= h(k) == field_tag<T>(from[k], f, 0);
+      else ok &= h(k, c) == field_tag<T>(from[k], f, c);
+    }
+    wrong += !ok;
+  }
+  return wrong;
+}
+
 template <class Space>
 struct Stages : ::testing::Test {};
 TYPED_TEST_SUITE(Stages, rolldem::test::Backends, BackendNames);
@@ -139,6 +175,49 @@ TYPED_TEST(Stages, RemoveAboveTrimsExactlyTheParticlesAboveH) {
   // Names (ids) survive the compaction in order.
   const auto snap = sim.snapshot();
   for (int k = 0; k < expected_kept; ++k) EXPECT_EQ(snap[k].name, "q" + std::to_string(k));
+}
+
+// The spatial sort and remove_above move particles with gather_particles over the field list:
+// every field (whichever the list holds) must follow its particle, through the list's mirrors.
+TYPED_TEST(Stages, EveryParticleFieldMovesWithItsParticle) {
+  using Dev = Kokkos::Device<TypeParam, typename TypeParam::memory_space>;
+  const int n = 40;
+  ParticleViews<Dev> p(n);
+  auto h = p.create_mirror_view();
+  int n_fields = 0;
+  for_each_particle_field(
+      [&](const char* name, const auto& v, const auto& m) {
+        EXPECT_EQ(v.extent(0), static_cast<size_t>(n)) << name;
+        put_tags(m, n_fields++);
+      },
+      p, h);
+  for_each_particle_field([](const char*, const auto& v, const auto& m) { Kokkos::deep_copy(v, m); }, p, h);
+  EXPECT_GE(n_fields, 14);
+
+  std::vector<int> perm(n), keep;  // a shuffle (sort); every third particle removed (trim)
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(12));
+  for (int i = 0; i < n; ++i)
+    if (i % 3 != 1) keep.push_back(i);
+  for (const auto& rows : {perm, keep}) {
+    Kokkos::View<int*, Dev> rv("rows", rows.size());
+    auto rh = Kokkos::create_mirror_view(rv);
+    for (size_t k = 0; k < rows.size(); ++k) rh(k) = rows[k];
+    Kokkos::deep_copy(rv, rh);
+    const auto q = gather_particles(p, rv, TypeParam(), "test_gather");
+    ASSERT_EQ(q.n, static_cast<int>(rows.size()));
+    auto qh = q.create_mirror_view();
+    int f = 0;
+    for_each_particle_field(
+        [&](const char* name, const auto& v, const auto& m) {
+          EXPECT_EQ(v.extent(0), rows.size()) << name;
+          EXPECT_EQ(v.label(), std::string(name)) << "labels survive";
+          Kokkos::deep_copy(m, v);
+          EXPECT_EQ(wrong_rows(m, f++, rows), 0) << name << " did not follow its particle";
+        },
+        q, qh);
+    EXPECT_EQ(f, n_fields);
+  }
 }
 
 TYPED_TEST(Stages, PackRoundTripIsExact) {
