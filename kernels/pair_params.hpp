@@ -1,6 +1,6 @@
 //! The contact parameters the kernels read, per material pair, and the rolling-model enum the
 //! whole code uses. Pure: depends on nothing but kernels/types.hpp (no scene, no std::string), so
-//! every device translation unit can include it; setup/contact_table.hpp builds it from a scene.
+//! every device translation unit can include it; setup/mixing_rules.hpp builds it from a scene.
 #pragma once
 #include "rolling_model.hpp"
 #include "types.hpp"
