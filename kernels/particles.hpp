@@ -10,9 +10,10 @@
 
 namespace rolldem {
 
-//! Tags of a field on the list (a bit set; 0 = none).
+//! Tags of a field on the list (a bit set).
 namespace field {
-constexpr unsigned snapshot = 1;  //!< in a state snapshot: particles_in_id_order, watchdog's good state
+constexpr unsigned none = 0;
+constexpr unsigned snapshot = 1;  //!< read by particles_in_id_order (the watchdog keeps these)
 }  // namespace field
 
 //! The particle field list: X(View data type, name, tags) per field, in checkpoint order (the
@@ -20,20 +21,20 @@ constexpr unsigned snapshot = 1;  //!< in a state snapshot: particles_in_id_orde
 //! Every field has one row per particle (extent 0 = n) and is permuted, trimmed, mirrored and
 //! checkpointed with its particle; any rank and value type a View and the archive support.
 #define ROLLDEM_PARTICLE_FIELDS(X)                                                                \
-  X(real* [3], x, field::snapshot)    /* centre position [m] */                                   \
-  X(real* [3], v, field::snapshot)    /* velocity [m/s] */                                        \
-  X(real* [3], omega, field::snapshot) /* angular velocity [rad/s] */                             \
-  X(real* [3], force, 0)              /* total force of the current step [N] */                   \
-  X(real* [3], torque, 0)             /* total torque of the current step [N m] */                \
-  X(real* [3], force_prev, 0)  /* force, torque of the previous step (swapped with the above */   \
-  X(real* [3], torque_prev, 0) /* each step): predict v(t+dt) for the dashpots, contact_law.hpp */ \
-  X(real* [3], x_ref, 0)  /* reference position for displacement fields (stage or run start) */   \
-  X(real*, radius, field::snapshot)   /* [m] */                                                   \
-  X(real*, mass, 0)                   /* [kg] */                                                  \
-  X(real*, inv_mass, 0)               /* [1/kg] */                                                \
-  X(real*, inv_inertia, 0)            /* 1 / (2/5 m r^2) [1/(kg m^2)] */                          \
-  X(int*, material, field::snapshot)  /* index into the scene's material list */                  \
-  X(int*, id, field::snapshot)        /* stable id (input order); survives trimming and sorting */
+  X(real* [3], x, field::snapshot)          /* centre position [m] */                             \
+  X(real* [3], v, field::snapshot)          /* velocity [m/s] */                                  \
+  X(real* [3], omega, field::snapshot)      /* angular velocity [rad/s] */                        \
+  X(real* [3], force, field::none)          /* total force of the current step [N] */             \
+  X(real* [3], torque, field::none)         /* total torque of the current step [N m] */          \
+  X(real* [3], force_prev, field::none)     /* force, torque of the previous step (swapped */     \
+  X(real* [3], torque_prev, field::none)    /* with them each step): v(t+dt) for dashpots */      \
+  X(real* [3], x_ref, field::none)          /* reference for displacements (stage/run start) */   \
+  X(real*, radius, field::snapshot)         /* [m] */                                             \
+  X(real*, mass, field::none)               /* [kg] */                                            \
+  X(real*, inv_mass, field::none)           /* [1/kg] */                                          \
+  X(real*, inv_inertia, field::none)        /* 1 / (2/5 m r^2) [1/(kg m^2)] */                    \
+  X(int*, material, field::snapshot)        /* index into the scene's material list */            \
+  X(int*, id, field::snapshot)              /* stable id (input order); survives trim and sort */
 
 //! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.
 template <template <class> class Member>
@@ -54,6 +55,7 @@ void for_each_particle_field(Fn&& fn, Sets&... ps) {
 #undef ROLLDEM_FIELD_VISIT
 }
 
+//! Member templates of the field sets: Views in DeviceType, and their host mirrors.
 template <class DeviceType>
 struct ParticleMembers {
   template <class T>
@@ -62,8 +64,10 @@ struct ParticleMembers {
   using host_mirror = typename Kokkos::View<T, DeviceType>::HostMirror;
 };
 
+//! The particles' fields as Views in one memory space (the members: ROLLDEM_PARTICLE_FIELDS).
 template <class DeviceType>
 struct ParticleViews : ParticleFieldSet<ParticleMembers<DeviceType>::template view> {
+  using Fields = ParticleFieldSet<ParticleMembers<DeviceType>::template view>;
   using device_type = DeviceType;
   using memory_space = typename DeviceType::memory_space;
   using vec_view = Kokkos::View<real* [3], DeviceType>;
@@ -78,19 +82,20 @@ struct ParticleViews : ParticleFieldSet<ParticleMembers<DeviceType>::template vi
   //! prefix + its name.
   template <unsigned Only = 0>
   void allocate(int count, const std::string& prefix = "") {
-    static_assert(sizeof(ParticleViews) == sizeof(ParticleFieldSet<ParticleMembers<DeviceType>::template view>),
-                  "ParticleViews: declare per-particle data on ROLLDEM_PARTICLE_FIELDS, not as members");
+    static_assert(sizeof(ParticleViews) == sizeof(Fields),
+                  "ParticleViews: put per-particle data on ROLLDEM_PARTICLE_FIELDS, not here");
     this->n = count;
     for_each_particle_field<Only>(
-        [&](const char* name, auto& v) { v = std::decay_t<decltype(v)>(prefix + name, count); }, *this);
+        [&](const char* name, auto& v) { v = std::decay_t<decltype(v)>(prefix + name, count); },
+        *this);
   }
 
   //! Host mirrors of every field (create_mirror_view: the Views themselves on host backends).
   HostMirror create_mirror_view() const {
     HostMirror h;
     h.n = this->n;
-    for_each_particle_field([](const char*, auto& m, const auto& v) { m = Kokkos::create_mirror_view(v); },
-                            h, *this);
+    for_each_particle_field(
+        [](const char*, auto& m, const auto& v) { m = Kokkos::create_mirror_view(v); }, h, *this);
     return h;
   }
 };

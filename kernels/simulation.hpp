@@ -119,7 +119,8 @@ public:
   void read_checkpoint(std::istream& in);
 
 private:
-  // Every field of a checkpoint, in order: the one list to extend when state is added.
+  // Every field of a checkpoint, in order: the one list to extend when state is added (per-
+  // particle fields: ROLLDEM_PARTICLE_FIELDS, kernels/particles.hpp).
   template <class Self, class Archive>
   static void checkpoint_fields(Self& self, Archive& ar);
   void pick_kernels();

@@ -191,7 +191,8 @@ TYPED_TEST(Stages, EveryParticleFieldMovesWithItsParticle) {
         put_tags(m, n_fields++);
       },
       p, h);
-  for_each_particle_field([](const char*, const auto& v, const auto& m) { Kokkos::deep_copy(v, m); }, p, h);
+  for_each_particle_field(
+      [](const char*, const auto& v, const auto& m) { Kokkos::deep_copy(v, m); }, p, h);
   EXPECT_GE(n_fields, 14);
 
   std::vector<int> perm(n), keep;  // a shuffle (sort); every third particle removed (trim)
