@@ -17,7 +17,9 @@ endif()
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
 add_executable(fuzz_scene fuzz_scene.cpp
-  ${rolldem_root}/scene/parse_scene.cpp ${rolldem_root}/scene/validate_geometry.cpp
+  ${rolldem_root}/scene/parse_scene.cpp ${rolldem_root}/scene/toml_reader.cpp
+  ${rolldem_root}/scene/quick_overlay.cpp ${rolldem_root}/scene/read_sections.cpp
+  ${rolldem_root}/scene/particle_sources.cpp ${rolldem_root}/scene/validate_geometry.cpp
   ${rolldem_root}/scene/pack_io.cpp ${rolldem_root}/scene/generate_particles.cpp
   ${rolldem_root}/scene/memory_check.cpp ${rolldem_root}/scene/toml_characters.cpp)
 target_include_directories(fuzz_scene PRIVATE ${rolldem_root} ${TOMLPP_INCLUDE_DIR})

@@ -1,0 +1,178 @@
+//! Generated and packed particles, and the checks over all particles (particle_sources.hpp).
+#include "scene/particle_sources.hpp"
+
+#include "scene/generate_particles.hpp"
+#include "scene/memory_check.hpp"
+#include "scene/pack_io.hpp"
+#include "scene/toml_reader.hpp"
+#include "scene/validate_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <new>
+#include <string_view>
+
+namespace rolldem::scene {
+namespace {
+
+using reader::fmt_short;
+using reader::label;
+using reader::NameIndex;
+using reader::quote;
+using reader::Reporter;
+using reader::suggestion;
+
+void add_generated(Scene& scene, const SourceLocations& where, const Reporter& rep) {
+  const Generate& g = scene.generate;
+  std::vector<Particle> cloud;
+  try {
+    cloud = generate_particles(g);
+  } catch (const SceneError& e) {
+    std::string_view what = e.what();
+    if (what.rfind("generate: ", 0) == 0)
+      what.remove_prefix(10);
+    rep.fail(where.generate, "generate", what);
+  } catch (const std::bad_alloc&) {
+    rep.fail(where.generate, "generate",
+             "not enough memory for count = " + std::to_string(g.count) + " particles");
+  }
+  scene.particles.insert(scene.particles.end(), std::make_move_iterator(cloud.begin()),
+                         std::make_move_iterator(cloud.end()));
+}
+
+// `particle_names`: the names so far, in the order the section readers defined them.
+void add_pack(Scene& scene, const SourceLocations& where, const Reporter& rep,
+              NameIndex& particle_names) {
+  auto fail = [&](std::string_view what) { rep.fail(where.pack_file, "pack.file", what); };
+  Pack pk;
+  try {
+    pk = read_pack(scene.pack_file);
+  } catch (const SceneError& e) {
+    fail(e.what()); // already "<pack file>:<line>: <what>"
+  }
+  NameIndex material_names("material");
+  for (std::size_t m = 0; m < scene.materials.size(); ++m)
+    material_names.insert(scene.materials[m].name, m, "materials[" + std::to_string(m) + "]");
+  const std::size_t first = scene.particles.size();
+  const std::string in_file = " (pack file " + scene.pack_file + ")";
+  for (std::size_t k = 0; k < pk.particles.size(); ++k) {
+    const Particle& p = pk.particles[k];
+    const std::string who = "pack particle " + std::to_string(k);
+    if (material_names.owner(p.material) == nullptr)
+      fail(who + " has material " + quote(p.material) + ", which the scene does not define" +
+           suggestion(p.material, material_names.names()) + in_file);
+    bool finite = std::isfinite(p.radius);
+    for (int d = 0; d < 3; ++d)
+      finite = finite && std::isfinite(p.position[d]) && std::isfinite(p.velocity[d]) &&
+               std::isfinite(p.angular_velocity[d]);
+    if (!finite)
+      fail(who + " has a value that is not a finite number" + in_file);
+    if (!p.name.empty()) {
+      if (const std::string* other = particle_names.owner(p.name))
+        fail(who + " is named " + quote(p.name) + ", like " + *other +
+             "; particle names must be unique" + in_file);
+      particle_names.insert(p.name, first + k, who);
+    }
+  }
+  scene.particles.insert(scene.particles.end(), std::make_move_iterator(pk.particles.begin()),
+                         std::make_move_iterator(pk.particles.end()));
+}
+
+// Where particle i came from, for geometry messages: [[particles]], [generate] or [pack].
+struct Origin {
+  Location where;
+  std::string path;  // key path of the message
+  std::string label; // how the message names the particle
+  std::string note;  // appended to the message
+};
+
+Origin origin(const Scene& scene, const SourceLocations& where, std::size_t i) {
+  const std::size_t n_file = where.particle_positions.size();
+  const std::size_t n_generated =
+      scene.generate.enabled ? static_cast<std::size_t>(scene.generate.count) : 0;
+  if (i < n_file)
+    return {where.particle_positions[i], "particles[" + std::to_string(i) + "].position",
+            label("particles", i, scene.particles[i].name), ""};
+  if (i < n_file + n_generated)
+    return {where.generate, "generate", "generated particle " + std::to_string(i - n_file),
+            " (region_min and region_max must keep the cloud clear of walls and other "
+            "particles)"};
+  const Particle& p = scene.particles[i];
+  return {where.pack_file, "pack.file",
+          "pack particle " + std::to_string(i - n_file - n_generated) +
+              (p.name.empty() ? "" : " " + quote(p.name)),
+          " (pack file " + scene.pack_file + ")"};
+}
+
+} // namespace
+
+void require_particles(const Scene& scene, const SourceLocations& where) {
+  if (scene.particles.empty())
+    Reporter(scene.source).fail(where.particles, "particles", "scene has no particles");
+}
+
+void add_particle_sources(Scene& scene, const SourceLocations& where) {
+  const Reporter rep(scene.source);
+  // The [[particles]] names, as the section readers indexed them (same order of insertion, so
+  // suggestions come out the same).
+  NameIndex particle_names("particle");
+  for (std::size_t i = 0; i < where.particle_positions.size(); ++i)
+    if (!scene.particles[i].name.empty())
+      particle_names.insert(scene.particles[i].name, i, "particles[" + std::to_string(i) + "]");
+  if (scene.generate.enabled)
+    add_generated(scene, where, rep);
+  if (!scene.pack_file.empty())
+    add_pack(scene, where, rep, particle_names);
+  require_particles(scene, where);
+  if (const std::string why = memory_shortfall(static_cast<double>(scene.particles.size()));
+      !why.empty())
+    rep.fail("particles", why);
+  for (const auto& ref : where.probe_particles) {
+    const std::string& name = scene.probes[ref.probe].particle;
+    if (!particle_names.owner(name))
+      rep.fail(ref.where, "probes[" + std::to_string(ref.probe) + "].particle",
+               particle_names.unknown(name));
+  }
+}
+
+void check_geometry(const Scene& scene, const SourceLocations& where) {
+  const Reporter rep(scene.source);
+  const auto& ps = scene.particles;
+  if (const auto& lo = scene.simulation.domain_min) {
+    const auto& hi = *scene.simulation.domain_max;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const auto& x = ps[i].position;
+      bool inside = true;
+      for (int k = 0; k < 3; ++k)
+        inside = inside && x[k] >= (*lo)[k] && x[k] <= hi[k];
+      if (inside)
+        continue;
+      const Origin o = origin(scene, where, i);
+      rep.fail(o.where, o.path,
+               o.label + ": centre (" + fmt_short(x[0]) + ", " + fmt_short(x[1]) + ", " +
+                   fmt_short(x[2]) +
+                   ") m lies outside the domain simulation.domain_min .. domain_max (line " +
+                   std::to_string(where.domain_max.line) + ")" + o.note);
+    }
+  }
+  if (const auto w = detail::find_wall_overlap(scene)) {
+    const Particle& p = ps[w->particle];
+    const Origin o = origin(scene, where, w->particle);
+    rep.fail(o.where, o.path,
+             o.label + " overlaps wall " + label("walls", w->wall, scene.walls[w->wall].name) +
+                 ": centre is " + fmt_short(w->distance) +
+                 " m from the plane, less than 0.99 * radius " + fmt_short(p.radius) + " m" +
+                 o.note);
+  }
+  if (const auto o = detail::find_pair_overlap(ps)) {
+    const Particle &a = ps[o->first], &b = ps[o->second];
+    const Origin later = origin(scene, where, o->second);
+    rep.fail(later.where, later.path,
+             later.label + " overlaps " + origin(scene, where, o->first).label + " by " +
+                 fmt_short(o->overlap) + " m, more than 1% of the smaller radius " +
+                 fmt_short(std::min(a.radius, b.radius)) + " m" + later.note);
+  }
+}
+
+} // namespace rolldem::scene

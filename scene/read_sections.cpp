@@ -1,0 +1,511 @@
+//! The section readers (read_sections.hpp).
+#include "scene/read_sections.hpp"
+
+#include "scene/memory_check.hpp"
+#include "scene/particle_sources.hpp"
+#include "scene/toml_reader.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <utility>
+
+namespace rolldem::scene {
+namespace {
+
+using namespace reader;
+
+class SceneParser {
+public:
+  SceneParser(const toml::table& root, std::string source)
+      : rep_(source), root_(root), source_(std::move(source)) {}
+
+  SceneDescription parse() {
+    const Fields top(rep_, root_, "",
+                     {"simulation", "output", "materials", "interactions", "walls", "particles",
+                      "generate", "pack", "probes", "render", "stages", "variants", "quick"});
+    scene_.source = source_;
+    scene_.name = std::filesystem::path(source_).stem().string();
+    simulation(top);
+    output(top);
+    materials(top);
+    interactions(top);
+    walls(top);
+    particles(top);
+    generate(top);
+    pack(top);
+    if (!scene_.generate.enabled && scene_.pack_file.empty())
+      require_particles(scene_, where_); // else once they are added
+    probes(top);
+    render(top);
+    stages(top);
+    variants(top);
+    if (!top.has("output"))
+      scene_.output.every = scene_.simulation.duration / 1000;
+    return {std::move(scene_), std::move(where_)};
+  }
+
+private:
+  // A missing section reads as an empty table, so its first required key is what gets reported.
+  const toml::table& section(const Fields& top, std::string_view key) {
+    if (auto v = top.maybe(key))
+      return table_of(*v);
+    return empty_;
+  }
+
+  void simulation(const Fields& top) {
+    const Fields f(rep_, section(top, "simulation"), "simulation",
+                   {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
+                    "max_overlap_fraction", "domain_min", "domain_max"});
+    Simulation& s = scene_.simulation;
+    if (auto v = f.maybe("name")) {
+      scene_.name = kName(*v);
+      check_path_safe(*v, scene_.name, "folder"); // the app's default output folder is out/<name>/
+    }
+    // [[stages]] carry their own durations; without them the run is one stage of this length.
+    const auto stages = top.maybe("stages");
+    const bool has_stages =
+        stages && !(stages->node.is_array() && stages->node.as_array()->empty());
+    duration_given_ = f.has("duration");
+    if (has_stages)
+      f.opt("duration", s.duration, Number{kPositive});
+    else
+      s.duration = f.req("duration", Number{kPositive});
+    if (auto v = f.maybe("dt")) {
+      if (v->node.is_string()) {
+        if (const std::string word = String{}(*v); word != "auto")
+          v->fail("expected \"auto\" or a number of seconds (got " + quote(word) + ")");
+      } else {
+        if (!v->node.is_number())
+          v->fail("expected \"auto\" or a number of seconds, got " + type_name(v->node));
+        s.dt = Number{kPositive}(*v);
+      }
+    }
+    f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});
+    f.opt("gravity", s.gravity, Vec3{});
+    f.opt("skin_fraction", s.skin_fraction, Number{kSkin});
+    f.opt("max_overlap_fraction", s.max_overlap_fraction, Number{kFraction});
+    // The watchdog's domain: both corners or neither (then it is automatic).
+    const auto lo = f.maybe("domain_min"), hi = f.maybe("domain_max");
+    if (lo && !hi)
+      f.need("domain_max");
+    if (hi && !lo)
+      f.need("domain_min");
+    if (lo && hi) {
+      s.domain_min = Vec3{}(*lo);
+      s.domain_max = Vec3{}(*hi);
+      for (int k = 0; k < 3; ++k)
+        if (!((*s.domain_max)[k] > (*s.domain_min)[k]))
+          hi->fail("must be > simulation.domain_min in every component (component " +
+                   std::to_string(k) + ": " + fmt((*s.domain_max)[k]) +
+                   " <= " + fmt((*s.domain_min)[k]) + ")");
+      where_.domain_max = where(hi->node);
+    }
+  }
+
+  // Without [output], every = duration / 1000, set once stages() has fixed the duration.
+  void output(const Fields& top) {
+    if (!top.has("output"))
+      return;
+    const Fields f(rep_, section(top, "output"), "output",
+                   {"every", "checkpoint_every", "checkpoint_wall_seconds"});
+    scene_.output.every = f.req("every", Number{kPositive});
+    f.opt("checkpoint_every", scene_.output.checkpoint_every, Number{kNonNegative});
+    f.opt("checkpoint_wall_seconds", scene_.output.checkpoint_wall_seconds, Number{kNonNegative});
+  }
+
+  void materials(const Fields& top) {
+    const auto entries = table_array(top, "materials");
+    if (entries.empty()) {
+      if (auto v = top.maybe("materials"))
+        v->fail("at least one [[materials]] entry is required");
+      rep_.fail("materials", "at least one [[materials]] entry is required");
+    }
+    for (const auto& [table, path] : entries) {
+      const Fields f(rep_, *table, path,
+                     {"name", "density", "youngs_modulus", "poisson_ratio", "restitution",
+                      "friction_angle_deg", "rolling_angle_deg", "rolling_model",
+                      "rolling_damping_ratio"});
+      Material m;
+      const Val name = f.need("name");
+      m.name = kName(name);
+      material_names_.add(name, m.name, scene_.materials.size(), path);
+      m.density = f.req("density", Number{kPositive});
+      m.youngs_modulus = f.req("youngs_modulus", Number{kPositive});
+      m.poisson_ratio = f.req("poisson_ratio", Number{kPoisson});
+      m.restitution = f.req("restitution", Number{kFraction});
+      m.friction_angle_deg = f.req("friction_angle_deg", Number{kAngle});
+      f.opt("rolling_angle_deg", m.rolling_angle_deg, Number{kAngle});
+      f.opt("rolling_model", m.rolling_model, RollingModelReader{});
+      f.opt("rolling_damping_ratio", m.rolling_damping_ratio, Number{kNonNegative});
+      scene_.materials.push_back(std::move(m));
+    }
+  }
+
+  void interactions(const Fields& top) {
+    std::map<std::pair<std::size_t, std::size_t>, std::string> seen; // pair -> first entry's path
+    for (const auto& [table, path] : table_array(top, "interactions")) {
+      const Fields f(
+          rep_, *table, path,
+          {"materials", "friction_angle_deg", "rolling_angle_deg", "restitution", "rolling_model"});
+      Interaction in;
+      const Val mats = f.need("materials");
+      const toml::array& a = array_of(mats, 2, "material names");
+      std::size_t idx[2];
+      for (std::size_t k = 0; k < 2; ++k) {
+        const Val e = mats.at(k, *a.get(k));
+        in.materials[k] = kName(e);
+        idx[k] = material_names_.resolve(e, in.materials[k]);
+      }
+      const auto key = std::minmax(idx[0], idx[1]);
+      const auto [it, inserted] = seen.emplace(key, path);
+      if (!inserted)
+        mats.fail("pair (" + quote(in.materials[0]) + ", " + quote(in.materials[1]) +
+                  ") is already given in " + it->second);
+      f.opt("friction_angle_deg", in.friction_angle_deg, Number{kAngle});
+      f.opt("rolling_angle_deg", in.rolling_angle_deg, Number{kAngle});
+      f.opt("restitution", in.restitution, Number{kFraction});
+      f.opt("rolling_model", in.rolling_model, RollingModelReader{});
+      scene_.interactions.push_back(std::move(in));
+    }
+  }
+
+  void walls(const Fields& top) {
+    NameIndex& names = wall_names_;
+    for (const auto& [table, path] : table_array(top, "walls")) {
+      const Fields f(rep_, *table, path,
+                     {"name", "type", "point", "normal", "material", "velocity"});
+      Wall w;
+      const Val name = f.need("name");
+      w.name = kName(name);
+      check_column_prefix(name, w.name);
+      names.add(name, w.name, scene_.walls.size(), path);
+      w.type = f.req("type", Choice{{"plane"}});
+      w.point = f.req("point", Vec3{});
+      w.normal = normalised(f.req("normal", Vec3{kAny, true}));
+      const Val mat = f.need("material");
+      w.material = kName(mat);
+      material_names_.resolve(mat, w.material);
+      f.opt("velocity", w.velocity, Vec3{});
+      scene_.walls.push_back(std::move(w));
+    }
+  }
+
+  void particles(const Fields& top) {
+    const auto entries = table_array(top, "particles");
+    scene_.particles.reserve(entries.size());
+    where_.particle_positions.reserve(entries.size());
+    if (auto v = top.maybe("particles"))
+      where_.particles = where(v->node);
+    for (const auto& [table, path] : entries) {
+      const Fields f(rep_, *table, path,
+                     {"name", "radius", "position", "velocity", "angular_velocity", "material"});
+      Particle p;
+      if (auto name = f.maybe("name")) {
+        p.name = kName(*name);
+        particle_names_.add(*name, p.name, scene_.particles.size(), path);
+      }
+      p.radius = f.req("radius", Number{kPositive});
+      const Val pos = f.need("position");
+      p.position = Vec3{}(pos);
+      where_.particle_positions.push_back(where(pos.node));
+      f.opt("velocity", p.velocity, Vec3{});
+      f.opt("angular_velocity", p.angular_velocity, Vec3{});
+      const Val mat = f.need("material");
+      p.material = kName(mat);
+      material_names_.resolve(mat, p.material);
+      scene_.particles.push_back(std::move(p));
+    }
+  }
+
+  void generate(const Fields& top) {
+    if (!top.has("generate"))
+      return;
+    const toml::table& table = section(top, "generate");
+    const Fields f(rep_, table, "generate",
+                   {"material", "count", "seed", "diameter", "region_min", "region_max"});
+    Generate& g = scene_.generate;
+    g.enabled = true;
+    const Val mat = f.need("material");
+    g.material = kName(mat);
+    material_names_.resolve(mat, g.material);
+    const Val count = f.need("count");
+    g.count = Integer{1, std::numeric_limits<int>::max()}(count);
+    if (const std::string why = memory_shortfall(g.count); !why.empty())
+      count.fail(why);
+    if (auto v = f.maybe("seed"))
+      g.seed = static_cast<unsigned long long>(Integer64{0}(*v));
+    const Val d = f.need("diameter");
+    const toml::array& a = array_of(d, 2, "numbers");
+    g.diameter_min = Number{kPositive}(d.at(0, *a.get(0)));
+    g.diameter_max = Number{kPositive}(d.at(1, *a.get(1)));
+    if (!(g.diameter_min <= g.diameter_max))
+      d.fail("min must be <= max (got [" + fmt(g.diameter_min) + ", " + fmt(g.diameter_max) + "])");
+    g.region_min = f.req("region_min", Vec3{});
+    const Val rmax = f.need("region_max");
+    g.region_max = Vec3{}(rmax);
+    for (int k = 0; k < 3; ++k)
+      if (!(g.region_max[k] > g.region_min[k]))
+        rmax.fail("must be > region_min in every component (component " + std::to_string(k) + ": " +
+                  fmt(g.region_max[k]) + " <= " + fmt(g.region_min[k]) + ")");
+    // generate_particles counts the cells in integers: keep that count representable.
+    double cells = 1;
+    for (int k = 0; k < 3; ++k)
+      cells *= std::floor((g.region_max[k] - g.region_min[k]) / (1.02 * g.diameter_max));
+    if (!(cells <= 0x1p62))
+      rep_.fail(&table.source(), "generate",
+                "the region holds more than 2^62 cells of edge 1.02 * diameter_max; make it "
+                "smaller (it is filled from region_min, x fastest, then y, then z)");
+    where_.generate = where(table.source());
+  }
+
+  void pack(const Fields& top) {
+    if (!top.has("pack"))
+      return;
+    const Fields f(rep_, section(top, "pack"), "pack", {"file"});
+    const Val file = f.need("file");
+    const std::string given = kName(file);
+    scene_.pack_file = (std::filesystem::path(source_).parent_path() / given).string();
+    where_.pack_file = where(file.node);
+  }
+
+  // [[stages.materials]] / [[variants.materials]]: partial material settings.
+  std::vector<MaterialOverride> overrides(const Fields& parent) {
+    std::vector<MaterialOverride> out;
+    NameIndex seen("material");
+    for (const auto& [table, path] : table_array(parent, "materials")) {
+      const Fields f(
+          rep_, *table, path,
+          {"name", "friction_angle_deg", "rolling_angle_deg", "restitution", "rolling_model"});
+      MaterialOverride o;
+      const Val name = f.need("name");
+      o.name = kName(name);
+      material_names_.resolve(name, o.name);
+      seen.add(name, o.name, out.size(), path);
+      f.opt("friction_angle_deg", o.friction_angle_deg, Number{kAngle});
+      f.opt("rolling_angle_deg", o.rolling_angle_deg, Number{kAngle});
+      f.opt("restitution", o.restitution, Number{kFraction});
+      f.opt("rolling_model", o.rolling_model, RollingModelReader{});
+      if (!o.friction_angle_deg && !o.rolling_angle_deg && !o.restitution && !o.rolling_model)
+        rep_.fail(&table->source(), path,
+                  "changes nothing: give at least one of friction_angle_deg, rolling_angle_deg, "
+                  "restitution, rolling_model");
+      out.push_back(std::move(o));
+    }
+    return out;
+  }
+
+  void stages(const Fields& top) {
+    NameIndex names("stage");
+    std::map<std::string, std::string> packs; // save_pack -> the stage's path
+    for (const auto& [table, path] : table_array(top, "stages")) {
+      const Fields f(rep_, *table, path,
+                     {"name", "until", "duration", "settle_ratio", "frictionless", "modulus_scale",
+                      "damping_rate", "skin_fraction", "remove_above", "save_pack",
+                      "reset_reference", "move_wall", "wall_velocity", "ramp_time", "distance",
+                      "materials"});
+      Stage st;
+      const Val name = f.need("name");
+      st.name = kName(name);
+      check_path_safe(name, st.name, "folder");
+      names.add(name, st.name, scene_.stages.size(), path);
+      const auto until = f.maybe("until");
+      if (until) {
+        const std::string u = Choice{{"time", "settled", "wall_displacement"}}(*until);
+        st.until = u == "settled"             ? Stage::Until::Settled
+                   : u == "wall_displacement" ? Stage::Until::WallDisplacement
+                                              : Stage::Until::Time;
+      }
+      st.duration = f.req("duration", Number{kPositive});
+      if (auto v = f.maybe("settle_ratio")) {
+        if (st.until != Stage::Until::Settled)
+          v->fail("only allowed with until = \"settled\"");
+        st.settle_ratio = Number{kPositive}(*v);
+      }
+      f.opt("frictionless", st.frictionless, Bool{});
+      f.opt("modulus_scale", st.modulus_scale, Number{kFraction});
+      f.opt("damping_rate", st.damping_rate, Number{kNonNegative});
+      if (auto v = f.maybe("skin_fraction")) st.skin_fraction = Number{kSkin}(*v);
+      f.opt("remove_above", st.remove_above, Number{});
+      if (auto v = f.maybe("save_pack")) {
+        st.save_pack = kName(*v);
+        check_path_safe(*v, st.save_pack, "file");
+        const auto [it, inserted] = packs.emplace(st.save_pack, path);
+        if (!inserted)
+          v->fail("file " + quote(st.save_pack) + " is already saved by " + it->second);
+      }
+      f.opt("reset_reference", st.reset_reference, Bool{});
+      if (auto v = f.maybe("move_wall")) {
+        st.move_wall = kName(*v);
+        wall_names_.resolve(*v, st.move_wall);
+        st.wall_velocity = f.req("wall_velocity", Vec3{kAny, true});
+        f.opt("ramp_time", st.ramp_time, Number{kNonNegative});
+      } else {
+        for (const char* key : {"wall_velocity", "ramp_time"})
+          if (auto w = f.maybe(key))
+            w->fail("only allowed with move_wall");
+      }
+      if (st.until == Stage::Until::WallDisplacement) {
+        if (st.move_wall.empty())
+          until->fail("until = \"wall_displacement\" needs move_wall (the wall whose travel ends "
+                      "the stage)");
+        st.distance = f.req("distance", Number{kPositive});
+      } else if (auto v = f.maybe("distance")) {
+        v->fail("only allowed with until = \"wall_displacement\"");
+      }
+      st.materials = overrides(f);
+      scene_.stages.push_back(std::move(st));
+    }
+    if (!duration_given_ && !scene_.stages.empty()) {
+      double total = 0;
+      for (const Stage& st : scene_.stages)
+        total += st.duration;
+      scene_.simulation.duration = total;
+    }
+  }
+
+  void variants(const Fields& top) {
+    const auto entries = table_array(top, "variants");
+    if (entries.empty())
+      return;
+    const toml::source_region* first = &entries.front().first->source();
+    int last = -1; // the last stage that saves a pack: variants branch after it
+    for (std::size_t i = 0; i < scene_.stages.size(); ++i)
+      if (!scene_.stages[i].save_pack.empty())
+        last = static_cast<int>(i);
+    if (last < 0)
+      rep_.fail(first, "variants",
+                "variants start from a pack saved by a stage, but no [[stages]] entry has "
+                "save_pack");
+    if (static_cast<std::size_t>(last) + 1 == scene_.stages.size())
+      rep_.fail(first, "variants",
+                "each variant runs the stages after " +
+                    label("stages", static_cast<std::size_t>(last), scene_.stages[last].name) +
+                    " (the last with save_pack), but there are none");
+    NameIndex names("variant");
+    for (const auto& [table, path] : entries) {
+      const Fields f(rep_, *table, path, {"name", "materials"});
+      Variant v;
+      const Val name = f.need("name");
+      v.name = kName(name);
+      check_path_safe(name, v.name, "folder"); // results go to <out>/<variant name>/
+      names.add(name, v.name, scene_.variants.size(), path);
+      for (std::size_t i = 0; i < scene_.stages.size(); ++i)
+        if (scene_.stages[i].save_pack == v.name)
+          name.fail("name " + quote(v.name) + " is also the save_pack file of " +
+                    label("stages", i, scene_.stages[i].name) +
+                    " (both live in the output folder)");
+      v.materials = overrides(f);
+      scene_.variants.push_back(std::move(v));
+    }
+  }
+
+  void probes(const Fields& top) {
+    const Choice field_name{{"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"}};
+    NameIndex names("probe");
+    for (const auto& [table, path] : table_array(top, "probes")) {
+      const Fields f(rep_, *table, path, {"name", "particle", "fields"});
+      Probe pr;
+      const Val name = f.need("name");
+      pr.name = kName(name);
+      check_column_prefix(name, pr.name);
+      names.add(name, pr.name, scene_.probes.size(), path);
+      // Wall loads are written as "<wall>.fx" etc., so a probe of the same name could clash.
+      for (const Wall& w : scene_.walls)
+        if (w.name == pr.name)
+          name.fail("name " + quote(pr.name) + " is also a wall's; series.csv columns would clash");
+      const Val particle = f.need("particle");
+      pr.particle = kName(particle);
+      // Pack particles can be probed too: their names are known once the pack is loaded.
+      if (scene_.pack_file.empty() || particle_names_.owner(pr.particle))
+        particle_names_.resolve(particle, pr.particle);
+      else
+        where_.probe_particles.push_back({scene_.probes.size(), where(particle.node)});
+      const Val fields = f.need("fields");
+      const auto* a = fields.node.as_array();
+      if (!a)
+        fields.fail("expected an array of field names, got " + type_name(fields.node));
+      if (a->empty())
+        fields.fail("must list at least one field");
+      for (std::size_t k = 0; k < a->size(); ++k) {
+        const Val e = fields.at(k, *a->get(k));
+        std::string field = field_name(e);
+        if (std::find(pr.fields.begin(), pr.fields.end(), field) != pr.fields.end())
+          e.fail("duplicate field " + quote(field));
+        pr.fields.push_back(std::move(field));
+      }
+      scene_.probes.push_back(std::move(pr));
+    }
+  }
+
+  void render(const Fields& top) {
+    if (!top.has("render"))
+      return;
+    const Fields f(rep_, section(top, "render"), "render",
+                   {"every", "field", "colormap", "range", "width", "height", "layers",
+                    "projection", "view_direction", "up", "target", "fov_deg", "margin",
+                    "background", "draw_walls"});
+    RenderSection& r = scene_.render;
+    r.enabled = true;
+    r.every = f.req("every", Number{kPositive});
+    f.opt("field", r.field,
+          Choice{{"ux", "uy", "uz", "u", "speed", "omega", "material", "layers"}});
+    f.opt("colormap", r.colormap, Choice{{"gray", "viridis"}});
+    if (auto v = f.maybe("range")) {
+      if (v->node.is_string()) {
+        if (const std::string word = String{}(*v); word != "auto")
+          v->fail("expected \"auto\" or [lo, hi] (got " + quote(word) + ")");
+      } else {
+        if (!v->node.is_array())
+          v->fail("expected \"auto\" or [lo, hi], got " + type_name(v->node));
+        const toml::array& a = array_of(*v, 2, "numbers");
+        const std::array<double, 2> lh{Number{}(v->at(0, *a.get(0))),
+                                       Number{}(v->at(1, *a.get(1)))};
+        if (!(lh[0] < lh[1]))
+          v->fail("lo must be < hi (got [" + fmt(lh[0]) + ", " + fmt(lh[1]) + "])");
+        r.range = lh;
+      }
+    }
+    f.opt("width", r.width, Integer{16, 8192});
+    if (auto v = f.maybe("height")) {
+      r.height = Integer{0, 8192}(*v);
+      if (r.height != 0 && r.height < 16)
+        v->fail("must be 0 (auto) or in 16..8192 (got " + std::to_string(r.height) + ")");
+    }
+    f.opt("layers", r.layers, Integer{1, std::numeric_limits<int>::max()});
+    f.opt("projection", r.projection, Choice{{"orthographic", "perspective"}});
+    f.opt("view_direction", r.view_direction, Vec3{kAny, true});
+    f.opt("up", r.up, Vec3{kAny, true});
+    if (parallel(r.view_direction, r.up)) {
+      if (auto v = f.maybe("up"))
+        v->fail("must not be parallel to render.view_direction");
+      f.need("view_direction").fail("must not be parallel to render.up");
+    }
+    f.opt("target", r.target, Vec3{});
+    f.opt("fov_deg", r.fov_deg, Number{kFov});
+    f.opt("margin", r.margin, Number{kNonNegative});
+    f.opt("background", r.background, Vec3{kUnit});
+    f.opt("draw_walls", r.draw_walls, Bool{});
+  }
+
+
+  Reporter rep_;
+  const toml::table& root_;
+  std::string source_;
+  Scene scene_;
+  toml::table empty_;
+  NameIndex material_names_{"material"};
+  NameIndex particle_names_{"particle"};
+  NameIndex wall_names_{"wall"};
+  bool duration_given_ = false;
+  SourceLocations where_;
+};
+
+} // namespace
+
+SceneDescription read_sections(const toml::table& root, const std::string& source) {
+  return SceneParser(root, source).parse();
+}
+
+} // namespace rolldem::scene
