@@ -28,9 +28,18 @@ void render_box(const Simulation<ExecSpace>& sim, scene::Vec3d& lo, scene::Vec3d
   hi[2] += 0.3 * (hi[2] - lo[2]);
 }
 
+// The scene's walls as the renderer draws them.
+inline std::vector<render::WallPlane> wall_planes(const std::vector<scene::Wall>& walls) {
+  std::vector<render::WallPlane> planes;
+  planes.reserve(walls.size());
+  for (const auto& w : walls) planes.push_back({w.point, w.normal});
+  return planes;
+}
+
+// The walls where they are now (walls move during a run).
 template <class ExecSpace>
-std::vector<scene::Wall> current_walls(const Simulation<ExecSpace>& sim) {
-  std::vector<scene::Wall> walls = sim.scene().walls;
+std::vector<render::WallPlane> current_walls(const Simulation<ExecSpace>& sim) {
+  std::vector<render::WallPlane> walls = wall_planes(sim.scene().walls);
   for (size_t w = 0; w < walls.size(); ++w) {
     const Vec3 p = sim.walls().w[w].point;
     walls[w].point = {p.x, p.y, p.z};
@@ -42,13 +51,14 @@ template <class ExecSpace>
 class FrameWriter {
 public:
   FrameWriter(const Simulation<ExecSpace>& sim, const std::string& dir) : dir_(dir + "/frames") {
-    const auto& settings = sim.scene().render;
-    if (!settings.enabled) return;
+    const auto& section = sim.scene().render;
+    if (!section.enabled) return;
     scene::Vec3d lo, hi;
     render_box(sim, lo, hi);
-    renderer_ = std::make_unique<render::Renderer>(settings, lo, hi, sim.scene().walls);
+    renderer_ = std::make_unique<render::Renderer>(section.settings, lo, hi,
+                                                   wall_planes(sim.scene().walls));
     std::filesystem::create_directories(dir_);
-    every_ = settings.every;
+    every_ = section.every;
     next_ = sim.time();
   }
 
@@ -84,9 +94,9 @@ private:
 // One still image of the current state coloured by `field` with `colormap` (e.g. the paper's
 // Fig. 3: "layers"; Fig. 4: "uz" in gray), with the scene's camera settings.
 template <class ExecSpace>
-void write_still(const Simulation<ExecSpace>& sim, const std::string& field,
-                 const std::string& colormap, const std::string& path) {
-  scene::RenderSection settings = sim.scene().render;
+void write_still(const Simulation<ExecSpace>& sim, render::Field field, render::Colormap colormap,
+                 const std::string& path) {
+  render::RenderSettings settings = sim.scene().render.settings;
   settings.field = field;
   settings.colormap = colormap;
   settings.range.reset();

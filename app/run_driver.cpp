@@ -682,9 +682,10 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
       runner.write_state(dir + "/final.csv");
       if (scene.render.enabled) {
         // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
-        write_still(runner.simulation(), "layers", scene.render.colormap,
+        write_still(runner.simulation(), render::Field::Layers, scene.render.settings.colormap,
                     options.out_dir + "/fig3_layers_" + v.name + ".png");
-        write_still(runner.simulation(), "uz", "gray", options.out_dir + "/fig4_uz_" + v.name + ".png");
+        write_still(runner.simulation(), render::Field::Uz, render::Colormap::Gray,
+                    options.out_dir + "/fig4_uz_" + v.name + ".png");
       }
     });
     total.steps += s.steps;

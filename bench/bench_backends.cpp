@@ -200,8 +200,7 @@ int worker(const Options& o) {
   // Rendering one frame of the current state (the push scene only: the small one's tall, thin
   // view would be a different image size).
   if (o.render && o.kind == "push") {
-    scene::RenderSection settings = ps.scene.render;
-    settings.enabled = true;
+    const render::RenderSettings settings = ps.scene.render.settings;
     scene::Vec3d lo, hi;
     render_box(sim, lo, hi);
     render::Renderer r(settings, lo, hi, current_walls(sim));

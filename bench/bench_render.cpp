@@ -72,9 +72,8 @@ int main(int argc, char** argv) {
   int rc = 0;
   {
     int frames = 10, particles = 27000;
-    rolldem::scene::RenderSection settings;
-    settings.enabled = true;
-    settings.field = "uz";
+    rolldem::render::RenderSettings settings;
+    settings.field = rolldem::render::Field::Uz;
     rolldem::render::RenderOptions options;
     std::string keep;
     for (int i = 1; i < argc; ++i) {
@@ -86,6 +85,14 @@ int main(int argc, char** argv) {
         }
         return argv[++i];
       };
+      auto named = [&](auto value) {
+        if (!value) {
+          std::fprintf(stderr, "bench_render: unknown %s %s (see docs/scene-file.md, [render])\n",
+                       a.c_str(), argv[i]);
+          std::exit(2);
+        }
+        return *value;
+      };
       if (a == "--frames")
         frames = std::atoi(next().c_str());
       else if (a == "--particles")
@@ -95,11 +102,11 @@ int main(int argc, char** argv) {
       else if (a == "--height")
         settings.height = std::atoi(next().c_str());
       else if (a == "--field")
-        settings.field = next();
+        settings.field = named(rolldem::render::field_from_name(next()));
       else if (a == "--colormap")
-        settings.colormap = next();
+        settings.colormap = named(rolldem::render::colormap_from_name(next()));
       else if (a == "--projection")
-        settings.projection = next();
+        settings.projection = named(rolldem::render::projection_from_name(next()));
       else if (a == "--view") {
         const std::string v = next();
         if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &settings.view_direction[0],
@@ -132,20 +139,15 @@ int main(int argc, char** argv) {
     }
     try {
       const auto p = make_cloud(particles, 12345);
-      rolldem::scene::Wall floor, left, right;
-      floor.point = {0, 0, 0};
-      floor.normal = {0, 0, 1};
-      left.point = {0, 0, 0};
-      left.normal = {1, 0, 0};
-      right.point = {0.2, 0, 0};
-      right.normal = {-1, 0, 0};
+      const rolldem::render::WallPlane floor{{0, 0, 0}, {0, 0, 1}}, left{{0, 0, 0}, {1, 0, 0}},
+          right{{0.2, 0, 0}, {-1, 0, 0}};
       const auto t_setup = Clock::now();
       rolldem::render::Renderer renderer(settings, {0, 0, 0}, {0.2, 0.01, 0.1},
                                          {floor, left, right}, options);
       const double setup_ms = ms(t_setup, Clock::now());
       std::printf("bench_render: %d spheres, %d x %d px (view %d x %d), field %s, %s, %s\n",
                   particles, renderer.width(), renderer.height(), renderer.width(),
-                  renderer.view_height(), settings.field.c_str(),
+                  renderer.view_height(), std::string(name_of(settings.field)).c_str(),
                   options.spheres == rolldem::render::SphereMethod::Mesh
                       ? "instanced icosphere meshes"
                   : options.spheres == rolldem::render::SphereMethod::ImpostorQuads

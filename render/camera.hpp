@@ -1,13 +1,13 @@
 // A camera fitted to an axis-aligned box: orthographic (default) or perspective, any view
 // direction. OpenGL conventions: view space looks along -z, clip space is [-1, 1]^3.
 #pragma once
+#include "render/render_settings.hpp"
+
 #include <Eigen/Core>
 #include <array>
 #include <optional>
 
 namespace rolldem::render {
-
-enum class Projection { Orthographic, Perspective };
 
 struct CameraSettings {
   Projection projection = Projection::Orthographic;

@@ -1,7 +1,5 @@
 #include "render/colormap.hpp"
 
-#include "render/render_error.hpp"
-
 #include <cmath>
 
 namespace rolldem::render {
@@ -17,22 +15,20 @@ std::uint8_t to8(double c) {
 }
 } // namespace
 
-ColorTable ColorTable::continuous(const std::string& name) {
+ColorTable ColorTable::continuous(Colormap map) {
   ColorTable t;
-  t.name_ = name;
+  t.name_ = std::string(name_of(map));
   t.continuous_ = true;
   t.entries_.resize(256);
-  if (name == "viridis") {
+  if (map == Colormap::Viridis) {
     for (int i = 0; i < 256; ++i)
       t.entries_[i] = {to8(kViridis[i][0]), to8(kViridis[i][1]), to8(kViridis[i][2])};
-  } else if (name == "gray" || name == "grey") {
+  } else {
     // From near-black to near-white, so that both ends stay visible on white or black.
     for (int i = 0; i < 256; ++i) {
       const std::uint8_t g = to8(0.08 + 0.84 * i / 255.0);
       t.entries_[i] = {g, g, g};
     }
-  } else {
-    throw RenderError("render: unknown colormap \"" + name + "\" (expected gray or viridis)");
   }
   return t;
 }
@@ -47,12 +43,12 @@ ColorTable ColorTable::categorical_materials() {
   return t;
 }
 
-ColorTable ColorTable::categorical_layers(const std::string& colormap_name) {
-  const ColorTable c = continuous(colormap_name);
+ColorTable ColorTable::categorical_layers(Colormap map) {
+  const ColorTable c = continuous(map);
   ColorTable t;
   t.name_ = "layers";
   t.continuous_ = false;
-  if (colormap_name == "viridis")
+  if (map == Colormap::Viridis)
     t.entries_ = {c.at(index_of(0.25, 256)), c.at(index_of(0.85, 256))};
   else
     t.entries_ = {c.at(index_of(0.2, 256)), c.at(index_of(0.8, 256))};

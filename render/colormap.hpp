@@ -2,6 +2,8 @@
 // palette is a short list of distinct colours indexed modulo its size. The GPU shader uses the
 // same tables and the same index rule, so colour(value) here is what a sphere's centre shows.
 #pragma once
+#include "render/render_settings.hpp"
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -13,12 +15,12 @@ using Rgb8 = std::array<std::uint8_t, 3>;
 
 class ColorTable {
 public:
-  // "gray" (dark = small, light = large) or "viridis"; throws RenderError for other names.
-  static ColorTable continuous(const std::string& name);
+  // Gray (dark = small, light = large) or viridis.
+  static ColorTable continuous(Colormap map);
   // Distinct colours for indices (material numbers): a colour-blind-safe set of 8.
   static ColorTable categorical_materials();
   // Two alternating colours for the "layers" stripes, taken from the named continuous map.
-  static ColorTable categorical_layers(const std::string& colormap_name);
+  static ColorTable categorical_layers(Colormap map);
 
   bool is_continuous() const { return continuous_; }
   int size() const { return static_cast<int>(entries_.size()); }

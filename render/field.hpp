@@ -1,19 +1,10 @@
 // The per-particle quantities a frame can be coloured by, with their display names and units.
 #pragma once
+#include "render/render_settings.hpp"
+
 #include <string>
 
 namespace rolldem::render {
-
-enum class Field {
-  Layers, // horizontal band of the reference height x_ref.z (integer 0 .. layers-1)
-  Ux,     // displacement x - x_ref, components [m]
-  Uy,
-  Uz,
-  U,        // |x - x_ref| [m]
-  Speed,    // |v| [m/s]
-  Omega,    // |omega| [rad/s]
-  Material, // material index
-};
 
 struct FieldInfo {
   Field field;
@@ -23,7 +14,6 @@ struct FieldInfo {
   bool categorical;     // integer-valued (layers, material): no continuous colour bar
 };
 
-// Throws RenderError for an unknown key (lists the known ones).
-FieldInfo field_info(const std::string& key);
+FieldInfo field_info(Field field);
 
 } // namespace rolldem::render

@@ -12,12 +12,12 @@
 namespace rolldem::render {
 
 struct Renderer::Impl {
-  scene::RenderSection settings;
+  RenderSettings settings;
   RenderOptions options;
   FieldInfo info;
   ColorTable table;
   std::optional<std::array<double, 2>> range;
-  scene::Vec3d lo, hi;
+  std::array<double, 3> lo, hi;
   Camera camera;    // the image's view
   Camera gl_camera; // the same view at supersample x the resolution (what GL draws)
   int ss = 1;
@@ -32,15 +32,9 @@ struct Renderer::Impl {
 };
 
 namespace {
-CameraSettings camera_settings(const scene::RenderSection& s) {
+CameraSettings camera_settings(const RenderSettings& s) {
   CameraSettings c;
-  if (s.projection == "orthographic")
-    c.projection = Projection::Orthographic;
-  else if (s.projection == "perspective")
-    c.projection = Projection::Perspective;
-  else
-    throw RenderError("render: unknown projection \"" + s.projection +
-                      "\" (expected orthographic or perspective)");
+  c.projection = s.projection;
   c.view_direction = s.view_direction;
   c.up = s.up;
   c.target = s.target;
@@ -49,11 +43,9 @@ CameraSettings camera_settings(const scene::RenderSection& s) {
   return c;
 }
 
-ColorTable table_for(const FieldInfo& info, const std::string& colormap) {
-  if (info.field == Field::Material) {
-    ColorTable::continuous(colormap); // still validate the name
+ColorTable table_for(const FieldInfo& info, Colormap colormap) {
+  if (info.field == Field::Material)
     return ColorTable::categorical_materials();
-  }
   if (info.field == Field::Layers)
     return ColorTable::categorical_layers(colormap);
   return ColorTable::continuous(colormap);
@@ -70,8 +62,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 } // namespace
 
-Renderer::Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo,
-                   const scene::Vec3d& hi, const std::vector<scene::Wall>& walls,
+Renderer::Renderer(const RenderSettings& settings, const std::array<double, 3>& lo,
+                   const std::array<double, 3>& hi, const std::vector<WallPlane>& walls,
                    const RenderOptions& options)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -124,7 +116,7 @@ Renderer::~Renderer() {
   }
 }
 
-void Renderer::set_walls(const std::vector<scene::Wall>& walls) {
+void Renderer::set_walls(const std::vector<WallPlane>& walls) {
   impl_->walls.clear();
   if (!impl_->settings.draw_walls)
     return;

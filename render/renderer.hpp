@@ -1,7 +1,7 @@
 // rolldem's off-screen renderer: particles drawn straight from the engine's Kokkos Views into an
 // RGBA image (OSMesa, no X server), written as PNG. See docs/render.md.
 //
-//   rolldem::render::Renderer r(scene.render, box_lo, box_hi, scene.walls);
+//   rolldem::render::Renderer r(settings, box_lo, box_hi, walls);  // RenderSettings, WallPlanes
 //   auto image = r.render_frame(particles, time);       // any DeviceType
 //   rolldem::render::write_png("frame_0001.png", image);
 #pragma once
@@ -13,8 +13,8 @@
 #include "render/image.hpp"
 #include "render/png_io.hpp"
 #include "render/render_error.hpp"
+#include "render/render_settings.hpp"
 #include "render/text.hpp"
-#include "scene/scene.hpp"
 
 #include <Kokkos_Core.hpp>
 #include <array>
@@ -60,15 +60,16 @@ struct Scratch : ScratchBase {
 class Renderer {
 public:
   // The view is fitted to the box [lo, hi] (see Camera::fit); walls are clipped to it.
-  // Throws RenderError for a bad setting or when no OpenGL context can be created.
-  Renderer(const scene::RenderSection& settings, const scene::Vec3d& lo, const scene::Vec3d& hi,
-           const std::vector<scene::Wall>& walls = {}, const RenderOptions& options = {});
+  // Throws RenderError for a bad size, range or camera, or when no OpenGL context can be created.
+  Renderer(const RenderSettings& settings, const std::array<double, 3>& lo,
+           const std::array<double, 3>& hi, const std::vector<WallPlane>& walls = {},
+           const RenderOptions& options = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   // Walls move during a run: call with their current points (and normals) before a frame.
-  void set_walls(const std::vector<scene::Wall>& walls);
+  void set_walls(const std::vector<WallPlane>& walls);
   // Fixed colour range [lo, hi] in SI units of the field, or empty = automatic per frame.
   void set_range(const std::optional<std::array<double, 2>>& range);
 

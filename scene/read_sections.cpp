@@ -446,12 +446,11 @@ private:
                    {"every", "field", "colormap", "range", "width", "height", "layers",
                     "projection", "view_direction", "up", "target", "fov_deg", "margin",
                     "background", "draw_walls"});
-    RenderSection& r = scene_.render;
-    r.enabled = true;
-    r.every = f.req("every", Number{kPositive});
-    f.opt("field", r.field,
-          Choice{{"ux", "uy", "uz", "u", "speed", "omega", "material", "layers"}});
-    f.opt("colormap", r.colormap, Choice{{"gray", "viridis"}});
+    scene_.render.enabled = true;
+    scene_.render.every = f.req("every", Number{kPositive});
+    render::RenderSettings& r = scene_.render.settings;
+    f.opt("field", r.field, NamedChoice<render::Field>{render::kFieldNames});
+    f.opt("colormap", r.colormap, NamedChoice<render::Colormap>{render::kColormapNames});
     if (auto v = f.maybe("range")) {
       if (v->node.is_string()) {
         if (const std::string word = String{}(*v); word != "auto")
@@ -474,7 +473,7 @@ private:
         v->fail("must be 0 (auto) or in 16..8192 (got " + std::to_string(r.height) + ")");
     }
     f.opt("layers", r.layers, Integer{1, std::numeric_limits<int>::max()});
-    f.opt("projection", r.projection, Choice{{"orthographic", "perspective"}});
+    f.opt("projection", r.projection, NamedChoice<render::Projection>{render::kProjectionNames});
     f.opt("view_direction", r.view_direction, Vec3{kAny, true});
     f.opt("up", r.up, Vec3{kAny, true});
     if (parallel(r.view_direction, r.up)) {

@@ -1,6 +1,8 @@
 // A parsed and validated scene: plain host data, independent of Kokkos.
 // The TOML format is documented in docs/scene-file.md (a public contract).
 #pragma once
+#include "render/render_settings.hpp"
+
 #include <array>
 #include <optional>
 #include <stdexcept>
@@ -78,24 +80,12 @@ struct Output {
   double checkpoint_wall_seconds = 600;
 };
 
-// [render]: PNG frames written during a run (see render/). Present = enabled.
+// [render]: PNG frames written during a run (see render/). Present = enabled. The field,
+// colormap and projection names are checked by the parser and stored as render/ enums.
 struct RenderSection {
   bool enabled = false;
   double every = 0;                 // s of simulated time between frames
-  std::string field = "uz";         // layers ux uy uz u speed omega material
-  std::string colormap = "viridis"; // gray viridis
-  std::optional<std::array<double, 2>> range;  // empty = "auto" (per frame)
-  int width = 1600;                 // px
-  int height = 0;                   // px; 0 = from the fitted view's aspect ratio
-  int layers = 8;                   // number of horizontal bands for field "layers"
-  std::string projection = "orthographic";  // or "perspective"
-  Vec3d view_direction{0, 1, 0};    // camera looks along this (default: side view from -y)
-  Vec3d up{0, 0, 1};
-  std::optional<Vec3d> target;      // look-at point; empty = centre of the fitted box
-  double fov_deg = 30;              // perspective only
-  double margin = 0.05;             // fraction of the box added on each side
-  std::array<double, 3> background{1, 1, 1};  // RGB in [0, 1]
-  bool draw_walls = true;
+  render::RenderSettings settings;  // what a frame shows and how (defaults as documented)
 };
 
 // Partial material settings applied by a stage or a variant (unset = unchanged).

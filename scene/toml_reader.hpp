@@ -161,6 +161,27 @@ struct Choice {
   std::string operator()(const Val& v) const;
 };
 
+//! A name from a table of Named<E> (render/render_settings.hpp) -> its enum, as Choice words it.
+template <class E>
+struct NamedChoice {
+  template <std::size_t N>
+  explicit NamedChoice(const std::array<render::Named<E>, N>& table) {
+    for (const auto& n : table)
+      entries.push_back(n);
+  }
+  std::vector<render::Named<E>> entries;
+  E operator()(const Val& v) const {
+    std::vector<std::string_view> names;
+    for (const auto& n : entries)
+      names.push_back(n.name);
+    const std::string s = Choice{names}(v);
+    for (const auto& n : entries)
+      if (n.name == s)
+        return n.value;
+    return entries.front().value; // not reached: Choice accepted s
+  }
+};
+
 struct RollingModelReader {
   RollingModel operator()(const Val& v) const;
 };

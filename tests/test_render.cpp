@@ -62,12 +62,11 @@ ParticleViews<Space> make_particles(const std::vector<Ball>& balls) {
 }
 
 // The box of the small scenes: 0.1 x 0.01 x 0.05 m, seen from -y.
-const scene::Vec3d kLo{0, 0, 0}, kHi{0.1, 0.01, 0.05};
+const std::array<double, 3> kLo{0, 0, 0}, kHi{0.1, 0.01, 0.05};
 
-scene::RenderSection small_settings(const std::string& field = "uz") {
-  scene::RenderSection s;
-  s.enabled = true;
-  s.field = field;
+render::RenderSettings small_settings(const std::string& field = "uz") {
+  render::RenderSettings s;
+  s.field = render::field_from_name(field).value();
   s.width = 400;
   s.range = std::array<double, 2>{-0.002, 0.002};
   s.draw_walls = false;
@@ -86,7 +85,7 @@ int max_channel_diff(const render::Rgba& a, const render::Rgb8& b) {
     d = std::max(d, std::abs(int(a[k]) - int(b[k])));
   return d;
 }
-bool is_background(const render::Rgba& p, const scene::RenderSection& s) {
+bool is_background(const render::Rgba& p, const render::RenderSettings& s) {
   for (int k = 0; k < 3; ++k)
     if (std::abs(int(p[k]) - int(std::lround(s.background[k] * 255))) > 0)
       return false;
@@ -100,7 +99,7 @@ render::Rgba pixel_at(const Image& im, const Renderer& r, const Eigen::Vector3d&
 }
 
 // Extent (in px) of the non-background run through pixel (cx, cy) along a row or a column.
-int run_length(const Image& im, const scene::RenderSection& s, int cx, int cy, bool horizontal) {
+int run_length(const Image& im, const render::RenderSettings& s, int cx, int cy, bool horizontal) {
   int n = 0;
   const int limit = horizontal ? im.width : im.height;
   const int c = horizontal ? cx : cy;
@@ -186,7 +185,7 @@ TYPED_TEST(RenderTest, NearerSphereWinsWhicheverIsDrawnFirst) {
 
 TYPED_TEST(RenderTest, PerspectiveViewPlacesAndOccludes) {
   auto settings = small_settings("material");
-  settings.projection = "perspective";
+  settings.projection = render::Projection::Perspective;
   settings.fov_deg = 40;
   Renderer r(settings, kLo, kHi, {}, no_legend());
   const Ball near_ball{{0.05, 0.002, 0.025}, 0.003, {0, 0, 0}, 0};
@@ -291,7 +290,7 @@ TEST(Render, EverySphereMethodDrawsTheSameScene) {
   for (M method : {M::Impostor, M::ImpostorQuads, M::Mesh}) {
     for (const char* projection : {"orthographic", "perspective"}) {
       auto settings = small_settings("material");
-      settings.projection = projection;
+      settings.projection = render::projection_from_name(projection).value();
       render::RenderOptions o = no_legend();
       o.spheres = method;
       Renderer r(settings, kLo, kHi, {}, o);
@@ -376,7 +375,7 @@ TYPED_TEST(RenderTest, AutomaticOrFixedRange) {
 TEST(Render, WallsAreClippedOutlinesThatMove) {
   auto settings = small_settings("uz");
   settings.draw_walls = true;
-  scene::Wall shelf;
+  render::WallPlane shelf;
   shelf.point = {0, 0, 0.02};
   shelf.normal = {0, 0, 1}; // horizontal: seen edge-on from -y, a line at z = 0.02
   Renderer r(settings, kLo, kHi, {shelf}, no_legend());
@@ -431,12 +430,6 @@ TEST(Render, ImpossibleContextThrowsRenderError) {
   huge.width = 100000; // beyond GL_MAX_RENDERBUFFER_SIZE
   EXPECT_THROW(Renderer(huge, kLo, kHi, {}, no_legend()), render::RenderError);
   auto bad = small_settings();
-  bad.field = "temperature";
-  EXPECT_THROW(Renderer(bad, kLo, kHi, {}, no_legend()), render::RenderError);
-  bad = small_settings();
-  bad.colormap = "jet";
-  EXPECT_THROW(Renderer(bad, kLo, kHi, {}, no_legend()), render::RenderError);
-  bad = small_settings();
   bad.up = {0, 1, 0}; // parallel to the view direction
   EXPECT_THROW(Renderer(bad, kLo, kHi, {}, no_legend()), render::RenderError);
 }
@@ -458,24 +451,41 @@ TEST(Render, CameraFitsTheBoxFromMinusY) {
 }
 
 TEST(Render, PlaneClippedToBox) {
-  const scene::Vec3d lo{0, 0, 0}, hi{1, 1, 1};
+  const std::array<double, 3> lo{0, 0, 0}, hi{1, 1, 1};
   EXPECT_EQ(render::clip_plane_to_box({0, 0, 0}, {0, 0, 1}, lo, hi).size(), 4u); // on a face
   EXPECT_EQ(render::clip_plane_to_box({0, 0, 0.5}, {0, 0, 1}, lo, hi).size(), 4u);
   EXPECT_EQ(render::clip_plane_to_box({0.5, 0.5, 0.5}, {1, 1, 1}, lo, hi).size(), 6u); // hexagon
   EXPECT_EQ(render::clip_plane_to_box({0, 0, 2}, {0, 0, 1}, lo, hi).size(), 0u);
 }
 
+// One name per enum value, each way (render/render_settings.hpp); other names are refused.
+TEST(Render, NameTablesGoBothWays) {
+  for (const auto& n : render::kFieldNames) {
+    EXPECT_EQ(render::name_of(n.value), n.name);
+    EXPECT_EQ(render::field_from_name(n.name), n.value);
+    EXPECT_EQ(render::field_info(n.value).key, n.name);
+  }
+  for (const auto& n : render::kColormapNames)
+    EXPECT_EQ(render::colormap_from_name(render::name_of(n.value)), n.value);
+  for (const auto& n : render::kProjectionNames)
+    EXPECT_EQ(render::projection_from_name(render::name_of(n.value)), n.value);
+  EXPECT_FALSE(render::field_from_name("temperature"));
+  EXPECT_FALSE(render::field_from_name("UZ"));
+  EXPECT_FALSE(render::colormap_from_name("jet"));
+  EXPECT_FALSE(render::projection_from_name("fisheye"));
+  EXPECT_EQ(render::kFieldNames.size(), 8u);
+}
+
 TEST(Render, ColourTablesAndTicks) {
-  const auto v = render::ColorTable::continuous("viridis");
+  const auto v = render::ColorTable::continuous(render::Colormap::Viridis);
   EXPECT_EQ(v.size(), 256);
   EXPECT_EQ(v.at(0), (render::Rgb8{68, 1, 84})); // published first entry 0.267004 0.004874 0.329415
   EXPECT_EQ(v.at(255), (render::Rgb8{253, 231, 37})); // last 0.993248 0.906157 0.143936
-  const auto g = render::ColorTable::continuous("gray");
+  const auto g = render::ColorTable::continuous(render::Colormap::Gray);
   for (int i = 1; i < 256; ++i)
     EXPECT_GE(g.at(i)[0], g.at(i - 1)[0]);
   EXPECT_LT(g.at(0)[0], 40);
   EXPECT_GT(g.at(255)[0], 220);
-  EXPECT_THROW(render::ColorTable::continuous("jet"), render::RenderError);
   double step = 0;
   const auto t = render::nice_ticks(-4.1, 0.2, 6, &step);
   EXPECT_DOUBLE_EQ(step, 1);

@@ -24,6 +24,7 @@
 
 namespace fs = std::filesystem;
 using namespace rolldem::scene;
+namespace render = rolldem::render;
 
 namespace {
 
@@ -154,18 +155,18 @@ TEST(SceneParse, GoodSceneHasExactlyTheWrittenValues) {
   EXPECT_EQ(s.probes[0].fields, (std::vector<std::string>{"x", "y", "z", "vx", "vy", "vz", "wx",
                                                           "wy", "wz", "fx", "fy", "fz"}));
 
-  const RenderSection& r = s.render;
-  EXPECT_TRUE(r.enabled);
-  EXPECT_DOUBLE_EQ(r.every, 0.01);
-  EXPECT_EQ(r.field, "layers");
-  EXPECT_EQ(r.colormap, "gray");
+  EXPECT_TRUE(s.render.enabled);
+  EXPECT_DOUBLE_EQ(s.render.every, 0.01);
+  const render::RenderSettings& r = s.render.settings;
+  EXPECT_EQ(r.field, render::Field::Layers);
+  EXPECT_EQ(r.colormap, render::Colormap::Gray);
   ASSERT_TRUE(r.range.has_value());
   EXPECT_DOUBLE_EQ((*r.range)[0], -1);
   EXPECT_DOUBLE_EQ((*r.range)[1], 2.5);
   EXPECT_EQ(r.width, 800);
   EXPECT_EQ(r.height, 600);
   EXPECT_EQ(r.layers, 4);
-  EXPECT_EQ(r.projection, "perspective");
+  EXPECT_EQ(r.projection, render::Projection::Perspective);
   expect_vec(r.view_direction, 0, 1, 0);
   expect_vec(r.up, 0, 0, 1);
   ASSERT_TRUE(r.target.has_value());
@@ -202,23 +203,25 @@ TEST(SceneParse, DefaultsAreApplied) {
 
   // [render] with only its required key: everything else as documented.
   const Scene r = parse_scene_string(std::string(kMinimal) + "[render]\nevery = 0.5\n", "r.toml");
-  const RenderSection def;
+  const render::RenderSettings def;
   EXPECT_TRUE(r.render.enabled);
   EXPECT_DOUBLE_EQ(r.render.every, 0.5);
-  EXPECT_EQ(r.render.field, def.field);
-  EXPECT_EQ(r.render.colormap, def.colormap);
-  EXPECT_FALSE(r.render.range.has_value());
-  EXPECT_EQ(r.render.width, def.width);
-  EXPECT_EQ(r.render.height, def.height);
-  EXPECT_EQ(r.render.layers, def.layers);
-  EXPECT_EQ(r.render.projection, def.projection);
-  EXPECT_EQ(r.render.view_direction, def.view_direction);
-  EXPECT_EQ(r.render.up, def.up);
-  EXPECT_FALSE(r.render.target.has_value());
-  EXPECT_DOUBLE_EQ(r.render.fov_deg, def.fov_deg);
-  EXPECT_DOUBLE_EQ(r.render.margin, def.margin);
-  EXPECT_EQ(r.render.background, def.background);
-  EXPECT_TRUE(r.render.draw_walls);
+  EXPECT_EQ(def.field, render::Field::Uz);
+  EXPECT_EQ(def.colormap, render::Colormap::Viridis);
+  EXPECT_EQ(r.render.settings.field, def.field);
+  EXPECT_EQ(r.render.settings.colormap, def.colormap);
+  EXPECT_FALSE(r.render.settings.range.has_value());
+  EXPECT_EQ(r.render.settings.width, def.width);
+  EXPECT_EQ(r.render.settings.height, def.height);
+  EXPECT_EQ(r.render.settings.layers, def.layers);
+  EXPECT_EQ(r.render.settings.projection, def.projection);
+  EXPECT_EQ(r.render.settings.view_direction, def.view_direction);
+  EXPECT_EQ(r.render.settings.up, def.up);
+  EXPECT_FALSE(r.render.settings.target.has_value());
+  EXPECT_DOUBLE_EQ(r.render.settings.fov_deg, def.fov_deg);
+  EXPECT_DOUBLE_EQ(r.render.settings.margin, def.margin);
+  EXPECT_EQ(r.render.settings.background, def.background);
+  EXPECT_TRUE(r.render.settings.draw_walls);
 }
 
 TEST(SceneParse, ExplicitAutoValues) {
@@ -228,8 +231,8 @@ TEST(SceneParse, ExplicitAutoValues) {
   with_dt.replace(with_dt.find("duration = 2.0"), 14, "duration = 2.0\ndt = \"auto\"");
   const Scene s = parse_scene_string(with_dt, "a.toml");
   EXPECT_FALSE(s.simulation.dt.has_value());
-  EXPECT_FALSE(s.render.range.has_value());
-  EXPECT_EQ(s.render.height, 0);
+  EXPECT_FALSE(s.render.settings.range.has_value());
+  EXPECT_EQ(s.render.settings.height, 0);
 }
 
 TEST(SceneParse, InlineTablesWork) {
