@@ -106,4 +106,18 @@ void write_still(const Simulation<ExecSpace>& sim, render::Field field, render::
   render::write_png(path, r.render_frame(sim.particles(), sim.time()));
 }
 
+// [[render.stills]] of the current state into `dir`, "{variant}" in their names replaced by
+// `variant` (the paper's Figs. 3 and 4 in examples/retaining_wall.toml).
+template <class ExecSpace>
+void write_stills(const Simulation<ExecSpace>& sim, const std::string& dir,
+                  const std::string& variant) {
+  for (const scene::Still& still : sim.scene().render.stills) {
+    std::string file = still.file;
+    const std::string placeholder = "{variant}";
+    for (size_t at = 0; (at = file.find(placeholder, at)) != std::string::npos; at += variant.size())
+      file.replace(at, placeholder.size(), variant);
+    write_still(sim, still.field, still.colormap, dir + "/" + file);
+  }
+}
+
 }  // namespace rolldem

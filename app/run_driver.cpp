@@ -649,7 +649,10 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     return summary;
   };
   const auto nothing = [](const StageRunner<ExecSpace>&) {};
-  if (scene.variants.empty()) return run_in(scene, options.out_dir, stages, nothing);
+  if (scene.variants.empty())
+    return run_in(scene, options.out_dir, stages, [&](const StageRunner<ExecSpace>& runner) {
+      write_stills(runner.simulation(), options.out_dir, "");  // [[render.stills]]
+    });
 
   const int k = last_pack_stage(stages);
   if (k < 0) throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
@@ -680,13 +683,7 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace>& runner) {
       // The final state, for `rolldem render` (e.g. with --reference the shared pack).
       runner.write_state(dir + "/final.csv");
-      if (scene.render.enabled) {
-        // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
-        write_still(runner.simulation(), render::Field::Layers, scene.render.settings.colormap,
-                    options.out_dir + "/fig3_layers_" + v.name + ".png");
-        write_still(runner.simulation(), render::Field::Uz, render::Colormap::Gray,
-                    options.out_dir + "/fig4_uz_" + v.name + ".png");
-      }
+      write_stills(runner.simulation(), options.out_dir, v.name);  // [[render.stills]]
     });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;

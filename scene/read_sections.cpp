@@ -445,7 +445,7 @@ private:
     const Fields f(rep_, section(top, "render"), "render",
                    {"every", "field", "colormap", "range", "width", "height", "layers",
                     "projection", "view_direction", "up", "target", "fov_deg", "margin",
-                    "background", "draw_walls"});
+                    "background", "draw_walls", "stills"});
     scene_.render.enabled = true;
     scene_.render.every = f.req("every", Number{kPositive});
     render::RenderSettings& r = scene_.render.settings;
@@ -486,6 +486,46 @@ private:
     f.opt("margin", r.margin, Number{kNonNegative});
     f.opt("background", r.background, Vec3{kUnit});
     f.opt("draw_walls", r.draw_walls, Bool{});
+    stills(top, f);
+  }
+
+  // [[render.stills]], after the rest of [render] (the default colormap is its colormap).
+  void stills(const Fields& top, const Fields& render_fields) {
+    const auto variants = top.maybe("variants");
+    const bool has_variants =
+        variants && !(variants->node.is_array() && variants->node.as_array()->empty());
+    std::map<std::string, std::string> files; // file -> the entry's path
+    for (const auto& [table, path] : table_array(render_fields, "stills")) {
+      const Fields f(rep_, *table, path, {"file", "field", "colormap"});
+      Still st;
+      const Val file = f.need("file");
+      st.file = kName(file);
+      check_path_safe(file, st.file, "file");
+      const std::string_view suffix = ".png";
+      if (st.file.size() <= suffix.size() ||
+          st.file.compare(st.file.size() - suffix.size(), suffix.size(), suffix) != 0)
+        file.fail("must be a PNG file name ending in \".png\" (got " + quote(st.file) + ")");
+      std::string rest = st.file; // without the placeholders
+      const std::string placeholder = "{variant}";
+      for (std::size_t at; (at = rest.find(placeholder)) != std::string::npos;)
+        rest.erase(at, placeholder.size());
+      if (rest.find_first_of("{}") != std::string::npos)
+        file.fail("the only placeholder is \"{variant}\" (got " + quote(st.file) + ")");
+      const bool per_variant = rest.size() != st.file.size();
+      if (has_variants && !per_variant)
+        file.fail("must contain \"{variant}\": the still is written once per [[variants]] entry "
+                  "(got " + quote(st.file) + ")");
+      if (!has_variants && per_variant)
+        file.fail("\"{variant}\" needs [[variants]]; without them the still is written once, at "
+                  "the end of the run");
+      const auto [it, inserted] = files.emplace(st.file, path);
+      if (!inserted)
+        file.fail("file " + quote(st.file) + " is already written by " + it->second);
+      st.field = f.req("field", NamedChoice<render::Field>{render::kFieldNames});
+      st.colormap = scene_.render.settings.colormap;
+      f.opt("colormap", st.colormap, NamedChoice<render::Colormap>{render::kColormapNames});
+      scene_.render.stills.push_back(std::move(st));
+    }
   }
 
 

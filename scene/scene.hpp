@@ -80,12 +80,21 @@ struct Output {
   double checkpoint_wall_seconds = 600;
 };
 
+// [[render.stills]]: one PNG of the final state, written at the end of each [[variants]] run
+// (or of the run, without variants) into the output folder; the other settings are [render]'s.
+struct Still {
+  std::string file;  // "fig3_layers_{variant}.png": "{variant}" becomes the variant's name
+  render::Field field = render::Field::Uz;
+  render::Colormap colormap = render::Colormap::Viridis;  // default: [render]'s colormap
+};
+
 // [render]: PNG frames written during a run (see render/). Present = enabled. The field,
 // colormap and projection names are checked by the parser and stored as render/ enums.
 struct RenderSection {
   bool enabled = false;
   double every = 0;                 // s of simulated time between frames
   render::RenderSettings settings;  // what a frame shows and how (defaults as documented)
+  std::vector<Still> stills;
 };
 
 // Partial material settings applied by a stage or a variant (unset = unchanged).

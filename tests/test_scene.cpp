@@ -235,6 +235,62 @@ TEST(SceneParse, ExplicitAutoValues) {
   EXPECT_EQ(s.render.settings.height, 0);
 }
 
+// [[render.stills]]: in file order, colormap defaulting to [render]'s (after the [quick] overlay).
+TEST(SceneParse, RenderStills) {
+  const std::string text = std::string(kMinimal) + R"(
+[render]
+every = 0.5
+colormap = "gray"
+[[render.stills]]
+file = "end_layers.png"
+field = "layers"
+[[render.stills]]
+file = "end_speed.png"
+field = "speed"
+colormap = "viridis"
+[quick.render]
+colormap = "viridis"
+)";
+  const Scene s = parse_scene_string(text, "s.toml");
+  ASSERT_EQ(s.render.stills.size(), 2u);
+  EXPECT_EQ(s.render.stills[0].file, "end_layers.png");
+  EXPECT_EQ(s.render.stills[0].field, render::Field::Layers);
+  EXPECT_EQ(s.render.stills[0].colormap, render::Colormap::Gray);
+  EXPECT_EQ(s.render.stills[1].file, "end_speed.png");
+  EXPECT_EQ(s.render.stills[1].field, render::Field::Speed);
+  EXPECT_EQ(s.render.stills[1].colormap, render::Colormap::Viridis);
+  const Scene q = parse_scene_string(text, "s.toml", true);
+  EXPECT_EQ(q.render.stills[0].colormap, render::Colormap::Viridis);
+  EXPECT_TRUE(parse_scene_string(std::string(kMinimal) + "[render]\nevery = 0.5\n", "r.toml")
+                  .render.stills.empty());
+
+  // Messages: file:line:col, key path, why.
+  const std::string head = std::string(kMinimal) + "[render]\nevery = 0.5\n[[render.stills]]\n";
+  EXPECT_EQ(error_of(head + "file = \"a.png\"\nfield = \"uz\"\nsize = 3\n"),
+            "t.toml:20:1: render.stills[0].size: unknown key");
+  EXPECT_EQ(error_of(head + "file = \"a/b.png\"\nfield = \"uz\"\n"),
+            "t.toml:18:8: render.stills[0].file: must be usable as a file name: no '/', '\\', "
+            "control characters, \".\" or \"..\" (got \"a/b.png\")");
+  EXPECT_EQ(error_of(head + "file = \"a.png\"\nfield = \"ur\"\n"),
+            "t.toml:19:9: render.stills[0].field: must be one of \"ux\", \"uy\", \"uz\", \"u\", "
+            "\"speed\", \"omega\", \"material\", \"layers\" (got \"ur\") (did you mean \"ux\"?)");
+  EXPECT_EQ(error_of(head + "file = \"{variant}.png\"\nfield = \"uz\"\n"),
+            "t.toml:18:8: render.stills[0].file: \"{variant}\" needs [[variants]]; without them the "
+            "still is written once, at the end of the run");
+}
+
+// The retaining wall writes the paper's Figs. 3 and 4 per variant from its scene file.
+TEST(SceneParse, RetainingWallStillsAreThePapersFigures) {
+  const Scene s = parse_scene_file(kScenes + "/../../examples/retaining_wall.toml", true);
+  ASSERT_EQ(s.render.stills.size(), 2u);
+  EXPECT_EQ(s.render.stills[0].file, "fig3_layers_{variant}.png");
+  EXPECT_EQ(s.render.stills[0].field, render::Field::Layers);
+  EXPECT_EQ(s.render.stills[0].colormap, s.render.settings.colormap);
+  EXPECT_EQ(s.render.stills[1].file, "fig4_uz_{variant}.png");
+  EXPECT_EQ(s.render.stills[1].field, render::Field::Uz);
+  EXPECT_EQ(s.render.stills[1].colormap, render::Colormap::Gray);
+}
+
 TEST(SceneParse, InlineTablesWork) {
   const std::string text = R"(
 simulation = { duration = 1, name = "inline" }
