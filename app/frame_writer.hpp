@@ -5,6 +5,7 @@
 #include "kernels/simulation.hpp"
 #include "profiling_region.hpp"
 #include "render/renderer.hpp"
+#include "render/simulation_frame.hpp"
 #include "scene/scene.hpp"
 
 #include <cstdio>
@@ -14,43 +15,18 @@
 
 namespace rolldem {
 
-// The box a camera is fitted to: the particles' extent at the start, with head room above for
-// material that heaves up during a run.
-template <class ExecSpace>
-void render_box(const Simulation<ExecSpace>& sim, scene::Vec3d& lo, scene::Vec3d& hi) {
-  lo = {1e300, 1e300, 1e300};
-  hi = {-1e300, -1e300, -1e300};
-  for (const auto& p : sim.snapshot())
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], p.position[d] - p.radius);
-      hi[d] = std::max(hi[d], p.position[d] + p.radius);
-    }
-  hi[2] += 0.3 * (hi[2] - lo[2]);
-}
-
-template <class ExecSpace>
-std::vector<scene::Wall> current_walls(const Simulation<ExecSpace>& sim,
-                                       const std::vector<scene::Wall>& scene_walls) {
-  std::vector<scene::Wall> walls = scene_walls;
-  for (size_t w = 0; w < walls.size(); ++w) {
-    const Vec3 p = sim.walls().w[w].point;
-    walls[w].point = {p.x, p.y, p.z};
-  }
-  return walls;
-}
-
 template <class ExecSpace>
 class FrameWriter {
 public:
-  FrameWriter(const Simulation<ExecSpace>& sim, const scene::Scene& scene, const std::string& dir)
-      : dir_(dir + "/frames"), walls_(scene.walls) {
-    const auto& settings = scene.render;
-    if (!settings.enabled) return;
-    scene::Vec3d lo, hi;
-    render_box(sim, lo, hi);
-    renderer_ = std::make_unique<render::Renderer>(settings, lo, hi, walls_);
+  FrameWriter(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
+              const std::string& dir)
+      : dir_(dir + "/frames") {
+    if (!section.enabled) return;
+    std::array<double, 3> lo, hi;
+    render::frame_box(sim, lo, hi);
+    renderer_ = std::make_unique<render::Renderer>(section.settings, lo, hi, render::wall_planes(sim));
     std::filesystem::create_directories(dir_);
-    every_ = settings.every;
+    every_ = section.every;
     next_ = sim.time();
   }
 
@@ -60,7 +36,7 @@ public:
 
   void write(const Simulation<ExecSpace>& sim) {
     const ProfilingRegion region("rolldem::render_frame");
-    renderer_->set_walls(current_walls(sim, walls_));
+    renderer_->set_walls(render::wall_planes(sim));
     const auto image = renderer_->render_frame(sim.particles(), sim.time());
     char name[64];
     std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
@@ -78,7 +54,6 @@ public:
 
 private:
   std::string dir_;
-  std::vector<scene::Wall> walls_;  // the scene's, at their initial points
   std::unique_ptr<render::Renderer> renderer_;
   double every_ = 0, next_ = 0;
   int index_ = 0;
@@ -87,16 +62,30 @@ private:
 // One still image of the current state coloured by `field` with `colormap` (e.g. the paper's
 // Fig. 3: "layers"; Fig. 4: "uz" in gray), with the scene's camera settings.
 template <class ExecSpace>
-void write_still(const Simulation<ExecSpace>& sim, const scene::Scene& scene, const std::string& field,
-                 const std::string& colormap, const std::string& path) {
-  scene::RenderSection settings = scene.render;
+void write_still(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
+                 render::Field field, render::Colormap colormap, const std::string& path) {
+  render::RenderSettings settings = section.settings;
   settings.field = field;
   settings.colormap = colormap;
   settings.range.reset();
-  scene::Vec3d lo, hi;
-  render_box(sim, lo, hi);
-  render::Renderer r(settings, lo, hi, current_walls(sim, scene.walls));
+  std::array<double, 3> lo, hi;
+  render::frame_box(sim, lo, hi);
+  render::Renderer r(settings, lo, hi, render::wall_planes(sim));
   render::write_png(path, r.render_frame(sim.particles(), sim.time()));
+}
+
+// [[render.stills]] of the current state into `dir`, "{variant}" in their names replaced by
+// `variant` (the paper's Figs. 3 and 4 in examples/retaining_wall.toml).
+template <class ExecSpace>
+void write_stills(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
+                  const std::string& dir, const std::string& variant) {
+  for (const scene::Still& still : section.stills) {
+    std::string file = still.file;
+    const std::string placeholder = "{variant}";
+    for (size_t at = 0; (at = file.find(placeholder, at)) != std::string::npos; at += variant.size())
+      file.replace(at, placeholder.size(), variant);
+    write_still(sim, section, still.field, still.colormap, dir + "/" + file);
+  }
 }
 
 }  // namespace rolldem

@@ -51,7 +51,7 @@ public:
         fingerprint_(run_fingerprint(options.scene_hash, scene)) {
     std::filesystem::create_directories(dir_);
     // Fitted to the initial state, also when resuming: a resumed run draws the same frames.
-    frames_ = std::make_unique<FrameWriter<ExecSpace>>(sim_, scene_, dir_);
+    frames_ = std::make_unique<FrameWriter<ExecSpace>>(sim_, scene_.render, dir_);
   }
 
   const Simulation<ExecSpace>& simulation() const { return sim_; }
@@ -392,7 +392,10 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     return summary;
   };
   const auto nothing = [](const StageRunner<ExecSpace>&) {};
-  if (scene.variants.empty()) return run_in(scene, options.out_dir, stages, nothing);
+  if (scene.variants.empty())
+    return run_in(scene, options.out_dir, stages, [&](const StageRunner<ExecSpace>& runner) {
+      write_stills(runner.simulation(), scene.render, options.out_dir, "");  // [[render.stills]]
+    });
 
   const int k = last_pack_stage(stages);
   if (k < 0) throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
@@ -423,12 +426,7 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace>& runner) {
       // The final state, for `rolldem render` (e.g. with --reference the shared pack).
       runner.write_state(dir + "/final.csv");
-      if (scene.render.enabled) {
-        // The paper's Figs. 3 and 4 for this variant: layers of the initial pack, and u_z (gray).
-        write_still(runner.simulation(), sv, "layers", scene.render.colormap,
-                    options.out_dir + "/fig3_layers_" + v.name + ".png");
-        write_still(runner.simulation(), sv, "uz", "gray", options.out_dir + "/fig4_uz_" + v.name + ".png");
-      }
+      write_stills(runner.simulation(), scene.render, options.out_dir, v.name);  // [[render.stills]]
     });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;

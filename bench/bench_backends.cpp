@@ -25,7 +25,7 @@
 // reports the largest difference from Serial. Serial and OpenMP are designed to agree bit for bit
 // (tolerance 0); backends with atomic scatter (GPUs) sum in another order, tolerance 1e-9 m in x.
 #include "setup/simulation_config.hpp"
-#include "app/frame_writer.hpp"
+#include "render/simulation_frame.hpp"
 #include "kernels/kokkos_session.hpp"
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
@@ -201,11 +201,10 @@ int worker(const Options& o) {
   // Rendering one frame of the current state (the push scene only: the small one's tall, thin
   // view would be a different image size).
   if (o.render && o.kind == "push") {
-    scene::RenderSection settings = ps.scene.render;
-    settings.enabled = true;
-    scene::Vec3d lo, hi;
-    render_box(sim, lo, hi);
-    render::Renderer r(settings, lo, hi, current_walls(sim, ps.scene.walls));
+    const render::RenderSettings settings = ps.scene.render.settings;
+    std::array<double, 3> lo, hi;
+    render::frame_box(sim, lo, hi);
+    render::Renderer r(settings, lo, hi, render::wall_planes(sim));
     const std::string png = "/tmp/bench_backends_" + std::to_string(getpid()) + ".png";
     render::write_png(png, r.render_frame(sim.particles(), sim.time()));  // warm-up (shaders)
     double frame = 1e300, write = 1e300;
