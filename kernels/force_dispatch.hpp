@@ -2,7 +2,7 @@
 // on friction, damping, rolling model, moving walls or recording is left in device code.
 #pragma once
 #include "force_kernel.hpp"
-#include "slab_colouring.hpp"
+#include "slab_coloring.hpp"
 
 #include <string>
 
@@ -11,10 +11,10 @@ namespace rolldem {
 // CPUs (host-readable memory): three coloured launches over slabs, plain adds, a fixed order.
 // Elsewhere (GPUs): one launch over particles with atomic adds.
 template <class ExecSpace>
-constexpr bool kColouredScatter =
+constexpr bool kColoredScatter =
     Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
 
-template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec, bool Atomic = !kColouredScatter<ExecSpace>>
+template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec, bool Atomic = !kColoredScatter<ExecSpace>>
 void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
   using Kernel = ForceKernel<ExecSpace, F, D, R, M, Rec, Atomic>;
   if constexpr (Atomic) {
@@ -23,7 +23,7 @@ void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
                          Kernel{v});
   } else {
     Kernel k{v};
-    for (int c = 0; c < SlabColouring<ExecSpace>::kColours; ++c) {
+    for (int c = 0; c < SlabColoring<ExecSpace>::kColors; ++c) {
       k.s.first_slab = c;
       const int slabs = c < v.n_slabs ? (v.n_slabs - c + 2) / 3 : 0;
       Kokkos::parallel_for(

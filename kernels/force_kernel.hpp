@@ -31,8 +31,8 @@ struct ForceViews {
   real stick_dt;  // the step CDT's stick spring is sized for (Simulation::stick_dt)
   real advance;  // 1 in a step; 0 to re-evaluate the current state (histories stay, v is final)
   // Coloured launch (CPUs): the slabs of this colour are first_slab, first_slab + 3, ...
-  Kokkos::View<const int*, device_type> order;        // SlabColouring::order
-  Kokkos::View<const int*, device_type> slab_offset;  // SlabColouring::slab_offset
+  Kokkos::View<const int*, device_type> order;        // SlabColoring::order
+  Kokkos::View<const int*, device_type> slab_offset;  // SlabColoring::slab_offset
   int n_slabs = 0;
   int first_slab = 0;
   KOKKOS_INLINE_FUNCTION int slab_begin(int m) const { return slab_offset(first_slab + 3 * m); }
@@ -40,7 +40,7 @@ struct ForceViews {
 };
 
 // Scatter: how the reaction on j (and the row's own sum on i) reaches memory. Plain adds where
-// the launch order guarantees no two threads touch a particle (SlabColouring on CPUs), atomic
+// the launch order guarantees no two threads touch a particle (SlabColoring on CPUs), atomic
 // adds where it does not (GPUs).
 template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling, bool MovingWalls, bool Record,
           bool Atomic>

@@ -6,7 +6,7 @@
 // into a merge of two sorted rows (or, after a spatial sort, a binary search in the old row).
 #pragma once
 #include "cell_list.hpp"
-#include "slab_colouring.hpp"
+#include "slab_coloring.hpp"
 #include "types.hpp"
 
 namespace rolldem {
@@ -29,7 +29,7 @@ public:
   };
 
   Buffers cur, old;
-  SlabColouring<ExecSpace> slabs;  // launch order of the force kernel on CPUs (rebuilt here)
+  SlabColoring<ExecSpace> slabs;  // launch order of the force kernel on CPUs (rebuilt here)
   Kokkos::View<real* [3], device_type> x_build;  // positions at the last build
   real skin = 0;
   int capacity = 0;  // slots allocated in cur (>= pairs)

@@ -1,6 +1,6 @@
 // Periodic spatial sorting of the particles for cache locality: neighbours in space become
 // neighbours in memory, so the force kernel's loads of x_j, v_j, ... hit the cache. The order is
-// the force kernel's launch order (slabs along the longest axis, see slab_colouring.hpp), then
+// the force kernel's launch order (slabs along the longest axis, see slab_coloring.hpp), then
 // cells across the slab, then the previous index (a stable, deterministic permutation).
 #pragma once
 #include "host_grid.hpp"

@@ -1,5 +1,5 @@
 // An OSMesa (Mesa's off-screen, software) OpenGL context with one framebuffer object of the
-// image size: RGBA8 colour + 24-bit depth. No X server, no window.
+// image size: RGBA8 color + 24-bit depth. No X server, no window.
 #pragma once
 #include <string>
 #include <vector>
@@ -25,7 +25,7 @@ public:
 private:
   void* context_ = nullptr;                  // OSMesaContext
   std::vector<unsigned char> osmesa_buffer_; // 1 x 1 window-system buffer (unused)
-  unsigned framebuffer_ = 0, colour_ = 0, depth_ = 0;
+  unsigned framebuffer_ = 0, color_ = 0, depth_ = 0;
   int width_ = 0, height_ = 0;
   bool core_ = true;
   std::string description_;

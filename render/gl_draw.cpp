@@ -17,7 +17,7 @@ namespace rolldem::render {
 namespace {
 
 // ---- shaders (GLSL 3.30 core) ------------------------------------------------------------------
-// Per-instance attributes: centre components (doubles in the View, converted by GL), radius,
+// Per-instance attributes: center components (doubles in the View, converted by GL), radius,
 // field value. Colours come from a 1D RGBA8 table by the same index rule as ColorTable.
 const char* kCommonVs = R"(
 #version 330 core
@@ -52,14 +52,14 @@ vec3 lookup(float v) {
 // Impostors: one point per sphere, its attributes read straight from the arrays, expanded by a
 // geometry shader into a screen-aligned quad that covers the sphere (any projection and size).
 const char* kImpostorVs = R"(
-out vec3 v_centre;
+out vec3 v_center;
 out float v_radius;
 out vec3 v_base;
 void main() {
-  v_centre = (view * vec4(cx, cy, cz, 1.0)).xyz;
+  v_center = (view * vec4(cx, cy, cz, 1.0)).xyz;
   v_radius = rad;
   v_base = lookup(val);
-  gl_Position = vec4(v_centre, 1.0);
+  gl_Position = vec4(v_center, 1.0);
 }
 )";
 
@@ -69,15 +69,15 @@ layout(points) in;
 layout(triangle_strip, max_vertices = 4) out;
 uniform mat4 proj;
 uniform bool ortho;
-in vec3 v_centre[];
+in vec3 v_center[];
 in float v_radius[];
 in vec3 v_base[];
-flat out vec3 centre;
+flat out vec3 center;
 flat out float radius;
 flat out vec3 base;
 out vec3 pos;
 void main() {
-  vec3 c = v_centre[0];
+  vec3 c = v_center[0];
   float r = v_radius[0];
   float z0 = c.z + r;  // the sphere's nearest depth (view space looks along -z)
   vec2 a = c.xy - vec2(r), b = c.xy + vec2(r);
@@ -91,7 +91,7 @@ void main() {
   }
   for (int i = 0; i < 4; ++i) {
     pos = vec3(mix(a, b, vec2(float(i & 1), float(i >> 1))), z0);
-    centre = c;
+    center = c;
     radius = r;
     base = v_base[0];
     gl_Position = proj * vec4(pos, 1.0);
@@ -104,7 +104,7 @@ void main() {
 // The same quad from instancing: four vertices per sphere, gl_VertexID picks the corner.
 // (~15% slower on llvmpipe than the geometry shader; kept for comparison.)
 const char* kQuadVs = R"(
-flat out vec3 centre;
+flat out vec3 center;
 flat out float radius;
 flat out vec3 base;
 out vec3 pos;
@@ -126,7 +126,7 @@ void main() {
     b = b2;
   }
   pos = vec3(mix(a, b, corner), z0);
-  centre = c;
+  center = c;
   radius = r;
   base = lookup(val);
   gl_Position = proj * vec4(pos, 1.0);
@@ -147,14 +147,14 @@ void main() {
 }
 )";
 
-// Lighting: a head-light (diffuse, so a sphere's point facing the camera shows the table colour
+// Lighting: a head-light (diffuse, so a sphere's point facing the camera shows the table color
 // exactly: 0.3 + 0.7 * 1 = 1) plus a small specular highlight from a key light 60 degrees up-left
 // of the view direction, which is negligible (< 0.1 of one 8-bit level) at that point.
 const char* kShadeFs = R"(
 uniform mat4 proj;
 uniform bool ortho;
 flat in vec3 base;
-out vec4 colour;
+out vec4 color;
 vec4 shade(vec3 n, vec3 to_eye) {
   const vec3 key = vec3(-0.612372, 0.612372, 0.5);
   float diffuse = max(dot(n, to_eye), 0.0);
@@ -170,32 +170,32 @@ vec3 view_position() { return pos; }
 )";
 
 const char* kImpostorFs = R"(
-flat in vec3 centre;
+flat in vec3 center;
 flat in float radius;
 void main() {
   vec3 pos = view_position();
   vec3 hit, n, to_eye;
   if (ortho) {
-    vec2 d = pos.xy - centre.xy;
+    vec2 d = pos.xy - center.xy;
     float h2 = radius * radius - dot(d, d);
     if (h2 < 0.0) discard;
     float h = sqrt(h2);
-    hit = vec3(pos.xy, centre.z + h);
+    hit = vec3(pos.xy, center.z + h);
     n = vec3(d, h) / radius;
     to_eye = vec3(0.0, 0.0, 1.0);
   } else {
     vec3 dir = normalize(pos);
-    float tc = dot(centre, dir);
-    vec3 off = centre - tc * dir;  // from the ray's closest point to the centre
+    float tc = dot(center, dir);
+    vec3 off = center - tc * dir;  // from the ray's closest point to the center
     float h2 = radius * radius - dot(off, off);
     if (h2 < 0.0) discard;
     hit = (tc - sqrt(h2)) * dir;
-    n = (hit - centre) / radius;
+    n = (hit - center) / radius;
     to_eye = -dir;
   }
   vec4 clip = proj * vec4(hit, 1.0);
   gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
-  colour = shade(n, to_eye);
+  color = shade(n, to_eye);
 }
 )";
 
@@ -203,7 +203,7 @@ const char* kMeshFs = R"(
 in vec3 pos;
 in vec3 normal;
 void main() {
-  colour = shade(normalize(normal), ortho ? vec3(0.0, 0.0, 1.0) : normalize(-pos));
+  color = shade(normalize(normal), ortho ? vec3(0.0, 0.0, 1.0) : normalize(-pos));
 }
 )";
 
@@ -217,8 +217,8 @@ void main() { gl_Position = mvp * vec4(p, 1.0); }
 const char* kWallFs = R"(
 #version 330 core
 uniform vec4 rgba;
-out vec4 colour;
-void main() { colour = rgba; }
+out vec4 color;
+void main() { color = rgba; }
 )";
 
 GLuint compile(GLenum kind, const std::string& source, const char* what) {
@@ -398,7 +398,7 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
   }
   const bool dark_bg =
       0.2126 * background[0] + 0.7152 * background[1] + 0.0722 * background[2] < 0.5;
-  const float wall_grey = dark_bg ? 0.8f : 0.25f;
+  const float wall_gray = dark_bg ? 0.8f : 0.25f;
   if (!wall_vertices.empty()) {
     glUseProgram(wall_program_);
     set_matrix(wall_program_, "mvp", proj * camera.view());
@@ -411,7 +411,7 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE); // keep alpha 1
     glDisable(GL_DEPTH_TEST);
-    glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_grey, wall_grey, wall_grey,
+    glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_gray, wall_gray, wall_gray,
                 0.08f);
     for (const auto& [first, count] : wall_ranges)
       if (count >= 3)
@@ -485,7 +485,7 @@ void GlDrawer::draw(const SphereArrays& s, const Camera& camera, float lo, float
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
     glLineWidth(wall_line_px);
-    glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_grey, wall_grey, wall_grey, 1.0f);
+    glUniform4f(glGetUniformLocation(wall_program_, "rgba"), wall_gray, wall_gray, wall_gray, 1.0f);
     for (const auto& [first, count] : wall_ranges)
       if (count >= 2)
         glDrawArrays(GL_LINE_LOOP, first, count);

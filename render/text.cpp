@@ -124,7 +124,7 @@ Font::Extent Font::measure(const std::string& text, int pixel_size) {
 }
 
 void Font::draw(Image& image, const std::string& text, int x, int baseline_y, int pixel_size,
-                const std::array<std::uint8_t, 3>& colour) {
+                const std::array<std::uint8_t, 3>& color) {
   int pen = x;
   for (const Piece& p : layout(text, pixel_size)) {
     const Glyph& g = glyph(p.code, p.size);
@@ -142,7 +142,7 @@ void Font::draw(Image& image, const std::string& text, int x, int baseline_y, in
           continue;
         std::uint8_t* d = image.px(xx, y);
         for (int k = 0; k < 3; ++k)
-          d[k] = static_cast<std::uint8_t>((colour[k] * a + d[k] * (255 - a) + 127) / 255);
+          d[k] = static_cast<std::uint8_t>((color[k] * a + d[k] * (255 - a) + 127) / 255);
       }
     }
     pen += g.advance;

@@ -28,9 +28,9 @@ public:
     int descent = 0; // below the baseline [px], >= 0
   };
   Extent measure(const std::string& text, int pixel_size);
-  // Draws text with its baseline at y, starting at x; colour blended by glyph coverage.
+  // Draws text with its baseline at y, starting at x; color blended by glyph coverage.
   void draw(Image& image, const std::string& text, int x, int baseline_y, int pixel_size,
-            const std::array<std::uint8_t, 3>& colour);
+            const std::array<std::uint8_t, 3>& color);
 
 private:
   struct Glyph {

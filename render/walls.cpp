@@ -44,14 +44,14 @@ std::vector<Eigen::Vector3d> clip_plane_to_box(const std::array<double, 3>& poin
       unique.push_back(q);
   if (unique.size() < 3)
     return unique;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
   for (const auto& q : unique)
-    centre += q;
-  centre /= static_cast<double>(unique.size());
+    center += q;
+  center /= static_cast<double>(unique.size());
   const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
   std::sort(unique.begin(), unique.end(), [&](const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
-    return std::atan2((q - centre).dot(w), (q - centre).dot(u)) <
-           std::atan2((r - centre).dot(w), (r - centre).dot(u));
+    return std::atan2((q - center).dot(w), (q - center).dot(u)) <
+           std::atan2((r - center).dot(w), (r - center).dot(u));
   });
   return unique;
 }

@@ -25,9 +25,9 @@ std::vector<Particle> generate_particles(const Generate& g) {
     const double diameter = g.diameter_min + (g.diameter_max - g.diameter_min) * uniform();
     p.radius = 0.5 * diameter;
     for (int d = 0; d < 3; ++d) {
-      const double centre = g.region_min[d] + (c[d] + 0.5) * cell;
+      const double center = g.region_min[d] + (c[d] + 0.5) * cell;
       const double play = 0.5 * (cell - diameter);  // free space on each side in the cell
-      p.position[d] = centre + play * (2 * uniform() - 1);
+      p.position[d] = center + play * (2 * uniform() - 1);
     }
     p.material = g.material;
     out.push_back(std::move(p));

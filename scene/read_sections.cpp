@@ -183,7 +183,7 @@ private:
       names.add(name, w.name, scene_.walls.size(), path);
       w.type = f.req("type", Choice{{"plane"}});
       w.point = f.req("point", Vec3{});
-      w.normal = normalised(f.req("normal", Vec3{kAny, true}));
+      w.normal = normalized(f.req("normal", Vec3{kAny, true}));
       const Val mat = f.need("material");
       w.material = kName(mat);
       material_names_.resolve(mat, w.material);

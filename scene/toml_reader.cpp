@@ -204,7 +204,7 @@ Vec3d Vec3::operator()(const Val& v) const {
   return out;
 }
 
-Vec3d normalised(const Vec3d& v) {
+Vec3d normalized(const Vec3d& v) {
   const double m = std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])});
   const Vec3d s{v[0] / m, v[1] / m, v[2] / m};
   const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
@@ -212,7 +212,7 @@ Vec3d normalised(const Vec3d& v) {
 }
 
 bool parallel(const Vec3d& u, const Vec3d& v) {
-  const Vec3d a = normalised(u), b = normalised(v);
+  const Vec3d a = normalized(u), b = normalized(v);
   const Vec3d c{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
   return std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) < 1e-6;
 }

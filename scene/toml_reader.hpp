@@ -197,7 +197,7 @@ struct Vec3 {
 };
 
 //! Unit vector along v, computed without overflow or underflow for any finite non-zero v.
-Vec3d normalised(const Vec3d& v);
+Vec3d normalized(const Vec3d& v);
 //! Whether two non-zero vectors are parallel (or anti-parallel) to 1e-6.
 bool parallel(const Vec3d& u, const Vec3d& v);
 

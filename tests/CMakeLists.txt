@@ -29,7 +29,7 @@ rolldem_add_kernel_test(test_render test_render.cpp)
 target_link_libraries(test_render PRIVATE rolldem_render)
 rolldem_add_kernel_test(test_contact_law test_contact_law.cpp)
 rolldem_add_kernel_test(test_stages test_stages.cpp)
-target_link_libraries(test_stages PRIVATE rolldem_app)
+
 rolldem_add_kernel_test(test_collision test_collision.cpp)
 rolldem_add_kernel_test(test_neighbor_list test_neighbor_list.cpp)
 rolldem_add_kernel_test(test_integrator test_integrator.cpp)

@@ -147,7 +147,7 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
     for (int j : rows[i]) ASSERT_LE(std::abs(slab_of[i] - slab_of[j]), 1) << i << " " << j;
   }
   int total = 0;
-  for (int col = 0; col < SlabColouring<TypeParam>::kColours; ++col) total += sl.slabs_of_colour(col);
+  for (int col = 0; col < SlabColoring<TypeParam>::kColors; ++col) total += sl.slabs_of_color(col);
   EXPECT_EQ(total, sl.n_slabs);
 }
 

@@ -116,7 +116,7 @@ template <class Space>
 class RenderTest : public ::testing::Test {};
 TYPED_TEST_SUITE(RenderTest, test::Backends, BackendNames);
 
-TYPED_TEST(RenderTest, SingleSphereAtItsPlaceSizeAndColour) {
+TYPED_TEST(RenderTest, SingleSphereAtItsPlaceSizeAndColor) {
   const auto settings = small_settings("uz");
   Renderer r(settings, kLo, kHi, {}, no_legend());
   // Default view: camera at -y, x to the right, z up; 0.1 m + 2 x 5% margin across 400 px.
@@ -165,8 +165,8 @@ TYPED_TEST(RenderTest, NearerSphereWinsWhicheverIsDrawnFirst) {
   // one's centre in projection, so a wrong depth test would show its colour there.
   const Ball near_ball{{0.05, 0.002, 0.025}, 0.003, {0, 0, 0}, 0};
   const Ball far_ball{{0.056, 0.008, 0.025}, 0.008, {0, 0, 0}, 1};
-  const render::Rgb8 near_colour = r.colors().at(0), far_colour = r.colors().at(1);
-  ASSERT_GT(max_channel_diff({near_colour[0], near_colour[1], near_colour[2], 255}, far_colour),
+  const render::Rgb8 near_color = r.colors().at(0), far_color = r.colors().at(1);
+  ASSERT_GT(max_channel_diff({near_color[0], near_color[1], near_color[2], 255}, far_color),
             40);
   for (bool near_first : {true, false}) {
     const auto p = make_particles<TypeParam>(near_first ? std::vector<Ball>{near_ball, far_ball}
@@ -174,9 +174,9 @@ TYPED_TEST(RenderTest, NearerSphereWinsWhicheverIsDrawnFirst) {
     const Image im = r.render_frame(p, 0);
     const Eigen::Vector3d cn(near_ball.x[0], near_ball.x[1], near_ball.x[2]);
     const Eigen::Vector3d cf(far_ball.x[0], far_ball.x[1], far_ball.x[2]);
-    EXPECT_LE(max_channel_diff(pixel_at(im, r, cn), near_colour), 1)
+    EXPECT_LE(max_channel_diff(pixel_at(im, r, cn), near_color), 1)
         << "near first: " << near_first;
-    EXPECT_LE(max_channel_diff(pixel_at(im, r, cf), far_colour), 1) << "near first: " << near_first;
+    EXPECT_LE(max_channel_diff(pixel_at(im, r, cf), far_color), 1) << "near first: " << near_first;
     // A point of the overlap left of the near centre: still the near sphere (bluish, not orange).
     const auto o = pixel_at(im, r, cn + Eigen::Vector3d(0.0015, 0, 0.001));
     EXPECT_GT(int(o[2]), int(o[0])) << "near first: " << near_first;
@@ -204,7 +204,7 @@ TYPED_TEST(RenderTest, PerspectiveViewPlacesAndOccludes) {
   EXPECT_NEAR(run_length(one, settings, int(q.x()), int(q.y()), true) / 2.0, (q - e).norm(), 1.5);
 }
 
-TYPED_TEST(RenderTest, ColourBarBandLeavesTheViewUntouched) {
+TYPED_TEST(RenderTest, ColorBarBandLeavesTheViewUntouched) {
   const auto settings = small_settings("uz");
   Renderer plain(settings, kLo, kHi, {}, no_legend());
   Renderer with_bar(settings, kLo, kHi, {});
@@ -316,7 +316,7 @@ TEST(Render, EverySphereMethodDrawsTheSameScene) {
   }
 }
 
-TEST(Render, SupersamplingKeepsPlaceSizeAndCentreColour) {
+TEST(Render, SupersamplingKeepsPlaceSizeAndCenterColor) {
   const auto settings = small_settings("uz");
   render::RenderOptions o = no_legend();
   o.supersample = 2;
@@ -476,7 +476,7 @@ TEST(Render, NameTablesGoBothWays) {
   EXPECT_EQ(render::kFieldNames.size(), 8u);
 }
 
-TEST(Render, ColourTablesAndTicks) {
+TEST(Render, ColorTablesAndTicks) {
   const auto v = render::ColorTable::continuous(render::Colormap::Viridis);
   EXPECT_EQ(v.size(), 256);
   EXPECT_EQ(v.at(0), (render::Rgb8{68, 1, 84})); // published first entry 0.267004 0.004874 0.329415

@@ -16,7 +16,7 @@
 #include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
-#include "kernels/slab_colouring.hpp"
+#include "kernels/slab_coloring.hpp"
 #include "kernels/spatial_sort.hpp"
 #include "kernels/watchdog.hpp"
 #include "rolling_sphere.hpp"
@@ -414,7 +414,7 @@ TEST(StabilityGrids, BlownUpCoordinatesKeepTheHostGridsSmall) {
                                                {inf, 0, -inf},  {std::nan(""), 1, 2}, {-3e200, 1e250, 0}};
   for (int i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) x(i, d) = values[i][d];
-  SlabColouring<Kokkos::Serial> slabs;
+  SlabColoring<Kokkos::Serial> slabs;
   slabs.build(x, n, 2.5e-3);
   EXPECT_GE(slabs.n_slabs, 1);
   EXPECT_LE(slabs.n_slabs, n);

@@ -17,10 +17,10 @@
 namespace rolldem {
 
 template <class ExecSpace>
-class SlabColouring {
+class SlabColoring {
 public:
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
-  static constexpr int kColours = 3;
+  static constexpr int kColors = 3;
 
   Kokkos::View<int*, device_type> order;        // particles grouped by slab, ascending within
   Kokkos::View<int*, device_type> slab_offset;  // (n_slabs + 1) start of each slab in `order`
@@ -30,7 +30,7 @@ public:
   // Slabs of thickness >= cutoff along the longest extent of the n first rows of x.
   template <class PositionView>
   void build(const PositionView& x, int n, real cutoff) {
-    Kokkos::Profiling::pushRegion("rolldem::slab_colouring");
+    Kokkos::Profiling::pushRegion("rolldem::slab_coloring");
     real lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (int i = 0; i < n; ++i)
       for (int d = 0; d < 3; ++d) {
@@ -62,7 +62,7 @@ public:
   }
 
   // Slabs of colour c: c, c + 3, c + 6, ...
-  int slabs_of_colour(int c) const { return c < n_slabs ? (n_slabs - c + kColours - 1) / kColours : 0; }
+  int slabs_of_color(int c) const { return c < n_slabs ? (n_slabs - c + kColors - 1) / kColors : 0; }
 };
 
 }  // namespace rolldem
