@@ -8,7 +8,8 @@ namespace rolldem {
 
 class CheckpointPolicy {
 public:
-  CheckpointPolicy(double every, double wall_seconds) : every_(every), wall_seconds_(wall_seconds) {}
+  CheckpointPolicy(double every, double wall_seconds)
+      : every_(every), wall_seconds_(wall_seconds) {}
 
   //! The first periodic checkpoint comes `every` after `time` (a new run's start).
   void start(double time) { next_ = time + every_; }
@@ -23,7 +24,8 @@ public:
         wall_seconds_ > 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_write_).count() >=
             wall_seconds_;
-    if (by_time) next_ = std::max(next_ + every_, time + 0.5 * dt);
+    if (by_time)
+      next_ = std::max(next_ + every_, time + 0.5 * dt);
     return signalled || by_time || by_wall;
   }
   //! A checkpoint was written now.

@@ -21,10 +21,12 @@ public:
   FrameWriter(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
               const std::string& dir)
       : dir_(dir + "/frames") {
-    if (!section.enabled) return;
+    if (!section.enabled)
+      return;
     std::array<double, 3> lo, hi;
     render::frame_box(sim, lo, hi);
-    renderer_ = std::make_unique<render::Renderer>(section.settings, lo, hi, render::wall_planes(sim));
+    renderer_ =
+        std::make_unique<render::Renderer>(section.settings, lo, hi, render::wall_planes(sim));
     std::filesystem::create_directories(dir_);
     every_ = section.every;
     next_ = sim.time();
@@ -82,10 +84,11 @@ void write_stills(const Simulation<ExecSpace>& sim, const scene::RenderSection& 
   for (const scene::Still& still : section.stills) {
     std::string file = still.file;
     const std::string placeholder = "{variant}";
-    for (size_t at = 0; (at = file.find(placeholder, at)) != std::string::npos; at += variant.size())
+    for (size_t at = 0; (at = file.find(placeholder, at)) != std::string::npos;
+         at += variant.size())
       file.replace(at, placeholder.size(), variant);
     write_still(sim, section, still.field, still.colormap, dir + "/" + file);
   }
 }
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -27,7 +27,7 @@ std::vector<std::string> available_backends() {
   return b;
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rolldem: discrete element method for granular media with rolling friction\n"
@@ -68,19 +68,24 @@ int main(int argc, char** argv) {
                   "checkpoint (same scene file and flags; results as if uninterrupted)")
       ->check(CLI::ExistingDirectory);
 
-  run->add_flag("--no-watchdog", no_watchdog,
-                "Switch the run-time watchdog off (only to measure its cost; see docs/scene-file.md)");
+  run->add_flag(
+      "--no-watchdog", no_watchdog,
+      "Switch the run-time watchdog off (only to measure its cost; see docs/scene-file.md)");
 
   auto* info = app.add_subcommand("backends", "List the Kokkos backends built into this binary");
 
   rolldem::RenderCommand rc;
-  auto* render = app.add_subcommand("render", "Render a saved state (pack file) to one PNG, without running");
+  auto* render =
+      app.add_subcommand("render", "Render a saved state (pack file) to one PNG, without running");
   render->add_option("pack", rc.pack, "Pack file (e.g. out/retaining_wall/psi30/final.csv)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   render->add_option("--scene", rc.scene, "Scene file: its [render] settings, walls and materials")
       ->check(CLI::ExistingFile);
-  render->add_option("--reference", rc.reference,
-                     "Pack of the reference state for displacements and layers (e.g. the initial pack)")
+  render
+      ->add_option(
+          "--reference", rc.reference,
+          "Pack of the reference state for displacements and layers (e.g. the initial pack)")
       ->check(CLI::ExistingFile);
   render->add_option("--field", rc.field, "layers ux uy uz u speed omega material");
   render->add_option("--colormap", rc.colormap, "gray viridis");
@@ -95,7 +100,8 @@ int main(int argc, char** argv) {
   }
 
   if (*info) {
-    for (const auto& b : backends) std::printf("%s\n", b.c_str());
+    for (const auto& b : backends)
+      std::printf("%s\n", b.c_str());
     return 0;
   }
   if (*render) {
@@ -110,9 +116,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
-  if (backend.empty()) backend = scene.particles.size() >= 2000 ? backends.front() : "serial";
-  if (backend == "serial") threads = 1;
-  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (backend.empty())
+    backend = scene.particles.size() >= 2000 ? backends.front() : "serial";
+  if (backend == "serial")
+    threads = 1;
+  if (threads == 0)
+    threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!resume_dir.empty()) {
     if (!out_dir.empty() && std::filesystem::path(out_dir).lexically_normal() !=
                                 std::filesystem::path(resume_dir).lexically_normal()) {
@@ -122,7 +131,8 @@ int main(int argc, char** argv) {
     }
     out_dir = resume_dir;
   }
-  if (out_dir.empty()) out_dir = "out/" + scene.name;
+  if (out_dir.empty())
+    out_dir = "out/" + scene.name;
 
   rolldem::KokkosSession kokkos(threads);
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
@@ -140,12 +150,16 @@ int main(int argc, char** argv) {
       rolldem::run_scene<Kokkos::Serial>(scene, options);
   } catch (const rolldem::Interrupted& e) {
     std::string again = "rolldem run " + scene_path + " --resume " + out_dir;
-    if (quick) again += " --quick";
-    if (!only_variant.empty()) again += " --variant " + only_variant;
-    if (shared_only) again += " --shared-only";
+    if (quick)
+      again += " --quick";
+    if (!only_variant.empty())
+      again += " --variant " + only_variant;
+    if (shared_only)
+      again += " --shared-only";
     // The same backend and thread count continue bit for bit (docs/scene-file.md).
     again += " --backend " + backend;
-    if (backend != "serial") again += " --threads " + std::to_string(options.threads);
+    if (backend != "serial")
+      again += " --threads " + std::to_string(options.threads);
     std::fprintf(stderr, "rolldem: %s\nrolldem: continue with: %s\n", e.what(), again.c_str());
     return e.exit_status();
   } catch (const rolldem::scene::SceneError& e) {

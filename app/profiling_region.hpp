@@ -15,4 +15,4 @@ public:
   ProfilingRegion& operator=(const ProfilingRegion&) = delete;
 };
 
-}  // namespace rolldem
+} // namespace rolldem

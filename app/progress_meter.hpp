@@ -20,20 +20,24 @@ public:
   //! (settled), so the time shown is a bound.
   void update(double time, long steps, int particles, double steps_left, double wall_steps_left,
               bool upper_bound) {
-    if (!enabled_) return;
+    if (!enabled_)
+      return;
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_).count() <= 2.0) return;
+    if (std::chrono::duration<double>(now - last_).count() <= 2.0)
+      return;
     last_ = now;
     const double rate = (steps - steps0_) / seconds();
     double remaining = steps_left / rate;
-    if (wall_steps_left >= 0) remaining = std::min(remaining, wall_steps_left / rate);
+    if (wall_steps_left >= 0)
+      remaining = std::min(remaining, wall_steps_left / rate);
     std::fprintf(stderr, "%s[%s] t = %.4f s, %.0f steps/s, %.0f ns/particle-step, ETA %s%.0f s%s",
                  tty_ ? "\r" : "", stage_.c_str(), time, rate, 1e9 / (rate * particles),
                  upper_bound ? "<= " : "", remaining, tty_ ? "   " : "\n");
   }
   //! Ends the updating line.
   void finish() const {
-    if (enabled_ && tty_) std::fprintf(stderr, "\n");
+    if (enabled_ && tty_)
+      std::fprintf(stderr, "\n");
   }
   //! Wall time since the stage (segment) started [s].
   double seconds() const {

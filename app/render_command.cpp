@@ -17,26 +17,31 @@ template <class E>
 std::string expected_names(E last) {
   std::string out;
   for (int i = 0; i <= static_cast<int>(last); ++i)
-    out += (i == 0 ? "" : i == static_cast<int>(last) ? " or " : ", ") +
+    out += (i == 0                        ? ""
+            : i == static_cast<int>(last) ? " or "
+                                          : ", ") +
            std::string(render::name_of(static_cast<E>(i)));
   return out;
 }
 
 // --field and --colormap through the scene file's name tables (render/render_settings.hpp).
 render::Field field_option(const std::string& name) {
-  if (const auto f = render::field_from_name(name)) return *f;
+  if (const auto f = render::field_from_name(name))
+    return *f;
   throw render::RenderError("render: unknown field \"" + name + "\" (expected " +
                             expected_names(render::Field::Material) + ")");
 }
 
 render::Colormap colormap_option(const std::string& name) {
-  if (name == "grey") return render::Colormap::Gray;  // `rolldem render` has always taken it
-  if (const auto c = render::colormap_from_name(name)) return *c;
+  if (name == "grey")
+    return render::Colormap::Gray; // `rolldem render` has always taken it
+  if (const auto c = render::colormap_from_name(name))
+    return *c;
   throw render::RenderError("render: unknown colormap \"" + name + "\" (expected " +
                             expected_names(render::Colormap::Viridis) + ")");
 }
 
-}  // namespace
+} // namespace
 
 int run_render_command(const RenderCommand& cmd) {
   using Device = Kokkos::Device<Kokkos::DefaultHostExecutionSpace, Kokkos::HostSpace>;
@@ -47,18 +52,25 @@ int run_render_command(const RenderCommand& cmd) {
     std::map<std::string, int> material;
     if (!cmd.scene.empty()) {
       const scene::Scene s = scene::parse_scene_file(cmd.scene);
-      if (s.render.enabled) settings = s.render.settings;
+      if (s.render.enabled)
+        settings = s.render.settings;
       walls = s.walls;
-      for (size_t m = 0; m < s.materials.size(); ++m) material[s.materials[m].name] = static_cast<int>(m);
+      for (size_t m = 0; m < s.materials.size(); ++m)
+        material[s.materials[m].name] = static_cast<int>(m);
     }
     // Walls move: draw them where the pack says they were.
     for (auto& w : walls)
       for (const auto& [name, point] : pack.walls)
-        if (name == w.name) w.point = point;
-    if (!cmd.field.empty()) settings.field = field_option(cmd.field);
-    if (!cmd.colormap.empty()) settings.colormap = colormap_option(cmd.colormap);
-    if (cmd.width > 0) settings.width = cmd.width;
-    if (cmd.height >= 0) settings.height = cmd.height;
+        if (name == w.name)
+          w.point = point;
+    if (!cmd.field.empty())
+      settings.field = field_option(cmd.field);
+    if (!cmd.colormap.empty())
+      settings.colormap = colormap_option(cmd.colormap);
+    if (cmd.width > 0)
+      settings.width = cmd.width;
+    if (cmd.height >= 0)
+      settings.height = cmd.height;
 
     std::vector<scene::Particle> ref;
     if (!cmd.reference.empty()) {
@@ -84,13 +96,15 @@ int run_render_command(const RenderCommand& cmd) {
       p.radius(i) = q.radius;
       // Materials by the scene's order, else by first appearance in the pack.
       auto it = material.find(q.material);
-      if (it == material.end()) it = material.emplace(q.material, static_cast<int>(material.size())).first;
+      if (it == material.end())
+        it = material.emplace(q.material, static_cast<int>(material.size())).first;
       p.material(i) = it->second;
       p.id(i) = i;
     }
     hi[2] += 0.3 * (hi[2] - lo[2]);
     std::vector<render::WallPlane> planes;
-    for (const auto& w : walls) planes.push_back({w.point, w.normal});
+    for (const auto& w : walls)
+      planes.push_back({w.point, w.normal});
     render::Renderer r(settings, lo, hi, planes);
     const std::string field(render::name_of(settings.field));
     const std::string out = cmd.out.empty() ? cmd.pack + "." + field + ".png" : cmd.out;
@@ -107,4 +121,4 @@ int run_render_command(const RenderCommand& cmd) {
   }
 }
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -6,9 +6,9 @@
 namespace rolldem {
 
 struct RenderCommand {
-  std::string pack;       // state to draw
-  std::string scene;      // optional: its [render] settings, walls and material names
-  std::string reference;  // optional: pack whose positions are the displacement reference
+  std::string pack;      // state to draw
+  std::string scene;     // optional: its [render] settings, walls and material names
+  std::string reference; // optional: pack whose positions are the displacement reference
   std::string field, colormap, out;
   int width = 0, height = -1;
 };
@@ -16,4 +16,4 @@ struct RenderCommand {
 // Returns the process exit status (0, or 2 for bad input).
 int run_render_command(const RenderCommand& cmd);
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -10,7 +10,7 @@ namespace rolldem {
 namespace {
 
 constexpr const char* kMagic = "rolldem checkpoint";
-constexpr std::uint32_t kVersion = 2; // 2: watchdog counters
+constexpr std::uint32_t kVersion = 2;            // 2: watchdog counters
 constexpr std::uint32_t kByteOrder = 0x01020304; // reads back differently on another byte order
 
 struct Fnv1a {

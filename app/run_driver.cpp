@@ -32,9 +32,12 @@ namespace {
 
 const char* until_name(scene::Stage::Until u) {
   switch (u) {
-  case scene::Stage::Until::Settled: return "settled";
-  case scene::Stage::Until::WallDisplacement: return "wall_displacement";
-  default: return "time";
+  case scene::Stage::Until::Settled:
+    return "settled";
+  case scene::Stage::Until::WallDisplacement:
+    return "wall_displacement";
+  default:
+    return "time";
   }
 }
 
@@ -59,9 +62,11 @@ public:
 
   //! With --resume: true if this run's checkpoint says it finished (its outputs are complete).
   bool already_finished() const {
-    if (!options_.resume) return false;
+    if (!options_.resume)
+      return false;
     const auto h = read_checkpoint_header(checkpoint_path());
-    if (!h) return false;
+    if (!h)
+      return false;
     check_header(*h);
     return h->finished;
   }
@@ -71,9 +76,10 @@ public:
       throw Interrupted(sig, "stopped by " + signal_name(sig) + " before " + dir_ +
                                  " started (nothing to keep there)");
     std::optional<StageRun> resumed;
-    if (options_.resume) resumed = resume(stages);
+    if (options_.resume)
+      resumed = resume(stages);
     if (!resumed) {
-      std::filesystem::remove(checkpoint_path());  // a stale one must not be resumed later
+      std::filesystem::remove(checkpoint_path()); // a stale one must not be resumed later
       series_.create(dir_ + "/series.csv");
       checkpoints_.start(sim_.time());
     }
@@ -106,9 +112,9 @@ private:
   //! What the step loop of a stage needs besides the simulation (saved in checkpoints).
   struct StageRun {
     int index;
-    double t0;             // simulated time at the stage's start
-    Vec3 wall_start;       // the moved wall's point then
-    double settle_energy;  // "settled" threshold [J]
+    double t0;            // simulated time at the stage's start
+    Vec3 wall_start;      // the moved wall's point then
+    double settle_energy; // "settled" threshold [J]
   };
 
   //! The stage's loop: the algorithm of a step and what follows it.
@@ -121,24 +127,29 @@ private:
       plan.drive_wall(sim_);
       done = plan.last_step(sim_);
       const bool row = done || series_.due_after_step(sim_);
-      sim_.step(row);  // a row needs the step's wall loads
+      sim_.step(row); // a row needs the step's wall loads
       particle_steps_ += sim_.n();
       const bool frame = frames_->due(sim_.time()) || (done && frames_->enabled());
       // Always before anything is written, and every kWatchdogEvery steps.
-      if (row || frame || sim_.steps() % kWatchdogEvery == 0) guard_.check(sim_);
-      if (frame) frames_->write(sim_);
+      if (row || frame || sim_.steps() % kWatchdogEvery == 0)
+        guard_.check(sim_);
+      if (frame)
+        frames_->write(sim_);
       if (row) {
         const double ke = series_.write_row(sim_, run.index);
-        if (plan.settles() && ke < run.settle_energy) settled_ = done = true;
+        if (plan.settles() && ke < run.settle_energy)
+          settled_ = done = true;
       }
       // A stage's last step is never checkpointed: a signal then stops the next stage after its
       // first step (or, after the last stage, lets the run finish).
-      if (!done) checkpoint_if_due(st, run, progress);
+      if (!done)
+        checkpoint_if_due(st, run, progress);
       progress.update(sim_.time(), sim_.steps(), sim_.n(), plan.steps_left(sim_),
                       plan.wall_steps_left(sim_), plan.settles());
     }
     progress.finish();
-    if (plan.wall >= 0) sim_.set_wall_velocity(plan.wall, {0, 0, 0});
+    if (plan.wall >= 0)
+      sim_.set_wall_velocity(plan.wall, {0, 0, 0});
     stage_seconds_ = progress.seconds();
   }
 
@@ -150,7 +161,8 @@ private:
                    removed, *st.remove_above, sim_.n());
       summary_entries_["removed_particles"] = num("%.0f", removed);
     }
-    if (st.reset_reference) sim_.reset_reference();
+    if (st.reset_reference)
+      sim_.reset_reference();
     sim_.set_contact_table(stage_contact_table(scene_, st));
     sim_.set_dt(stage_dt(scene_, st));
     sim_.set_damping_rate(st.damping_rate);
@@ -175,8 +187,10 @@ private:
       summary_entries_["inertial_number"] = num("%.4e", inertial);
       series_.track_wall(plan.wall);
     }
-    if (series_.due_now(sim_)) series_.write_row(sim_, index);  // row at the stage's start
-    if (frames_->due(sim_.time())) frames_->write(sim_);
+    if (series_.due_now(sim_))
+      series_.write_row(sim_, index); // row at the stage's start
+    if (frames_->due(sim_.time()))
+      frames_->write(sim_);
     return {index, sim_.time(), wall_start, settle_energy};
   }
 
@@ -192,13 +206,15 @@ private:
       const std::string path = dir_ + "/" + st.save_pack;
       write_state(path);
       pack_path_ = path;
-      report_pack(st.name, path, scene_particles(sim_.snapshot(), scene_), scene_, summary_entries_);
+      report_pack(st.name, path, scene_particles(sim_.snapshot(), scene_), scene_,
+                  summary_entries_);
     }
   }
 
   std::vector<Vec3> wall_points() const {
     std::vector<Vec3> points;
-    for (int w = 0; w < sim_.walls().n; ++w) points.push_back(sim_.walls().w[w].point);
+    for (int w = 0; w < sim_.walls().n; ++w)
+      points.push_back(sim_.walls().w[w].point);
     return points;
   }
 
@@ -226,16 +242,19 @@ private:
 
   //! A checkpoint after this step if the policy says one is due; on SIGINT/SIGTERM the run
   //! then stops.
-  void checkpoint_if_due(const scene::Stage& st, const StageRun& run, const ProgressMeter& progress) {
+  void checkpoint_if_due(const scene::Stage& st, const StageRun& run,
+                         const ProgressMeter& progress) {
     const int sig = pending_interrupt();
-    if (!checkpoints_.due(sim_.time(), sim_.dt(), sig != 0)) return;
-    guard_.check(sim_, true);  // no checkpoint of a state the watchdog rejects
+    if (!checkpoints_.due(sim_.time(), sim_.dt(), sig != 0))
+      return;
+    guard_.check(sim_, true); // no checkpoint of a state the watchdog rejects
     const auto c0 = std::chrono::steady_clock::now();
     write_checkpoint(run);
     checkpoints_.written();
     if (options_.progress || sig) {
       std::error_code ec;
-      const double mb = static_cast<double>(std::filesystem::file_size(checkpoint_path(), ec)) / 1e6;
+      const double mb =
+          static_cast<double>(std::filesystem::file_size(checkpoint_path(), ec)) / 1e6;
       std::fprintf(stderr, "%s[%s] checkpoint at t = %.6g s (step %ld): %s, %.1f MB in %.2f s\n",
                    progress.clear_line(), st.name.c_str(), sim_.time(), sim_.steps(),
                    checkpoint_path().c_str(), ec ? 0.0 : mb,
@@ -281,7 +300,8 @@ private:
       return std::nullopt;
     }
     check_header(*h);
-    if (h->finished) throw std::logic_error(path + ": resuming a finished run");
+    if (h->finished)
+      throw std::logic_error(path + ": resuming a finished run");
     CheckpointHeader stored;
     RunState s;
     read_run_checkpoint(path, stored, s, [&](std::istream& in) { sim_.read_checkpoint(in); });
@@ -346,7 +366,8 @@ private:
     if (series_.moved_wall() >= 0)
       js << "  \"peak_pressure\": " << num("%.6g", summary.peak_pressure) << ",\n"
          << "  \"peak_displacement\": " << num("%.6g", summary.peak_displacement) << ",\n";
-    for (const auto& [k, v] : summary_entries_) js << "  \"" << k << "\": " << v << ",\n";
+    for (const auto& [k, v] : summary_entries_)
+      js << "  \"" << k << "\": " << v << ",\n";
     js << "  \"wall_seconds\": " << num("%.6f", summary.wall_seconds) << ",\n"
        << "  \"ns_per_particle_step\": " << num("%.3f", summary.ns_per_particle_step) << "\n"
        << "}\n";
@@ -362,16 +383,16 @@ private:
   std::unique_ptr<FrameWriter<ExecSpace>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;
-  std::map<std::string, std::string> summary_entries_;  // extra summary.json entries
+  std::map<std::string, std::string> summary_entries_; // extra summary.json entries
   std::string pack_path_;
-  bool settled_ = false;              // the current stage ended settled
-  double stage_seconds_ = 0;          // wall time of the current stage's loop (segment)
-  long particle_steps_ = 0;           // over all segments of the run (resumes included)
-  double previous_wall_seconds_ = 0;  // wall time of the segments before the last resume
+  bool settled_ = false;             // the current stage ended settled
+  double stage_seconds_ = 0;         // wall time of the current stage's loop (segment)
+  long particle_steps_ = 0;          // over all segments of the run (resumes included)
+  double previous_wall_seconds_ = 0; // wall time of the segments before the last resume
   std::chrono::steady_clock::time_point segment_start_;
 };
 
-}  // namespace
+} // namespace
 
 template <class ExecSpace>
 RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
@@ -394,11 +415,12 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
   const auto nothing = [](const StageRunner<ExecSpace>&) {};
   if (scene.variants.empty())
     return run_in(scene, options.out_dir, stages, [&](const StageRunner<ExecSpace>& runner) {
-      write_stills(runner.simulation(), scene.render, options.out_dir, "");  // [[render.stills]]
+      write_stills(runner.simulation(), scene.render, options.out_dir, ""); // [[render.stills]]
     });
 
   const int k = last_pack_stage(stages);
-  if (k < 0) throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
+  if (k < 0)
+    throw scene::SceneError(scene.source + ": [[variants]] need a stage with save_pack");
   const std::vector<scene::Stage> shared(stages.begin(), stages.begin() + k + 1);
   const std::vector<scene::Stage> rest(stages.begin() + k + 1, stages.end());
   RunSummary total;
@@ -413,11 +435,13 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     throw scene::SceneError("--variant " + options.only_variant + ": no saved pack " + pack_path +
                             " (run the scene once, e.g. with --shared-only, to make it)");
   }
-  if (options.shared_only) return total;
+  if (options.shared_only)
+    return total;
   const scene::Pack pack = scene::read_pack(pack_path);
   bool found = false;
   for (const auto& v : scene.variants) {
-    if (!options.only_variant.empty() && v.name != options.only_variant) continue;
+    if (!options.only_variant.empty() && v.name != options.only_variant)
+      continue;
     found = true;
     scene::Scene sv = with_overrides(scene, v.materials);
     sv.particles = pack.particles;
@@ -426,12 +450,14 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace>& runner) {
       // The final state, for `rolldem render` (e.g. with --reference the shared pack).
       runner.write_state(dir + "/final.csv");
-      write_stills(runner.simulation(), scene.render, options.out_dir, v.name);  // [[render.stills]]
+      write_stills(runner.simulation(), scene.render, options.out_dir, v.name); // [[render.stills]]
     });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;
   }
-  if (!found) throw scene::SceneError("--variant " + options.only_variant + ": the scene has no such variant");
+  if (!found)
+    throw scene::SceneError("--variant " + options.only_variant +
+                            ": the scene has no such variant");
   return total;
 }
 
@@ -440,4 +466,4 @@ template RunSummary run_scene<Kokkos::Serial>(const scene::Scene&, const RunOpti
 template RunSummary run_scene<Kokkos::OpenMP>(const scene::Scene&, const RunOptions&);
 #endif
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -5,8 +5,8 @@
 #pragma once
 #include "scene/scene.hpp"
 
-#include <stdexcept>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace rolldem {
@@ -20,7 +20,7 @@ public:
 
 struct RunOptions {
   std::string out_dir;
-  std::string backend;  // printed name
+  std::string backend; // printed name
   int threads = 1;
   bool progress = true;
   // With [[variants]]: run only the shared stages (pack) ...
@@ -42,8 +42,8 @@ struct RunSummary {
   double dt = 0;
   double wall_seconds = 0;
   double ns_per_particle_step = 0;
-  double peak_pressure = 0;      // eq. (6) on the last moved wall [N/m]
-  double peak_displacement = 0;  // that wall's displacement at the peak [m]
+  double peak_pressure = 0;     // eq. (6) on the last moved wall [N/m]
+  double peak_displacement = 0; // that wall's displacement at the peak [m]
 };
 
 // Throws scene::SceneError for scene problems found late, WatchdogError when the watchdog stops
@@ -51,4 +51,4 @@ struct RunSummary {
 template <class ExecSpace>
 RunSummary run_scene(const scene::Scene& scene, const RunOptions& options);
 
-}  // namespace rolldem
+} // namespace rolldem

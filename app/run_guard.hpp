@@ -38,7 +38,8 @@ public:
   //! neither counts nor moves the energy baseline, so that the counters and the checks of a
   //! resumed run are those of an uninterrupted one.
   void check(const Simulation<ExecSpace>& sim, bool peek = false) {
-    if (!enabled_) return;
+    if (!enabled_)
+      return;
     const auto t0 = std::chrono::steady_clock::now();
     auto failure = watchdog_.check(sim, !peek);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -67,13 +68,14 @@ public:
   //! saved) and the run's summary.json entries.
   void end_stage(const std::string& stage, double stage_seconds,
                  std::map<std::string, std::string>& summary) {
-    if (!enabled_) return;
-    std::fprintf(stderr,
-                 "[%s] watchdog: %ld checks, deepest overlap %.3g of the smaller radius (limit %.3g); "
-                 "checks took %.3g s, %.2f%% of the stage's %.3g s\n",
-                 stage.c_str(), stage_checks_, stage_max_overlap_,
-                 watchdog_.settings().max_overlap_fraction, seconds_,
-                 stage_seconds > 0 ? 100 * seconds_ / stage_seconds : 0.0, stage_seconds);
+    if (!enabled_)
+      return;
+    std::fprintf(
+        stderr,
+        "[%s] watchdog: %ld checks, deepest overlap %.3g of the smaller radius (limit %.3g); "
+        "checks took %.3g s, %.2f%% of the stage's %.3g s\n",
+        stage.c_str(), stage_checks_, stage_max_overlap_, watchdog_.settings().max_overlap_fraction,
+        seconds_, stage_seconds > 0 ? 100 * seconds_ / stage_seconds : 0.0, stage_seconds);
     max_overlap_ = std::max(max_overlap_, stage_max_overlap_);
     summary["watchdog_checks"] = num("%.0f", static_cast<double>(checks_));
     summary["max_overlap_fraction"] = num("%.6g", max_overlap_);
@@ -100,9 +102,9 @@ private:
   std::string dir_;
   bool enabled_;
   Watchdog<ExecSpace> watchdog_;
-  long checks_ = 0, stage_checks_ = 0;              // checks in the run, in the stage
-  double seconds_ = 0;                              // wall time of this stage's checks
-  double stage_max_overlap_ = 0, max_overlap_ = 0;  // deepest overlap fraction seen by checks
+  long checks_ = 0, stage_checks_ = 0;             // checks in the run, in the stage
+  double seconds_ = 0;                             // wall time of this stage's checks
+  double stage_max_overlap_ = 0, max_overlap_ = 0; // deepest overlap fraction seen by checks
 };
 
 } // namespace rolldem

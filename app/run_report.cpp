@@ -15,7 +15,8 @@ std::string num(const char* format, double value) {
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
+    if (c == '"' || c == '\\')
+      out += '\\';
     if (static_cast<unsigned char>(c) < 0x20) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\u%04x", c);
@@ -73,12 +74,13 @@ void report_pack(const std::string& stage, const std::string& path,
   summary["rankine_passive_N_per_m_width"] = num("%.6g", rankine);
   summary["rankine_passive_eq6"] = num("%.6g", rankine * s.width / s.height);
   summary["pack_width_m"] = num("%.6g", s.width);
-  std::fprintf(stderr,
-               "[%s] saved pack %s: %d particles, mass %.4f kg, height %.4f m, bulk density "
-               "%.1f kg/m^3; Rankine passive (phi = %.0f deg): %.3f N per m of wall width = %.3f N/m "
-               "in eq. (6) units for this %.4f m wide box\n",
-               stage.c_str(), path.c_str(), s.particles, s.mass, s.height, s.bulk_density,
-               m.friction_angle_deg, rankine, rankine * s.width / s.height, s.width);
+  std::fprintf(
+      stderr,
+      "[%s] saved pack %s: %d particles, mass %.4f kg, height %.4f m, bulk density "
+      "%.1f kg/m^3; Rankine passive (phi = %.0f deg): %.3f N per m of wall width = %.3f N/m "
+      "in eq. (6) units for this %.4f m wide box\n",
+      stage.c_str(), path.c_str(), s.particles, s.mass, s.height, s.bulk_density,
+      m.friction_angle_deg, rankine, rankine * s.width / s.height, s.width);
 }
 
 } // namespace rolldem

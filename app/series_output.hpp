@@ -23,7 +23,8 @@ class SeriesOutput {
 public:
   SeriesOutput(const Simulation<ExecSpace>& sim, const scene::Scene& scene)
       : scene_(scene), every_(scene.output.every) {
-    for (int w = 0; w < sim.walls().n; ++w) start_points_.push_back(sim.walls().w[w].point);
+    for (int w = 0; w < sim.walls().n; ++w)
+      start_points_.push_back(sim.walls().w[w].point);
     columns_ = {"t", "stage", "kinetic_energy"};
     for (const auto& w : scene.walls)
       for (const char* q : {"fx", "fy", "fz", "hc", "contacts", "disp", "P"})
@@ -44,7 +45,8 @@ public:
     return sim.time() + sim.dt() >= next_ - 1e-12;
   }
   bool due_now(const Simulation<ExecSpace>& sim) {
-    if (next_ < 0) next_ = sim.time();
+    if (next_ < 0)
+      next_ = sim.time();
     return sim.time() >= next_ - 1e-12;
   }
 
@@ -81,10 +83,18 @@ public:
       const int i = index_of(sim, pc.particle_name);
       const auto& p = sim.particles();
       switch (pc.quantity) {
-      case 'v': row.push_back(element(p.v, i, pc.component)); break;
-      case 'w': row.push_back(element(p.omega, i, pc.component)); break;
-      case 'f': row.push_back(element(p.force, i, pc.component)); break;
-      default: row.push_back(element(p.x, i, pc.component)); break;
+      case 'v':
+        row.push_back(element(p.v, i, pc.component));
+        break;
+      case 'w':
+        row.push_back(element(p.omega, i, pc.component));
+        break;
+      case 'f':
+        row.push_back(element(p.force, i, pc.component));
+        break;
+      default:
+        row.push_back(element(p.x, i, pc.component));
+        break;
       }
     }
     writer_->write_row(row);
@@ -115,7 +125,7 @@ public:
 private:
   struct ProbeColumn {
     std::string particle_name;
-    char quantity;  // 'x' position, 'v' velocity, 'w' angular velocity, 'f' force
+    char quantity; // 'x' position, 'v' velocity, 'w' angular velocity, 'f' force
     int component;
   };
 
@@ -139,7 +149,8 @@ private:
       cached_layout_ = sim.layout_version();
     }
     auto it = names_.find(name);
-    if (it == names_.end()) throw std::runtime_error("probe particle \"" + name + "\" was removed");
+    if (it == names_.end())
+      throw std::runtime_error("probe particle \"" + name + "\" was removed");
     return it->second;
   }
 
@@ -151,7 +162,7 @@ private:
   std::unique_ptr<SeriesWriter> writer_;
   double next_ = -1;
   int moved_wall_ = -1;
-  double peak_pressure_ = 0;  // of the current push
+  double peak_pressure_ = 0; // of the current push
   double summary_peak_ = 0, summary_peak_displacement_ = 0;
   std::map<std::string, int> names_;
   long cached_layout_ = -1;

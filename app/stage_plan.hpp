@@ -9,17 +9,18 @@ namespace rolldem {
 
 struct StagePlan {
   const scene::Stage& stage;
-  int wall = -1;              //!< index of the moved wall, -1 if none
-  Vec3 velocity{0, 0, 0};     //!< its full velocity
-  double speed = 0;           //!< |velocity|
-  double t0 = 0;              //!< simulated time at the stage's start
-  double end_time = 0;        //!< t0 + duration: the stage ends at the latest then
-  Vec3 wall_start{0, 0, 0};   //!< the moved wall's point at the stage's start
+  int wall = -1;            //!< index of the moved wall, -1 if none
+  Vec3 velocity{0, 0, 0};   //!< its full velocity
+  double speed = 0;         //!< |velocity|
+  double t0 = 0;            //!< simulated time at the stage's start
+  double end_time = 0;      //!< t0 + duration: the stage ends at the latest then
+  Vec3 wall_start{0, 0, 0}; //!< the moved wall's point at the stage's start
 
   StagePlan(const scene::Scene& scene, const scene::Stage& st, double start_time, Vec3 start_point)
       : stage(st), t0(start_time), end_time(start_time + st.duration), wall_start(start_point) {
     for (size_t w = 0; w < scene.walls.size(); ++w)
-      if (!st.move_wall.empty() && scene.walls[w].name == st.move_wall) wall = static_cast<int>(w);
+      if (!st.move_wall.empty() && scene.walls[w].name == st.move_wall)
+        wall = static_cast<int>(w);
     velocity = {st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]};
     speed = norm(velocity);
   }
@@ -30,8 +31,8 @@ struct StagePlan {
   template <class E>
   void drive_wall(Simulation<E>& sim) const {
     if (wall >= 0)
-      sim.set_wall_velocity(wall,
-                            ramp_factor(sim.time() - t0 + 0.5 * sim.dt(), stage.ramp_time) * velocity);
+      sim.set_wall_velocity(wall, ramp_factor(sim.time() - t0 + 0.5 * sim.dt(), stage.ramp_time) *
+                                      velocity);
   }
 
   //! Decided before stepping, so that the last step records loads: the end time or, for
@@ -54,7 +55,8 @@ struct StagePlan {
   }
   template <class E>
   double wall_steps_left(const Simulation<E>& sim) const {
-    if (stage.until != scene::Stage::Until::WallDisplacement || !(speed > 0)) return -1;
+    if (stage.until != scene::Stage::Until::WallDisplacement || !(speed > 0))
+      return -1;
     const double displacement = wall >= 0 ? norm(sim.walls().w[wall].point - wall_start) : 0;
     return (stage.distance - displacement) / speed / sim.dt();
   }

@@ -24,13 +24,13 @@
 // Agreement: after the timed steps each backend writes x, v, omega by particle id; the parent
 // reports the largest difference from Serial. Serial and OpenMP are designed to agree bit for bit
 // (tolerance 0); backends with atomic scatter (GPUs) sum in another order, tolerance 1e-9 m in x.
-#include "setup/simulation_config.hpp"
-#include "render/simulation_frame.hpp"
-#include "kernels/kokkos_session.hpp"
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
 #include "bench/push_scene.hpp"
+#include "kernels/kokkos_session.hpp"
 #include "render/renderer.hpp"
+#include "render/simulation_frame.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -63,7 +63,7 @@ struct Options {
 
 struct Backend {
   std::string name;
-  int threads;  // 0 = the backend's default
+  int threads; // 0 = the backend's default
 };
 
 std::vector<Backend> built_backends() {
@@ -85,20 +85,22 @@ std::vector<Backend> built_backends() {
 
 struct Timed {
   double seconds = 0;
-  double cpu = 0;  // process CPU time, all threads
+  double cpu = 0; // process CPU time, all threads
   StepProfile profile;
 };
 
 template <class Exec>
 Timed run_steps(Simulation<Exec>& sim, long warmup, long steps, const char* region) {
-  for (long s = 0; s < warmup; ++s) sim.step(false);
+  for (long s = 0; s < warmup; ++s)
+    sim.step(false);
   sim.set_profiling(true);
   sim.reset_profile();
   Kokkos::fence();
   Kokkos::Profiling::pushRegion(region);
   const double cpu0 = bench::process_cpu_seconds();
   Kokkos::Timer timer;
-  for (long s = 0; s < steps; ++s) sim.step(false);
+  for (long s = 0; s < steps; ++s)
+    sim.step(false);
   Kokkos::fence();
   Timed t{timer.seconds(), bench::process_cpu_seconds() - cpu0, sim.profile()};
   Kokkos::Profiling::popRegion();
@@ -121,13 +123,15 @@ void write_state(const Simulation<Exec>& sim, const std::string& path) {
       out[id(i) * 9 + 6 + d] = w(i, d);
     }
   std::ofstream f(path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(double)));
+  f.write(reinterpret_cast<const char*>(out.data()),
+          static_cast<std::streamsize>(out.size() * sizeof(double)));
 }
 
 template <class Exec>
 int worker(const Options& o) {
   bench::PushScene ps = bench::load_push(o.scene, o.pack, o.variant);
-  if (o.kind == "small") bench::slice_push(ps, o.small_x);
+  if (o.kind == "small")
+    bench::slice_push(ps, o.small_x);
   const long steps = o.kind == "small" ? o.small_steps : o.steps;
   const double per = 1e9 / (static_cast<double>(steps) * ps.scene.particles.size());
   auto out = [](const char* key, double v) { std::printf("%s %.17g\n", key, v); };
@@ -154,7 +158,8 @@ int worker(const Options& o) {
   // binning, region rolldem::cell_list), per particle.
   {
     double r_min = 1e300;
-    for (const auto& p : ps.scene.particles) r_min = std::min(r_min, p.radius);
+    for (const auto& p : ps.scene.particles)
+      r_min = std::min(r_min, p.radius);
     const double fraction = sim.neighbors().skin / r_min;
     auto region = [&](const char* name) {
       const auto& m = tool.counts().region_seconds;
@@ -165,7 +170,7 @@ int worker(const Options& o) {
     sim.set_profiling(true);
     sim.reset_profile();
     for (int k = 0; k < 3; ++k) {
-      sim.set_skin_fraction(fraction);  // same skin; forces a rebuild at the next step
+      sim.set_skin_fraction(fraction); // same skin; forces a rebuild at the next step
       sim.step(false);
     }
     sim.set_profiling(false);
@@ -206,7 +211,7 @@ int worker(const Options& o) {
     render::frame_box(sim, lo, hi);
     render::Renderer r(settings, lo, hi, render::wall_planes(sim));
     const std::string png = "/tmp/bench_backends_" + std::to_string(getpid()) + ".png";
-    render::write_png(png, r.render_frame(sim.particles(), sim.time()));  // warm-up (shaders)
+    render::write_png(png, r.render_frame(sim.particles(), sim.time())); // warm-up (shaders)
     double frame = 1e300, write = 1e300;
     Kokkos::Profiling::pushRegion("rolldem::bench::render");
     for (int k = 0; k < 3; ++k) {
@@ -254,15 +259,19 @@ int worker(const Options& o) {
 int run_worker(const Options& o) {
   KokkosSession kokkos(o.threads);
   try {
-    if (o.backend == "serial") return worker<Kokkos::Serial>(o);
+    if (o.backend == "serial")
+      return worker<Kokkos::Serial>(o);
 #ifdef KOKKOS_ENABLE_OPENMP
-    if (o.backend == "openmp") return worker<Kokkos::OpenMP>(o);
+    if (o.backend == "openmp")
+      return worker<Kokkos::OpenMP>(o);
 #endif
 #ifdef KOKKOS_ENABLE_CUDA
-    if (o.backend == "cuda") return worker<Kokkos::Cuda>(o);
+    if (o.backend == "cuda")
+      return worker<Kokkos::Cuda>(o);
 #endif
 #ifdef KOKKOS_ENABLE_HIP
-    if (o.backend == "hip") return worker<Kokkos::Experimental::HIP>(o);
+    if (o.backend == "hip")
+      return worker<Kokkos::Experimental::HIP>(o);
 #endif
     std::fprintf(stderr, "bench_backends: backend %s is not built\n", o.backend.c_str());
     return 2;
@@ -277,7 +286,7 @@ int run_worker(const Options& o) {
 struct Result {
   Backend backend;
   std::map<std::string, double> v;
-  std::vector<std::string> regions;  // "seconds calls name" as the tool saw them
+  std::vector<std::string> regions; // "seconds calls name" as the tool saw them
   std::string kernel;
   std::vector<double> state;
   bool ok = false;
@@ -285,35 +294,44 @@ struct Result {
 
 std::string quote(const std::string& s) {
   std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : s)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
-Result run_child(const std::string& self, const Options& o, const std::string& kind, const Backend& b) {
+Result run_child(const std::string& self, const Options& o, const std::string& kind,
+                 const Backend& b) {
   Result r;
   r.backend = b;
   const std::string state = "/tmp/bench_backends_state_" + std::to_string(getpid()) + ".bin";
   std::ostringstream cmd;
-  cmd << quote(self) << " " << quote(o.scene) << " " << quote(o.pack) << " --variant " << quote(o.variant)
-      << " --steps " << o.steps << " --warmup " << o.warmup << " --small-steps " << o.small_steps
-      << " --small-x " << o.small_x << (o.render ? "" : " --no-render") << " --worker --kind " << kind
-      << " --backend " << b.name << " --threads " << b.threads << " --state " << quote(state);
+  cmd << quote(self) << " " << quote(o.scene) << " " << quote(o.pack) << " --variant "
+      << quote(o.variant) << " --steps " << o.steps << " --warmup " << o.warmup << " --small-steps "
+      << o.small_steps << " --small-x " << o.small_x << (o.render ? "" : " --no-render")
+      << " --worker --kind " << kind << " --backend " << b.name << " --threads " << b.threads
+      << " --state " << quote(state);
   FILE* pipe = popen(cmd.str().c_str(), "r");
-  if (!pipe) return r;
+  if (!pipe)
+    return r;
   char line[512];
   while (std::fgets(line, sizeof line, pipe)) {
     char key[64], rest[400];
-    if (std::sscanf(line, "%63s %399[^\n]", key, rest) != 2) continue;
-    if (std::string(key) == "kernel") r.kernel = rest;
-    else if (std::string(key) == "region") r.regions.push_back(rest);
-    else r.v[key] = std::atof(rest);
+    if (std::sscanf(line, "%63s %399[^\n]", key, rest) != 2)
+      continue;
+    if (std::string(key) == "kernel")
+      r.kernel = rest;
+    else if (std::string(key) == "region")
+      r.regions.push_back(rest);
+    else
+      r.v[key] = std::atof(rest);
   }
   r.ok = pclose(pipe) == 0;
   std::ifstream f(state, std::ios::binary);
   const size_t n = static_cast<size_t>(r.v["particles"]) * 9;
   r.state.resize(n);
   f.read(reinterpret_cast<char*>(r.state.data()), static_cast<std::streamsize>(n * sizeof(double)));
-  if (!f) r.ok = false;
+  if (!f)
+    r.ok = false;
   std::remove(state.c_str());
   return r;
 }
@@ -326,7 +344,8 @@ int run_parent(const Options& o, const std::string& self) {
   const auto backends = built_backends();
   std::printf("bench_backends: %s from %s, variant %s; backends:", o.scene.c_str(), o.pack.c_str(),
               o.variant.c_str());
-  for (const auto& b : backends) std::printf(" %s", label(b).c_str());
+  for (const auto& b : backends)
+    std::printf(" %s", label(b).c_str());
   std::printf("\n");
   int rc = 0;
   for (const std::string& kind : std::vector<std::string>{"push", "small"}) {
@@ -342,10 +361,13 @@ int run_parent(const Options& o, const std::string& self) {
     const Result& ref = res.front();
     std::printf("\n%s: %.0f particles, %.0f steps after %ld warm-up, kernel %s\n", kind.c_str(),
                 ref.v.at("particles"), ref.v.at("steps"), o.warmup, ref.kernel.c_str());
-    std::printf("| backend | threads | ns/particle-step | speed-up vs Serial | CPU ns/particle-step (all threads) | max abs(dx) [m] | max abs(dv) [m/s] | max abs(dw) [rad/s] | agrees |\n");
+    std::printf(
+        "| backend | threads | ns/particle-step | speed-up vs Serial | CPU ns/particle-step (all "
+        "threads) | max abs(dx) [m] | max abs(dv) [m/s] | max abs(dw) [rad/s] | agrees |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& r : res) {
-      if (!r.ok) continue;
+      if (!r.ok)
+        continue;
       double dx = 0, dv = 0, dw = 0;
       for (size_t k = 0; k < r.state.size() && k < ref.state.size(); ++k) {
         const double d = std::abs(r.state[k] - ref.state[k]);
@@ -354,21 +376,30 @@ int run_parent(const Options& o, const std::string& self) {
       }
       const bool host = r.backend.name == "serial" || r.backend.name == "openmp";
       const bool agrees = host ? (dx == 0 && dv == 0 && dw == 0) : dx <= 1e-9;
-      if (!agrees) rc = 1;
-      std::printf("| %s | %d | %.1f | %.2f | %.1f | %.3g | %.3g | %.3g | %s |\n", r.backend.name.c_str(),
-                  r.backend.threads, r.v.at("total"), ref.v.at("total") / r.v.at("total"), r.v.at("cpu"), dx, dv, dw,
+      if (!agrees)
+        rc = 1;
+      std::printf("| %s | %d | %.1f | %.2f | %.1f | %.3g | %.3g | %.3g | %s |\n",
+                  r.backend.name.c_str(), r.backend.threads, r.v.at("total"),
+                  ref.v.at("total") / r.v.at("total"), r.v.at("cpu"), dx, dv, dw,
                   agrees ? (host ? "yes (bitwise)" : "yes (<= 1e-9 m)") : "NO");
     }
     std::printf("\nper phase, ns/particle-step (render: ms/frame)\n");
-    std::printf("| backend | integrate | neighbour build (builds) | contact forces | of which rolling | of which walls | output step extra | one build [ns/particle] | of which contact search | render frame | PNG write |\n");
+    std::printf("| backend | integrate | neighbour build (builds) | contact forces | of which "
+                "rolling | of which walls | output step extra | one build [ns/particle] | of which "
+                "contact search | render frame | PNG write |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& r : res) {
-      if (!r.ok) continue;
-      auto get = [&](const char* k) { auto it = r.v.find(k); return it == r.v.end() ? NAN : it->second; };
-      std::printf("| %s | %.1f | %.1f (%.0f) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f | %.0f | %.0f |\n",
-                  label(r.backend).c_str(), get("integrate"), get("neighbor"), get("builds"), get("forces"),
-                  get("rolling"), get("walls"), get("output"), get("build_ns"), get("search_ns"),
-                  get("render_ms"), get("png_ms"));
+      if (!r.ok)
+        continue;
+      auto get = [&](const char* k) {
+        auto it = r.v.find(k);
+        return it == r.v.end() ? NAN : it->second;
+      };
+      std::printf(
+          "| %s | %.1f | %.1f (%.0f) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f | %.0f | %.0f |\n",
+          label(r.backend).c_str(), get("integrate"), get("neighbor"), get("builds"), get("forces"),
+          get("rolling"), get("walls"), get("output"), get("build_ns"), get("search_ns"),
+          get("render_ms"), get("png_ms"));
     }
     std::printf("\nKokkos profiling regions seen through the Tools interface (%s, whole worker):\n",
                 label(ref.backend).c_str());
@@ -383,7 +414,7 @@ int run_parent(const Options& o, const std::string& self) {
   return rc;
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"every built backend on one scene: speed, agreement with Serial, per-phase times"};
@@ -396,13 +427,14 @@ int main(int argc, char** argv) {
   app.add_option("--small-x", o.small_x, "the small scene keeps spheres with x + r <= this [m]");
   app.add_option("--small-steps", o.small_steps, "timed steps of the small scene");
   app.add_flag("!--no-render", o.render, "skip the render timing");
-  app.add_flag("--worker", o.worker)->group("");  // internal: one backend in this process
+  app.add_flag("--worker", o.worker)->group(""); // internal: one backend in this process
   app.add_option("--kind", o.kind)->group("");
   app.add_option("--backend", o.backend)->group("");
   app.add_option("--threads", o.threads)->group("");
   app.add_option("--state", o.state)->group("");
   CLI11_PARSE(app, argc, argv);
-  if (o.worker) return run_worker(o);
+  if (o.worker)
+    return run_worker(o);
   char self[4096];
   const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
   if (len <= 0) {

@@ -7,9 +7,9 @@
 // instantiation. --sort-interval N: steps between spatial sorts (0 = never).
 // --series: instead of timing, records the moving wall's load every N steps from the pack on
 // (no warm-up) and writes P(t) of eq. (6) to FILE (bench/compare_liggghts.sh compares it).
-#include "setup/simulation_config.hpp"
-#include "kernels/kokkos_session.hpp"
 #include "bench/push_scene.hpp"
+#include "kernels/kokkos_session.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -32,21 +32,24 @@ template <class Exec>
 int write_series(rolldem::Simulation<Exec>& sim, int wall, const Options& o) {
   using namespace rolldem;
   std::ofstream out(o.series);
-  out << "# bench_push --series: " << o.backend << " variant " << o.variant << " dt " << sim.dt() << "\n"
+  out << "# bench_push --series: " << o.backend << " variant " << o.variant << " dt " << sim.dt()
+      << "\n"
       << "# step wall_x force_x_on_wall contact_z_max contacts pressure\n";
   const Vec3 normal = sim.walls().w[wall].normal;
   auto row = [&](long step) {
     const WallLoad load = sim.wall_loads()[wall];
     char buf[200];
-    std::snprintf(buf, sizeof buf, "%ld %.9g %.9g %.9g %d %.9g\n", step, sim.walls().w[wall].point.x,
-                  load.force.x, load.max_contact_z, load.contacts, wall_pressure(load, normal));
+    std::snprintf(buf, sizeof buf, "%ld %.9g %.9g %.9g %d %.9g\n", step,
+                  sim.walls().w[wall].point.x, load.force.x, load.max_contact_z, load.contacts,
+                  wall_pressure(load, normal));
     out << buf;
   };
   row(0);
   for (long s = 1; s <= o.steps; ++s) {
     const bool record = s % o.every == 0;
     sim.step(record);
-    if (record) row(s);
+    if (record)
+      row(s);
   }
   if (!out.flush()) {
     std::fprintf(stderr, "bench_push: cannot write %s\n", o.series.c_str());
@@ -64,15 +67,18 @@ int run(const Options& o) {
   Simulation<Exec> sim(simulation_config(ps.scene));
   sim.set_sort_interval(o.sort_interval);
   bench::start_push(sim, ps);
-  if (!o.series.empty()) return write_series(sim, ps.wall, o);
-  for (long s = 0; s < o.warmup; ++s) sim.step(false);
+  if (!o.series.empty())
+    return write_series(sim, ps.wall, o);
+  for (long s = 0; s < o.warmup; ++s)
+    sim.step(false);
   sim.set_profiling(true);
   sim.reset_profile();
   Kokkos::fence();
   Kokkos::Profiling::pushRegion("rolldem::bench::steps");
   Kokkos::Timer timer;
   const std::clock_t cpu0 = std::clock();
-  for (long s = 0; s < o.steps; ++s) sim.step(false);
+  for (long s = 0; s < o.steps; ++s)
+    sim.step(false);
   Kokkos::fence();
   const double seconds = timer.seconds();
   // CPU time of the process: on a loaded machine a steadier measure than wall time (Serial).
@@ -80,9 +86,10 @@ int run(const Options& o) {
   Kokkos::Profiling::popRegion();
   const auto& p = sim.profile();
   const double per = 1e9 / (static_cast<double>(o.steps) * sim.n());
-  std::printf("bench_push: %s threads=%d variant=%s particles=%d steps=%ld dt=%.4g skin=%.4g kernel=%s\n",
-              o.backend.c_str(), o.threads, o.variant.c_str(), sim.n(), o.steps, sim.dt(),
-              sim.neighbors().skin, sim.kernel_name().c_str());
+  std::printf(
+      "bench_push: %s threads=%d variant=%s particles=%d steps=%ld dt=%.4g skin=%.4g kernel=%s\n",
+      o.backend.c_str(), o.threads, o.variant.c_str(), sim.n(), o.steps, sim.dt(),
+      sim.neighbors().skin, sim.kernel_name().c_str());
   std::printf("  total      %8.2f ns/particle-step (CPU time: %.2f ns/particle-step/thread)\n",
               seconds * per, cpu * per / o.threads);
   std::printf("  forces     %8.2f\n  neighbor   %8.2f  (%ld builds)\n  integrate  %8.2f\n",
@@ -92,7 +99,7 @@ int run(const Options& o) {
   return 0;
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"push-stage benchmark"};
@@ -111,7 +118,8 @@ int main(int argc, char** argv) {
   rolldem::KokkosSession kokkos(o.backend == "serial" ? 1 : o.threads);
   try {
 #ifdef KOKKOS_ENABLE_OPENMP
-    if (o.backend == "openmp") return run<Kokkos::OpenMP>(o);
+    if (o.backend == "openmp")
+      return run<Kokkos::OpenMP>(o);
 #endif
     return run<Kokkos::Serial>(o);
   } catch (const std::exception& e) {

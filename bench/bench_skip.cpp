@@ -13,11 +13,11 @@
 //
 //   bench_skip SCENE PACK [--steps 400] [--chunk 50] [--warmup 50] [--backend serial|openmp]
 //              [--threads N]
-#include "setup/simulation_config.hpp"
-#include "kernels/kokkos_session.hpp"
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
 #include "bench/push_scene.hpp"
+#include "kernels/kokkos_session.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -44,8 +44,8 @@ struct Case {
 };
 
 struct Cost {
-  double forces = 0;  // contact-force phase, wall time (fenced profile) [ns/particle-step]
-  double cpu = 0;     // whole step, process CPU time [ns/particle-step]
+  double forces = 0; // contact-force phase, wall time (fenced profile) [ns/particle-step]
+  double cpu = 0;    // whole step, process CPU time [ns/particle-step]
 };
 
 // Steps both simulations in alternating chunks; returns the cost of each.
@@ -54,14 +54,16 @@ std::pair<Cost, Cost> costs(Case<Exec>& a, Case<Exec>& b, const Options& o) {
   Case<Exec>* both[2] = {&a, &b};
   double cpu[2] = {0, 0};
   for (auto* c : both) {
-    for (long s = 0; s < o.warmup; ++s) c->sim->step(false);
+    for (long s = 0; s < o.warmup; ++s)
+      c->sim->step(false);
     c->sim->set_profiling(true);
     c->sim->reset_profile();
   }
   for (long done = 0; done < o.steps; done += o.chunk)
     for (int k = 0; k < 2; ++k) {
       const double t0 = bench::process_cpu_seconds();
-      for (long s = 0; s < o.chunk; ++s) both[k]->sim->step(false);
+      for (long s = 0; s < o.chunk; ++s)
+        both[k]->sim->step(false);
       cpu[k] += bench::process_cpu_seconds() - t0;
     }
   Cost out[2];
@@ -69,8 +71,8 @@ std::pair<Cost, Cost> costs(Case<Exec>& a, Case<Exec>& b, const Options& o) {
     const auto& sim = *both[k]->sim;
     const double per = 1e9 / (static_cast<double>(sim.profile().steps) * sim.n());
     out[k] = {sim.profile().forces * per, cpu[k] * per};
-    std::printf("    %-36s forces %7.1f  step CPU %7.1f ns/particle-step  %s\n", both[k]->label.c_str(),
-                out[k].forces, out[k].cpu, sim.kernel_name().c_str());
+    std::printf("    %-36s forces %7.1f  step CPU %7.1f ns/particle-step  %s\n",
+                both[k]->label.c_str(), out[k].forces, out[k].cpu, sim.kernel_name().c_str());
   }
   return {out[0], out[1]};
 }
@@ -81,11 +83,13 @@ void print_ratio(const char* what, const Cost& num, const Cost& den) {
 }
 
 template <class Exec>
-Case<Exec> make(const std::string& label, const bench::PushScene& ps, const ContactTable& table, bool moving) {
+Case<Exec> make(const std::string& label, const bench::PushScene& ps, const ContactTable& table,
+                bool moving) {
   Case<Exec> c{label, std::make_unique<Simulation<Exec>>(simulation_config(ps.scene))};
   c.sim->set_contact_table(table);
   c.sim->set_dt(ps.dt);
-  if (moving && ps.wall >= 0) c.sim->set_wall_velocity(ps.wall, ps.wall_velocity);
+  if (moving && ps.wall >= 0)
+    c.sim->set_wall_velocity(ps.wall, ps.wall_velocity);
   return c;
 }
 
@@ -93,7 +97,8 @@ void print_counts(const char* what, const bench::KokkosCounts& c, long steps) {
   std::printf("    %s: %.1f kernel launches/step, %.2f deep copies/step (%.0f bytes/step):", what,
               static_cast<double>(c.launches()) / steps, static_cast<double>(c.deep_copies) / steps,
               static_cast<double>(c.deep_copy_bytes) / steps);
-  for (const auto& [name, n] : c.kernels) std::printf(" %s x%.2g", name.c_str(), static_cast<double>(n) / steps);
+  for (const auto& [name, n] : c.kernels)
+    std::printf(" %s x%.2g", name.c_str(), static_cast<double>(n) / steps);
   std::printf("\n");
 }
 
@@ -101,9 +106,10 @@ template <class Exec>
 int run(const Options& o) {
   const bench::PushScene p30 = bench::load_push(o.scene, o.pack, "psi30");
   const bench::PushScene p0 = bench::load_push(o.scene, o.pack, "psi0");
-  std::printf("bench_skip: %s, %zu spheres, %s threads=%d, %ld steps in chunks of %ld after %ld warm-up\n",
-              o.scene.c_str(), p30.scene.particles.size(), o.backend.c_str(), o.threads, o.steps, o.chunk,
-              o.warmup);
+  std::printf(
+      "bench_skip: %s, %zu spheres, %s threads=%d, %ld steps in chunks of %ld after %ld warm-up\n",
+      o.scene.c_str(), p30.scene.particles.size(), o.backend.c_str(), o.threads, o.steps, o.chunk,
+      o.warmup);
 
   std::printf("(a) frictionless packing kernel vs the full push kernel\n");
   {
@@ -141,15 +147,16 @@ int run(const Options& o) {
   {
     bench::PushScene far = p30;
     const double s = 1 / std::sqrt(2.0);
-    const scene::Vec3d normals[10] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                      {0, -1, 0}, {s, s, 0}, {-s, 0, s}, {0, s, -s}, {s, -s, 0}};
+    const scene::Vec3d normals[10] = {{0, 0, 1},  {0, 0, -1}, {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                      {0, -1, 0}, {s, s, 0},  {-s, 0, s}, {0, s, -s}, {s, -s, 0}};
     for (int k = 0; k < 10; ++k) {
       scene::Wall w;
       w.name = "far" + std::to_string(k);
       w.material = p30.scene.walls.front().material;
       w.normal = normals[k];
       // 1 m behind the pack's centre along the normal: every sphere is >= 0.8 m in front of it.
-      for (int d = 0; d < 3; ++d) w.point[d] = (d == 0 ? 0.1 : d == 1 ? 0.005 : 0.05) - 1.0 * normals[k][d];
+      for (int d = 0; d < 3; ++d)
+        w.point[d] = (d == 0 ? 0.1 : d == 1 ? 0.005 : 0.05) - 1.0 * normals[k][d];
       far.scene.walls.push_back(w);
     }
     auto a = make<Exec>("5 walls", p30, p30.table, true);
@@ -164,7 +171,8 @@ int run(const Options& o) {
   {
     Simulation<Exec> sim(simulation_config(p30.scene));
     bench::start_push(sim, p30);
-    for (long s = 0; s < o.warmup; ++s) sim.step(false);
+    for (long s = 0; s < o.warmup; ++s)
+      sim.step(false);
     double plain = 0, record = 0, plain_cpu = 0, record_cpu = 0;
     bench::KokkosCounts plain_counts, record_counts;
     {
@@ -195,16 +203,18 @@ int run(const Options& o) {
     }
     const double per = 1e9 / (static_cast<double>(o.steps) * sim.n());
     std::printf("    plain step      %8.1f ns/particle-step (wall), %8.1f (CPU)\n"
-                "    recording step  %8.1f ns/particle-step (wall), %8.1f (CPU) (+ kinetic energy + wall loads)\n",
+                "    recording step  %8.1f ns/particle-step (wall), %8.1f (CPU) (+ kinetic energy "
+                "+ wall loads)\n",
                 plain * per, plain_cpu * per, record * per, record_cpu * per);
     print_counts("plain", plain_counts, o.steps);
     print_counts("recording", record_counts, o.steps);
-    std::printf("  ratio recording / plain = %.3f (wall) / %.3f (CPU)\n", record / plain, record_cpu / plain_cpu);
+    std::printf("  ratio recording / plain = %.3f (wall) / %.3f (CPU)\n", record / plain,
+                record_cpu / plain_cpu);
   }
   return 0;
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"what a scene does not use costs nothing: measured ratios"};
@@ -212,7 +222,8 @@ int main(int argc, char** argv) {
   app.add_option("scene", o.scene)->required()->check(CLI::ExistingFile);
   app.add_option("pack", o.pack)->required()->check(CLI::ExistingFile);
   app.add_option("--steps", o.steps, "profiled steps per case");
-  app.add_option("--chunk", o.chunk, "steps per turn when two cases alternate")->check(CLI::PositiveNumber);
+  app.add_option("--chunk", o.chunk, "steps per turn when two cases alternate")
+      ->check(CLI::PositiveNumber);
   app.add_option("--warmup", o.warmup);
   app.add_option("--backend", o.backend);
   app.add_option("--threads", o.threads);
@@ -220,7 +231,8 @@ int main(int argc, char** argv) {
   KokkosSession kokkos(o.backend == "serial" ? 1 : o.threads);
   try {
 #ifdef KOKKOS_ENABLE_OPENMP
-    if (o.backend == "openmp") return run<Kokkos::OpenMP>(o);
+    if (o.backend == "openmp")
+      return run<Kokkos::OpenMP>(o);
 #endif
     return run<Kokkos::Serial>(o);
   } catch (const std::exception& e) {

@@ -12,4 +12,4 @@ inline double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-}  // namespace rolldem::bench
+} // namespace rolldem::bench

@@ -14,19 +14,21 @@
 namespace rolldem::bench {
 
 struct KokkosCounts {
-  std::map<std::string, long> kernels;  // launches by kernel name (for, reduce, scan)
+  std::map<std::string, long> kernels; // launches by kernel name (for, reduce, scan)
   long deep_copies = 0;
   std::uint64_t deep_copy_bytes = 0;
-  std::map<std::string, double> region_seconds;  // wall time inside each region (nested: inclusive)
+  std::map<std::string, double> region_seconds; // wall time inside each region (nested: inclusive)
   std::map<std::string, long> region_calls;
   long launches() const {
     long n = 0;
-    for (const auto& [name, k] : kernels) n += k;
+    for (const auto& [name, k] : kernels)
+      n += k;
     return n;
   }
   // Adds another interval's launches and copies (summing the counts of many timed steps).
   void add_launches_and_copies(const KokkosCounts& o) {
-    for (const auto& [name, k] : o.kernels) kernels[name] += k;
+    for (const auto& [name, k] : o.kernels)
+      kernels[name] += k;
     deep_copies += o.deep_copies;
     deep_copy_bytes += o.deep_copy_bytes;
   }
@@ -44,10 +46,14 @@ public:
     mine.push_region = &push_region;
     mine.pop_region = &pop_region;
     mine.begin_deep_copy = &begin_deep_copy;
-    if (!mine.end_parallel_for) mine.end_parallel_for = &end_kernel;
-    if (!mine.end_parallel_reduce) mine.end_parallel_reduce = &end_kernel;
-    if (!mine.end_parallel_scan) mine.end_parallel_scan = &end_kernel;
-    if (!mine.end_deep_copy) mine.end_deep_copy = &end_deep_copy;
+    if (!mine.end_parallel_for)
+      mine.end_parallel_for = &end_kernel;
+    if (!mine.end_parallel_reduce)
+      mine.end_parallel_reduce = &end_kernel;
+    if (!mine.end_parallel_scan)
+      mine.end_parallel_scan = &end_kernel;
+    if (!mine.end_deep_copy)
+      mine.end_deep_copy = &end_deep_copy;
     state() = State{};
     state().previous = previous_;
     Kokkos::Tools::Experimental::set_callbacks(mine);
@@ -63,7 +69,7 @@ public:
 private:
   struct State {
     KokkosCounts counts;
-    std::vector<std::pair<std::string, std::chrono::steady_clock::time_point>> open;  // region stack
+    std::vector<std::pair<std::string, std::chrono::steady_clock::time_point>> open; // region stack
     EventSet previous{};
   };
   static State& state() {
@@ -74,27 +80,33 @@ private:
   static void begin_kernel(const char* name, const uint32_t dev, uint64_t* id) {
     ++state().counts.kernels[name];
     const auto& p = state().previous;
-    auto f = Kind == 0 ? p.begin_parallel_for : Kind == 1 ? p.begin_parallel_reduce : p.begin_parallel_scan;
-    if (f) f(name, dev, id);
+    auto f = Kind == 0   ? p.begin_parallel_for
+             : Kind == 1 ? p.begin_parallel_reduce
+                         : p.begin_parallel_scan;
+    if (f)
+      f(name, dev, id);
   }
   static void end_kernel(uint64_t) {}
   static void push_region(const char* name) {
     state().open.emplace_back(name, std::chrono::steady_clock::now());
-    if (state().previous.push_region) state().previous.push_region(name);
+    if (state().previous.push_region)
+      state().previous.push_region(name);
   }
   static void pop_region() {
     auto& s = state();
     if (!s.open.empty()) {
       s.counts.region_seconds[s.open.back().first] +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - s.open.back().second).count();
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - s.open.back().second)
+              .count();
       ++s.counts.region_calls[s.open.back().first];
       s.open.pop_back();
     }
-    if (s.previous.pop_region) s.previous.pop_region();
+    if (s.previous.pop_region)
+      s.previous.pop_region();
   }
-  static void begin_deep_copy(Kokkos::Tools::SpaceHandle dst, const char* dst_name, const void* dst_ptr,
-                              Kokkos::Tools::SpaceHandle src, const char* src_name, const void* src_ptr,
-                              uint64_t bytes) {
+  static void begin_deep_copy(Kokkos::Tools::SpaceHandle dst, const char* dst_name,
+                              const void* dst_ptr, Kokkos::Tools::SpaceHandle src,
+                              const char* src_name, const void* src_ptr, uint64_t bytes) {
     ++state().counts.deep_copies;
     state().counts.deep_copy_bytes += bytes;
     if (state().previous.begin_deep_copy)
@@ -105,4 +117,4 @@ private:
   EventSet previous_{};
 };
 
-}  // namespace rolldem::bench
+} // namespace rolldem::bench

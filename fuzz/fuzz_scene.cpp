@@ -23,8 +23,10 @@ bool too_big(const std::string& text) {
     rolldem::scene::check_toml_characters(text, "fuzz");
     const toml::table root = toml::parse(text);
     for (const toml::table* t : {&root, root["quick"].as_table()}) {
-      if (!t) continue;
-      if (const auto count = (*t)["generate"]["count"].value<std::int64_t>(); count && *count > kMaxGenerated)
+      if (!t)
+        continue;
+      if (const auto count = (*t)["generate"]["count"].value<std::int64_t>();
+          count && *count > kMaxGenerated)
         return true;
     }
   } catch (const toml::parse_error&) {
@@ -33,17 +35,19 @@ bool too_big(const std::string& text) {
   return false;
 }
 
-}  // namespace
+} // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  if (too_big(text)) return 0;
+  if (too_big(text))
+    return 0;
   for (bool quick : {false, true}) {
     try {
       const rolldem::scene::Scene s =
           rolldem::scene::parse_scene_string(text, ROLLDEM_FUZZ_SCENE_DIR "/fuzz.toml", quick);
       // A parsed scene has what every later stage relies on.
-      if (s.particles.empty() || s.materials.empty()) __builtin_trap();
+      if (s.particles.empty() || s.materials.empty())
+        __builtin_trap();
     } catch (const rolldem::scene::SceneError&) {
     }
   }

@@ -16,7 +16,7 @@ public:
 
   struct Grid {
     real lo[3];
-    real inv_size;  // 1 / cell size
+    real inv_size; // 1 / cell size
     int dims[3];
     // Clamped in floating point before the conversion, so that a non-finite or huge coordinate
     // (a run blowing up, until the watchdog stops it) maps to an edge cell, not to undefined
@@ -31,10 +31,10 @@ public:
   };
 
   Grid grid{};
-  int_view cell_offset;    // (n_cells + 1): start of each cell in `particles`
-  int_view particles;      // particle indices grouped by cell
-  int_view cell_of;        // cell of each particle
-  int_view cursor;         // fill cursor per cell (scratch)
+  int_view cell_offset; // (n_cells + 1): start of each cell in `particles`
+  int_view particles;   // particle indices grouped by cell
+  int_view cell_of;     // cell of each particle
+  int_view cursor;      // fill cursor per cell (scratch)
 
   int n_cells() const { return grid.dims[0] * grid.dims[1] * grid.dims[2]; }
 
@@ -71,10 +71,11 @@ public:
           const int count = cur(c);
           if (final) {
             off(c) = sum;
-            cur(c) = sum;  // becomes the fill cursor
+            cur(c) = sum; // becomes the fill cursor
           }
           sum += count;
-          if (final && c == nc - 1) off(nc) = sum;
+          if (final && c == nc - 1)
+            off(nc) = sum;
         });
     Kokkos::parallel_for(
         "rolldem::cell_fill", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
@@ -95,15 +96,20 @@ private:
           "rolldem::cell_bounds", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
           KOKKOS_LAMBDA(const int i, Kokkos::MinMaxScalar<real>& m) {
             const real xi = x(i, d);
-            if (xi - xi != 0) return;  // nan or inf: left to the watchdog
-            if (xi < m.min_val) m.min_val = xi;
-            if (xi > m.max_val) m.max_val = xi;
+            if (xi - xi != 0)
+              return; // nan or inf: left to the watchdog
+            if (xi < m.min_val)
+              m.min_val = xi;
+            if (xi > m.max_val)
+              m.max_val = xi;
           },
           Kokkos::MinMax<real>(r));
       lo[d] = r.min_val;
       hi[d] = r.max_val;
-      if (!(hi[d] >= lo[d])) lo[d] = hi[d] = 0;  // no finite coordinate at all
-      if (!std::isfinite(hi[d] - lo[d])) hi[d] = lo[d] + std::numeric_limits<real>::max();
+      if (!(hi[d] >= lo[d]))
+        lo[d] = hi[d] = 0; // no finite coordinate at all
+      if (!std::isfinite(hi[d] - lo[d]))
+        hi[d] = lo[d] + std::numeric_limits<real>::max();
     }
     // Cap the grid at ~ 4 cells per particle (and at least 1): a stray particle far away must
     // not make the grid huge; cells then just grow.
@@ -111,8 +117,10 @@ private:
     const double max_cells = 4.0 * n + 64.0;
     for (;;) {
       double cells = 1;
-      for (int d = 0; d < 3; ++d) cells *= std::floor((hi[d] - lo[d]) / size) + 1;
-      if (cells <= max_cells) break;
+      for (int d = 0; d < 3; ++d)
+        cells *= std::floor((hi[d] - lo[d]) / size) + 1;
+      if (cells <= max_cells)
+        break;
       size *= 1.25;
     }
     for (int d = 0; d < 3; ++d) {
@@ -123,4 +131,4 @@ private:
   }
 };
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -10,25 +10,25 @@ namespace rolldem {
 
 // Geometry and kinematics of one contact seen from body i.
 struct ContactKinematics {
-  Vec3 n;             // unit normal from i's centre toward the other body
-  real delta;         // overlap, > 0
-  real lever;         // distance from i's centre to the contact point (its radius)
-  real r_eff;         // R* = r_i r_j / (r_i + r_j) (wall: r_i); also the rolling radius r_ij
-  real m_eff;         // m* (wall: m_i)
-  real inertia_eff;   // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT dashpot (relative spin)
-  real inertia_roll;  // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
-  Vec3 dv;            // v_i - v_j at t + dt/2 (velocity Verlet's half step)
-  Vec3 w_lever;       // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
-  Vec3 dv_pred;       // the same two predicted at t + dt, where the force is evaluated: used
-  Vec3 w_lever_pred;  // by the dashpots only (Damping), so they are second order in dt
-  Vec3 w_rel;         // w_i - w_j (wall: w_i)
+  Vec3 n;            // unit normal from i's centre toward the other body
+  real delta;        // overlap, > 0
+  real lever;        // distance from i's centre to the contact point (its radius)
+  real r_eff;        // R* = r_i r_j / (r_i + r_j) (wall: r_i); also the rolling radius r_ij
+  real m_eff;        // m* (wall: m_i)
+  real inertia_eff;  // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT dashpot (relative spin)
+  real inertia_roll; // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
+  Vec3 dv;           // v_i - v_j at t + dt/2 (velocity Verlet's half step)
+  Vec3 w_lever;      // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
+  Vec3 dv_pred;      // the same two predicted at t + dt, where the force is evaluated: used
+  Vec3 w_lever_pred; // by the dashpots only (Damping), so they are second order in dt
+  Vec3 w_rel;        // w_i - w_j (wall: w_i)
 };
 
 struct ContactResult {
-  Vec3 force;       // on i
-  Vec3 n_cross_ft;  // n x (tangential force on i): torque on i = lever n x f_t
-  Vec3 rolling;     // rolling resistance moment on i (on j: its opposite)
-  real fn;          // magnitude of the normal force (>= 0)
+  Vec3 force;      // on i
+  Vec3 n_cross_ft; // n x (tangential force on i): torque on i = lever n x f_t
+  Vec3 rolling;    // rolling resistance moment on i (on j: its opposite)
+  real fn;         // magnitude of the normal force (>= 0)
   // Total torque on i about its centre.
   KOKKOS_FORCEINLINE_FUNCTION Vec3 torque(real lever) const { return lever * n_cross_ft + rolling; }
 };
@@ -39,11 +39,13 @@ struct ContactResult {
 // factor 1/sqrt(1 - q) is taken from its series (error < q^3 < 1e-12 for q < 1e-4).
 KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
   const real m0 = dot(h, h);
-  if (m0 == 0) return h;
+  if (m0 == 0)
+    return h;
   const real hn = dot(h, n);
   h = h - hn * n;
   const real q = hn * hn / m0;
-  if (q < real(1e-4)) return (1 + q * (real(0.5) + real(0.375) * q)) * h;
+  if (q < real(1e-4))
+    return (1 + q * (real(0.5) + real(0.375) * q)) * h;
   const real m1 = dot(h, h);
   return m1 > 0 ? math::sqrt(m0 / m1) * h : Vec3{0, 0, 0};
 }
@@ -71,11 +73,12 @@ constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
 //! spring += -k_r dt_hist w_rel, k_r = I_eff / (5 dt)^2 (dt = Simulation::stick_dt), plus a
 //! dashpot 2 eta_r sqrt(I_eff k_r) below the cap mu_r r_ij |F_n|; kept in the lab frame.
 //! Derivation, stability bound (14 contacts at eta_r = 0.3) and history: docs/design.md.
-KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c, real fn,
-                                       real dt, real dt_hist, Vec3& spring) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c,
+                                            real fn, real dt, real dt_hist, Vec3& spring) {
   const real k_r = c.inertia_eff / (kCdtStepsPerRadian2 * dt * dt);
   spring += (-k_r * dt_hist) * c.w_rel;
-  const real c_r = p.rolling_damping * (2 / kCdtStepsPerRadian) * c.inertia_eff / dt;  // 2 eta sqrt(I k_r)
+  const real c_r =
+      p.rolling_damping * (2 / kCdtStepsPerRadian) * c.inertia_eff / dt; // 2 eta sqrt(I k_r)
   return capped_rolling_moment(spring, (-c_r) * c.w_rel, p.mu_r * c.r_eff * fn);
 }
 
@@ -83,8 +86,8 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKi
 //! excluded), k_r = 2.25 S_n mu_r^2 r_ij^2 (Iwashita & Oda), plus a dashpot
 //! eta_r 2 sqrt(I_r k_r), the total capped at mu_r r_ij |F_n| (docs/design.md: why the total).
 //! dt_hist: the time the spring advances by (0 when forces are re-evaluated without a step).
-KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c, real fn,
-                                        real s_n, real dt_hist, Vec3& spring) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c,
+                                             real fn, real s_n, real dt_hist, Vec3& spring) {
   const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
   const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
   spring = rotate_into_plane(spring, c.n);
@@ -95,23 +98,23 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactK
 
 // shear: tangential spring displacement of this contact (history, updated in place);
 // spring: the rolling spring moment of CDT or EPSD (history, updated in place; unused otherwise).
-// dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the histories advance
-// by, dt in a step and 0 when the forces of the current state are re-evaluated (set-up, stage
-// changes).
+// dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the
+// histories advance by, dt in a step and 0 when the forces of the current state are re-evaluated
+// (set-up, stage changes).
 template <bool Friction, bool Damping, RollingModels Rolling>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
-                                                   real dt, real dt_hist, Vec3& shear,
-                                                   Vec3& spring) {
+KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
+                                                        const ContactKinematics& c, real dt,
+                                                        real dt_hist, Vec3& shear, Vec3& spring) {
   ContactResult out;
   const real sqrt_rd = math::sqrt(c.r_eff * c.delta);
-  const real s_n = 2 * p.e_star * sqrt_rd;  // normal tangent stiffness dF_n/d(delta)
-  real fn = real(2.0 / 3.0) * s_n * c.delta;  // 4/3 E* sqrt(R*) delta^{3/2}
-  real damp_n = 0;  // sqrt(m* S_n)
+  const real s_n = 2 * p.e_star * sqrt_rd;   // normal tangent stiffness dF_n/d(delta)
+  real fn = real(2.0 / 3.0) * s_n * c.delta; // 4/3 E* sqrt(R*) delta^{3/2}
+  real damp_n = 0;                           // sqrt(m* S_n)
   if constexpr (Damping) {
     damp_n = math::sqrt(c.m_eff * s_n);
     fn += p.gamma_n * damp_n * dot(c.dv_pred, c.n);
   }
-  fn = math::max(fn, real(0));  // no attraction
+  fn = math::max(fn, real(0)); // no attraction
   out.fn = fn;
   out.force = (-fn) * c.n;
   out.n_cross_ft = {0, 0, 0};
@@ -148,9 +151,11 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, con
     out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
   } else if constexpr (Rolling == kEpsdBit) {
     out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
-  } else if constexpr (Rolling == kCdtAndEpsd) {  // both: the pair's model decides
-    if (p.rolling == RollingModel::Cdt) out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
-    else if (p.rolling == RollingModel::Epsd) out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
+  } else if constexpr (Rolling == kCdtAndEpsd) { // both: the pair's model decides
+    if (p.rolling == RollingModel::Cdt)
+      out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
+    else if (p.rolling == RollingModel::Epsd)
+      out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
   } else {
     (void)spring;
     (void)dt;
@@ -160,9 +165,10 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, con
 
 // A step's evaluation: the histories advance by dt.
 template <bool Friction, bool Damping, RollingModels Rolling>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p, const ContactKinematics& c,
-                                                   real dt, Vec3& shear, Vec3& spring) {
+KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
+                                                        const ContactKinematics& c, real dt,
+                                                        Vec3& shear, Vec3& spring) {
   return contact_force<Friction, Damping, Rolling>(p, c, dt, dt, shear, spring);
 }
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -14,23 +14,23 @@ template <class ExecSpace>
 constexpr bool kColoredScatter =
     Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
 
-template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec, bool Atomic = !kColoredScatter<ExecSpace>>
+template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec,
+          bool Atomic = !kColoredScatter<ExecSpace>>
 void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
   using Kernel = ForceKernel<ExecSpace, F, D, R, M, Rec, Atomic>;
   if constexpr (Atomic) {
-    Kokkos::parallel_for("rolldem::contact_forces",
-                         Kokkos::RangePolicy<ExecSpace, typename Kernel::PerParticle>(space, 0, v.p.n),
-                         Kernel{v});
+    Kokkos::parallel_for(
+        "rolldem::contact_forces",
+        Kokkos::RangePolicy<ExecSpace, typename Kernel::PerParticle>(space, 0, v.p.n), Kernel{v});
   } else {
     Kernel k{v};
     for (int c = 0; c < SlabColoring<ExecSpace>::kColors; ++c) {
       k.s.first_slab = c;
       const int slabs = c < v.n_slabs ? (v.n_slabs - c + 2) / 3 : 0;
-      Kokkos::parallel_for(
-          "rolldem::contact_forces",
-          Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>, typename Kernel::PerSlab>(
-              space, 0, slabs),
-          k);
+      Kokkos::parallel_for("rolldem::contact_forces",
+                           Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>,
+                                               typename Kernel::PerSlab>(space, 0, slabs),
+                           k);
     }
   }
 }
@@ -50,10 +50,14 @@ ForceFnPtr<E> pick_moving(bool moving, bool rec) {
 template <class E, bool F, bool D>
 ForceFnPtr<E> pick_rolling(RollingModels models, bool moving, bool rec) {
   switch (models) {
-  case kCdtBit: return pick_moving<E, F, D, kCdtBit>(moving, rec);
-  case kEpsdBit: return pick_moving<E, F, D, kEpsdBit>(moving, rec);
-  case kCdtAndEpsd: return pick_moving<E, F, D, kCdtAndEpsd>(moving, rec);
-  default: return pick_moving<E, F, D, kNoRolling>(moving, rec);
+  case kCdtBit:
+    return pick_moving<E, F, D, kCdtBit>(moving, rec);
+  case kEpsdBit:
+    return pick_moving<E, F, D, kEpsdBit>(moving, rec);
+  case kCdtAndEpsd:
+    return pick_moving<E, F, D, kCdtAndEpsd>(moving, rec);
+  default:
+    return pick_moving<E, F, D, kNoRolling>(moving, rec);
   }
 }
 template <class E, bool F>
@@ -61,22 +65,26 @@ ForceFnPtr<E> pick_damping(bool damping, RollingModels policy, bool moving, bool
   return damping ? pick_rolling<E, F, true>(policy, moving, rec)
                  : pick_rolling<E, F, false>(policy, moving, rec);
 }
-}  // namespace detail
+} // namespace detail
 
 template <class ExecSpace>
 ForceFnPtr<ExecSpace> pick_force_kernel(const SceneFeatures& f, bool record) {
   const RollingModels policy = f.rolling();
-  return f.friction ? detail::pick_damping<ExecSpace, true>(f.damping, policy, f.moving_walls, record)
-                    : detail::pick_damping<ExecSpace, false>(f.damping, policy, f.moving_walls, record);
+  return f.friction
+             ? detail::pick_damping<ExecSpace, true>(f.damping, policy, f.moving_walls, record)
+             : detail::pick_damping<ExecSpace, false>(f.damping, policy, f.moving_walls, record);
 }
 
 // Human-readable name of the instantiation, printed by runs and benchmarks.
 inline std::string force_kernel_name(const SceneFeatures& f) {
   const RollingModels r = f.rolling();
-  const char* rolling = r == kCdtAndEpsd ? "mixed" : r == kCdtBit ? "cdt" : r == kEpsdBit ? "epsd" : "none";
+  const char* rolling = r == kCdtAndEpsd ? "mixed"
+                        : r == kCdtBit   ? "cdt"
+                        : r == kEpsdBit  ? "epsd"
+                                         : "none";
   return std::string("contact<friction=") + (f.friction ? "on" : "off") +
          ",damping=" + (f.damping ? "on" : "off") + ",rolling=" + rolling +
          ",walls=" + (f.moving_walls ? "moving" : "fixed") + ">";
 }
 
-}  // namespace rolldem
+} // namespace rolldem

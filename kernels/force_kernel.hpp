@@ -19,20 +19,20 @@ struct ForceViews {
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   ParticleViews<device_type> p;
   typename NeighborList<ExecSpace>::Buffers nb;
-  Kokkos::View<real** [3], device_type> wall_shear;   // (n, n_walls)
-  Kokkos::View<real** [3], device_type> wall_spring;  // (n, n_walls) or empty
-  Kokkos::View<real** [4], device_type> wall_load;    // (n, n_walls): force on the wall, contact z
-  Kokkos::View<unsigned*, device_type> wall_touch;    // (n): bit w = history of wall w may be non-zero
+  Kokkos::View<real** [3], device_type> wall_shear;  // (n, n_walls)
+  Kokkos::View<real** [3], device_type> wall_spring; // (n, n_walls) or empty
+  Kokkos::View<real** [4], device_type> wall_load;   // (n, n_walls): force on the wall, contact z
+  Kokkos::View<unsigned*, device_type> wall_touch; // (n): bit w = history of wall w may be non-zero
   Kokkos::View<const PairParams*, device_type> pairs;
   int n_materials;
   WallSet walls;
   Vec3 gravity;
   real dt;
-  real stick_dt;  // the step CDT's stick spring is sized for (Simulation::stick_dt)
+  real stick_dt; // the step CDT's stick spring is sized for (Simulation::stick_dt)
   real advance;  // 1 in a step; 0 to re-evaluate the current state (histories stay, v is final)
   // Coloured launch (CPUs): the slabs of this colour are first_slab, first_slab + 3, ...
-  Kokkos::View<const int*, device_type> order;        // SlabColoring::order
-  Kokkos::View<const int*, device_type> slab_offset;  // SlabColoring::slab_offset
+  Kokkos::View<const int*, device_type> order;       // SlabColoring::order
+  Kokkos::View<const int*, device_type> slab_offset; // SlabColoring::slab_offset
   int n_slabs = 0;
   int first_slab = 0;
   KOKKOS_INLINE_FUNCTION int slab_begin(int m) const { return slab_offset(first_slab + 3 * m); }
@@ -42,16 +42,17 @@ struct ForceViews {
 // Scatter: how the reaction on j (and the row's own sum on i) reaches memory. Plain adds where
 // the launch order guarantees no two threads touch a particle (SlabColoring on CPUs), atomic
 // adds where it does not (GPUs).
-template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling, bool MovingWalls, bool Record,
-          bool Atomic>
+template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling, bool MovingWalls,
+          bool Record, bool Atomic>
 struct ForceKernel {
-  static constexpr bool kSpring = Rolling != 0;  // CDT and EPSD keep a rolling spring
+  static constexpr bool kSpring = Rolling != 0; // CDT and EPSD keep a rolling spring
   ForceViews<ExecSpace> s;
 
-  struct PerSlab {};      // coloured launch: one work item walks one slab of the colour
-  struct PerParticle {};  // atomic launch: one work item per particle
+  struct PerSlab {};     // coloured launch: one work item walks one slab of the colour
+  struct PerParticle {}; // atomic launch: one work item per particle
   KOKKOS_INLINE_FUNCTION void operator()(PerSlab, const int m) const {
-    for (int k = s.slab_begin(m); k < s.slab_end(m); ++k) particle(s.order(k));
+    for (int k = s.slab_begin(m); k < s.slab_end(m); ++k)
+      particle(s.order(k));
   }
   KOKKOS_INLINE_FUNCTION void operator()(PerParticle, const int i) const { particle(i); }
 
@@ -86,8 +87,10 @@ struct ForceKernel {
       const real rsum = ri + rj;
       const real d2 = dot(d, d);
       if (d2 >= rsum * rsum) {
-        if constexpr (Friction) store3(s.nb.shear, k, none);
-        if constexpr (kSpring) store3(s.nb.spring, k, none);
+        if constexpr (Friction)
+          store3(s.nb.shear, k, none);
+        if constexpr (kSpring)
+          store3(s.nb.spring, k, none);
         continue;
       }
       const real dist = math::sqrt(d2);
@@ -123,9 +126,12 @@ struct ForceKernel {
       const PairParams& pp = s.pairs(mat_i * s.n_materials + p.material(j));
       Vec3 shear = Friction ? load3(s.nb.shear, k) : none;
       Vec3 spring = kSpring ? load3(s.nb.spring, k) : none;
-      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.stick_dt, dt_hist, shear, spring);
-      if constexpr (Friction) store3(s.nb.shear, k, shear);
-      if constexpr (kSpring) store3(s.nb.spring, k, spring);
+      const ContactResult r =
+          contact_force<Friction, Damping, Rolling>(pp, c, s.stick_dt, dt_hist, shear, spring);
+      if constexpr (Friction)
+        store3(s.nb.shear, k, shear);
+      if constexpr (kSpring)
+        store3(s.nb.spring, k, spring);
       f += r.force;
       // Torques: the tangential force acts at r_i n on i and, reversed, at -r_j n on j (the
       // same direction n x f_t for both); the rolling moment is equal and opposite.
@@ -143,12 +149,15 @@ struct ForceKernel {
       const WallParams& wall = s.walls.w[w];
       const real dist = dot(xi - wall.point, wall.normal);
       const unsigned bit = 1u << w;
-      if (dist >= ri) {  // the bound check: all a wall costs when nothing touches it
+      if (dist >= ri) { // the bound check: all a wall costs when nothing touches it
         if (kWallHistory && (touched & bit)) {
-          if constexpr (Friction) store3_hist(s.wall_shear, i, w, none);
-          if constexpr (kSpring) store3_hist(s.wall_spring, i, w, none);
+          if constexpr (Friction)
+            store3_hist(s.wall_shear, i, w, none);
+          if constexpr (kSpring)
+            store3_hist(s.wall_spring, i, w, none);
         }
-        if constexpr (Record) record(i, w, none, kNoContactZ);
+        if constexpr (Record)
+          record(i, w, none, kNoContactZ);
         continue;
       }
       touching |= bit;
@@ -171,14 +180,19 @@ struct ForceKernel {
       const bool had = touched & bit;
       Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
       Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
-      const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.stick_dt, dt_hist, shear, spring);
-      if constexpr (Friction) store3_hist(s.wall_shear, i, w, shear);
-      if constexpr (kSpring) store3_hist(s.wall_spring, i, w, spring);
+      const ContactResult r =
+          contact_force<Friction, Damping, Rolling>(pp, c, s.stick_dt, dt_hist, shear, spring);
+      if constexpr (Friction)
+        store3_hist(s.wall_shear, i, w, shear);
+      if constexpr (kSpring)
+        store3_hist(s.wall_spring, i, w, spring);
       f += r.force;
       t += ri * r.n_cross_ft + r.rolling;
-      if constexpr (Record) record(i, w, -r.force, xi.z + ri * c.n.z);
+      if constexpr (Record)
+        record(i, w, -r.force, xi.z + ri * c.n.z);
     }
-    if (kWallHistory && touching != touched) s.wall_touch(i) = touching;
+    if (kWallHistory && touching != touched)
+      s.wall_touch(i) = touching;
     // Reactions from rows of lower index are already in force(i); this row's sum comes last.
     add3(p.force, i, f);
     add3(p.torque, i, t);
@@ -215,4 +229,4 @@ private:
   }
 };
 
-}  // namespace rolldem
+} // namespace rolldem

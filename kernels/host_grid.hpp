@@ -10,8 +10,9 @@ namespace rolldem {
 // floor(extent / cell) clamped to [1, cap]; 1 for a NaN or non-positive extent. A smaller count
 // only makes cells thicker than `cell`, which every user allows.
 inline int grid_cells(real extent, real cell, long cap) {
-  const real c = extent / cell;  // compared in floating point, before any conversion
-  if (!(c >= 2)) return 1;
+  const real c = extent / cell; // compared in floating point, before any conversion
+  if (!(c >= 2))
+    return 1;
   const real bounded = c < static_cast<real>(cap) ? c : static_cast<real>(cap);
   return bounded >= 1 ? static_cast<int>(bounded) : 1;
 }
@@ -21,4 +22,4 @@ inline int grid_coord(real scaled, int cells) {
   return scaled >= 0 ? (scaled < cells ? static_cast<int>(scaled) : cells - 1) : 0;
 }
 
-}  // namespace rolldem
+} // namespace rolldem

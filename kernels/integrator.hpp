@@ -31,7 +31,8 @@ real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
           p.omega(i, d) += h * ii * p.torque(i, d);
           p.force_prev(i, d) = 0;
           p.torque_prev(i, d) = 0;
-          if (check) d2 += (x - x_ref(i, d)) * (x - x_ref(i, d));
+          if (check)
+            d2 += (x - x_ref(i, d)) * (x - x_ref(i, d));
         }
         m = d2 > m ? d2 : m;
       },
@@ -55,4 +56,4 @@ void kick(const ParticleViews<Device>& p, real dt, real decay = 1, ExecSpace spa
       });
 }
 
-}  // namespace rolldem
+} // namespace rolldem

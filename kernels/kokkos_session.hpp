@@ -9,7 +9,8 @@ public:
   explicit KokkosSession(int threads) {
 #if KOKKOS_VERSION >= 40000
     Kokkos::InitializationSettings settings;
-    if (threads > 0) settings.set_num_threads(threads);
+    if (threads > 0)
+      settings.set_num_threads(threads);
     settings.set_disable_warnings(true);
     Kokkos::initialize(settings);
 #else
@@ -19,9 +20,11 @@ public:
     Kokkos::initialize(args);
 #endif
   }
-  ~KokkosSession() { Kokkos::finalize(); }
+  ~KokkosSession() {
+    Kokkos::finalize();
+  }
   KokkosSession(const KokkosSession&) = delete;
   KokkosSession& operator=(const KokkosSession&) = delete;
 };
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -21,27 +21,29 @@ public:
   // Compressed rows (CSR): row i is neighbors(offset(i) .. offset(i) + count(i)); a slot's
   // history lives at the same position. No padding: the force kernel streams only used slots.
   struct Buffers {
-    int_view offset;     // (n + 1) start of each row
-    int_view count;      // (n) neighbours in each row
-    int_view neighbors;  // (capacity) neighbour indices, row after row
-    hist_view shear;     // (capacity) tangential spring per slot
-    hist_view spring;    // (capacity) rolling spring moment (CDT, EPSD) per slot (extent 0 when unused)
+    int_view offset;    // (n + 1) start of each row
+    int_view count;     // (n) neighbours in each row
+    int_view neighbors; // (capacity) neighbour indices, row after row
+    hist_view shear;    // (capacity) tangential spring per slot
+    hist_view
+        spring; // (capacity) rolling spring moment (CDT, EPSD) per slot (extent 0 when unused)
   };
 
   Buffers cur, old;
-  SlabColoring<ExecSpace> slabs;  // launch order of the force kernel on CPUs (rebuilt here)
-  Kokkos::View<real* [3], device_type> x_build;  // positions at the last build
+  SlabColoring<ExecSpace> slabs; // launch order of the force kernel on CPUs (rebuilt here)
+  Kokkos::View<real* [3], device_type> x_build; // positions at the last build
   real skin = 0;
-  int capacity = 0;  // slots allocated in cur (>= pairs)
-  int pairs = 0;     // slots in use
+  int capacity = 0; // slots allocated in cur (>= pairs)
+  int pairs = 0;    // slots in use
   long builds = 0;
-  bool rolling_history = false;  // allocate/transfer the rolling spring (CDT, EPSD)
+  bool rolling_history = false; // allocate/transfer the rolling spring (CDT, EPSD)
 
   // Rebuild when some particle moved more than half the skin since the last build: then no
   // pair can have come from beyond r_i + r_j + skin into contact.
   template <class PositionView>
   bool needs_rebuild(const PositionView& x, int n, ExecSpace space = ExecSpace()) const {
-    if (static_cast<int>(x_build.extent(0)) != n || builds == 0) return true;
+    if (static_cast<int>(x_build.extent(0)) != n || builds == 0)
+      return true;
     auto xb = x_build;
     real max_d2 = 0;
     Kokkos::parallel_reduce(
@@ -68,38 +70,46 @@ public:
       cur.count = int_view("nb_count", n);
       cur.offset = int_view("nb_offset", n + 1);
     }
-    visit_pairs<false>(x, radius, n, space);  // counts
+    visit_pairs<false>(x, radius, n, space); // counts
     auto cnt = cur.count;
     auto off = cur.offset;
     int total = 0;
     Kokkos::parallel_scan(
         "rolldem::neighbor_scan", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
         KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
-          if (final) off(i) = sum;
+          if (final)
+            off(i) = sum;
           sum += cnt(i);
-          if (final && i == n - 1) off(n) = sum;
+          if (final && i == n - 1)
+            off(n) = sum;
         },
         total);
-    if (n == 0) Kokkos::deep_copy(space, off, 0);
+    if (n == 0)
+      Kokkos::deep_copy(space, off, 0);
     pairs = total;
     if (static_cast<int>(cur.neighbors.extent(0)) < total) {
-      capacity = total + total / 8 + 16;  // headroom: rebuilds seldom reallocate
-      cur.neighbors = int_view(Kokkos::view_alloc("nb_index", Kokkos::WithoutInitializing), capacity);
+      capacity = total + total / 8 + 16; // headroom: rebuilds seldom reallocate
+      cur.neighbors =
+          int_view(Kokkos::view_alloc("nb_index", Kokkos::WithoutInitializing), capacity);
     }
     capacity = static_cast<int>(cur.neighbors.extent(0));
-    visit_pairs<true>(x, radius, n, space);  // sorted rows
+    visit_pairs<true>(x, radius, n, space); // sorted rows
     allocate_history(cur);
-    if (keep_history && permuted_) transfer_history_permuted(n, space);
-    else if (keep_history) transfer_history(n, space);
+    if (keep_history && permuted_)
+      transfer_history_permuted(n, space);
+    else if (keep_history)
+      transfer_history(n, space);
     else {
       Kokkos::deep_copy(space, cur.shear, 0);
-      if (rolling_history) Kokkos::deep_copy(space, cur.spring, 0);
+      if (rolling_history)
+        Kokkos::deep_copy(space, cur.spring, 0);
     }
     if (static_cast<int>(x_build.extent(0)) != n)
       x_build = Kokkos::View<real* [3], device_type>("x_build", n);
     Kokkos::deep_copy(space, x_build, Kokkos::subview(x, Kokkos::make_pair(0, n), Kokkos::ALL));
-    if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible) {
-      space.fence();  // the host reads the positions
+    if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace,
+                                             typename ExecSpace::memory_space>::accessible) {
+      space.fence(); // the host reads the positions
       slabs.build(x, n, 2 * r_max + skin);
     }
     ++builds;
@@ -133,9 +143,11 @@ private:
 
   void allocate_history(Buffers& b) {
     const int cap = static_cast<int>(b.neighbors.extent(0));
-    if (static_cast<int>(b.shear.extent(0)) != cap) b.shear = hist_view("nb_shear", cap);
+    if (static_cast<int>(b.shear.extent(0)) != cap)
+      b.shear = hist_view("nb_shear", cap);
     const int rc = rolling_history ? cap : 0;
-    if (static_cast<int>(b.spring.extent(0)) != rc) b.spring = hist_view("nb_spring", rc);
+    if (static_cast<int>(b.spring.extent(0)) != rc)
+      b.spring = hist_view("nb_spring", rc);
   }
 
   // Fill = false: counts each row's pairs. Fill = true: writes each row, sorted by neighbour
@@ -158,17 +170,21 @@ private:
           int c = 0;
           for (int dz = -1; dz <= 1; ++dz) {
             const int z = cz + dz;
-            if (z < 0 || z >= g.dims[2]) continue;
+            if (z < 0 || z >= g.dims[2])
+              continue;
             for (int dy = -1; dy <= 1; ++dy) {
               const int y = cy + dy;
-              if (y < 0 || y >= g.dims[1]) continue;
+              if (y < 0 || y >= g.dims[1])
+                continue;
               for (int dx = -1; dx <= 1; ++dx) {
                 const int xx = cx + dx;
-                if (xx < 0 || xx >= g.dims[0]) continue;
+                if (xx < 0 || xx >= g.dims[0])
+                  continue;
                 const int cell = g.index(xx, y, z);
                 for (int k = off(cell); k < off(cell + 1); ++k) {
                   const int j = parts(k);
-                  if (j <= i) continue;  // half list: the pair lives in the lower index's row
+                  if (j <= i)
+                    continue; // half list: the pair lives in the lower index's row
                   const real ex = x(j, 0) - xi, ey = x(j, 1) - yi, ez = x(j, 2) - zi;
                   const real cut = ri + radius(j) + s;
                   if (ex * ex + ey * ey + ez * ez < cut * cut) {
@@ -186,7 +202,8 @@ private:
               }
             }
           }
-          if constexpr (!Fill) cnt(i) = c;
+          if constexpr (!Fill)
+            cnt(i) = c;
         });
   }
 
@@ -205,16 +222,19 @@ private:
             const int owner = oi < oj ? oi : oj, other = oi < oj ? oj : oi;
             const real sign = oi < oj ? real(1) : real(-1);
             const int end = o.offset(owner) + o.count(owner);
-            int lo = o.offset(owner), hi = end;  // binary search in the sorted old row
+            int lo = o.offset(owner), hi = end; // binary search in the sorted old row
             while (lo < hi) {
               const int mid = (lo + hi) / 2;
-              if (o.neighbors(mid) < other) lo = mid + 1;
-              else hi = mid;
+              if (o.neighbors(mid) < other)
+                lo = mid + 1;
+              else
+                hi = mid;
             }
             const bool found = lo < end && o.neighbors(lo) == other;
             for (int d = 0; d < 3; ++d) {
               c.shear(s, d) = found ? sign * o.shear(lo, d) : real(0);
-              if (roll) c.spring(s, d) = found ? sign * o.spring(lo, d) : real(0);
+              if (roll)
+                c.spring(s, d) = found ? sign * o.spring(lo, d) : real(0);
             }
           }
         });
@@ -231,15 +251,17 @@ private:
           const int oe = q + o.count(i);
           for (int s = c.offset(i); s < c.offset(i) + c.count(i); ++s) {
             const int j = c.neighbors(s);
-            while (q < oe && o.neighbors(q) < j) ++q;
+            while (q < oe && o.neighbors(q) < j)
+              ++q;
             const bool found = q < oe && o.neighbors(q) == j;
             for (int d = 0; d < 3; ++d) {
               c.shear(s, d) = found ? o.shear(q, d) : real(0);
-              if (roll) c.spring(s, d) = found ? o.spring(q, d) : real(0);
+              if (roll)
+                c.spring(s, d) = found ? o.spring(q, d) : real(0);
             }
           }
         });
   }
 };
 
-}  // namespace rolldem
+} // namespace rolldem

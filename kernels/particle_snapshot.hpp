@@ -21,7 +21,8 @@ std::vector<ParticleState> particles_in_id_order(const Particles& p) {
   auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
   std::vector<int> by_id(p.n);
-  for (int i = 0; i < p.n; ++i) by_id[i] = i;
+  for (int i = 0; i < p.n; ++i)
+    by_id[i] = i;
   std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return id(a) < id(b); });
   std::vector<ParticleState> out(p.n);
   for (int k = 0; k < p.n; ++k) {

@@ -13,28 +13,28 @@ namespace rolldem {
 //! Tags of a field on the list (a bit set).
 namespace field {
 constexpr unsigned none = 0;
-constexpr unsigned snapshot = 1;  //!< read by particles_in_id_order (the watchdog keeps these)
-}  // namespace field
+constexpr unsigned snapshot = 1; //!< read by particles_in_id_order (the watchdog keeps these)
+} // namespace field
 
 //! The particle field list: X(View data type, name, tags) per field, in checkpoint order (the
 //! name is the checkpoint's field name: renaming or reordering needs a kSimulationVersion bump).
 //! Every field has one row per particle (extent 0 = n) and is permuted, trimmed, mirrored and
 //! checkpointed with its particle; any rank and value type a View and the archive support.
-#define ROLLDEM_PARTICLE_FIELDS(X)                                                                \
-  X(real* [3], x, field::snapshot)          /* centre position [m] */                             \
-  X(real* [3], v, field::snapshot)          /* velocity [m/s] */                                  \
-  X(real* [3], omega, field::snapshot)      /* angular velocity [rad/s] */                        \
-  X(real* [3], force, field::none)          /* total force of the current step [N] */             \
-  X(real* [3], torque, field::none)         /* total torque of the current step [N m] */          \
-  X(real* [3], force_prev, field::none)     /* force, torque of the previous step (swapped */     \
-  X(real* [3], torque_prev, field::none)    /* with them each step): v(t+dt) for dashpots */      \
-  X(real* [3], x_ref, field::none)          /* reference for displacements (stage/run start) */   \
-  X(real*, radius, field::snapshot)         /* [m] */                                             \
-  X(real*, mass, field::none)               /* [kg] */                                            \
-  X(real*, inv_mass, field::none)           /* [1/kg] */                                          \
-  X(real*, inv_inertia, field::none)        /* 1 / (2/5 m r^2) [1/(kg m^2)] */                    \
-  X(int*, material, field::snapshot)        /* index into the scene's material list */            \
-  X(int*, id, field::snapshot)              /* stable id (input order); survives trim and sort */
+#define ROLLDEM_PARTICLE_FIELDS(X)                                                                 \
+  X(real* [3], x, field::snapshot)       /* centre position [m] */                                 \
+  X(real* [3], v, field::snapshot)       /* velocity [m/s] */                                      \
+  X(real* [3], omega, field::snapshot)   /* angular velocity [rad/s] */                            \
+  X(real* [3], force, field::none)       /* total force of the current step [N] */                 \
+  X(real* [3], torque, field::none)      /* total torque of the current step [N m] */              \
+  X(real* [3], force_prev, field::none)  /* force, torque of the previous step (swapped */         \
+  X(real* [3], torque_prev, field::none) /* with them each step): v(t+dt) for dashpots */          \
+  X(real* [3], x_ref, field::none)       /* reference for displacements (stage/run start) */       \
+  X(real*, radius, field::snapshot)      /* [m] */                                                 \
+  X(real*, mass, field::none)            /* [kg] */                                                \
+  X(real*, inv_mass, field::none)        /* [1/kg] */                                              \
+  X(real*, inv_inertia, field::none)     /* 1 / (2/5 m r^2) [1/(kg m^2)] */                        \
+  X(int*, material, field::snapshot)     /* index into the scene's material list */                \
+  X(int*, id, field::snapshot)           /* stable id (input order); survives trim and sort */
 
 //! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.
 template <template <class> class Member>
@@ -49,8 +49,9 @@ struct ParticleFieldSet {
 //! Member (e.g. a ParticleViews and its mirror, zipped); only fields carrying all of `Only`.
 template <unsigned Only = 0, class Fn, class... Sets>
 void for_each_particle_field(Fn&& fn, Sets&... ps) {
-#define ROLLDEM_FIELD_VISIT(type, name, tags) \
-  if constexpr (((tags) & Only) == Only) fn(#name, ps.name...);
+#define ROLLDEM_FIELD_VISIT(type, name, tags)                                                      \
+  if constexpr (((tags)&Only) == Only)                                                             \
+    fn(#name, ps.name...);
   ROLLDEM_PARTICLE_FIELDS(ROLLDEM_FIELD_VISIT)
 #undef ROLLDEM_FIELD_VISIT
 }
@@ -100,4 +101,4 @@ struct ParticleViews : ParticleFieldSet<ParticleMembers<DeviceType>::template vi
   }
 };
 
-}  // namespace rolldem
+} // namespace rolldem

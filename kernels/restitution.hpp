@@ -20,4 +20,4 @@ double restitution_for_damping(double gamma_n);
 // K = 4/3 E* sqrt(R*), to get seconds).
 double contact_duration_dimensionless(double gamma_n);
 
-}  // namespace rolldem
+} // namespace rolldem

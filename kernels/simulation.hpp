@@ -21,15 +21,13 @@ namespace rolldem {
 // Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
 // fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
 struct StepProfile {
-  double integrate = 0;  // kick_drift + kick
-  double neighbor = 0;   // cell binning + list fill + history transfer (rebuild steps only)
-  double forces = 0;     // contact_forces: pair + wall contacts, rolling, gravity
+  double integrate = 0; // kick_drift + kick
+  double neighbor = 0;  // cell binning + list fill + history transfer (rebuild steps only)
+  double forces = 0;    // contact_forces: pair + wall contacts, rolling, gravity
   long steps = 0;
   long builds = 0;
   double total() const { return integrate + neighbor + forces; }
 };
-
-
 
 template <class ExecSpace>
 class Simulation {
@@ -71,7 +69,7 @@ public:
   //! Host copy of the current state in id (input) order, whatever the current memory order;
   //! setup::scene_particles names it for pack files.
   std::vector<ParticleState> snapshot() const;
-  double total_mass() const;  // [kg]
+  double total_mass() const; // [kg]
 
   // Per-phase timing of step() (fenced); for benchmarks.
   void set_profiling(bool on) { profiling_ = on; }
@@ -79,7 +77,7 @@ public:
   void reset_profile() { profile_ = StepProfile{}; }
 
   double kinetic_energy() const;            // translational + rotational [J]
-  std::vector<WallLoad> wall_loads() const;  // per wall, from the last recording step
+  std::vector<WallLoad> wall_loads() const; // per wall, from the last recording step
 
   ParticleViews<device_type>& particles() { return particles_; }
   const ParticleViews<device_type>& particles() const { return particles_; }
@@ -99,7 +97,7 @@ public:
   int initial_particles() const { return n_ids_; }
 
   double dt() const { return dt_; }
-  double rayleigh_dt() const { return rayleigh_; }  // Rayleigh time of the smallest particle
+  double rayleigh_dt() const { return rayleigh_; } // Rayleigh time of the smallest particle
   // The step CDT's stick spring is sized for (kernels/contact_law.hpp): the default step,
   // 0.2 Rayleigh times, or dt if larger. So its stiffness is a property of the scene, not of
   // dt_fraction (finer steps converge to one model), and a coarser step stays stable.
@@ -129,23 +127,23 @@ private:
   void upload_particles(const ParticleArrays& list, const std::vector<double>& density);
   void allocate_wall_history();
   void sort_particles();
-  void rebuild_neighbors();  // spatial sort if due, then the list build
+  void rebuild_neighbors(); // spatial sort if due, then the list build
 
   ExecSpace space_;
   SimulationLabels labels_;
   WatchdogSettings watchdog_settings_;
-  int n_ids_ = 0;        // particles at construction: ids are 0 .. n_ids_ - 1
-  int n_materials_ = 0;  // of the contact table at construction
+  int n_ids_ = 0;       // particles at construction: ids are 0 .. n_ids_ - 1
+  int n_materials_ = 0; // of the contact table at construction
   ParticleViews<device_type> particles_;
   NeighborList<ExecSpace> neighbors_;
   ContactTable table_;
   SceneFeatures features_;
   Kokkos::View<PairParams*, device_type> pairs_;
   WallSet walls_;
-  Kokkos::View<real** [3], device_type> wall_shear_, wall_spring_;
+  Kokkos::View<real**[3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
   Kokkos::View<unsigned*, device_type> wall_touch_;
-  ForceFn force_fn_[2] = {nullptr, nullptr};  // [record]
+  ForceFn force_fn_[2] = {nullptr, nullptr}; // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};
   double damping_rate_ = 0;
@@ -157,4 +155,4 @@ private:
   StepProfile profile_;
 };
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -22,7 +22,7 @@ namespace detail {
 constexpr const char* kSimulationMagic = "rolldem simulation state";
 // Bump when checkpoint_fields or the particle field list (particles.hpp) changes; older
 // checkpoints are then refused with a clear message.
-constexpr std::uint32_t kSimulationVersion = 2;  // 2: CSR neighbour list, spatial sort
+constexpr std::uint32_t kSimulationVersion = 2; // 2: CSR neighbour list, spatial sort
 } // namespace detail
 
 template <class ExecSpace>
@@ -30,7 +30,7 @@ template <class Self, class Archive>
 void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   auto& p = s.particles_;
   ar("n", p.n);
-  for_each_particle_field(ar, p);  // ar("x", p.x), ... in the list's order
+  for_each_particle_field(ar, p); // ar("x", p.x), ... in the list's order
 
   auto& nb = s.neighbors_;
   ar("nb_offset", nb.cur.offset);
@@ -99,11 +99,11 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
   r("scene_sizes", sizes);
   const std::uint64_t n_ids = n_ids_, n_mat = n_materials_, n_walls = walls_.n;
   if (sizes[0] != n_ids || sizes[1] != n_mat || sizes[2] != n_walls)
-    throw checkpoint::Error(
-        "checkpoint: written for a scene of " + std::to_string(sizes[0]) + " particles, " +
-        std::to_string(sizes[1]) + " materials and " + std::to_string(sizes[2]) +
-        " walls; this scene has " + std::to_string(n_ids) + ", " + std::to_string(n_mat) +
-        " and " + std::to_string(n_walls));
+    throw checkpoint::Error("checkpoint: written for a scene of " + std::to_string(sizes[0]) +
+                            " particles, " + std::to_string(sizes[1]) + " materials and " +
+                            std::to_string(sizes[2]) + " walls; this scene has " +
+                            std::to_string(n_ids) + ", " + std::to_string(n_mat) + " and " +
+                            std::to_string(n_walls));
   // Read into a copy (Views are replaced, not overwritten), so a failure leaves *this intact.
   Simulation next(*this);
   checkpoint_fields(next, r);
@@ -122,7 +122,7 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
       nb.cur.shear.extent(0) != cap || nb.cur.spring.extent(0) != (nb.rolling_history ? cap : 0) ||
       nb.x_build.extent(0) != n || next.wall_touch_.extent(0) != n)
     fail("the neighbour list does not match the particles");
-  {  // rows packed in order and holding valid, higher indices: the kernels trust them
+  { // rows packed in order and holding valid, higher indices: the kernels trust them
     const auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.offset);
     const auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.count);
     const auto idx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.neighbors);
@@ -132,7 +132,8 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
       for (int k = off(i); ok && k < off(i + 1); ++k)
         ok = idx(k) > static_cast<int>(i) && static_cast<size_t>(idx(k)) < n;
     }
-    if (!ok) fail("the neighbour list's rows are inconsistent");
+    if (!ok)
+      fail("the neighbour list's rows are inconsistent");
   }
   if (next.walls_.n != walls_.n || next.wall_shear_.extent(1) != static_cast<size_t>(walls_.n))
     fail("the checkpoint has " + std::to_string(next.walls_.n) + " walls, the scene " +
@@ -144,8 +145,7 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
   const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
   const auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
   for (size_t i = 0; i < n; ++i)
-    if (id(i) < 0 || id(i) >= n_ids_ || mat(i) < 0 ||
-        mat(i) >= next.table_.n_materials)
+    if (id(i) < 0 || id(i) >= n_ids_ || mat(i) < 0 || mat(i) >= next.table_.n_materials)
       fail("particle " + std::to_string(i) + " has an id or material outside the scene");
 
   next.pairs_ = Kokkos::View<PairParams*, device_type>("pair_params", next.table_.pairs.size());
@@ -154,9 +154,11 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
     host(k) = next.table_.pairs[k];
   Kokkos::deep_copy(next.pairs_, host);
   next.pick_kernels();
-  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible)
-    if (nb.builds > 0) nb.slabs.build(nb.x_build, p.n, 2 * next.r_max_ + nb.skin);
-  ++next.layout_version_;  // particle indices may differ from this simulation's: caches refresh
+  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace,
+                                           typename ExecSpace::memory_space>::accessible)
+    if (nb.builds > 0)
+      nb.slabs.build(nb.x_build, p.n, 2 * next.r_max_ + nb.skin);
+  ++next.layout_version_; // particle indices may differ from this simulation's: caches refresh
   *this = next;
 }
 

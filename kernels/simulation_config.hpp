@@ -22,11 +22,11 @@ struct WatchdogSettings {
 
 //! Initial particles in id order (id = index here), structure of arrays.
 struct ParticleArrays {
-  std::vector<double> radius;         //!< [m]
-  std::vector<Vec3d> position;        //!< centre [m]
-  std::vector<Vec3d> velocity;        //!< [m/s]
+  std::vector<double> radius;          //!< [m]
+  std::vector<Vec3d> position;         //!< centre [m]
+  std::vector<Vec3d> velocity;         //!< [m/s]
   std::vector<Vec3d> angular_velocity; //!< [rad/s]
-  std::vector<int> material;          //!< index into the contact table's materials
+  std::vector<int> material;           //!< index into the contact table's materials
   int size() const { return static_cast<int>(radius.size()); }
 };
 

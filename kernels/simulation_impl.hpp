@@ -4,8 +4,8 @@
 #include "force_dispatch.hpp"
 #include "integrator.hpp"
 #include "particle_snapshot.hpp"
-#include "spatial_sort.hpp"
 #include "simulation.hpp"
+#include "spatial_sort.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +34,7 @@ void Simulation<ExecSpace>::upload_particles(const ParticleArrays& list,
                                              const std::vector<double>& density) {
   const int n = list.size();
   particles_.allocate(n);
-  auto h = particles_.create_mirror_view();  // zeroed: force, torque, ... start at 0
+  auto h = particles_.create_mirror_view(); // zeroed: force, torque, ... start at 0
   r_max_ = 0;
   r_min_ = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
@@ -64,13 +64,15 @@ void Simulation<ExecSpace>::upload_particles(const ParticleArrays& list,
 template <class ExecSpace>
 void Simulation<ExecSpace>::allocate_wall_history() {
   const int n = particles_.n, nw = walls_.n;
-  if (wall_shear_.extent(0) != static_cast<size_t>(n) || wall_shear_.extent(1) != static_cast<size_t>(nw)) {
+  if (wall_shear_.extent(0) != static_cast<size_t>(n) ||
+      wall_shear_.extent(1) != static_cast<size_t>(nw)) {
     wall_shear_ = decltype(wall_shear_)("wall_shear", n, nw);
     wall_load_ = decltype(wall_load_)("wall_load", n, nw);
     wall_touch_ = decltype(wall_touch_)("wall_touch", n);
   }
   const int rn = neighbors_.rolling_history ? n : 0;
-  if (wall_spring_.extent(0) != static_cast<size_t>(rn) || wall_spring_.extent(1) != static_cast<size_t>(nw))
+  if (wall_spring_.extent(0) != static_cast<size_t>(rn) ||
+      wall_spring_.extent(1) != static_cast<size_t>(nw))
     wall_spring_ = decltype(wall_spring_)("wall_spring", rn, nw);
 }
 
@@ -84,18 +86,19 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   }
   pairs_ = Kokkos::View<PairParams*, device_type>("pair_params", table_.pairs.size());
   auto host = Kokkos::create_mirror_view(pairs_);
-  for (size_t k = 0; k < table_.pairs.size(); ++k) host(k) = table_.pairs[k];
+  for (size_t k = 0; k < table_.pairs.size(); ++k)
+    host(k) = table_.pairs[k];
   Kokkos::deep_copy(pairs_, host);
-  const bool spring = features_.cdt || features_.epsd;  // both rolling models keep a spring
+  const bool spring = features_.cdt || features_.epsd; // both rolling models keep a spring
   if (spring != neighbors_.rolling_history) {
     neighbors_.rolling_history = spring;
-    neighbors_.invalidate();  // the next build allocates (or drops) the rolling springs
+    neighbors_.invalidate(); // the next build allocates (or drops) the rolling springs
   }
   pick_kernels();
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
     rebuild_neighbors();
-  compute_forces(true, false);  // forces and wall loads of the current state; histories stay
+  compute_forces(true, false); // forces and wall loads of the current state; histories stay
 }
 
 template <class ExecSpace>
@@ -117,10 +120,23 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
-  ForceViews<ExecSpace> v{particles_, neighbors_.cur, wall_shear_, wall_spring_, wall_load_,
-                          wall_touch_, pairs_, table_.n_materials, walls_, gravity_, dt_, stick_dt(), advance ? 1.0 : 0.0,
-                          neighbors_.slabs.order, neighbors_.slabs.slab_offset,
-                          neighbors_.slabs.n_slabs, 0};
+  ForceViews<ExecSpace> v{particles_,
+                          neighbors_.cur,
+                          wall_shear_,
+                          wall_spring_,
+                          wall_load_,
+                          wall_touch_,
+                          pairs_,
+                          table_.n_materials,
+                          walls_,
+                          gravity_,
+                          dt_,
+                          stick_dt(),
+                          advance ? 1.0 : 0.0,
+                          neighbors_.slabs.order,
+                          neighbors_.slabs.slab_offset,
+                          neighbors_.slabs.n_slabs,
+                          0};
   // The kernel adds into force and torque; in a step kick_drift has cleared them.
   if (!advance) {
     Kokkos::deep_copy(space_, particles_.force, 0);
@@ -135,13 +151,15 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   Kokkos::Timer timer;
   // Fenced phase times, only while profiling (benchmarks); otherwise nothing is timed.
   auto lap = [&](double& phase) {
-    if (!profiling_) return;
+    if (!profiling_)
+      return;
     space_.fence();
     phase += timer.seconds();
     timer.reset();
   };
   const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
-  for (int w = 0; w < walls_.n; ++w) walls_.w[w].point += dt_ * walls_.w[w].velocity;
+  for (int w = 0; w < walls_.n; ++w)
+    walls_.w[w].point += dt_ * walls_.w[w].velocity;
   // This step's forces go to the other buffer; the last step's stay readable for prediction.
   std::swap(particles_.force, particles_.force_prev);
   std::swap(particles_.torque, particles_.torque_prev);
@@ -153,7 +171,8 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   }
   compute_forces(record_loads, true);
   lap(profile_.forces);
-  kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0, space_);
+  kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0,
+                  space_);
   lap(profile_.integrate);
   ++profile_.steps;
   time_ += dt_;
@@ -162,14 +181,16 @@ void Simulation<ExecSpace>::step(bool record_loads) {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::rebuild_neighbors() {
-  if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_) sort_particles();
+  if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_)
+    sort_particles();
   neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
 }
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::sort_particles() {
-  if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible) {
-    return;  // device backends: not implemented (the atomic force launch needs no order)
+  if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace,
+                                            typename ExecSpace::memory_space>::accessible) {
+    return; // device backends: not implemented (the atomic force launch needs no order)
   } else {
     Kokkos::Profiling::pushRegion("rolldem::spatial_sort");
     space_.fence();
@@ -187,7 +208,8 @@ void Simulation<ExecSpace>::sort_particles() {
       permute_rows(wall_spring_, perm, space_);
       permute_rows(wall_load_, perm, space_);
       permute_rows(wall_touch_, perm, space_);
-      if (neighbors_.builds > 0) neighbors_.set_permutation(perm);
+      if (neighbors_.builds > 0)
+        neighbors_.set_permutation(perm);
       ++sorts_;
       ++layout_version_;
     }
@@ -199,7 +221,8 @@ template <class ExecSpace>
 std::vector<int> Simulation<ExecSpace>::index_of_ids() const {
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
   std::vector<int> out(n_ids_, -1);
-  for (int i = 0; i < particles_.n; ++i) out[id(i)] = i;
+  for (int i = 0; i < particles_.n; ++i)
+    out[id(i)] = i;
   return out;
 }
 
@@ -219,7 +242,8 @@ double Simulation<ExecSpace>::kinetic_energy() const {
 
 template <class ExecSpace>
 std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
-  if (!loads_valid_) throw std::logic_error("wall_loads(): the last step did not record loads");
+  if (!loads_valid_)
+    throw std::logic_error("wall_loads(): the last step did not record loads");
   std::vector<WallLoad> out(walls_.n);
   const auto load = wall_load_;
   // Runs on recording steps only; one scalar reduction per quantity keeps it portable.
@@ -232,8 +256,7 @@ std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
     int contacts = 0;
     Kokkos::parallel_reduce(
         "rolldem::wall_load_count", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
-        KOKKOS_LAMBDA(const int i, int& k) { k += load(i, w, 3) > kNoContactZ ? 1 : 0; },
-        contacts);
+        KOKKOS_LAMBDA(const int i, int& k) { k += load(i, w, 3) > kNoContactZ ? 1 : 0; }, contacts);
     double zmax = 0;
     if (contacts > 0)
       Kokkos::parallel_reduce(
@@ -275,20 +298,23 @@ int Simulation<ExecSpace>::remove_above(real z_max) {
   std::vector<int> keep;
   keep.reserve(n);
   for (int i = 0; i < n; ++i)
-    if (!(x(i, 2) > z_max)) keep.push_back(i);
+    if (!(x(i, 2) > z_max))
+      keep.push_back(i);
   const int removed = n - static_cast<int>(keep.size());
-  if (removed == 0) return 0;
+  if (removed == 0)
+    return 0;
   Kokkos::View<int*, device_type> map("keep", keep.size());
   auto map_h = Kokkos::create_mirror_view(map);
-  for (size_t k = 0; k < keep.size(); ++k) map_h(k) = keep[k];
+  for (size_t k = 0; k < keep.size(); ++k)
+    map_h(k) = keep[k];
   Kokkos::deep_copy(map, map_h);
   particles_ = gather_particles(particles_, map, space_, "rolldem::compact");
   ++layout_version_;
-  neighbors_.invalidate();  // indices changed: history restarts from zero
+  neighbors_.invalidate(); // indices changed: history restarts from zero
   allocate_wall_history();
   rebuild_neighbors();
   compute_forces(true, false);
   return removed;
 }
 
-}  // namespace rolldem
+} // namespace rolldem

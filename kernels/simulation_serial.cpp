@@ -1,4 +1,4 @@
-#include "simulation_impl.hpp"
 #include "simulation_checkpoint.hpp"
+#include "simulation_impl.hpp"
 
 template class rolldem::Simulation<Kokkos::Serial>;

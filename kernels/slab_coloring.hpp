@@ -22,8 +22,8 @@ public:
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   static constexpr int kColors = 3;
 
-  Kokkos::View<int*, device_type> order;        // particles grouped by slab, ascending within
-  Kokkos::View<int*, device_type> slab_offset;  // (n_slabs + 1) start of each slab in `order`
+  Kokkos::View<int*, device_type> order;       // particles grouped by slab, ascending within
+  Kokkos::View<int*, device_type> slab_offset; // (n_slabs + 1) start of each slab in `order`
   int n_slabs = 0;
   int axis = 0;
 
@@ -39,7 +39,8 @@ public:
       }
     axis = 0;
     for (int d = 1; d < 3; ++d)
-      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+      if (hi[d] - lo[d] > hi[axis] - lo[axis])
+        axis = d;
     const real extent = n > 0 ? hi[axis] - lo[axis] : 0;
     // At most one slab per particle: more would be empty (and a blown-up run's extent is huge).
     n_slabs = grid_cells(extent, cutoff, n);
@@ -51,18 +52,24 @@ public:
       slab[i] = s;
       ++offset[s + 1];
     }
-    for (int s = 0; s < n_slabs; ++s) offset[s + 1] += offset[s];
-    if (static_cast<int>(order.extent(0)) != n) order = Kokkos::View<int*, device_type>("slab_order", n);
+    for (int s = 0; s < n_slabs; ++s)
+      offset[s + 1] += offset[s];
+    if (static_cast<int>(order.extent(0)) != n)
+      order = Kokkos::View<int*, device_type>("slab_order", n);
     if (static_cast<int>(slab_offset.extent(0)) != n_slabs + 1)
       slab_offset = Kokkos::View<int*, device_type>("slab_offset", n_slabs + 1);
     std::vector<int> cursor(offset.begin(), offset.end() - 1);
-    for (int i = 0; i < n; ++i) order(cursor[slab[i]]++) = i;
-    for (int s = 0; s <= n_slabs; ++s) slab_offset(s) = offset[s];
+    for (int i = 0; i < n; ++i)
+      order(cursor[slab[i]]++) = i;
+    for (int s = 0; s <= n_slabs; ++s)
+      slab_offset(s) = offset[s];
     Kokkos::Profiling::popRegion();
   }
 
   // Slabs of colour c: c, c + 3, c + 6, ...
-  int slabs_of_color(int c) const { return c < n_slabs ? (n_slabs - c + kColors - 1) / kColors : 0; }
+  int slabs_of_color(int c) const {
+    return c < n_slabs ? (n_slabs - c + kColors - 1) / kColors : 0;
+  }
 };
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -25,7 +25,8 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
     }
   int a = 0;
   for (int d = 1; d < 3; ++d)
-    if (hi[d] - lo[d] > hi[a] - lo[a]) a = d;
+    if (hi[d] - lo[d] > hi[a] - lo[a])
+      a = d;
   const int b = (a + 1) % 3, c = (a + 2) % 3;
   // Along a: the force kernel's slabs (the same count). Across: at most ~8 cells per particle
   // in all (a dense pack has fewer than one), so that a sparse or blown-up cloud cannot ask for
@@ -34,8 +35,10 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
   const long cap = 8L * n + 64;
   dims[a] = grid_cells(hi[a] - lo[a], cell, std::max(1, n));
   const long across = std::max(1L, cap / dims[a]);
-  for (int d : {b, c}) dims[d] = grid_cells(hi[d] - lo[d], cell, across);
-  while (static_cast<long>(dims[b]) * dims[c] > across) (dims[b] >= dims[c] ? dims[b] : dims[c]) /= 2;
+  for (int d : {b, c})
+    dims[d] = grid_cells(hi[d] - lo[d], cell, across);
+  while (static_cast<long>(dims[b]) * dims[c] > across)
+    (dims[b] >= dims[c] ? dims[b] : dims[c]) /= 2;
   auto coord = [&](real v, int d) {
     const real w = (hi[d] - lo[d]) / dims[d];
     return grid_coord(w > 0 ? (v - lo[d]) / w : 0, dims[d]);
@@ -44,11 +47,14 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
   std::vector<int> key(n), start(n_keys + 1, 0), perm(n);
   for (int i = 0; i < n; ++i) {
     key[i] = static_cast<int>((static_cast<long>(coord(x(i, a), a)) * dims[b] + coord(x(i, b), b)) *
-                                  dims[c] + coord(x(i, c), c));
+                                  dims[c] +
+                              coord(x(i, c), c));
     ++start[key[i] + 1];
   }
-  for (long k = 0; k < n_keys; ++k) start[k + 1] += start[k];
-  for (int i = 0; i < n; ++i) perm[start[key[i]]++] = i;  // counting sort: stable in i
+  for (long k = 0; k < n_keys; ++k)
+    start[k + 1] += start[k];
+  for (int i = 0; i < n; ++i)
+    perm[start[key[i]]++] = i; // counting sort: stable in i
   return perm;
 }
 
@@ -69,10 +75,12 @@ View gather_rows(const View& in, const RowView& rows, ExecSpace space, const cha
         if constexpr (View::rank == 1) {
           out(i) = in(o);
         } else if constexpr (View::rank == 2) {
-          for (int k = 0; k < e1; ++k) out(i, k) = in(o, k);
+          for (int k = 0; k < e1; ++k)
+            out(i, k) = in(o, k);
         } else {
           for (int k = 0; k < e1; ++k)
-            for (int d = 0; d < e2; ++d) out(i, k, d) = in(o, k, d);
+            for (int d = 0; d < e2; ++d)
+              out(i, k, d) = in(o, k, d);
         }
       });
   return out;
@@ -83,7 +91,8 @@ View gather_rows(const View& in, const RowView& rows, ExecSpace space, const cha
 template <class View, class PermView, class ExecSpace>
 void permute_rows(View& v, const PermView& perm, ExecSpace space) {
   const int n = static_cast<int>(perm.extent(0));
-  if (static_cast<int>(v.extent(0)) != n || n == 0) return;
+  if (static_cast<int>(v.extent(0)) != n || n == 0)
+    return;
   v = gather_rows(v, perm, space, "rolldem::permute_rows");
 }
 
@@ -100,4 +109,4 @@ ParticleViews<Device> gather_particles(const ParticleViews<Device>& p, const Row
   return out;
 }
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -9,4 +9,4 @@ double rayleigh_time(double radius, double density, double youngs_modulus, doubl
   return M_PI * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
 }
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -7,4 +7,4 @@ namespace rolldem {
 // of radius r: the standard DEM stability scale (dt = "auto" takes a fraction of its minimum).
 double rayleigh_time(double radius, double density, double youngs_modulus, double poisson_ratio);
 
-}  // namespace rolldem
+} // namespace rolldem

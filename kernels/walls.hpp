@@ -8,9 +8,9 @@ namespace rolldem {
 constexpr int kMaxWalls = 16;
 
 struct WallParams {
-  Vec3 point;     // a point on the plane (moves with the wall)
-  Vec3 normal;    // unit, points into the material
-  Vec3 velocity;  // current velocity
+  Vec3 point;    // a point on the plane (moves with the wall)
+  Vec3 normal;   // unit, points into the material
+  Vec3 velocity; // current velocity
   int material;
 };
 
@@ -19,4 +19,4 @@ struct WallSet {
   WallParams w[kMaxWalls];
 };
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -45,16 +45,19 @@ public:
     ctx.dt = sim.dt();
     ctx.rayleigh_time = rayleigh_;
     ctx.stage = stage_;
-    for (int w = 0; w < sim.walls().n; ++w) ctx.wall_speeds.push_back(norm(sim.walls().w[w].velocity));
+    for (int w = 0; w < sim.walls().n; ++w)
+      ctx.wall_speeds.push_back(norm(sim.walls().w[w].velocity));
     const WatchBaseline* before = baseline_ ? &*baseline_ : nullptr;
     const WatchVerdict verdict = judge(last_, before, ctx, settings_, sim.walls().n);
     if (!verdict.guard.empty()) {
       const WatchOffender who = offender(sim, verdict.particle);
-      const WatchOffender other =
-          verdict.guard == "overlap" && last_.overlap_j >= 0 ? offender(sim, last_.overlap_j) : WatchOffender{};
+      const WatchOffender other = verdict.guard == "overlap" && last_.overlap_j >= 0
+                                      ? offender(sim, last_.overlap_j)
+                                      : WatchOffender{};
       return describe(verdict, last_, before, ctx, settings_, who, other, wall_names_);
     }
-    if (!remember) return std::nullopt;
+    if (!remember)
+      return std::nullopt;
     ++checks_;
     baseline_ = WatchBaseline{ctx.time, ctx.step, last_, ctx.wall_speeds};
     keep_good_state(sim);
@@ -74,21 +77,17 @@ public:
     g.time = good_time_;
     g.step = good_step_;
     g.particles = particles_in_id_order(good_);
-    for (int k = 0; k < good_walls_.n; ++k) g.wall_points.push_back(good_walls_.w[k].point);
+    for (int k = 0; k < good_walls_.n; ++k)
+      g.wall_points.push_back(good_walls_.w[k].point);
     return g;
   }
 
 private:
   WatchScan scan(const Simulation<ExecSpace>& sim) const {
     const auto& p = sim.particles();
-    WatchdogScanFunctor<ExecSpace> f{p,
-                                     sim.neighbors().cur,
-                                     sim.pair_params(),
-                                     sim.contact_table().n_materials,
-                                     sim.walls(),
-                                     sim.gravity(),
-                                     settings_.domain_lo,
-                                     settings_.domain_hi};
+    WatchdogScanFunctor<ExecSpace> f{
+        p,           sim.neighbors().cur, sim.pair_params(),   sim.contact_table().n_materials,
+        sim.walls(), sim.gravity(),       settings_.domain_lo, settings_.domain_hi};
     WatchScan out;
     Kokkos::parallel_reduce("rolldem::watchdog", Kokkos::RangePolicy<ExecSpace>(0, p.n), f, out);
     return out;
@@ -96,7 +95,8 @@ private:
 
   WatchOffender offender(const Simulation<ExecSpace>& sim, int i) const {
     WatchOffender o;
-    if (i < 0 || i >= sim.n()) return o;
+    if (i < 0 || i >= sim.n())
+      return o;
     const auto& p = sim.particles();
     o.index = i;
     o.id = element(p.id, i);
@@ -117,7 +117,8 @@ private:
 
   void keep_good_state(const Simulation<ExecSpace>& sim) {
     const auto& p = sim.particles();
-    if (good_.n != p.n) good_.template allocate<field::snapshot>(p.n, "good_");
+    if (good_.n != p.n)
+      good_.template allocate<field::snapshot>(p.n, "good_");
     for_each_particle_field<field::snapshot>(
         [](const char*, auto& to, const auto& from) { Kokkos::deep_copy(to, from); }, good_, p);
     good_walls_ = sim.walls();
@@ -132,10 +133,10 @@ private:
   std::optional<WatchBaseline> baseline_;
   WatchScan last_;
   long checks_ = 0;
-  ParticleViews<device_type> good_;  //!< the field::snapshot fields only (the others empty)
+  ParticleViews<device_type> good_; //!< the field::snapshot fields only (the others empty)
   WallSet good_walls_;
   double good_time_ = -1;
   long good_step_ = -1;
 };
 
-}  // namespace rolldem
+} // namespace rolldem

@@ -12,16 +12,23 @@ std::string num(const char* f, double a) {
   std::snprintf(buf, sizeof buf, f, a);
   return buf;
 }
-std::string g4(double a) { return num("%.4g", a); }
-std::string vec(const Vec3& a) { return "(" + g4(a.x) + ", " + g4(a.y) + ", " + g4(a.z) + ")"; }
+std::string g4(double a) {
+  return num("%.4g", a);
+}
+std::string vec(const Vec3& a) {
+  return "(" + g4(a.x) + ", " + g4(a.y) + ", " + g4(a.z) + ")";
+}
 
-bool finite(double a) { return std::isfinite(a); }
+bool finite(double a) {
+  return std::isfinite(a);
+}
 
 // By input order (the particle's id: the simulation renumbers particles as it sorts them) and
 // its scene name if it has one.
 std::string particle_label(const WatchOffender& p) {
   std::string s = "particle " + std::to_string(p.id);
-  if (!p.name.empty()) s += " \"" + p.name + "\"";
+  if (!p.name.empty())
+    s += " \"" + p.name + "\"";
   return s;
 }
 
@@ -33,28 +40,33 @@ std::string quantity_name(int q, int component) {
 
 // The time step's share of the blame: "" when dt is well inside the stable range.
 std::string dt_cause(const WatchContext& c) {
-  if (!(c.rayleigh_time > 0) || c.dt <= kDtSuspectFraction * c.rayleigh_time) return "";
+  if (!(c.rayleigh_time > 0) || c.dt <= kDtSuspectFraction * c.rayleigh_time)
+    return "";
   return "dt = " + g4(c.dt) + " s is " + num("%.2g", c.dt / c.rayleigh_time) +
          "x the Rayleigh time " + g4(c.rayleigh_time) +
          " s of the smallest particle (at this stage's moduli), and packs go unstable from "
-         "about " + num("%.2g", kDtPackOnset) + "x it (docs/results.md); use dt = \"auto\" "
+         "about " +
+         num("%.2g", kDtPackOnset) +
+         "x it (docs/results.md); use dt = \"auto\" "
          "(dt_fraction 0.2)";
 }
 
 std::string dt_ok(const WatchContext& c) {
-  if (!(c.rayleigh_time > 0)) return "";
+  if (!(c.rayleigh_time > 0))
+    return "";
   return " (dt = " + num("%.2g", c.dt / c.rayleigh_time) + "x the Rayleigh time, a stable step)";
 }
 
-}  // namespace
+} // namespace
 
 double energy_allowance(const WatchScan& now, const WatchBaseline& before, double now_time,
                         const std::vector<double>& wall_speeds, int n_walls) {
   const double interval = now_time - before.time;
-  double work = 0;  // bound on the moving walls' work over the interval
+  double work = 0; // bound on the moving walls' work over the interval
   for (int w = 0; w < n_walls; ++w) {
-    const double speed = std::max(w < static_cast<int>(wall_speeds.size()) ? wall_speeds[w] : 0.0,
-                                  w < static_cast<int>(before.wall_speeds.size()) ? before.wall_speeds[w] : 0.0);
+    const double speed =
+        std::max(w < static_cast<int>(wall_speeds.size()) ? wall_speeds[w] : 0.0,
+                 w < static_cast<int>(before.wall_speeds.size()) ? before.wall_speeds[w] : 0.0);
     work += 4 * interval * speed * std::max(now.wall_force[w], before.scan.wall_force[w]);
   }
   const double rounding = 1e-9 * std::max(now.potential_scale, before.scan.potential_scale);
@@ -63,11 +75,14 @@ double energy_allowance(const WatchScan& now, const WatchBaseline& before, doubl
 
 WatchVerdict judge(const WatchScan& now, const WatchBaseline* before, const WatchContext& ctx,
                    const WatchdogSettings& settings, int n_walls) {
-  if (now.nonfinite >= 0) return {"non-finite", now.nonfinite};
+  if (now.nonfinite >= 0)
+    return {"non-finite", now.nonfinite};
   if (!finite(now.kinetic) || !finite(now.elastic) || !finite(now.potential))
     return {"non-finite", now.fastest >= 0 ? now.fastest : now.overlap_i};
-  if (now.overlap > settings.max_overlap_fraction) return {"overlap", now.overlap_i};
-  if (now.outside_i >= 0) return {"domain", now.outside_i};
+  if (now.overlap > settings.max_overlap_fraction)
+    return {"overlap", now.overlap_i};
+  if (now.outside_i >= 0)
+    return {"domain", now.outside_i};
   if (before) {
     const double gain = (now.kinetic + now.potential + now.elastic) -
                         (before->scan.kinetic + before->scan.potential + before->scan.elastic);
@@ -101,7 +116,7 @@ WatchdogFailure describe(const WatchVerdict& verdict, const WatchScan& now,
     hint = "a value grew without bound";
     if (dt_cause(ctx).empty())
       hint += dt_ok(ctx) + ": look for particles placed deep inside each other or a wall, or an "
-              "extreme velocity or stiffness in the scene";
+                           "extreme velocity or stiffness in the scene";
   } else if (verdict.guard == "overlap") {
     f.quantity = "overlap";
     f.value = now.overlap;
@@ -109,19 +124,21 @@ WatchdogFailure describe(const WatchVerdict& verdict, const WatchScan& now,
                                  ? particle_label(other)
                                  : "wall " + std::to_string(-1 - now.overlap_j) + " \"" +
                                        wall_names.at(-1 - now.overlap_j) + "\"";
-    what = "overlaps " + with + " by " + g4(now.overlap_depth) + " m = " + num("%.3g", now.overlap) +
-           " of the smaller radius, more than simulation.max_overlap_fraction = " +
-           g4(settings.max_overlap_fraction) + " (approach speed " + g4(now.overlap_speed) + " m/s)";
+    what =
+        "overlaps " + with + " by " + g4(now.overlap_depth) + " m = " + num("%.3g", now.overlap) +
+        " of the smaller radius, more than simulation.max_overlap_fraction = " +
+        g4(settings.max_overlap_fraction) + " (approach speed " + g4(now.overlap_speed) + " m/s)";
     hint = "the contact is too soft for its approach speed (the Hertz overlap grows as v^(4/5) "
-           "E^(-2/5))" + dt_ok(ctx) +
+           "E^(-2/5))" +
+           dt_ok(ctx) +
            ": raise youngs_modulus (or the stage's modulus_scale), lower the speeds, or raise "
            "simulation.max_overlap_fraction if deep overlaps are intended (soft packing)";
   } else if (verdict.guard == "domain") {
     f.quantity = "position";
     f.value = now.outside;
     what = "is at " + vec(who.x) + " m, " + g4(now.outside) + " m outside the domain " +
-           vec(settings.domain_lo) + " .. " + vec(settings.domain_hi) + " m (velocity " + vec(who.v) +
-           " m/s)";
+           vec(settings.domain_lo) + " .. " + vec(settings.domain_hi) + " m (velocity " +
+           vec(who.v) + " m/s)";
     hint = "it left through an open side or passed through a wall: check that the walls' normals "
            "point into the material and the initial velocities; set simulation.domain_min and "
            "domain_max if the run needs more room";
@@ -130,23 +147,27 @@ WatchdogFailure describe(const WatchVerdict& verdict, const WatchScan& now,
     f.value = now.kinetic;
     const double e_now = now.kinetic + now.potential + now.elastic;
     const double e_before = before->scan.kinetic + before->scan.potential + before->scan.elastic;
-    what = "is the fastest particle (" + g4(now.max_speed) + " m/s) as the kinetic energy went from " +
-           g4(before->scan.kinetic) + " J to " + g4(now.kinetic) + " J since step " +
-           std::to_string(before->step) + ": kinetic + gravitational + elastic energy grew by " +
-           g4(e_now - e_before) + " J, more than the " +
+    what = "is the fastest particle (" + g4(now.max_speed) +
+           " m/s) as the kinetic energy went from " + g4(before->scan.kinetic) + " J to " +
+           g4(now.kinetic) + " J since step " + std::to_string(before->step) +
+           ": kinetic + gravitational + elastic energy grew by " + g4(e_now - e_before) +
+           " J, more than the " +
            g4(energy_allowance(now, *before, ctx.time, ctx.wall_speeds,
                                static_cast<int>(ctx.wall_speeds.size()))) +
            " J that the energy in motion and in the contacts at that check and the moving walls "
            "can supply";
     hint = "the integration is unstable for these contacts";
-    if (dt_cause(ctx).empty()) hint += dt_ok(ctx) + ": lower dt (or dt_fraction) and report it";
+    if (dt_cause(ctx).empty())
+      hint += dt_ok(ctx) + ": lower dt (or dt_fraction) and report it";
   }
   const std::string dt = dt_cause(ctx);
-  if (!dt.empty()) hint = dt;
-  f.message = "watchdog stopped the run at step " + std::to_string(ctx.step) + ", t = " +
-              num("%.6g", ctx.time) + " s" + (ctx.stage.empty() ? "" : " (stage \"" + ctx.stage + "\")") +
-              ": " + particle_label(who) + " " + what + ". Likely cause: " + hint + ".";
+  if (!dt.empty())
+    hint = dt;
+  f.message = "watchdog stopped the run at step " + std::to_string(ctx.step) +
+              ", t = " + num("%.6g", ctx.time) + " s" +
+              (ctx.stage.empty() ? "" : " (stage \"" + ctx.stage + "\")") + ": " +
+              particle_label(who) + " " + what + ". Likely cause: " + hint + ".";
   return f;
 }
 
-}  // namespace rolldem
+} // namespace rolldem

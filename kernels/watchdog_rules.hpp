@@ -22,7 +22,6 @@ constexpr long kWatchdogEvery = 100;
 constexpr double kDtSuspectFraction = 0.5;
 constexpr double kDtPackOnset = 1.5;
 
-
 //! The last state that passed a check: particles in id order and the walls' points then.
 //! The app saves it as a pack file (failure_state.csv).
 struct WatchdogGoodState {
@@ -34,9 +33,9 @@ struct WatchdogGoodState {
 
 // A particle the message names.
 struct WatchOffender {
-  int index = -1;       // current index in the simulation
-  int id = -1;          // stable id (input order)
-  std::string name;     // scene name ("" if unnamed)
+  int index = -1;   // current index in the simulation
+  int id = -1;      // stable id (input order)
+  std::string name; // scene name ("" if unnamed)
   Vec3 x{0, 0, 0}, v{0, 0, 0};
   real radius = 0;
 };
@@ -46,20 +45,20 @@ struct WatchContext {
   long step = 0;
   double time = 0;
   double dt = 0;
-  double rayleigh_time = 0;  // at the current stage's moduli
-  std::string stage;         // "" outside staged runs
-  std::vector<double> wall_speeds;  // |v| of each wall now
+  double rayleigh_time = 0;        // at the current stage's moduli
+  std::string stage;               // "" outside staged runs
+  std::vector<double> wall_speeds; // |v| of each wall now
 };
 
 // One failed check.
 struct WatchdogFailure {
-  std::string guard;     // "non-finite", "overlap", "domain", "energy"
-  std::string quantity;  // e.g. "velocity vz", "overlap", "kinetic energy"
+  std::string guard;    // "non-finite", "overlap", "domain", "energy"
+  std::string quantity; // e.g. "velocity vz", "overlap", "kinetic energy"
   double value = 0;
   long step = 0;
   double time = 0;
   WatchOffender particle;
-  std::string message;   // one paragraph: what, where, likely cause
+  std::string message; // one paragraph: what, where, likely cause
 };
 
 // The previous good check, for the energy rule.
@@ -73,7 +72,7 @@ struct WatchBaseline {
 // Index of the particle a failure of this scan is about (-1: the scan passes). Order: non-finite
 // values, overlap, domain, then (with a baseline) energy.
 struct WatchVerdict {
-  std::string guard;  // "" = passes
+  std::string guard; // "" = passes
   int particle = -1;
 };
 WatchVerdict judge(const WatchScan& now, const WatchBaseline* before, const WatchContext& ctx,
@@ -89,4 +88,4 @@ WatchdogFailure describe(const WatchVerdict& verdict, const WatchScan& now,
 double energy_allowance(const WatchScan& now, const WatchBaseline& before, double now_time,
                         const std::vector<double>& wall_speeds, int n_walls);
 
-}  // namespace rolldem
+} // namespace rolldem

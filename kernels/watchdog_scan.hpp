@@ -4,8 +4,8 @@
 // the domain; and the energies the kinetic-energy guard balances (kinetic, gravitational,
 // Hertz elastic) with the normal force on each wall. The rules that judge it: watchdog.hpp.
 #pragma once
-#include "pair_params.hpp"
 #include "neighbor_list.hpp"
+#include "pair_params.hpp"
 #include "particles.hpp"
 #include "walls.hpp"
 
@@ -23,15 +23,15 @@ enum WatchQuantity : int {
 struct WatchScan {
   // First (lowest index) particle holding a non-finite value; -1 if none.
   int nonfinite = -1;
-  int nonfinite_quantity = 0;   // WatchQuantity
-  int nonfinite_component = 0;  // 0, 1, 2 = x, y, z
+  int nonfinite_quantity = 0;  // WatchQuantity
+  int nonfinite_component = 0; // 0, 1, 2 = x, y, z
   real nonfinite_value = 0;
   // Deepest overlap: (r_i + r_j - |x_i - x_j|) / min(r_i, r_j), walls (r_i - distance) / r_i.
-  real overlap = 0;  // fraction; 0 if nothing touches
-  real overlap_depth = 0;  // m
-  real overlap_speed = 0;  // normal approach speed of that contact, m/s (> 0 approaching)
+  real overlap = 0;       // fraction; 0 if nothing touches
+  real overlap_depth = 0; // m
+  real overlap_speed = 0; // normal approach speed of that contact, m/s (> 0 approaching)
   int overlap_i = -1;
-  int overlap_j = -1;  // particle index, or -1 - w for wall w
+  int overlap_j = -1; // particle index, or -1 - w for wall w
   // Farthest outside the domain box (m beyond its nearest face); -1 if every particle is inside.
   real outside = 0;
   int outside_i = -1;
@@ -57,23 +57,27 @@ struct WatchdogScanFunctor {
   int n_materials;
   WallSet walls;
   Vec3 gravity;
-  Vec3 lo, hi;  // domain box
+  Vec3 lo, hi; // domain box
 
-  KOKKOS_INLINE_FUNCTION static bool finite(real a) { return a - a == 0; }  // false for nan, inf
+  KOKKOS_INLINE_FUNCTION static bool finite(real a) { return a - a == 0; } // false for nan, inf
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, value_type& s) const {
     if (s.nonfinite < 0 || i < s.nonfinite) {
       int q = kWatchPosition, d = first_nonfinite(p.x, i);
-      if (d < 0) d = first_nonfinite(p.v, i), q = kWatchVelocity;
-      if (d < 0) d = first_nonfinite(p.omega, i), q = kWatchAngularVelocity;
-      if (d < 0) d = first_nonfinite(p.force, i), q = kWatchForce;
-      if (d < 0) d = first_nonfinite(p.torque, i), q = kWatchTorque;
+      if (d < 0)
+        d = first_nonfinite(p.v, i), q = kWatchVelocity;
+      if (d < 0)
+        d = first_nonfinite(p.omega, i), q = kWatchAngularVelocity;
+      if (d < 0)
+        d = first_nonfinite(p.force, i), q = kWatchForce;
+      if (d < 0)
+        d = first_nonfinite(p.torque, i), q = kWatchTorque;
       if (d >= 0) {
         s.nonfinite = i;
         s.nonfinite_quantity = q;
         s.nonfinite_component = d;
-        s.nonfinite_value = q == kWatchPosition   ? p.x(i, d)
-                            : q == kWatchVelocity ? p.v(i, d)
+        s.nonfinite_value = q == kWatchPosition          ? p.x(i, d)
+                            : q == kWatchVelocity        ? p.v(i, d)
                             : q == kWatchAngularVelocity ? p.omega(i, d)
                             : q == kWatchForce           ? p.force(i, d)
                                                          : p.torque(i, d);
@@ -89,7 +93,8 @@ struct WatchdogScanFunctor {
     }
     s.kinetic += real(0.5) * mi * speed2 + real(0.5) / p.inv_inertia(i) * dot(wi, wi);
     s.potential -= mi * dot(gravity, xi);
-    s.potential_scale += mi * (abs(gravity.x * xi.x) + abs(gravity.y * xi.y) + abs(gravity.z * xi.z));
+    s.potential_scale +=
+        mi * (abs(gravity.x * xi.x) + abs(gravity.y * xi.y) + abs(gravity.z * xi.z));
     real out = -1;
     const real lo3[3] = {lo.x, lo.y, lo.z}, hi3[3] = {hi.x, hi.y, hi.z}, x3[3] = {xi.x, xi.y, xi.z};
     for (int d = 0; d < 3; ++d) {
@@ -111,7 +116,8 @@ struct WatchdogScanFunctor {
       const Vec3 d = load3(p.x, j) - xi;
       const real rj = p.radius(j), rsum = ri + rj;
       const real d2 = dot(d, d);
-      if (!(d2 < rsum * rsum)) continue;
+      if (!(d2 < rsum * rsum))
+        continue;
       const real dist = math::sqrt(d2);
       const real delta = rsum - dist;
       const real r_eff = ri * rj / rsum;
@@ -125,7 +131,8 @@ struct WatchdogScanFunctor {
     for (int w = 0; w < walls.n; ++w) {
       const WallParams& wall = walls.w[w];
       const real dist = dot(xi - wall.point, wall.normal);
-      if (!(dist < ri)) continue;
+      if (!(dist < ri))
+        continue;
       const real delta = ri - dist;
       const PairParams& pp = pairs(mat_i * n_materials + wall.material);
       const real f = hertz(pp.e_star, ri, delta);
@@ -146,7 +153,8 @@ private:
   template <class View>
   KOKKOS_INLINE_FUNCTION static int first_nonfinite(const View& v, int i) {
     for (int d = 0; d < 3; ++d)
-      if (!finite(v(i, d))) return d;
+      if (!finite(v(i, d)))
+        return d;
     return -1;
   }
   KOKKOS_INLINE_FUNCTION static real abs(real a) { return a < 0 ? -a : a; }
@@ -176,16 +184,16 @@ private:
       a.nonfinite_component = b.nonfinite_component;
       a.nonfinite_value = b.nonfinite_value;
     }
-    if (b.overlap_i >= 0 &&
-        (b.overlap > a.overlap || a.overlap_i < 0 || (b.overlap == a.overlap && b.overlap_i < a.overlap_i))) {
+    if (b.overlap_i >= 0 && (b.overlap > a.overlap || a.overlap_i < 0 ||
+                             (b.overlap == a.overlap && b.overlap_i < a.overlap_i))) {
       a.overlap = b.overlap;
       a.overlap_depth = b.overlap_depth;
       a.overlap_speed = b.overlap_speed;
       a.overlap_i = b.overlap_i;
       a.overlap_j = b.overlap_j;
     }
-    if (b.outside_i >= 0 &&
-        (a.outside_i < 0 || b.outside > a.outside || (b.outside == a.outside && b.outside_i < a.outside_i))) {
+    if (b.outside_i >= 0 && (a.outside_i < 0 || b.outside > a.outside ||
+                             (b.outside == a.outside && b.outside_i < a.outside_i))) {
       a.outside = b.outside;
       a.outside_i = b.outside_i;
     }
@@ -198,8 +206,9 @@ private:
     a.potential += b.potential;
     a.elastic += b.elastic;
     a.potential_scale += b.potential_scale;
-    for (int w = 0; w < kMaxWalls; ++w) a.wall_force[w] += b.wall_force[w];
+    for (int w = 0; w < kMaxWalls; ++w)
+      a.wall_force[w] += b.wall_force[w];
   }
 };
 
-}  // namespace rolldem
+} // namespace rolldem

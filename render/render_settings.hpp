@@ -65,9 +65,15 @@ constexpr std::optional<E> value_in(const std::array<Named<E>, N>& table, std::s
 } // namespace detail
 
 //! Enum -> its name in the scene file ("uz", "viridis", "orthographic").
-constexpr std::string_view name_of(Field f) { return detail::name_in(kFieldNames, f); }
-constexpr std::string_view name_of(Colormap c) { return detail::name_in(kColormapNames, c); }
-constexpr std::string_view name_of(Projection p) { return detail::name_in(kProjectionNames, p); }
+constexpr std::string_view name_of(Field f) {
+  return detail::name_in(kFieldNames, f);
+}
+constexpr std::string_view name_of(Colormap c) {
+  return detail::name_in(kColormapNames, c);
+}
+constexpr std::string_view name_of(Projection p) {
+  return detail::name_in(kProjectionNames, p);
+}
 
 //! Name -> enum; empty for a name not in the table.
 constexpr std::optional<Field> field_from_name(std::string_view name) {
@@ -90,10 +96,10 @@ struct WallPlane {
 struct RenderSettings {
   Field field = Field::Uz;
   Colormap colormap = Colormap::Viridis;
-  std::optional<std::array<double, 2>> range;  //!< colour range [SI]; empty = per frame
-  int width = 1600;                            //!< px
-  int height = 0;                              //!< px; 0 = from the fitted view's aspect ratio
-  int layers = 8;                              //!< bands of Field::Layers
+  std::optional<std::array<double, 2>> range; //!< colour range [SI]; empty = per frame
+  int width = 1600;                           //!< px
+  int height = 0;                             //!< px; 0 = from the fitted view's aspect ratio
+  int layers = 8;                             //!< bands of Field::Layers
   Projection projection = Projection::Orthographic;
   std::array<double, 3> view_direction{0, 1, 0}; //!< the camera looks along this (side view)
   std::array<double, 3> up{0, 0, 1};

@@ -12,9 +12,9 @@ std::vector<Particle> generate_particles(const Generate& g) {
     dims[d] = static_cast<long>(std::floor((g.region_max[d] - g.region_min[d]) / cell));
   const long cells = dims[0] * dims[1] * dims[2];
   if (dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0 || cells < g.count)
-    throw SceneError("generate: the region holds " + std::to_string(cells > 0 ? cells : 0) +
-                     " cells of edge 1.02 * diameter_max, fewer than count = " +
-                     std::to_string(g.count));
+    throw SceneError(
+        "generate: the region holds " + std::to_string(cells > 0 ? cells : 0) +
+        " cells of edge 1.02 * diameter_max, fewer than count = " + std::to_string(g.count));
   std::mt19937_64 rng(g.seed);
   auto uniform = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   std::vector<Particle> out;
@@ -26,7 +26,7 @@ std::vector<Particle> generate_particles(const Generate& g) {
     p.radius = 0.5 * diameter;
     for (int d = 0; d < 3; ++d) {
       const double center = g.region_min[d] + (c[d] + 0.5) * cell;
-      const double play = 0.5 * (cell - diameter);  // free space on each side in the cell
+      const double play = 0.5 * (cell - diameter); // free space on each side in the cell
       p.position[d] = center + play * (2 * uniform() - 1);
     }
     p.material = g.material;
@@ -35,4 +35,4 @@ std::vector<Particle> generate_particles(const Generate& g) {
   return out;
 }
 
-}  // namespace rolldem::scene
+} // namespace rolldem::scene

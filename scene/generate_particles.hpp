@@ -13,4 +13,4 @@ namespace rolldem::scene {
 // Throws SceneError if the region holds fewer than `count` cells.
 std::vector<Particle> generate_particles(const Generate& g);
 
-}  // namespace rolldem::scene
+} // namespace rolldem::scene

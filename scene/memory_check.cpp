@@ -14,7 +14,8 @@ double available_memory() {
     std::istringstream words(line);
     std::string key;
     double kb = 0;
-    if (words >> key >> kb && key == "MemAvailable:") return kb * 1024;
+    if (words >> key >> kb && key == "MemAvailable:")
+      return kb * 1024;
   }
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && page > 0 ? static_cast<double>(pages) * page : 0;
@@ -22,7 +23,8 @@ double available_memory() {
 
 std::string memory_shortfall(double count) {
   const double need = count * kBytesPerParticle, have = available_memory();
-  if (!(have > 0) || need <= have) return "";
+  if (!(have > 0) || need <= have)
+    return "";
   char buf[200];
   std::snprintf(buf, sizeof buf,
                 "%.0f particles need about %.3g GB of memory (%.0f kB each), more than the %.3g GB "
@@ -31,4 +33,4 @@ std::string memory_shortfall(double count) {
   return buf;
 }
 
-}  // namespace rolldem::scene
+} // namespace rolldem::scene

@@ -17,4 +17,4 @@ double available_memory();
 // "" if `count` particles fit in the available memory, else why not.
 std::string memory_shortfall(double count);
 
-}  // namespace rolldem::scene
+} // namespace rolldem::scene

@@ -9,10 +9,10 @@
 namespace rolldem::scene {
 
 struct Pack {
-  std::string scene_name;  // scene that wrote it
-  double time = 0;         // simulated time when written
-  std::vector<Particle> particles;  // material given by name
-  std::vector<std::pair<std::string, Vec3d>> walls;  // wall name -> point when written (walls move)
+  std::string scene_name;                           // scene that wrote it
+  double time = 0;                                  // simulated time when written
+  std::vector<Particle> particles;                  // material given by name
+  std::vector<std::pair<std::string, Vec3d>> walls; // wall name -> point when written (walls move)
 };
 
 // Writes atomically (temporary file + rename).
@@ -21,4 +21,4 @@ void write_pack(const std::string& path, const Pack& pack);
 // Throws SceneError naming the file and line on any malformed content.
 Pack read_pack(const std::string& path);
 
-}  // namespace rolldem::scene
+} // namespace rolldem::scene

@@ -326,7 +326,8 @@ private:
       f.opt("frictionless", st.frictionless, Bool{});
       f.opt("modulus_scale", st.modulus_scale, Number{kFraction});
       f.opt("damping_rate", st.damping_rate, Number{kNonNegative});
-      if (auto v = f.maybe("skin_fraction")) st.skin_fraction = Number{kSkin}(*v);
+      if (auto v = f.maybe("skin_fraction"))
+        st.skin_fraction = Number{kSkin}(*v);
       f.opt("remove_above", st.remove_above, Number{});
       if (auto v = f.maybe("save_pack")) {
         st.save_pack = kName(*v);
@@ -514,7 +515,8 @@ private:
       const bool per_variant = rest.size() != st.file.size();
       if (has_variants && !per_variant)
         file.fail("must contain \"{variant}\": the still is written once per [[variants]] entry "
-                  "(got " + quote(st.file) + ")");
+                  "(got " +
+                  quote(st.file) + ")");
       if (!has_variants && per_variant)
         file.fail("\"{variant}\" needs [[variants]]; without them the still is written once, at "
                   "the end of the run");
@@ -527,7 +529,6 @@ private:
       scene_.render.stills.push_back(std::move(st));
     }
   }
-
 
   Reporter rep_;
   const toml::table& root_;

@@ -18,14 +18,14 @@ using RollingModel = rolldem::RollingModel; // one enum: kernels/rolling_model.h
 
 struct Material {
   std::string name;
-  double density = 0;          // kg/m^3
-  double youngs_modulus = 0;   // Pa
-  double poisson_ratio = 0;    // -
-  double restitution = 1;      // (0, 1]
-  double friction_angle_deg = 0;  // [0, 90)
-  double rolling_angle_deg = 0;   // [0, 90)
+  double density = 0;            // kg/m^3
+  double youngs_modulus = 0;     // Pa
+  double poisson_ratio = 0;      // -
+  double restitution = 1;        // (0, 1]
+  double friction_angle_deg = 0; // [0, 90)
+  double rolling_angle_deg = 0;  // [0, 90)
   RollingModel rolling_model = RollingModel::None;
-  double rolling_damping_ratio = 0.3;  // EPSD only: eta_r, fraction of critical rolling damping
+  double rolling_damping_ratio = 0.3; // EPSD only: eta_r, fraction of critical rolling damping
 };
 
 // Overrides the mixing rule for one unordered pair of materials.
@@ -41,13 +41,13 @@ struct Wall {
   std::string name;
   std::string type = "plane";
   Vec3d point{0, 0, 0};
-  Vec3d normal{0, 0, 1};  // unit, points into the material
+  Vec3d normal{0, 0, 1}; // unit, points into the material
   std::string material;
   Vec3d velocity{0, 0, 0};
 };
 
 struct Particle {
-  std::string name;  // optional; needed only to be named by a probe
+  std::string name; // optional; needed only to be named by a probe
   double radius = 0;
   Vec3d position{0, 0, 0};
   Vec3d velocity{0, 0, 0};
@@ -57,16 +57,16 @@ struct Particle {
 
 struct Probe {
   std::string name;
-  std::string particle;             // name of a [[particles]] entry
-  std::vector<std::string> fields;  // x y z vx vy vz wx wy wz fx fy fz
+  std::string particle;            // name of a [[particles]] entry
+  std::vector<std::string> fields; // x y z vx vy vz wx wy wz fx fy fz
 };
 
 struct Simulation {
-  double duration = 0;                  // s
-  std::optional<double> dt;             // s; empty = "auto"
-  double dt_rayleigh_fraction = 0.2;    // dt = fraction * Rayleigh time of the smallest particle
+  double duration = 0;               // s
+  std::optional<double> dt;          // s; empty = "auto"
+  double dt_rayleigh_fraction = 0.2; // dt = fraction * Rayleigh time of the smallest particle
   Vec3d gravity{0, 0, -9.81};
-  double skin_fraction = 0.25;          // Verlet skin as a fraction of the smallest radius
+  double skin_fraction = 0.25; // Verlet skin as a fraction of the smallest radius
   // Run-time watchdog (kernels/watchdog_rules.hpp): deepest overlap allowed, as a fraction of the
   // smaller radius, and the domain box (empty = automatic).
   double max_overlap_fraction = 0.1;
@@ -74,7 +74,7 @@ struct Simulation {
 };
 
 struct Output {
-  double every = 0;  // s between rows of series.csv
+  double every = 0; // s between rows of series.csv
   // Checkpoints for --resume (0 = off): every this many s of simulated time, and every this
   // many s of wall-clock time; also on SIGINT/SIGTERM.
   double checkpoint_every = 0;
@@ -84,23 +84,23 @@ struct Output {
 // [[render.stills]]: one PNG of the final state, written at the end of each [[variants]] run
 // (or of the run, without variants) into the output folder; the other settings are [render]'s.
 struct Still {
-  std::string file;  // "fig3_layers_{variant}.png": "{variant}" becomes the variant's name
+  std::string file; // "fig3_layers_{variant}.png": "{variant}" becomes the variant's name
   render::Field field = render::Field::Uz;
-  render::Colormap colormap = render::Colormap::Viridis;  // default: [render]'s colormap
+  render::Colormap colormap = render::Colormap::Viridis; // default: [render]'s colormap
 };
 
 // [render]: PNG frames written during a run (see render/). Present = enabled. The field,
 // colormap and projection names are checked by the parser and stored as render/ enums.
 struct RenderSection {
   bool enabled = false;
-  double every = 0;                 // s of simulated time between frames
-  render::RenderSettings settings;  // what a frame shows and how (defaults as documented)
+  double every = 0;                // s of simulated time between frames
+  render::RenderSettings settings; // what a frame shows and how (defaults as documented)
   std::vector<Still> stills;
 };
 
 // Partial material settings applied by a stage or a variant (unset = unchanged).
 struct MaterialOverride {
-  std::string name;  // the material it changes
+  std::string name; // the material it changes
   std::optional<double> friction_angle_deg;
   std::optional<double> rolling_angle_deg;
   std::optional<double> restitution;
@@ -113,8 +113,8 @@ struct Generate {
   std::string material;
   int count = 0;
   unsigned long long seed = 1;
-  double diameter_min = 0, diameter_max = 0;  // m; diameters uniform in [min, max]
-  Vec3d region_min{0, 0, 0}, region_max{0, 0, 0};  // every sphere lies wholly inside this box
+  double diameter_min = 0, diameter_max = 0;      // m; diameters uniform in [min, max]
+  Vec3d region_min{0, 0, 0}, region_max{0, 0, 0}; // every sphere lies wholly inside this box
 };
 
 // [[stages]]: run one after another; each may change the physics and ends on a condition.
@@ -122,12 +122,12 @@ struct Stage {
   enum class Until { Time, Settled, WallDisplacement };
   std::string name;
   Until until = Until::Time;
-  double duration = 0;          // s: length (Time) or upper limit (Settled, WallDisplacement)
-  double settle_ratio = 1e-6;   // Settled: kinetic energy < ratio * sum_i m_i g d_i
-  bool frictionless = false;    // friction and rolling off for every pair during the stage
-  double modulus_scale = 1;     // Young's moduli x scale during the stage (packing speed-up)
-  double damping_rate = 0;      // 1/s: background damping v, w *= exp(-rate dt) each step (packing)
-  std::optional<double> skin_fraction;  // Verlet skin for this stage (fast stages want a larger one)
+  double duration = 0;        // s: length (Time) or upper limit (Settled, WallDisplacement)
+  double settle_ratio = 1e-6; // Settled: kinetic energy < ratio * sum_i m_i g d_i
+  bool frictionless = false;  // friction and rolling off for every pair during the stage
+  double modulus_scale = 1;   // Young's moduli x scale during the stage (packing speed-up)
+  double damping_rate = 0;    // 1/s: background damping v, w *= exp(-rate dt) each step (packing)
+  std::optional<double> skin_fraction; // Verlet skin for this stage (fast stages want a larger one)
   std::optional<double> remove_above;  // at the start: remove particles whose centre z > this
   std::string save_pack;        // at the end: write the state to this file in the output folder
   bool reset_reference = false; // at the start: displacement reference x_ref = x
@@ -146,8 +146,8 @@ struct Variant {
 };
 
 struct Scene {
-  std::string name;    // from the file name (stem) unless [simulation].name is set
-  std::string source;  // file path, for messages
+  std::string name;   // from the file name (stem) unless [simulation].name is set
+  std::string source; // file path, for messages
   Simulation simulation;
   Output output;
   std::vector<Material> materials;
@@ -157,11 +157,11 @@ struct Scene {
   std::vector<Probe> probes;
   RenderSection render;
   Generate generate;
-  std::string pack_file;  // [pack] file: initial particles from a saved pack (resolved path)
+  std::string pack_file; // [pack] file: initial particles from a saved pack (resolved path)
   std::vector<Stage> stages;
   std::vector<Variant> variants;
 
-  int material_index(const std::string& material_name) const;  // -1 if absent
+  int material_index(const std::string& material_name) const; // -1 if absent
 };
 
 // Every problem in a scene file: message names the key path and, where known, line:column.
@@ -175,4 +175,4 @@ Scene parse_scene_file(const std::string& path, bool quick = false);
 Scene parse_scene_string(const std::string& text, const std::string& source_name,
                          bool quick = false);
 
-}  // namespace rolldem::scene
+} // namespace rolldem::scene

@@ -22,10 +22,20 @@ CodePoint decode(std::string_view s, std::size_t i) {
     return {b0, 1};
   std::size_t n = 0;
   char32_t cp = 0, min = 0;
-  if (b0 >= 0xC2 && b0 <= 0xDF) { n = 2; cp = b0 & 0x1F; min = 0x80; }
-  else if (b0 >= 0xE0 && b0 <= 0xEF) { n = 3; cp = b0 & 0x0F; min = 0x800; }
-  else if (b0 >= 0xF0 && b0 <= 0xF4) { n = 4; cp = b0 & 0x07; min = 0x10000; }
-  else return {};
+  if (b0 >= 0xC2 && b0 <= 0xDF) {
+    n = 2;
+    cp = b0 & 0x1F;
+    min = 0x80;
+  } else if (b0 >= 0xE0 && b0 <= 0xEF) {
+    n = 3;
+    cp = b0 & 0x0F;
+    min = 0x800;
+  } else if (b0 >= 0xF0 && b0 <= 0xF4) {
+    n = 4;
+    cp = b0 & 0x07;
+    min = 0x10000;
+  } else
+    return {};
   if (i + n > s.size())
     return {};
   for (std::size_t k = 1; k < n; ++k) {
@@ -59,18 +69,30 @@ public:
         state = normal(ch);
         break;
       case State::Comment:
-        if (ch == '\n') { state = State::Normal; normal(ch); }
+        if (ch == '\n') {
+          state = State::Normal;
+          normal(ch);
+        }
         break;
       case State::Basic:
-        if (ch == '\\') { advance(c); if (i_ >= s_.size()) return; continue_escape(false); continue; }
-        if (ch == '"' || ch == '\n') state = State::Normal;
+        if (ch == '\\') {
+          advance(c);
+          if (i_ >= s_.size())
+            return;
+          continue_escape(false);
+          continue;
+        }
+        if (ch == '"' || ch == '\n')
+          state = State::Normal;
         break;
       case State::Literal:
-        if (ch == '\'' || ch == '\n') state = State::Normal;
+        if (ch == '\'' || ch == '\n')
+          state = State::Normal;
         break;
       case State::MultiBasic:
         if (after_line_end_backslash) {
-          if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n') break;
+          if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n')
+            break;
           after_line_end_backslash = false;
           if (ch >= 0x80)
             fail(hex(ch) + " right after a line-ending backslash in a multi-line string (write it "
@@ -78,16 +100,25 @@ public:
         }
         if (ch == '\\') {
           advance(c);
-          if (i_ >= s_.size()) return;
+          if (i_ >= s_.size())
+            return;
           const char next = s_[i_];
-          if (next == ' ' || next == '\t' || next == '\r' || next == '\n') after_line_end_backslash = true;
-          else continue_escape(true);
+          if (next == ' ' || next == '\t' || next == '\r' || next == '\n')
+            after_line_end_backslash = true;
+          else
+            continue_escape(true);
           continue;
         }
-        if (ch == '"' && closes_triple('"')) { state = State::Normal; continue; }
+        if (ch == '"' && closes_triple('"')) {
+          state = State::Normal;
+          continue;
+        }
         break;
       case State::MultiLiteral:
-        if (ch == '\'' && closes_triple('\'')) { state = State::Normal; continue; }
+        if (ch == '\'' && closes_triple('\'')) {
+          state = State::Normal;
+          continue;
+        }
         break;
       }
       advance(c);
@@ -108,7 +139,8 @@ private:
     if (in_value_token_) {
       const bool ends = ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n' || ch == ',' ||
                         ch == ']' || ch == '}' || ch == '#';
-      if (!ends) return State::Normal;
+      if (!ends)
+        return State::Normal;
       in_value_token_ = false;
     }
     if (ch == ' ' || ch == '\t' || ch == '\r')
@@ -116,18 +148,42 @@ private:
     const char prev = prev_;
     prev_ = static_cast<char>(ch);
     switch (ch) {
-    case '#': prev_ = '\n'; return State::Comment; // the comment's newline comes back here
-    case '\n': if (open_.empty()) key_context_ = true; return State::Normal;
-    case '=': key_context_ = false; return State::Normal;
-    case '[': if (!key_context_) open_.push_back('['); return State::Normal;
-    case '{': open_.push_back('{'); key_context_ = true; return State::Normal;
-    case ']': case '}': if (!key_context_ || ch == '}') { if (!open_.empty()) open_.pop_back(); } return State::Normal;
-    case ',': key_context_ = !open_.empty() && open_.back() == '{'; return State::Normal;
-    case '"': case '\'': {
+    case '#':
+      prev_ = '\n';
+      return State::Comment; // the comment's newline comes back here
+    case '\n':
+      if (open_.empty())
+        key_context_ = true;
+      return State::Normal;
+    case '=':
+      key_context_ = false;
+      return State::Normal;
+    case '[':
+      if (!key_context_)
+        open_.push_back('[');
+      return State::Normal;
+    case '{':
+      open_.push_back('{');
+      key_context_ = true;
+      return State::Normal;
+    case ']':
+    case '}':
+      if (!key_context_ || ch == '}') {
+        if (!open_.empty())
+          open_.pop_back();
+      }
+      return State::Normal;
+    case ',':
+      key_context_ = !open_.empty() && open_.back() == '{';
+      return State::Normal;
+    case '"':
+    case '\'': {
       const bool opens = prev == '\n' || prev == '=' || prev == '[' || prev == ',' || prev == '{' ||
                          (prev == '.' && key_context_);
-      if (!opens) return State::Normal;
-      if (ch == '"') return opens_triple('"') ? State::MultiBasic : State::Basic;
+      if (!opens)
+        return State::Normal;
+      if (ch == '"')
+        return opens_triple('"') ? State::MultiBasic : State::Basic;
       return opens_triple('\'') ? State::MultiLiteral : State::Literal;
     }
     default:
@@ -136,8 +192,11 @@ private:
     }
   }
   void advance(const CodePoint& c) {
-    if (s_[i_] == '\n') { ++line_; column_ = 1; }
-    else ++column_;
+    if (s_[i_] == '\n') {
+      ++line_;
+      column_ = 1;
+    } else
+      ++column_;
     i_ += c.length;
   }
   // The escaped character after a backslash is skipped whole (it may be a quote). Every TOML
@@ -154,15 +213,20 @@ private:
   // At a quote in Normal state: "''' or \"\"\" opens a multi-line string. Consumes the opener.
   bool opens_triple(char q) {
     const bool triple = i_ + 2 < s_.size() && s_[i_ + 1] == q && s_[i_ + 2] == q;
-    if (triple) { column_ += 2; i_ += 2; }
+    if (triple) {
+      column_ += 2;
+      i_ += 2;
+    }
     return triple;
   }
   // At a quote inside a multi-line string: three of them close it, and up to two more quotes
   // right before the closer belong to the content (TOML 1.0). Consumes the closer.
   bool closes_triple(char q) {
     std::size_t n = 0;
-    while (i_ + n < s_.size() && s_[i_ + n] == q && n < 5) ++n;
-    if (n < 3) return false;
+    while (i_ + n < s_.size() && s_[i_ + n] == q && n < 5)
+      ++n;
+    if (n < 3)
+      return false;
     column_ += static_cast<int>(n);
     i_ += n;
     return true;
@@ -173,16 +237,17 @@ private:
     return buf;
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw SceneError(source_ + ":" + std::to_string(line_) + ":" + std::to_string(column_) + ": " + what);
+    throw SceneError(source_ + ":" + std::to_string(line_) + ":" + std::to_string(column_) + ": " +
+                     what);
   }
 
   std::string_view s_;
   const std::string& source_;
   std::size_t i_ = 0;
-  char prev_ = '\n';       // the last character outside strings and comments, blanks skipped
-  bool key_context_ = true; // a key may come next (not a value)
-  bool in_value_token_ = false;  // inside a bare value, up to its terminator
-  std::string open_;        // the arrays and inline tables open in value context
+  char prev_ = '\n';            // the last character outside strings and comments, blanks skipped
+  bool key_context_ = true;     // a key may come next (not a value)
+  bool in_value_token_ = false; // inside a bare value, up to its terminator
+  std::string open_;            // the arrays and inline tables open in value context
   int line_ = 1, column_ = 1;
 };
 

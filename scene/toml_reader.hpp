@@ -23,7 +23,8 @@
 
 namespace rolldem::scene::reader {
 
-// --- message text ---------------------------------------------------------------------------------
+// --- message text
+// ---------------------------------------------------------------------------------
 
 //! Shortest text that reads back as `v` (std::to_chars).
 std::string fmt(double v);
@@ -63,7 +64,9 @@ std::string suggestion(std::string_view given, const Range& candidates) {
 // --- where, and the Reporter ------------------------------------------------------------------
 
 Location where(const toml::source_region& region);
-inline Location where(const toml::node& n) { return where(n.source()); }
+inline Location where(const toml::node& n) {
+  return where(n.source());
+}
 
 //! Throws SceneError("<source>[:<line>:<col>]: [<path>: ]<what>"); no position for line 0.
 class Reporter {

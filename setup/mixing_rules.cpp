@@ -32,10 +32,14 @@ ContactTable build_contact_table(const scene::Scene& scene) {
       for (const auto& ov : scene.interactions) {
         const int ia = scene.material_index(ov.materials[0]);
         const int ib = scene.material_index(ov.materials[1]);
-        if (!((ia == a && ib == b) || (ia == b && ib == a))) continue;
-        if (ov.restitution) restitution = *ov.restitution;
-        if (ov.friction_angle_deg) tan_phi = std::tan(*ov.friction_angle_deg * kDegToRad);
-        if (ov.rolling_angle_deg) tan_psi = std::tan(*ov.rolling_angle_deg * kDegToRad);
+        if (!((ia == a && ib == b) || (ia == b && ib == a)))
+          continue;
+        if (ov.restitution)
+          restitution = *ov.restitution;
+        if (ov.friction_angle_deg)
+          tan_phi = std::tan(*ov.friction_angle_deg * kDegToRad);
+        if (ov.rolling_angle_deg)
+          tan_psi = std::tan(*ov.rolling_angle_deg * kDegToRad);
         if (ov.rolling_model) {
           model = *ov.rolling_model;
           model_conflict = false;

@@ -25,7 +25,8 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
     c.walls.w[w].material = scene.material_index(sw.material);
     c.labels.walls.push_back(sw.name);
   }
-  for (const auto& m : scene.materials) c.density.push_back(m.density);
+  for (const auto& m : scene.materials)
+    c.density.push_back(m.density);
   auto& p = c.particles;
   c.rayleigh_time = std::numeric_limits<double>::infinity();
   for (const auto& sp : scene.particles) {
@@ -75,7 +76,8 @@ WatchdogSettings watchdog_settings(const scene::Scene& scene) {
   double duration = scene.simulation.duration, staged = 0;
   for (const auto& st : scene.stages) {
     staged += st.duration;
-    wall_v = std::max(wall_v, std::hypot(st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]));
+    wall_v =
+        std::max(wall_v, std::hypot(st.wall_velocity[0], st.wall_velocity[1], st.wall_velocity[2]));
   }
   duration = std::max(duration, staged);
   const auto& g = scene.simulation.gravity;

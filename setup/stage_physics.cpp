@@ -10,23 +10,30 @@
 namespace rolldem {
 
 double ramp_factor(double t, double ramp_time) {
-  if (ramp_time <= 0 || t >= ramp_time) return 1;
-  if (t <= 0) return 0;
+  if (ramp_time <= 0 || t >= ramp_time)
+    return 1;
+  if (t <= 0)
+    return 0;
   return 0.5 * (1 - std::cos(M_PI * t / ramp_time));
 }
 
 double ramp_distance(double t, double ramp_time) {
-  if (t <= 0) return 0;
-  if (ramp_time <= 0) return t;
-  if (t >= ramp_time) return t - 0.5 * ramp_time;
+  if (t <= 0)
+    return 0;
+  if (ramp_time <= 0)
+    return t;
+  if (t >= ramp_time)
+    return t - 0.5 * ramp_time;
   return 0.5 * (t - ramp_time / M_PI * std::sin(M_PI * t / ramp_time));
 }
 
 double ramp_time_for_distance(double distance, double speed, double ramp_time) {
-  const double d = distance / speed;  // distance at unit speed
-  if (ramp_time <= 0) return d;
-  if (d >= 0.5 * ramp_time) return d + 0.5 * ramp_time;
-  double lo = 0, hi = ramp_time;  // ramp_distance is monotonic: bisect inside the ramp
+  const double d = distance / speed; // distance at unit speed
+  if (ramp_time <= 0)
+    return d;
+  if (d >= 0.5 * ramp_time)
+    return d + 0.5 * ramp_time;
+  double lo = 0, hi = ramp_time; // ramp_distance is monotonic: bisect inside the ramp
   for (int it = 0; it < 100; ++it) {
     const double mid = 0.5 * (lo + hi);
     (ramp_distance(mid, ramp_time) < d ? lo : hi) = mid;
@@ -39,12 +46,17 @@ scene::Scene with_overrides(const scene::Scene& scene,
   scene::Scene out = scene;
   for (const auto& ov : overrides) {
     const int m = out.material_index(ov.name);
-    if (m < 0) throw scene::SceneError(scene.source + ": override of unknown material \"" + ov.name + "\"");
+    if (m < 0)
+      throw scene::SceneError(scene.source + ": override of unknown material \"" + ov.name + "\"");
     auto& mat = out.materials[m];
-    if (ov.friction_angle_deg) mat.friction_angle_deg = *ov.friction_angle_deg;
-    if (ov.rolling_angle_deg) mat.rolling_angle_deg = *ov.rolling_angle_deg;
-    if (ov.restitution) mat.restitution = *ov.restitution;
-    if (ov.rolling_model) mat.rolling_model = *ov.rolling_model;
+    if (ov.friction_angle_deg)
+      mat.friction_angle_deg = *ov.friction_angle_deg;
+    if (ov.rolling_angle_deg)
+      mat.rolling_angle_deg = *ov.rolling_angle_deg;
+    if (ov.restitution)
+      mat.restitution = *ov.restitution;
+    if (ov.rolling_model)
+      mat.rolling_model = *ov.rolling_model;
     // An interaction that fixed this material's angles keeps them (it is more specific).
   }
   return out;
@@ -52,7 +64,8 @@ scene::Scene with_overrides(const scene::Scene& scene,
 
 ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& stage) {
   scene::Scene s = with_overrides(scene, stage.materials);
-  for (auto& m : s.materials) m.youngs_modulus *= stage.modulus_scale;
+  for (auto& m : s.materials)
+    m.youngs_modulus *= stage.modulus_scale;
   ContactTable table = build_contact_table(s);
   if (stage.frictionless)
     for (auto& p : table.pairs) {
@@ -64,7 +77,8 @@ ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& 
 }
 
 double stage_dt(const scene::Scene& scene, const scene::Stage& stage) {
-  if (scene.simulation.dt) return *scene.simulation.dt;
+  if (scene.simulation.dt)
+    return *scene.simulation.dt;
   double t = std::numeric_limits<double>::infinity();
   for (const auto& p : scene.particles) {
     const auto& m = scene.materials[scene.material_index(p.material)];
@@ -75,7 +89,8 @@ double stage_dt(const scene::Scene& scene, const scene::Stage& stage) {
 }
 
 std::vector<scene::Stage> effective_stages(const scene::Scene& scene) {
-  if (!scene.stages.empty()) return scene.stages;
+  if (!scene.stages.empty())
+    return scene.stages;
   scene::Stage s;
   s.name = "run";
   s.until = scene::Stage::Until::Time;
@@ -84,15 +99,17 @@ std::vector<scene::Stage> effective_stages(const scene::Scene& scene) {
 }
 
 double wall_pressure(const WallLoad& load, const Vec3& normal) {
-  if (load.contacts == 0 || !(load.max_contact_z > 0)) return 0;
+  if (load.contacts == 0 || !(load.max_contact_z > 0))
+    return 0;
   return -dot(load.force, normal) / load.max_contact_z;
 }
 
 int last_pack_stage(const std::vector<scene::Stage>& stages) {
   int k = -1;
   for (int i = 0; i < static_cast<int>(stages.size()); ++i)
-    if (!stages[i].save_pack.empty()) k = i;
+    if (!stages[i].save_pack.empty())
+      k = i;
   return k;
 }
 
-}  // namespace rolldem
+} // namespace rolldem

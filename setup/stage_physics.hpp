@@ -37,4 +37,4 @@ double wall_pressure(const WallLoad& load, const Vec3& normal);
 // Index of the last stage that saves a pack, -1 if none (variants branch after it).
 int last_pack_stage(const std::vector<scene::Stage>& stages);
 
-}  // namespace rolldem
+} // namespace rolldem

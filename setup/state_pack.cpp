@@ -19,7 +19,8 @@ std::vector<scene::Particle> scene_particles(const std::vector<ParticleState>& s
 }
 
 scene::Pack state_pack(const scene::Scene& scene, double time,
-                       const std::vector<ParticleState>& state, const std::vector<Vec3>& wall_points) {
+                       const std::vector<ParticleState>& state,
+                       const std::vector<Vec3>& wall_points) {
   scene::Pack pack;
   pack.scene_name = scene.name;
   pack.time = time;

@@ -16,7 +16,8 @@ std::vector<scene::Particle> scene_particles(const std::vector<ParticleState>& s
 
 //! A pack of `scene` at `time`: the particles and each wall's point (walls move).
 scene::Pack state_pack(const scene::Scene& scene, double time,
-                       const std::vector<ParticleState>& state, const std::vector<Vec3>& wall_points);
+                       const std::vector<ParticleState>& state,
+                       const std::vector<Vec3>& wall_points);
 
 //! The watchdog's last good state as a pack (the app's failure_state.csv).
 scene::Pack failure_pack(const WatchdogGoodState& good, const scene::Scene& scene);

@@ -16,7 +16,7 @@ using Backends = ::testing::Types<
     Kokkos::Experimental::HIP,
 #endif
     Kokkos::Serial>;
-}  // namespace rolldem::test
+} // namespace rolldem::test
 
 struct BackendNames {
   template <class T>

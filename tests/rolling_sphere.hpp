@@ -20,7 +20,7 @@ inline constexpr double kDeg = kPi / 180;
 inline constexpr double kR = 0.01, kRho = 2500, kE = 3e9, kNu = 0.25, kG = 9.81, kV0 = 1.0;
 inline const double kMass = kRho * 4.0 / 3.0 * kPi * kR * kR * kR;
 inline const double kK = 4.0 / 3.0 * (1 / (2 * (1 - kNu * kNu) / kE)) * std::sqrt(kR);
-inline const double kDeltaEq = std::pow(kMass * kG / kK, 2.0 / 3.0);  // start at rest vertically
+inline const double kDeltaEq = std::pow(kMass * kG / kK, 2.0 / 3.0); // start at rest vertically
 inline const double kMu = std::tan(30 * kDeg);
 
 struct Exact {
@@ -38,7 +38,8 @@ inline Exact exact(double psi_deg) {
   return e;
 }
 
-inline scene::Material material(const std::string& name, double psi_deg, scene::RollingModel model) {
+inline scene::Material material(const std::string& name, double psi_deg,
+                                scene::RollingModel model) {
   scene::Material m;
   m.name = name;
   m.density = kRho;
@@ -65,7 +66,7 @@ inline scene::Scene fig1_scene(const std::vector<double>& psis, scene::RollingMo
   for (size_t k = 0; k < psis.size(); ++k) {
     const std::string name = "psi" + std::to_string(k);
     s.materials.push_back(material(name, psis[k], model));
-    scene::Interaction in;  // the pair value is exactly psi (the mixing rule would average)
+    scene::Interaction in; // the pair value is exactly psi (the mixing rule would average)
     in.materials = {name, "floor"};
     in.rolling_angle_deg = psis[k];
     s.interactions.push_back(in);
@@ -80,4 +81,4 @@ inline scene::Scene fig1_scene(const std::vector<double>& psis, scene::RollingMo
   return s;
 }
 
-}  // namespace rolldem::test::fig1
+} // namespace rolldem::test::fig1

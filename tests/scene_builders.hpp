@@ -61,12 +61,12 @@ inline scene::Scene empty_scene(const std::vector<scene::Material>& materials,
 // lid if `closed`.
 inline std::vector<scene::Wall> box_walls(scene::Vec3d lo, scene::Vec3d hi,
                                           const std::string& material, bool closed) {
-  std::vector<scene::Wall> w = {plane_wall("floor", lo, {0, 0, 1}, material),
-                                plane_wall("left", lo, {1, 0, 0}, material),
-                                plane_wall("right", hi, {-1, 0, 0}, material),
-                                plane_wall("front", lo, {0, 1, 0}, material),
-                                plane_wall("back", hi, {0, -1, 0}, material)};
-  if (closed) w.push_back(plane_wall("lid", hi, {0, 0, -1}, material));
+  std::vector<scene::Wall> w = {
+      plane_wall("floor", lo, {0, 0, 1}, material), plane_wall("left", lo, {1, 0, 0}, material),
+      plane_wall("right", hi, {-1, 0, 0}, material), plane_wall("front", lo, {0, 1, 0}, material),
+      plane_wall("back", hi, {0, -1, 0}, material)};
+  if (closed)
+    w.push_back(plane_wall("lid", hi, {0, 0, -1}, material));
   return w;
 }
 
@@ -93,7 +93,8 @@ inline void randomise_velocities(std::vector<scene::Particle>& ps, double speed,
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-speed, speed);
   for (auto& p : ps)
-    for (double& c : p.velocity) c = u(rng);
+    for (double& c : p.velocity)
+      c = u(rng);
 }
 
 // 6 x 6 x 9 polydisperse spheres (r 0.75..1.25 mm) on a jittered 2.6 mm lattice in an open box,
@@ -106,7 +107,7 @@ inline scene::Scene falling_box() {
   s.materials = {glass_material("cdt", 0.75, 30, 20, scene::RollingModel::Cdt),
                  glass_material("epsd", 0.75, 30, 15, scene::RollingModel::Epsd),
                  glass_material("wall", 0.8, 25, 0)};
-  scene::Interaction in;  // the two rolling models meet: the pair needs an explicit model
+  scene::Interaction in; // the two rolling models meet: the pair needs an explicit model
   in.materials = {"cdt", "epsd"};
   in.rolling_model = scene::RollingModel::Epsd;
   s.interactions = {in};
@@ -123,7 +124,7 @@ inline scene::Scene falling_box() {
       for (int i = 0; i < 6; ++i) {
         scene::Particle p;
         p.radius = rad(rng);
-        const double slack = 0.5 * a - p.radius - 0.02e-3;  // jitter that keeps it clear
+        const double slack = 0.5 * a - p.radius - 0.02e-3; // jitter that keeps it clear
         p.position = {a * (i + 0.5) + slack * u(rng), a * (j + 0.5) + slack * u(rng),
                       a * (k + 0.5) + slack * u(rng)};
         p.velocity = {0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng)};
@@ -134,4 +135,4 @@ inline scene::Scene falling_box() {
   return s;
 }
 
-}  // namespace rolldem::test
+} // namespace rolldem::test

@@ -6,14 +6,14 @@
 // positions must agree bit for bit; the assertion allows 1e-12 m (1e-9 of a radius) only so that
 // a failure message shows the size of any difference. Quantities built by parallel reductions
 // (kinetic energy, wall loads) may differ in the order of additions: 1e-12 relative.
-#include "setup/mixing_rules.hpp"
-#include "setup/simulation_config.hpp"
 #include "backends.hpp"
-#include "scene_builders.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/force_dispatch.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
+#include "scene_builders.hpp"
+#include "setup/mixing_rules.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +36,7 @@ scene::Wall wall(const std::string& name, scene::Vec3d point, scene::Vec3d norma
 struct State {
   std::vector<double> x, v, w;
   double ke = 0;
-  std::vector<WallLoad> loads;  // every recording step, all walls
+  std::vector<WallLoad> loads; // every recording step, all walls
   long builds = 0, sorts = 0;
   std::string kernel;
 };
@@ -45,14 +45,16 @@ struct State {
 template <class Space>
 State run(const scene::Scene& s, int steps, long sort_interval = -1) {
   Simulation<Space> sim(simulation_config(s));
-  if (sort_interval >= 0) sim.set_sort_interval(sort_interval);
+  if (sort_interval >= 0)
+    sim.set_sort_interval(sort_interval);
   State st;
   st.kernel = sim.kernel_name();
   for (int k = 1; k <= steps; ++k) {
-    const bool record = k % 50 == 0;  // every 50th step records the wall loads
+    const bool record = k % 50 == 0; // every 50th step records the wall loads
     sim.step(record);
     if (record)
-      for (const auto& l : sim.wall_loads()) st.loads.push_back(l);
+      for (const auto& l : sim.wall_loads())
+        st.loads.push_back(l);
   }
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
@@ -71,7 +73,8 @@ State run(const scene::Scene& s, int steps, long sort_interval = -1) {
 
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double m = 0;
-  for (size_t i = 0; i < a.size(); ++i) m = std::max(m, std::fabs(a[i] - b[i]));
+  for (size_t i = 0; i < a.size(); ++i)
+    m = std::max(m, std::fabs(a[i] - b[i]));
   return m;
 }
 
@@ -94,7 +97,7 @@ template <class T>
 class Dispatch : public ::testing::Test {};
 TYPED_TEST_SUITE(Dispatch, rolldem::test::Backends, BackendNames);
 
-}  // namespace
+} // namespace
 
 TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
 #ifdef KOKKOS_ENABLE_OPENMP
@@ -107,15 +110,16 @@ TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
   const double dx = max_abs_diff(a.x, b.x), dv = max_abs_diff(a.v, b.v),
                dw = max_abs_diff(a.w, b.w);
   int wall_contacts = 0;
-  for (const auto& l : a.loads) wall_contacts += l.contacts;
+  for (const auto& l : a.loads)
+    wall_contacts += l.contacts;
   printf("[ measured ] %zu spheres, %d steps, OpenMP threads %d, %ld list builds, %d wall "
          "contacts over the recorded steps: max |dx| = %.3e m, |dv| = %.3e m/s, |dw| = %.3e rad/s, "
          "KE %.6e vs %.6e J\n",
-         s.particles.size(), steps, Kokkos::OpenMP::concurrency(), a.builds, wall_contacts, dx,
-         dv, dw, a.ke, b.ke);
+         s.particles.size(), steps, Kokkos::OpenMP::concurrency(), a.builds, wall_contacts, dx, dv,
+         dw, a.ke, b.ke);
   EXPECT_LE(dx, 1e-12);
   EXPECT_LE(dv, 1e-12);
-  EXPECT_LE(dw, 1e-9);  // spins are ~100 rad/s: 1e-11 relative
+  EXPECT_LE(dw, 1e-9); // spins are ~100 rad/s: 1e-11 relative
   EXPECT_EQ(a.builds, b.builds);
   EXPECT_NEAR(a.ke, b.ke, 1e-12 * a.ke);
   ASSERT_EQ(a.loads.size(), b.loads.size());
@@ -156,11 +160,13 @@ TYPED_TEST(Dispatch, ElasticFrictionlessSceneUsesThePlainKernel) {
 
 TYPED_TEST(Dispatch, FeaturesPickTheInstantiation) {
   {
-    Simulation<TypeParam> sim(simulation_config(two_spheres({material("m", 0, scene::RollingModel::None, 0.5, 0)})));
+    Simulation<TypeParam> sim(
+        simulation_config(two_spheres({material("m", 0, scene::RollingModel::None, 0.5, 0)})));
     EXPECT_EQ(sim.kernel_name(), "contact<friction=off,damping=on,rolling=none,walls=fixed>");
   }
   {
-    Simulation<TypeParam> sim(simulation_config(two_spheres({material("m", 10, scene::RollingModel::Cdt, 1.0, 30)})));
+    Simulation<TypeParam> sim(
+        simulation_config(two_spheres({material("m", 10, scene::RollingModel::Cdt, 1.0, 30)})));
     EXPECT_EQ(sim.kernel_name(), "contact<friction=on,damping=off,rolling=cdt,walls=fixed>");
     // A stage switching friction off and rolling to EPSD re-picks the kernel.
     ContactTable t = sim.contact_table();
@@ -170,7 +176,7 @@ TYPED_TEST(Dispatch, FeaturesPickTheInstantiation) {
     }
     sim.set_contact_table(t);
     EXPECT_EQ(sim.kernel_name(), "contact<friction=off,damping=off,rolling=epsd,walls=fixed>");
-    EXPECT_TRUE(sim.neighbors().rolling_history);  // EPSD needs the spring history
+    EXPECT_TRUE(sim.neighbors().rolling_history); // EPSD needs the spring history
   }
   {
     scene::Scene s = two_spheres({material("a", 10, scene::RollingModel::Cdt),
@@ -194,12 +200,13 @@ TEST(Features, MixedTables) {
     return build_contact_table(s);
   };
   using RM = scene::RollingModel;
-  {  // elastic, frictionless, no rolling
-    const auto f = features_of(table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::Cdt, 1, 0)}));
+  { // elastic, frictionless, no rolling
+    const auto f =
+        features_of(table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::Cdt, 1, 0)}));
     EXPECT_FALSE(f.friction || f.damping || f.cdt || f.epsd || f.moving_walls);
     EXPECT_EQ(f.rolling(), kNoRolling);
   }
-  {  // friction on one material only: the mixed pair has mu = tan(30)/2 > 0
+  { // friction on one material only: the mixed pair has mu = tan(30)/2 > 0
     const auto t = table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::None, 1, 30)});
     EXPECT_EQ(t.at(0, 0).mu, 0.0);
     EXPECT_GT(t.at(0, 1).mu, 0.0);
@@ -207,16 +214,17 @@ TEST(Features, MixedTables) {
     EXPECT_TRUE(f.friction);
     EXPECT_FALSE(f.damping);
   }
-  {  // restitution < 1 on one side: the pair's mean is < 1
-    const auto f = features_of(table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::None, 0.9, 0)}));
+  { // restitution < 1 on one side: the pair's mean is < 1
+    const auto f =
+        features_of(table({material("a", 0, RM::None, 1, 0), material("b", 0, RM::None, 0.9, 0)}));
     EXPECT_TRUE(f.damping);
   }
-  {  // psi > 0 with no model: no rolling resistance
+  { // psi > 0 with no model: no rolling resistance
     const auto t = table({material("a", 20, RM::None)});
     EXPECT_EQ(t.at(0, 0).rolling, RollingModel::None);
     EXPECT_FALSE(features_of(t).cdt || features_of(t).epsd);
   }
-  {  // a psi = 0 side does not vote: cdt (psi 10) with epsd (psi 0) -> the pair is CDT
+  { // a psi = 0 side does not vote: cdt (psi 10) with epsd (psi 0) -> the pair is CDT
     const auto t = table({material("a", 10, RM::Cdt), material("b", 0, RM::Epsd)});
     EXPECT_EQ(t.at(0, 1).rolling, RollingModel::Cdt);
     EXPECT_EQ(t.at(1, 1).rolling, RollingModel::None);
@@ -225,7 +233,7 @@ TEST(Features, MixedTables) {
     EXPECT_FALSE(f.epsd);
     EXPECT_EQ(f.rolling(), kCdtBit);
   }
-  {  // two models with psi > 0 need an interaction; with it the table is mixed
+  { // two models with psi > 0 need an interaction; with it the table is mixed
     EXPECT_THROW(table({material("a", 10, RM::Cdt), material("b", 10, RM::Epsd)}),
                  scene::SceneError);
     scene::Interaction in;
@@ -240,7 +248,7 @@ TEST(Features, MixedTables) {
     EXPECT_EQ(f.rolling(), kCdtAndEpsd);
     EXPECT_EQ(force_kernel_name(f), "contact<friction=on,damping=on,rolling=mixed,walls=fixed>");
   }
-  {  // an interaction can switch friction and rolling off for one pair only
+  { // an interaction can switch friction and rolling off for one pair only
     scene::Interaction in;
     in.materials = {"a", "b"};
     in.friction_angle_deg = 0.0;
@@ -255,8 +263,8 @@ TEST(Features, MixedTables) {
 
 // Spatial sorting renumbers the particles (and moves their contact histories, with a sign change
 // where a pair's owner changes) without changing the physics: the same run sorted at every list
-// rebuild and sorted only once (at set-up, before any history exists) differ only by the order of force additions (rounding, amplified a
-// little by the collisions over 4000 steps).
+// rebuild and sorted only once (at set-up, before any history exists) differ only by the order of
+// force additions (rounding, amplified a little by the collisions over 4000 steps).
 TEST(SpatialSort, KeepsThePhysics) {
   const scene::Scene s = test::falling_box();
   const State never = run<Kokkos::Serial>(s, 4000, 0);

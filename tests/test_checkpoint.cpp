@@ -2,11 +2,11 @@
 // wrote it, on every backend (OpenMP included: rows are summed in a fixed order, so a run is
 // deterministic for a given thread count), and a checkpoint of another backend reads the same.
 // Broken checkpoints are errors that leave the simulation as it was.
-#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
 #include "scene_builders.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <sstream>
 #include <string>
@@ -74,7 +74,8 @@ void expect_same_state(const Simulation<SpaceA>& a, const Simulation<SpaceB>& b)
   const auto& q = b.particles();
   ASSERT_EQ(a.n(), b.n());
   for_each_particle_field(
-      [](const char* name, const auto& f, const auto& g) { EXPECT_TRUE(same(f, g)) << name; }, p, q);
+      [](const char* name, const auto& f, const auto& g) { EXPECT_TRUE(same(f, g)) << name; }, p,
+      q);
   EXPECT_TRUE(active_slots(a) == active_slots(b)) << "neighbour rows and their histories";
   EXPECT_TRUE(same(a.neighbors().x_build, b.neighbors().x_build)) << "x_build";
   EXPECT_EQ(a.neighbors().builds, b.neighbors().builds);
@@ -127,9 +128,10 @@ TYPED_TEST(Checkpoint, LoadedSimulationContinuesBitForBit) {
   // The comparison is not vacuous: the run moved on, rebuilt its list and carried histories.
   EXPECT_GT(a.neighbors().builds, builds_at_checkpoint);
   EXPECT_GT(a.sorts(), sorts_at_checkpoint);
-  printf("[ measured ] %ld neighbour builds and %ld sorts before the checkpoint, %ld and %ld after\n",
-         builds_at_checkpoint, sorts_at_checkpoint, a.neighbors().builds - builds_at_checkpoint,
-         a.sorts() - sorts_at_checkpoint);
+  printf(
+      "[ measured ] %ld neighbour builds and %ld sorts before the checkpoint, %ld and %ld after\n",
+      builds_at_checkpoint, sorts_at_checkpoint, a.neighbors().builds - builds_at_checkpoint,
+      a.sorts() - sorts_at_checkpoint);
   Simulation<TypeParam> fresh(simulation_config(s));
   EXPECT_FALSE(same(a.particles().x, fresh.particles().x));
   const auto slots = active_slots(a);

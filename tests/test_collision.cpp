@@ -6,12 +6,12 @@
 // integration with ~25 steps per contact (velocity Verlet, O((dt/T)^2) ~ 0.2 %, and the damping
 // seen with the half-step velocity); momentum to 1e-12 relative is rounding: the pair forces are
 // equal and opposite bit for bit, so nothing but the additions of the velocity updates can err.
-#include "setup/simulation_config.hpp"
 #include "backends.hpp"
-#include "scene_builders.hpp"
 #include "kernels/restitution.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
+#include "scene_builders.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <cmath>
 #include <limits>
@@ -24,15 +24,23 @@ using namespace rolldem;
 
 constexpr double kPi = 3.14159265358979323846;
 
-scene::Material glass(double restitution) { return test::glass_material("glass", restitution, 0, 0); }
+scene::Material glass(double restitution) {
+  return test::glass_material("glass", restitution, 0, 0);
+}
 
-double mass_of(double r) { return 2500 * 4.0 / 3.0 * kPi * r * r * r; }
+double mass_of(double r) {
+  return 2500 * 4.0 / 3.0 * kPi * r * r * r;
+}
 // Same material on both sides: 1/E* = 2 (1 - nu^2) / E.
 const double kEStar = 1 / (2 * (1 - 0.25 * 0.25) / 3e9);
 
-scene::Particle ball(double r, scene::Vec3d x, scene::Vec3d v) { return test::ball(r, x, v, "glass"); }
+scene::Particle ball(double r, scene::Vec3d x, scene::Vec3d v) {
+  return test::ball(r, x, v, "glass");
+}
 
-scene::Scene empty_scene(double restitution) { return test::empty_scene({glass(restitution)}); }
+scene::Scene empty_scene(double restitution) {
+  return test::empty_scene({glass(restitution)});
+}
 
 struct Measured {
   double restitution = 0;
@@ -57,7 +65,7 @@ struct ContactClock {
   bool damped;
   double dt;
   double prev_gap = std::numeric_limits<double>::quiet_NaN(), prev_f = 0, prev_t = 0;
-  double prev_f_2 = 0;  // the force sample before prev_f
+  double prev_f_2 = 0; // the force sample before prev_f
   double t_start = -1, t_end = -1;
   int in_contact = 0;
   void sample(double t, double gap, double f) {
@@ -65,7 +73,8 @@ struct ContactClock {
     if (t_start < 0 && gap < 0 && prev_gap >= 0)
       t_start = prev_t + (t - prev_t) * prev_gap / (prev_gap - gap);
     if (t_start >= 0 && t_end < 0) {
-      if (f > 0) ++in_contact;
+      if (f > 0)
+        ++in_contact;
       if (damped && f == 0 && prev_f > 0 && in_contact >= 2)
         t_end = prev_t + dt * prev_f / (prev_f_2 - prev_f);
       if (!damped && gap >= 0 && prev_gap < 0)
@@ -82,7 +91,7 @@ template <class Space>
 Measured pair_collision(double e, double r1, double r2, double v0, double dt_fraction = 0.2) {
   scene::Scene s = empty_scene(e);
   s.simulation.dt_rayleigh_fraction = dt_fraction;
-  const double gap = 1e-5;  // ~10 steps of free flight before the contact
+  const double gap = 1e-5; // ~10 steps of free flight before the contact
   s.particles = {ball(r1, {-r1 - gap / 2, 0, 0}, {v0 / 2, 0, 0}),
                  ball(r2, {r2 + gap / 2, 0, 0}, {-v0 / 2, 0, 0})};
   Simulation<Space> sim(simulation_config(s));
@@ -101,7 +110,8 @@ Measured pair_collision(double e, double r1, double r2, double v0, double dt_fra
     auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().force);
     const double g = x(1, 0) - x(0, 0) - (r1 + r2);
     clock.sample(sim.time(), g, f(0, 0));
-    if (clock.t_end >= 0 && f(0, 0) == 0 && g > 0) ++after;
+    if (clock.t_end >= 0 && f(0, 0) == 0 && g > 0)
+      ++after;
   }
   v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
   out.momentum_after = m1 * v(0, 0) + m2 * v(1, 0);
@@ -127,7 +137,8 @@ Measured wall_collision(double e, double r, double v0) {
     auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().force);
     const double g = x(0, 2) - r;
     clock.sample(sim.time(), g, f(0, 2));
-    if (clock.t_end >= 0 && f(0, 2) == 0 && g > 0) ++after;
+    if (clock.t_end >= 0 && f(0, 2) == 0 && g > 0)
+      ++after;
   }
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
   out.restitution = v(0, 2) / v0;
@@ -140,7 +151,7 @@ template <class T>
 class Collision : public ::testing::Test {};
 TYPED_TEST_SUITE(Collision, rolldem::test::Backends, BackendNames);
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(Collision, EqualSpheresHeadOnGiveTheRestitutionAndHertzDuration) {
   const double r = 1e-3, v0 = 1.0;
@@ -154,7 +165,7 @@ TYPED_TEST(Collision, EqualSpheresHeadOnGiveTheRestitutionAndHertzDuration) {
            m.steps_in_contact);
     EXPECT_NEAR(m.restitution, e, 0.005 * e) << "e = " << e;
     EXPECT_NEAR(m.duration, t_hertz, 0.02 * t_hertz) << "e = " << e;
-    EXPECT_GT(m.steps_in_contact, 10);  // the test resolves the contact
+    EXPECT_GT(m.steps_in_contact, 10); // the test resolves the contact
     if (e == 1.0) {
       // Classical elastic Hertz duration 2.868 (m*^2 / (R* E*^2 v0))^{1/5}.
       const double classical =

@@ -6,12 +6,12 @@
 // different order of operations, so they agree to rounding; 1e-13 relative (~500 ulp) is far
 // below any modelling error (a wrong factor, power or sign shows up at O(1)). Where the design
 // promises bitwise identity (antisymmetry) the test compares with ==.
-#include "setup/mixing_rules.hpp"
 #include "backends.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/restitution.hpp"
 #include "scene/scene.hpp"
+#include "setup/mixing_rules.hpp"
 
 #include <cmath>
 #include <random>
@@ -23,13 +23,13 @@ using namespace rolldem;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180;
-constexpr double kRound = 1e-13;  // relative rounding tolerance, see the header comment
+constexpr double kRound = 1e-13; // relative rounding tolerance, see the header comment
 
 struct Outcome {
   ContactResult r;
   Vec3 shear;
   Vec3 spring;
-  Vec3 torque;  // total torque on body i about its centre
+  Vec3 torque; // total torque on body i about its centre
 };
 
 // Runs contact_force<F, D, R> on `Space` for every kinematics entry (one thread each).
@@ -62,19 +62,26 @@ std::vector<Outcome> evaluate(const PairParams& p, const std::vector<ContactKine
   Kokkos::fence();
   auto oh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
   std::vector<Outcome> res(n);
-  for (int i = 0; i < n; ++i) res[i] = oh(i);
+  for (int i = 0; i < n; ++i)
+    res[i] = oh(i);
   return res;
 }
 
 template <class Space, bool F, bool D, RollingModels R>
-Outcome evaluate1(const PairParams& p, const ContactKinematics& kin, double dt, Vec3 shear = {0, 0, 0},
-                  Vec3 spring = {0, 0, 0}) {
+Outcome evaluate1(const PairParams& p, const ContactKinematics& kin, double dt,
+                  Vec3 shear = {0, 0, 0}, Vec3 spring = {0, 0, 0}) {
   return evaluate<Space, F, D, R>(p, {kin}, dt, {shear}, {spring})[0];
 }
 
-Vec3 unit(Vec3 a) { return (1 / norm(a)) * a; }
-double rel(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
-double rel(Vec3 a, Vec3 b) { return norm(a - b) / norm(b); }
+Vec3 unit(Vec3 a) {
+  return (1 / norm(a)) * a;
+}
+double rel(double a, double b) {
+  return std::fabs(a - b) / std::fabs(b);
+}
+double rel(Vec3 a, Vec3 b) {
+  return norm(a - b) / norm(b);
+}
 
 // Two different materials (and hence a genuinely mixed E*, G*).
 scene::Material material_a(scene::RollingModel model = scene::RollingModel::Cdt) {
@@ -139,7 +146,7 @@ ContactKinematics pair_kinematics(const Body& a, const Body& b) {
   c.dv = a.v - b.v;
   c.w_lever = a.r * a.w + b.r * b.w;
   c.w_rel = a.w - b.w;
-  c.dv_pred = c.dv;  // no previous force: the predicted velocities equal the half-step ones
+  c.dv_pred = c.dv; // no previous force: the predicted velocities equal the half-step ones
   c.w_lever_pred = c.w_lever;
   return c;
 }
@@ -166,7 +173,7 @@ Reference reference() {
   const double gb = b.youngs_modulus / (2 * (1 + b.poisson_ratio));
   r.g_star = 1 / ((2 - a.poisson_ratio) / ga + (2 - b.poisson_ratio) / gb);
   r.r_star = 1 / (1 / kRa + 1 / kRb);
-  r.r_roll = 1 / (1 / kRa + 1 / kRb);  // paper eq. (5): 1/r_ij = 1/r_i + 1/r_j
+  r.r_roll = 1 / (1 / kRa + 1 / kRb); // paper eq. (5): 1/r_ij = 1/r_i + 1/r_j
   return r;
 }
 
@@ -185,7 +192,7 @@ template <class T>
 class ContactLaw : public ::testing::Test {};
 TYPED_TEST_SUITE(ContactLaw, rolldem::test::Backends, BackendNames);
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(ContactLaw, TableMixesTwoMaterials) {
   const PairParams p = mixed_pair();
@@ -269,8 +276,10 @@ TYPED_TEST(ContactLaw, NormalDampingAndNoAttraction) {
       EXPECT_EQ(norm(out[k].r.force), 0.0);
     }
   }
-  EXPECT_LE(hertz(ref, delta) + p.gamma_n * std::sqrt(kin[3].m_eff * 2 * ref.e_star *
-                                                       std::sqrt(ref.r_star * delta)) * vns[3],
+  EXPECT_LE(hertz(ref, delta) +
+                p.gamma_n *
+                    std::sqrt(kin[3].m_eff * 2 * ref.e_star * std::sqrt(ref.r_star * delta)) *
+                    vns[3],
             0.0)
       << "the last case must exercise the clamp";
 
@@ -299,11 +308,11 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   const ContactKinematics c = pair_kinematics(a, b);
   const double s_t = 8 * ref.g_star * std::sqrt(ref.r_star * c.delta);
   const double fn = hertz(ref, c.delta);
-  const Vec3 xi = (0.2 * p.mu * fn / s_t) * unit(0.6 * t1 - 0.8 * t2);  // 20 % of the cap
+  const Vec3 xi = (0.2 * p.mu * fn / s_t) * unit(0.6 * t1 - 0.8 * t2); // 20 % of the cap
   const Outcome o = evaluate1<TypeParam, true, false, kNoRolling>(p, c, 1e-7, xi);
-  EXPECT_LT(rel(o.shear, xi), kRound);  // at rest: the spring is unchanged
+  EXPECT_LT(rel(o.shear, xi), kRound); // at rest: the spring is unchanged
   const Vec3 ft = (-s_t) * xi;
-  EXPECT_LT(rel(o.r.force - (-fn) * c.n, ft), 1e-11);  // (normal part subtracted: |ft| ~ 0.1 fn)
+  EXPECT_LT(rel(o.r.force - (-fn) * c.n, ft), 1e-11); // (normal part subtracted: |ft| ~ 0.1 fn)
   EXPECT_LT(rel(o.r.force, (-fn) * c.n + ft), kRound);
   EXPECT_LT(rel(o.torque, cross(kRa * c.n, ft)), kRound);
 
@@ -314,13 +323,13 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   a.w = {20, -10, 5};
   b.w = {-3, 8, 12};
   const ContactKinematics cm = pair_kinematics(a, b);
-  const double dt = 1e-9;  // keeps dt |v_t| s_t below the cap
+  const double dt = 1e-9; // keeps dt |v_t| s_t below the cap
   const Outcome om = evaluate1<TypeParam, true, false, kNoRolling>(p, cm, dt, xi);
   const Vec3 vc = (a.v + cross(a.w, kRa * n)) - (b.v + cross(b.w, (-kRb) * n));
   const Vec3 vt = vc - dot(vc, n) * n;
   const Vec3 xi1 = xi + dt * vt;
   ASSERT_LT(s_t * norm(xi1), p.mu * fn);
-  EXPECT_LT(rel(om.shear, xi1), 1e-10);  // n of the constructed pair is good to ~1e-13 only
+  EXPECT_LT(rel(om.shear, xi1), 1e-10); // n of the constructed pair is good to ~1e-13 only
   EXPECT_LT(rel(om.r.force - (-fn) * cm.n, (-s_t) * xi1), 1e-10);
 
   // A sphere rolling without slip on a wall (n = -z, lever r, w = v/r about y) does not load
@@ -336,7 +345,7 @@ TYPED_TEST(ContactLaw, TangentialSpringBelowTheCap) {
   w.dv_pred = w.dv;
   w.w_lever_pred = w.w_lever;
   const Outcome ow = evaluate1<TypeParam, true, true, kNoRolling>(p, w, 1e-5);
-  EXPECT_LT(norm(ow.shear), 1e-15 * 0.8 * 1e-5);  // a few ulp of v, times dt
+  EXPECT_LT(norm(ow.shear), 1e-15 * 0.8 * 1e-5); // a few ulp of v, times dt
   EXPECT_LT(std::fabs(ow.r.force.x), 1e-12 * ow.r.fn);
 }
 
@@ -348,10 +357,10 @@ TYPED_TEST(ContactLaw, CoulombCap) {
   const auto [t1, t2] = tangent_basis(n);
   auto [a, b] = overlapping_pair(delta, n);
   const Vec3 slip = 2.0 * unit(0.8 * t1 + 0.6 * t2);
-  a.v = slip + 0.01 * n;  // sliding (plus a little approach: damping must stay in F_n)
+  a.v = slip + 0.01 * n; // sliding (plus a little approach: damping must stay in F_n)
   const ContactKinematics c = pair_kinematics(a, b);
   const double s_t = 8 * ref.g_star * std::sqrt(ref.r_star * c.delta);
-  const double dt = 1e-4;  // dt |v_t| s_t = 2e-4 * 4e5 N/m >> mu F_n ~ 1.6 N
+  const double dt = 1e-4; // dt |v_t| s_t = 2e-4 * 4e5 N/m >> mu F_n ~ 1.6 N
   // The tangential velocity seen by the law is the slip (up to rounding of n).
   const Vec3 vt = c.dv - dot(c.dv, c.n) * c.n;
 
@@ -362,8 +371,8 @@ TYPED_TEST(ContactLaw, CoulombCap) {
     ASSERT_GT(s_t * dt * norm(vt), 10 * p.mu * fn);
     EXPECT_LT(rel(o.r.fn, fn), kRound);
     const Vec3 ft = o.r.force + o.r.fn * c.n;
-    EXPECT_LT(rel(norm(ft), p.mu * fn), 1e-12);      // |F_t| = tan(phi) F_n
-    EXPECT_LT(dot(ft, unit(vt)) / norm(ft) + 1, 1e-14);  // opposite to the slip
+    EXPECT_LT(rel(norm(ft), p.mu * fn), 1e-12);         // |F_t| = tan(phi) F_n
+    EXPECT_LT(dot(ft, unit(vt)) / norm(ft) + 1, 1e-14); // opposite to the slip
     EXPECT_LT(std::fabs(dot(ft, c.n)), 1e-12 * norm(ft));
     // The stored spring reproduces the capped force ...
     EXPECT_LT(rel((-s_t) * o.shear, ft), kRound);
@@ -425,7 +434,7 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
   // the length factor 1/sqrt(1 - q), q = (h.n)^2/|h|^2 = sin^2(0.5 deg) = 7.6e-5, from a series
   // documented to err by < q^3 per call: after k steps the error bound is k q^3 (+ rounding).
   // (A real step turns a contact by |w| dt < 1e-3 rad, q < 1e-6, where this is < 1e-18.)
-  const double s0 = 1e-8;  // below the cap: s_t s0 ~ 1e-3 N << mu F_n
+  const double s0 = 1e-8; // below the cap: s_t s0 ~ 1e-3 N << mu F_n
   Vec3 xi{s0, 0, 0};
   const double dtheta = 0.5 * kDeg;
   const double q = std::sin(dtheta) * std::sin(dtheta);
@@ -465,7 +474,7 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     const Vec3 n{std::sin(th), 0, std::cos(th)};
     auto [a, b] = overlapping_pair(1e-5, n);
     const ContactKinematics c = pair_kinematics(a, b);
-    const double m0 = 1e-7;  // below the plastic limit mu_r r_ij F_n ~ 1e-4 N m
+    const double m0 = 1e-7; // below the plastic limit mu_r r_ij F_n ~ 1e-4 N m
     const Outcome o = evaluate1<TypeParam, false, false, kEpsdBit>(pe, c, 1e-7, {}, {m0, 0, 0});
     const Vec3 expect{m0 * std::cos(th), 0, -m0 * std::sin(th)};
     EXPECT_LT(rel(o.spring, expect), 1e-12);
@@ -483,19 +492,19 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   const double fn = hertz(ref, base.delta);
   const double m_plastic = p.mu_r * ref.r_roll * fn;
   const double i_eff = 1 / (1 / a.inertia() + 1 / b.inertia());
-  const double k_r = i_eff / (25 * dt * dt);  // CDT's stick spring: 5 steps per radian
+  const double k_r = i_eff / (25 * dt * dt); // CDT's stick spring: 5 steps per radian
   const double c_r = p.rolling_damping * 2 * std::sqrt(i_eff * k_r);
   EXPECT_LT(rel(base.inertia_eff, i_eff), kRound);
 
   // Rolling: paper eq. (5), M = -w_rel/|w_rel| tan(psi) r_ij F_n, from the first step on.
   {
     ContactKinematics c = base;
-    c.w_rel = {3e4, -2e4, 5e4};  // includes a twist component along n: eq. (5) uses all of w
+    c.w_rel = {3e4, -2e4, 5e4}; // includes a twist component along n: eq. (5) uses all of w
     ASSERT_GT(k_r * dt * norm(c.w_rel), 10 * m_plastic);
     const Outcome o = evaluate1<TypeParam, false, false, kCdtBit>(p, c, dt);
     EXPECT_LT(rel(o.torque, (-m_plastic / norm(c.w_rel)) * c.w_rel), kRound);
     EXPECT_LT(rel(norm(o.torque), p.mu_r * ref.r_roll * o.r.fn), kRound);
-    EXPECT_LT(rel(o.spring, o.torque), kRound);  // the spring sits on the cap
+    EXPECT_LT(rel(o.spring, o.torque), kRound); // the spring sits on the cap
   }
   // At rest with an unloaded spring: exactly no moment. With a loaded one: the spring's moment,
   // held without any rotation (the stick state the viscous CDT lacked).
@@ -516,7 +525,8 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   std::vector<ContactKinematics> kin;
   for (int k = 0; k < 2000; ++k) {
     Vec3 dir{u(rng), u(rng), u(rng)};
-    if (norm(dir) < 1e-3) dir = {1, 0, 0};
+    if (norm(dir) < 1e-3)
+      dir = {1, 0, 0};
     ContactKinematics c = base;
     c.w_rel = std::pow(10.0, lg(rng)) * unit(dir);
     kin.push_back(c);
@@ -533,7 +543,7 @@ TYPED_TEST(ContactLaw, CdtMoment) {
     const double spring = std::fmin(m_plastic, k_r * dt * norm(w));
     ASSERT_LT(rel(out[k].spring, (-spring / norm(w)) * w), 1e-12) << "|w| " << norm(w);
   }
-  EXPECT_GT(elastic, 100);  // both regimes are sampled
+  EXPECT_GT(elastic, 100); // both regimes are sampled
   EXPECT_GT(plastic, 100);
   // Unloading from the cap is elastic: reversing the spin for one step takes k_r dt |w| off the
   // spring, and the dashpot (on again below the cap) adds its part.
@@ -598,9 +608,10 @@ TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
     return h(0);
   };
   const double dt = 1e-7;
-  const long hold = 20000;  // 20,000 steps: ~640 rocking periods, ~150 decay times
-  for (const auto& [h, step] : {std::pair{run(0.6, dt, hold), dt}, std::pair{run(0.6, dt / 2, 2 * hold), dt / 2},
-                                std::pair{run(0.6, dt, 2 * hold), dt}}) {
+  const long hold = 20000; // 20,000 steps: ~640 rocking periods, ~150 decay times
+  for (const auto& [h, step] :
+       {std::pair{run(0.6, dt, hold), dt}, std::pair{run(0.6, dt / 2, 2 * hold), dt / 2},
+        std::pair{run(0.6, dt, 2 * hold), dt}}) {
     const double theta_spring = 0.6 * m_plastic * 25 * step * step / s.inertia();
     EXPECT_LT(rel(h.theta, theta_spring), 1e-9) << "dt " << step;
     EXPECT_LT(std::fabs(h.w) * 5 * step, 1e-9 * theta_spring) << "dt " << step;
@@ -629,7 +640,7 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
   const double s_n = 2 * ref.e_star * std::sqrt(ref.r_star * d);
   const double k_r = 2.25 * s_n * p.mu_r * p.mu_r * ref.r_roll * ref.r_roll;
   const double m_plastic = p.mu_r * ref.r_roll * fn;
-  const Vec3 w_roll = 5.0 * unit(0.6 * t1 + 0.8 * t2);  // rad/s, in the tangent plane
+  const Vec3 w_roll = 5.0 * unit(0.6 * t1 + 0.8 * t2); // rad/s, in the tangent plane
   const double twist = 800;                            // rad/s along n: must be ignored
 
   // Elastic build-up without damping: M = -k_r (theta) with theta = N dt w_roll.
@@ -673,7 +684,7 @@ TYPED_TEST(ContactLaw, EpsdMoment) {
   // the dashpot is off, so |M| is exactly the limit even with eta_r > 0.
   p.rolling_damping = 0.3;
   {
-    const Vec3 small = (0.3 * m_plastic / norm(w_roll)) * (-1.0 * w_roll);  // a loaded spring
+    const Vec3 small = (0.3 * m_plastic / norm(w_roll)) * (-1.0 * w_roll); // a loaded spring
     const Outcome e = evaluate1<TypeParam, false, false, kEpsdBit>(p, c, dt, {}, small);
     const Vec3 spring1 = small + (-k_r * dt) * w_roll;
     const double c_r = 0.3 * 2 * std::sqrt(base.inertia_roll * k_r);
@@ -776,12 +787,13 @@ TYPED_TEST(ContactLaw, AntisymmetryOfAPair) {
     EXPECT_LT(norm(fi[k].torque - cross(ri * n, ft)), 1e-13 * tscale) << k;
     EXPECT_LT(norm(fj[k].torque - cross(rj * n, ft)), 1e-13 * tscale * rj / ri) << k;
     for (const auto& [oi, oj] : {std::pair{&ci[k], &cj[k]}, std::pair{&ei[k], &ej[k]}}) {
-      const Vec3 mi = oi->torque - fi[k].torque;  // rolling part (same F_t as without rolling)
+      const Vec3 mi = oi->torque - fi[k].torque; // rolling part (same F_t as without rolling)
       const Vec3 mj = oj->torque - fj[k].torque;
       EXPECT_LT(norm(mi + mj), 1e-12 * (norm(mi) + tscale)) << k;
     }
-    if (norm(ft) > (1 - 1e-9) * pc.mu * fi[k].r.fn) ++sliding;
+    if (norm(ft) > (1 - 1e-9) * pc.mu * fi[k].r.fn)
+      ++sliding;
   }
-  EXPECT_GT(sliding, 20);  // both sliding and sticking contacts are in the sample
+  EXPECT_GT(sliding, 20); // both sliding and sticking contacts are in the sample
   EXPECT_LT(sliding, 190);
 }

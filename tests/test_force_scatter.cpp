@@ -4,13 +4,13 @@
 // rolling moment) must give every particle the force and torque of its full set of contacts.
 // Both launches are checked: the slab-coloured one (CPUs, plain adds) and the atomic one (GPUs),
 // which must also agree with each other and store the same contact histories.
-#include "setup/mixing_rules.hpp"
 #include "backends.hpp"
-#include "scene_builders.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/force_dispatch.hpp"
 #include "kernels/neighbor_list.hpp"
 #include "kernels/particles.hpp"
+#include "scene_builders.hpp"
+#include "setup/mixing_rules.hpp"
 
 #include <cmath>
 #include <random>
@@ -108,7 +108,7 @@ void check(scene::RollingModel model) {
   }
   NeighborList<Space> nl;
   nl.skin = 0.2e-3;
-  nl.rolling_history = Rolling != kNoRolling;  // CDT and EPSD keep a rolling spring
+  nl.rolling_history = Rolling != kNoRolling; // CDT and EPSD keep a rolling spring
   nl.build(p.x, p.radius, n, 1.15e-3);
   Kokkos::View<PairParams*, Dev> pairs("pairs", 1);
   Kokkos::deep_copy(pairs, pp);
@@ -120,8 +120,8 @@ void check(scene::RollingModel model) {
                        Kokkos::View<unsigned*, Dev>("wt", n),
                        pairs,
                        1,
-                       WallSet{},
-                       Vec3{0, 0, -9.81},
+                       WallSet {},
+                       Vec3 { 0, 0, -9.81 },
                        dt,
                        dt,
                        1.0,
@@ -134,9 +134,12 @@ void check(scene::RollingModel model) {
     Kokkos::deep_copy(p.force, 0);
     Kokkos::deep_copy(p.torque, 0);
     Kokkos::deep_copy(nl.cur.shear, 0);
-    if (nl.rolling_history) Kokkos::deep_copy(nl.cur.spring, 0);
-    if (atomic) run_force_kernel<Space, true, true, Rolling, false, false, true>(fv, Space());
-    else run_force_kernel<Space, true, true, Rolling, false, false, false>(fv, Space());
+    if (nl.rolling_history)
+      Kokkos::deep_copy(nl.cur.spring, 0);
+    if (atomic)
+      run_force_kernel<Space, true, true, Rolling, false, false, true>(fv, Space());
+    else
+      run_force_kernel<Space, true, true, Rolling, false, false, false>(fv, Space());
     Kokkos::fence();
     return std::make_pair(Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.force),
                           Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.torque));
@@ -146,7 +149,8 @@ void check(scene::RollingModel model) {
   const auto [fa, ta] = run(true);
   const auto shear_a = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.shear);
   for (int k = 0; k < nl.pairs; ++k)
-    for (int d = 0; d < 3; ++d) ASSERT_EQ(shear_c(k, d), shear_a(k, d)) << "slot " << k;
+    for (int d = 0; d < 3; ++d)
+      ASSERT_EQ(shear_c(k, d), shear_a(k, d)) << "slot " << k;
 
   // Reference: every ordered pair in contact, from both sides, with the contact law itself.
   double f_scale = 0, t_scale = 0, f_err = 0, t_err = 0, fa_err = 0, ta_err = 0;
@@ -154,7 +158,8 @@ void check(scene::RollingModel model) {
   for (int i = 0; i < n; ++i) {
     Vec3 f = bodies[i].m * Vec3{0, 0, -9.81}, t{0, 0, 0};
     for (int j = 0; j < n; ++j) {
-      if (j == i || norm(bodies[j].x - bodies[i].x) >= bodies[i].r + bodies[j].r) continue;
+      if (j == i || norm(bodies[j].x - bodies[i].x) >= bodies[i].r + bodies[j].r)
+        continue;
       Vec3 sh{0, 0, 0}, sp{0, 0, 0};
       const ContactKinematics c = kinematics(bodies[i], bodies[j]);
       const ContactResult r = contact_force<true, true, Rolling>(pp, c, dt, sh, sp);
@@ -183,7 +188,11 @@ void check(scene::RollingModel model) {
   EXPECT_LT(ta_err, 1e-12 * t_scale);
 }
 
-}  // namespace
+} // namespace
 
-TYPED_TEST(ForceScatter, HalfListEqualsAllContactsCdt) { check<TypeParam, kCdtBit>(scene::RollingModel::Cdt); }
-TYPED_TEST(ForceScatter, HalfListEqualsAllContactsEpsd) { check<TypeParam, kEpsdBit>(scene::RollingModel::Epsd); }
+TYPED_TEST(ForceScatter, HalfListEqualsAllContactsCdt) {
+  check<TypeParam, kCdtBit>(scene::RollingModel::Cdt);
+}
+TYPED_TEST(ForceScatter, HalfListEqualsAllContactsEpsd) {
+  check<TypeParam, kEpsdBit>(scene::RollingModel::Epsd);
+}

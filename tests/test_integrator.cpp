@@ -3,14 +3,14 @@
 // well without ever leaving the floor (energy = 25 % of what it would need to lift off). No
 // friction, no damping: a smooth conservative problem, where the scheme must be second order and
 // symplectic (bounded energy error, no drift).
-#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace {
@@ -22,7 +22,7 @@ constexpr double kR = 0.01, kRho = 2500, kE = 3e9, kNu = 0.25, kG = 9.81;
 const double kMass = kRho * 4.0 / 3.0 * kPi * kR * kR * kR;
 // Sphere on a wall of the same material: 1/E* = 2 (1 - nu^2)/E, R* = r.
 const double kK = 4.0 / 3.0 * (1 / (2 * (1 - kNu * kNu) / kE)) * std::sqrt(kR);
-const double kDeltaEq = std::pow(kMass * kG / kK, 2.0 / 3.0);  // K delta^{3/2} = m g
+const double kDeltaEq = std::pow(kMass * kG / kK, 2.0 / 3.0); // K delta^{3/2} = m g
 // Lift-off needs U(0) - U(delta_eq) = 0.6 m g delta_eq; start with a quarter of it.
 const double kV0 = std::sqrt(0.25 * 2 * 0.6 * kG * kDeltaEq);
 // Small-amplitude angular frequency at the equilibrium: k = 3/2 K sqrt(delta_eq).
@@ -60,7 +60,8 @@ double energy(const Simulation<Space>& sim, double* delta_out = nullptr) {
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
   const double delta = kR - x(0, 2);
-  if (delta_out) *delta_out = delta;
+  if (delta_out)
+    *delta_out = delta;
   const double ke = 0.5 * kMass * (v(0, 0) * v(0, 0) + v(0, 1) * v(0, 1) + v(0, 2) * v(0, 2));
   const double elastic = delta > 0 ? 0.4 * kK * std::pow(delta, 2.5) : 0.0;
   return ke + kMass * kG * x(0, 2) + elastic;
@@ -69,7 +70,8 @@ double energy(const Simulation<Space>& sim, double* delta_out = nullptr) {
 template <class Space>
 double z_after(int steps, double t_end) {
   Simulation<Space> sim(simulation_config(resting_sphere(t_end / steps)));
-  for (int k = 0; k < steps; ++k) sim.step();
+  for (int k = 0; k < steps; ++k)
+    sim.step();
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
   return x(0, 2);
 }
@@ -78,7 +80,7 @@ template <class T>
 class Integrator : public ::testing::Test {};
 TYPED_TEST_SUITE(Integrator, rolldem::test::Backends, BackendNames);
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(Integrator, SecondOrderInTheTimeStep) {
   // Three periods; 40, 80, 160 steps per period against a reference with 1280 per period, whose
@@ -87,7 +89,8 @@ TYPED_TEST(Integrator, SecondOrderInTheTimeStep) {
   const int n0 = 120;
   const double z_ref = z_after<TypeParam>(32 * n0, t_end);
   double err[3];
-  for (int k = 0; k < 3; ++k) err[k] = std::fabs(z_after<TypeParam>(n0 << k, t_end) - z_ref);
+  for (int k = 0; k < 3; ++k)
+    err[k] = std::fabs(z_after<TypeParam>(n0 << k, t_end) - z_ref);
   const double r1 = err[0] / err[1], r2 = err[1] / err[2];
   printf("[ measured ] |z - z_ref| = %.3e, %.3e, %.3e m (amplitude %.2e m); ratios %.3f %.3f\n",
          err[0], err[1], err[2], kV0 / kOmega0, r1, r2);
@@ -106,7 +109,7 @@ TYPED_TEST(Integrator, EnergyOfTheUndampedOscillationIsBounded) {
   // factor 2 for the anharmonic terms. Over 50 periods the energy must stay inside that band,
   // and the mean over the last 10 periods must equal the mean over the first 10 to 10 % of it.
   Simulation<TypeParam> sim(simulation_config(resting_sphere(std::nullopt)));
-  const double dt = sim.dt();  // default: 0.2 Rayleigh time
+  const double dt = sim.dt(); // default: 0.2 Rayleigh time
   const double period = 2 * kPi / kOmega0;
   const int per_period = static_cast<int>(period / dt);
   const int n_periods = 50, steps = n_periods * per_period;
@@ -122,8 +125,10 @@ TYPED_TEST(Integrator, EnergyOfTheUndampedOscillationIsBounded) {
     max_dev = std::max(max_dev, std::fabs(e - e0));
     min_delta = std::min(min_delta, delta);
     max_delta = std::max(max_delta, delta);
-    if (k <= window) first += e / window;
-    if (k > steps - window) last += e / window;
+    if (k <= window)
+      first += e / window;
+    if (k > steps - window)
+      last += e / window;
   }
   const double w_max = std::sqrt(1.5 * kK * std::sqrt(max_delta) / kMass);
   const double bound = 2 * (w_max * dt) * (w_max * dt) / 4 * e_osc;
@@ -144,7 +149,7 @@ TYPED_TEST(Integrator, EnergyErrorScalesWithTheSquareOfTheStep) {
   const double period = 2 * kPi / kOmega0;
   double dev[2];
   for (int k = 0; k < 2; ++k) {
-    const int n = 40 << k;  // steps per period
+    const int n = 40 << k; // steps per period
     Simulation<TypeParam> sim(simulation_config(resting_sphere(period / n)));
     const double e0 = energy(sim);
     dev[k] = 0;

@@ -17,7 +17,7 @@ namespace {
 using namespace rolldem;
 
 constexpr double kRMin = 0.75e-3, kRMax = 1.25e-3;
-constexpr double kSkin = 0.25 * kRMin;  // the Simulation default: skin_fraction 0.25 of r_min
+constexpr double kSkin = 0.25 * kRMin; // the Simulation default: skin_fraction 0.25 of r_min
 
 struct Cloud {
   std::vector<Vec3> x;
@@ -34,8 +34,10 @@ Cloud make_cloud(int n_free, int n_cluster, unsigned seed) {
   for (int i = 0; i < n_free + n_cluster; ++i) {
     // interleave the cluster members with the rest so they are not contiguous in index
     const bool in_cluster = i % 10 == 3 && n_cluster > 0 && (i / 10) < n_cluster;
-    if (in_cluster) c.x.push_back({cl(rng), cl(rng), cl(rng)});
-    else c.x.push_back({box(rng), box(rng), box(rng)});
+    if (in_cluster)
+      c.x.push_back({cl(rng), cl(rng), cl(rng)});
+    else
+      c.x.push_back({box(rng), box(rng), box(rng)});
     c.r.push_back(rad(rng));
   }
   return c;
@@ -70,7 +72,8 @@ std::vector<std::vector<int>> brute_force(const Cloud& c, double skin) {
     for (int j = i + 1; j < c.n(); ++j) {
       const double ex = c.x[j].x - xi, ey = c.x[j].y - yi, ez = c.x[j].z - zi;
       const double cut = ri + c.r[j] + skin;
-      if (ex * ex + ey * ey + ez * ez < cut * cut) rows[i].push_back(j);
+      if (ex * ex + ey * ey + ez * ez < cut * cut)
+        rows[i].push_back(j);
     }
   }
   return rows;
@@ -86,22 +89,26 @@ std::vector<std::vector<int>> rows_of(const NeighborList<Space>& nl, int n) {
     if (i + 1 < n) {
       EXPECT_EQ(off(i + 1), off(i) + cnt(i)) << "rows are packed without gaps";
     }
-    for (int k = 0; k < cnt(i); ++k) rows[i].push_back(nb(off(i) + k));
+    for (int k = 0; k < cnt(i); ++k)
+      rows[i].push_back(nb(off(i) + k));
   }
   return rows;
 }
 
-
-double max_radius(const Cloud& c) { return *std::max_element(c.r.begin(), c.r.end()); }
+double max_radius(const Cloud& c) {
+  return *std::max_element(c.r.begin(), c.r.end());
+}
 
 // Exact, representable tag of the pair (i, j) and component d.
-double tag(int i, int j, int d) { return 1e4 * i + j + 0.125 * (d + 1); }
+double tag(int i, int j, int d) {
+  return 1e4 * i + j + 0.125 * (d + 1);
+}
 
 template <class T>
 class NeighborListTest : public ::testing::Test {};
 TYPED_TEST_SUITE(NeighborListTest, rolldem::test::Backends, BackendNames);
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
   const Cloud c = make_cloud(2700, 300, 1);
@@ -113,8 +120,9 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
   const auto rows = rows_of(nl, c.n());
   size_t longest = 0, pairs = 0;
   for (int i = 0; i < c.n(); ++i) {
-    ASSERT_EQ(rows[i], expect[i]) << "row " << i;  // same set and ascending order
-    for (size_t k = 1; k < rows[i].size(); ++k) ASSERT_LT(rows[i][k - 1], rows[i][k]);
+    ASSERT_EQ(rows[i], expect[i]) << "row " << i; // same set and ascending order
+    for (size_t k = 1; k < rows[i].size(); ++k)
+      ASSERT_LT(rows[i][k - 1], rows[i][k]);
     longest = std::max(longest, rows[i].size());
     pairs += rows[i].size();
   }
@@ -144,10 +152,12 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
     }
   for (int i = 0; i < c.n(); ++i) {
     ASSERT_GE(slab_of[i], 0) << "particle " << i << " in no slab";
-    for (int j : rows[i]) ASSERT_LE(std::abs(slab_of[i] - slab_of[j]), 1) << i << " " << j;
+    for (int j : rows[i])
+      ASSERT_LE(std::abs(slab_of[i] - slab_of[j]), 1) << i << " " << j;
   }
   int total = 0;
-  for (int col = 0; col < SlabColoring<TypeParam>::kColors; ++col) total += sl.slabs_of_color(col);
+  for (int col = 0; col < SlabColoring<TypeParam>::kColors; ++col)
+    total += sl.slabs_of_color(col);
   EXPECT_EQ(total, sl.n_slabs);
 }
 
@@ -184,7 +194,7 @@ TYPED_TEST(NeighborListTest, SkinCriterionForRebuilds) {
   DeviceCloud<TypeParam> d(c);
   NeighborList<TypeParam> nl;
   nl.skin = kSkin;
-  EXPECT_TRUE(nl.needs_rebuild(d.x, c.n()));  // never built
+  EXPECT_TRUE(nl.needs_rebuild(d.x, c.n())); // never built
   nl.build(d.x, d.r, c.n(), max_radius(c));
   const auto rows = rows_of(nl, c.n());
   EXPECT_FALSE(nl.needs_rebuild(d.x, c.n()));
@@ -224,7 +234,7 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   DeviceCloud<TypeParam> d(c);
   NeighborList<TypeParam> nl;
   nl.skin = kSkin;
-  nl.rolling_history = true;  // the EPSD spring is carried along with the shear
+  nl.rolling_history = true; // the EPSD spring is carried along with the shear
   nl.build(d.x, d.r, c.n(), max_radius(c));
   const int cap0 = nl.capacity;
 
@@ -236,7 +246,7 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
     Kokkos::deep_copy(sp, 0.0);
     for (int i = 0; i < c.n(); ++i)
       for (size_t k = 0; k < rows[i].size(); ++k)
-        if ((i + rows[i][k]) % 3 != 0)  // some pairs carry no history: they must stay zero
+        if ((i + rows[i][k]) % 3 != 0) // some pairs carry no history: they must stay zero
           for (int dd = 0; dd < 3; ++dd) {
             sh(off(i) + k, dd) = tag(i, rows[i][k], dd);
             sp(off(i) + k, dd) = -tag(i, rows[i][k], dd);
@@ -279,7 +289,8 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   int kept = 0, fresh = 0, dropped = 0;
   check(rows0, rows1, kept, fresh);
   for (int i = 0; i < c.n(); ++i)
-    for (int j : rows0[i]) dropped += !std::binary_search(rows1[i].begin(), rows1[i].end(), j);
+    for (int j : rows0[i])
+      dropped += !std::binary_search(rows1[i].begin(), rows1[i].end(), j);
   printf("[ measured ] rebuild 1: %d pairs kept their history, %d new, %d dropped\n", kept, fresh,
          dropped);
   EXPECT_GT(kept, 1000);
@@ -289,7 +300,8 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   // 2) Contract the whole cloud towards its centre by 40 %: rows grow beyond the capacity,
   // so the new buffers are wider than the old ones; history still follows each pair.
   put_tags(rows1);
-  for (auto& x : c.x) x = Vec3{15e-3, 15e-3, 15e-3} + 0.6 * (x - Vec3{15e-3, 15e-3, 15e-3});
+  for (auto& x : c.x)
+    x = Vec3{15e-3, 15e-3, 15e-3} + 0.6 * (x - Vec3{15e-3, 15e-3, 15e-3});
   d.upload(c);
   nl.build(d.x, d.r, c.n(), max_radius(c));
   auto rows2 = rows_of(nl, c.n());
@@ -303,13 +315,16 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   // row of the smaller old index; seen from the other body its history changes sign.
   put_tags(rows2);
   std::vector<int> perm(c.n());
-  for (int i = 0; i < c.n(); ++i) perm[i] = i;
+  for (int i = 0; i < c.n(); ++i)
+    perm[i] = i;
   std::shuffle(perm.begin(), perm.end(), rng);
   Cloud cp = c;
-  for (int a = 0; a < c.n(); ++a) cp.x[a] = c.x[perm[a]], cp.r[a] = c.r[perm[a]];
+  for (int a = 0; a < c.n(); ++a)
+    cp.x[a] = c.x[perm[a]], cp.r[a] = c.r[perm[a]];
   Kokkos::View<int*, typename DeviceCloud<TypeParam>::Dev> pv("perm", c.n());
   auto pvh = Kokkos::create_mirror_view(pv);
-  for (int a = 0; a < c.n(); ++a) pvh(a) = perm[a];
+  for (int a = 0; a < c.n(); ++a)
+    pvh(a) = perm[a];
   Kokkos::deep_copy(pv, pvh);
   d.upload(cp);
   nl.set_permutation(pv);
@@ -325,7 +340,7 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
       for (size_t k = 0; k < rows3[a].size(); ++k) {
         const int oa = perm[a], ob = perm[rows3[a][k]];
         const int owner = std::min(oa, ob), other = std::max(oa, ob);
-        const bool tagged = (owner + other) % 3 != 0;  // every pair was in rows2 (same geometry)
+        const bool tagged = (owner + other) % 3 != 0; // every pair was in rows2 (same geometry)
         const double sign = oa < ob ? 1 : -1;
         carried += tagged;
         flipped += tagged && sign < 0;
@@ -335,7 +350,7 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
         }
       }
     EXPECT_GT(carried, 1000);
-    EXPECT_GT(flipped, 300);  // a random renumbering flips about half the pairs
+    EXPECT_GT(flipped, 300); // a random renumbering flips about half the pairs
   }
   c = cp;
 
@@ -348,10 +363,10 @@ TYPED_TEST(NeighborListTest, HistoryFollowsThePairToItsNewSlot) {
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.count);
   ASSERT_EQ(cnt.extent(0), static_cast<size_t>(c.n()));
   for (int k = 0; k < nl.pairs; ++k)
-      for (int dd = 0; dd < 3; ++dd) {
-        ASSERT_EQ(sh(k, dd), 0.0);
-        ASSERT_EQ(sp(k, dd), 0.0);
-      }
+    for (int dd = 0; dd < 3; ++dd) {
+      ASSERT_EQ(sh(k, dd), 0.0);
+      ASSERT_EQ(sp(k, dd), 0.0);
+    }
 }
 
 TYPED_TEST(NeighborListTest, CellListBinsEveryParticleOnceInItsCell) {
@@ -359,7 +374,7 @@ TYPED_TEST(NeighborListTest, CellListBinsEveryParticleOnceInItsCell) {
   DeviceCloud<TypeParam> d(c);
   CellList<TypeParam> cells;
   const double min_size = 2 * kRMax + kSkin;
-  for (int n : {c.n(), 1234}) {  // the second build reuses (larger) allocations
+  for (int n : {c.n(), 1234}) { // the second build reuses (larger) allocations
     cells.build(d.x, n, min_size);
     const auto g = cells.grid;
     const int nc = cells.n_cells();
@@ -393,6 +408,7 @@ TYPED_TEST(NeighborListTest, CellListBinsEveryParticleOnceInItsCell) {
         }
       }
     }
-    for (int p = 0; p < n; ++p) ASSERT_EQ(seen[p], 1) << "particle " << p;
+    for (int p = 0; p < n; ++p)
+      ASSERT_EQ(seen[p], 1) << "particle " << p;
   }
 }

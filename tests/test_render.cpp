@@ -166,16 +166,14 @@ TYPED_TEST(RenderTest, NearerSphereWinsWhicheverIsDrawnFirst) {
   const Ball near_ball{{0.05, 0.002, 0.025}, 0.003, {0, 0, 0}, 0};
   const Ball far_ball{{0.056, 0.008, 0.025}, 0.008, {0, 0, 0}, 1};
   const render::Rgb8 near_color = r.colors().at(0), far_color = r.colors().at(1);
-  ASSERT_GT(max_channel_diff({near_color[0], near_color[1], near_color[2], 255}, far_color),
-            40);
+  ASSERT_GT(max_channel_diff({near_color[0], near_color[1], near_color[2], 255}, far_color), 40);
   for (bool near_first : {true, false}) {
     const auto p = make_particles<TypeParam>(near_first ? std::vector<Ball>{near_ball, far_ball}
                                                         : std::vector<Ball>{far_ball, near_ball});
     const Image im = r.render_frame(p, 0);
     const Eigen::Vector3d cn(near_ball.x[0], near_ball.x[1], near_ball.x[2]);
     const Eigen::Vector3d cf(far_ball.x[0], far_ball.x[1], far_ball.x[2]);
-    EXPECT_LE(max_channel_diff(pixel_at(im, r, cn), near_color), 1)
-        << "near first: " << near_first;
+    EXPECT_LE(max_channel_diff(pixel_at(im, r, cn), near_color), 1) << "near first: " << near_first;
     EXPECT_LE(max_channel_diff(pixel_at(im, r, cf), far_color), 1) << "near first: " << near_first;
     // A point of the overlap left of the near centre: still the near sphere (bluish, not orange).
     const auto o = pixel_at(im, r, cn + Eigen::Vector3d(0.0015, 0, 0.001));

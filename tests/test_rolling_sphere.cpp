@@ -5,11 +5,11 @@
 // and rolling springs of ~1e-8 m / 1e-4 rad), i.e. ~1e-5 relative: the stopping distance must
 // match to 0.1 %, the stopping time (resolved to one step, 1e-5 s, and defined by a 1e-6 m/s
 // threshold) to 0.5 %.
-#include "setup/simulation_config.hpp"
 #include "backends.hpp"
-#include "rolling_sphere.hpp"
 #include "kernels/simulation.hpp"
+#include "rolling_sphere.hpp"
 #include "scene/scene.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,7 @@ using namespace rolldem::test::fig1;
 struct Track {
   double t_roll = -1, t_stop = -1, t_rest = -1;
   double x_rest = 0, x_final = 0;
-  double max_slip_rolling = 0;  // |v - w r| during the rolling phase
+  double max_slip_rolling = 0; // |v - w r| during the rolling phase
   double max_v_rest = 0, max_w_rest = 0, max_drift_rest = 0;
   long rest_steps = 0;
 };
@@ -52,10 +52,12 @@ template <class Space>
 std::vector<Track> run_fig1(const std::vector<double>& psis, scene::RollingModel model,
                             const std::vector<long>& rest_steps, std::string* kernel = nullptr) {
   Simulation<Space> sim(simulation_config(fig1_scene(psis, model)));
-  if (kernel) *kernel = sim.kernel_name();
+  if (kernel)
+    *kernel = sim.kernel_name();
   const int n = static_cast<int>(psis.size());
   std::vector<Exact> ex;
-  for (double p : psis) ex.push_back(exact(p));
+  for (double p : psis)
+    ex.push_back(exact(p));
   std::vector<Track> tr(n);
   for (long k = 1; k < 2000000; ++k) {
     sim.step();
@@ -64,14 +66,16 @@ std::vector<Track> run_fig1(const std::vector<double>& psis, scene::RollingModel
     auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
     auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().omega);
     bool all = true;
-    const auto index = sim.index_of_ids();  // spatial sorting may renumber the spheres
+    const auto index = sim.index_of_ids(); // spatial sorting may renumber the spheres
     for (int k_id = 0; k_id < n; ++k_id) {
       const int i = index[k_id];
       Track& s = tr[k_id];
       const double settle = settle_time(psis[k_id], model);
       const double slip = v(i, 0) - w(i, 1) * kR;
-      if (s.t_roll < 0 && std::fabs(slip) < 1e-4) s.t_roll = t;
-      if (s.t_stop < 0 && s.t_roll > 0 && v(i, 0) <= 1e-6) s.t_stop = t;
+      if (s.t_roll < 0 && std::fabs(slip) < 1e-4)
+        s.t_roll = t;
+      if (s.t_stop < 0 && s.t_roll > 0 && v(i, 0) <= 1e-6)
+        s.t_stop = t;
       if (s.t_roll > 0 && s.t_stop < 0 && t > s.t_roll + settle && t < ex[k_id].t_stop - settle)
         s.max_slip_rolling = std::max(s.max_slip_rolling, std::fabs(slip));
       if (s.t_stop > 0 && s.t_rest < 0 && t >= s.t_stop + settle) {
@@ -89,7 +93,8 @@ std::vector<Track> run_fig1(const std::vector<double>& psis, scene::RollingModel
       s.x_final = x(i, 0);
       all = all && s.rest_steps >= rest_steps[k_id];
     }
-    if (all) break;
+    if (all)
+      break;
   }
   return tr;
 }
@@ -99,7 +104,7 @@ void check_fig1(const std::vector<double>& psis, const std::vector<Track>& tr, c
     const Exact e = exact(psis[i]);
     const Track& s = tr[i];
     ASSERT_GT(s.t_rest, 0) << model << " psi " << psis[i] << ": never came to rest";
-    const double dist = s.x_final;  // started at x = 0
+    const double dist = s.x_final; // started at x = 0
     printf("[ measured ] %s psi=%2.0f: s = %.6f m (exact %.6f, rel err %+.2e), t_stop = %.5f s "
            "(exact %.5f, rel err %+.2e), t_roll rel err %+.2e, max |v - wr| rolling %.2e m/s, "
            "at rest for %ld steps: max |v| %.2e m/s, |w| %.2e rad/s, drift %.2e m\n",
@@ -117,7 +122,8 @@ void check_fig1(const std::vector<double>& psis, const std::vector<Track>& tr, c
     EXPECT_LT(s.max_drift_rest, 1e-6) << model << " psi " << psis[i];
   }
   // Larger psi stops sooner (Fig. 1).
-  for (size_t i = 1; i < psis.size(); ++i) EXPECT_LT(tr[i].x_final, tr[i - 1].x_final);
+  for (size_t i = 1; i < psis.size(); ++i)
+    EXPECT_LT(tr[i].x_final, tr[i - 1].x_final);
 }
 
 template <class T>
@@ -129,7 +135,7 @@ const std::vector<double> kPsis = {5, 15, 25};
 // there keeps the run short.
 const std::vector<long> kRestSteps = {20000, 100000, 100000};
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(RollingSphere, CdtStopsAtTheExactDistance) {
   std::string kernel;
@@ -154,7 +160,7 @@ TYPED_TEST(RollingSphere, WithoutRollingResistanceItEndsRollingAtFiveSevenths) {
   scene::Scene s = fig1_scene({0}, scene::RollingModel::Cdt);
   Simulation<TypeParam> sim(simulation_config(s));
   EXPECT_NE(sim.kernel_name().find("rolling=none"), std::string::npos) << sim.kernel_name();
-  const double t_slide = kV0 / (3.5 * kMu * kG);  // 0.0505 s
+  const double t_slide = kV0 / (3.5 * kMu * kG); // 0.0505 s
   double max_dev = 0;
   while (sim.time() < t_slide + 0.15) {
     sim.step();

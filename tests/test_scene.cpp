@@ -185,8 +185,8 @@ TEST(SceneParse, DefaultsAreApplied) {
   EXPECT_DOUBLE_EQ(s.simulation.dt_rayleigh_fraction, 0.2);
   expect_vec(s.simulation.gravity, 0, 0, -9.81);
   EXPECT_DOUBLE_EQ(s.simulation.skin_fraction, 0.25);
-  EXPECT_DOUBLE_EQ(s.output.every, 2.0 / 1000); // duration / 1000 without [output]
-  EXPECT_DOUBLE_EQ(s.output.checkpoint_every, 0);  // off
+  EXPECT_DOUBLE_EQ(s.output.every, 2.0 / 1000);   // duration / 1000 without [output]
+  EXPECT_DOUBLE_EQ(s.output.checkpoint_every, 0); // off
   EXPECT_DOUBLE_EQ(s.output.checkpoint_wall_seconds, 600);
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_DOUBLE_EQ(s.materials[0].rolling_angle_deg, 0);
@@ -274,9 +274,10 @@ colormap = "viridis"
   EXPECT_EQ(error_of(head + "file = \"a.png\"\nfield = \"ur\"\n"),
             "t.toml:19:9: render.stills[0].field: must be one of \"ux\", \"uy\", \"uz\", \"u\", "
             "\"speed\", \"omega\", \"material\", \"layers\" (got \"ur\") (did you mean \"ux\"?)");
-  EXPECT_EQ(error_of(head + "file = \"{variant}.png\"\nfield = \"uz\"\n"),
-            "t.toml:18:8: render.stills[0].file: \"{variant}\" needs [[variants]]; without them the "
-            "still is written once, at the end of the run");
+  EXPECT_EQ(
+      error_of(head + "file = \"{variant}.png\"\nfield = \"uz\"\n"),
+      "t.toml:18:8: render.stills[0].file: \"{variant}\" needs [[variants]]; without them the "
+      "still is written once, at the end of the run");
 }
 
 // The retaining wall writes the paper's Figs. 3 and 4 per variant from its scene file.
@@ -382,8 +383,10 @@ TEST(SceneParse, NonAsciiCharactersOnlyWhereTomlAllowsThem) {
   check("a = 1\xCC\xAA\n", "t.toml:1:6: character U+032A outside a string or comment");
   check("x = \"\xC2\xA7\"\nb = \xEF\xB1\xBF\n", "t.toml:2:5: character U+FC7F");
   check("# \xC2\xB0\n\xC2\xB0 = 1\n", "t.toml:2:1: character U+00B0");
-  check("s = \"\"\"\\\n  \xC2\xA7\"\"\"\n", "t.toml:2:3: character U+00A7 right after a line-ending backslash");
-  check("s = \"\"\"\\\xC2\xA7\"\"\"\n", "t.toml:1:9: character U+00A7 after a backslash is not a TOML escape");
+  check("s = \"\"\"\\\n  \xC2\xA7\"\"\"\n",
+        "t.toml:2:3: character U+00A7 right after a line-ending backslash");
+  check("s = \"\"\"\\\xC2\xA7\"\"\"\n",
+        "t.toml:1:9: character U+00A7 after a backslash is not a TOML escape");
   check("s = \"\"\"a\"\"\"\"\xC2\xA7\n", "t.toml:1:13: character U+00A7 outside");
   check("s = 'a\xED\xA0\x80'\n", "t.toml:1:7: malformed UTF-8"); // a surrogate
   check("s = 'a\xC0\xAF'\n", "t.toml:1:7: malformed UTF-8");     // overlong '/'
@@ -394,9 +397,9 @@ TEST(SceneParse, NonAsciiCharactersOnlyWhereTomlAllowsThem) {
   // value and classifies what follows (found by the fuzzer: fuzz/regressions/).
   check("s =0\"0-\\\xC2\xA7\n\"", "t.toml:1:9: character U+00A7 outside");
   check("v = 1.\"\xC2\xA7\"\n", "t.toml:1:8: character U+00A7 outside");
-  EXPECT_NO_THROW(check_toml_characters(
-      "a.\"\xC2\xA7\" = 1\n[t.'\xC2\xB0']\nx = [\"\xC2\xB0\",\n  {k.\"\xC2\xB0\" = '\xC2\xB0'}, \"\xC2\xB0\"]\n",
-      "t.toml"));
+  EXPECT_NO_THROW(check_toml_characters("a.\"\xC2\xA7\" = 1\n[t.'\xC2\xB0']\nx = [\"\xC2\xB0\",\n  "
+                                        "{k.\"\xC2\xB0\" = '\xC2\xB0'}, \"\xC2\xB0\"]\n",
+                                        "t.toml"));
 }
 
 TEST(SceneParse, MissingFileIsASceneError) {

@@ -13,7 +13,6 @@
 // over its first part): the non-Serial ones must give the Serial result bit for bit
 // (per-particle state and the watchdog's verdict; sums by parallel reductions to 1e-12).
 // Measured numbers are printed as "[ measured ]" and summarised in docs/results.md.
-#include "setup/simulation_config.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/slab_coloring.hpp"
@@ -21,6 +20,7 @@
 #include "kernels/watchdog.hpp"
 #include "rolling_sphere.hpp"
 #include "scene_builders.hpp"
+#include "setup/simulation_config.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -58,15 +58,16 @@ Kokkos::View<double* [3], Kokkos::HostSpace> by_id(const Simulation<Space>& sim,
   const std::vector<int> index = sim.index_of_ids();
   Kokkos::View<double* [3], Kokkos::HostSpace> out("by_id", index.size());
   for (size_t k = 0; k < index.size(); ++k)
-    for (int d = 0; d < 3; ++d) out(k, d) = index[k] >= 0 ? h(index[k], d) : std::nan("");
+    for (int d = 0; d < 3; ++d)
+      out(k, d) = index[k] >= 0 ? h(index[k], d) : std::nan("");
   return out;
 }
 
 // One scenario's result: what must agree between backends, and the physics numbers it measured.
 struct Outcome {
-  std::vector<double> state;  // x, v, w of every particle (must be bitwise equal)
-  std::vector<double> sums;   // from parallel reductions (1e-12 relative)
-  std::string verdict;        // the watchdog's: "" or "<guard> at step <n>, particle <i>"
+  std::vector<double> state; // x, v, w of every particle (must be bitwise equal)
+  std::vector<double> sums;  // from parallel reductions (1e-12 relative)
+  std::string verdict;       // the watchdog's: "" or "<guard> at step <n>, particle <i>"
   std::map<std::string, double> m;
   double at(const std::string& k) const { return m.at(k); }
 };
@@ -81,7 +82,9 @@ void expect_same(const Outcome& ref, const Outcome& o, const std::string& key) {
   double dmax = 0;
   for (size_t k = 0; k < ref.state.size(); ++k)
     if (!(ref.state[k] == o.state[k] || (std::isnan(ref.state[k]) && std::isnan(o.state[k]))))
-      dmax = std::max(dmax, std::isfinite(ref.state[k] - o.state[k]) ? std::fabs(ref.state[k] - o.state[k]) : HUGE_VAL);
+      dmax = std::max(dmax, std::isfinite(ref.state[k] - o.state[k])
+                                ? std::fabs(ref.state[k] - o.state[k])
+                                : HUGE_VAL);
   printf("[ measured ] %s: backend vs Serial: max |difference| of %zu state values = %.3g, "
          "verdicts \"%s\" / \"%s\"\n",
          key.c_str(), ref.state.size(), dmax, ref.verdict.c_str(), o.verdict.c_str());
@@ -91,7 +94,8 @@ void expect_same(const Outcome& ref, const Outcome& o, const std::string& key) {
   for (size_t k = 0; k < ref.sums.size(); ++k) {
     // A blown-up run: the same inf or NaN on both.
     if (ref.sums[k] != o.sums[k] && !(std::isnan(ref.sums[k]) && std::isnan(o.sums[k]))) {
-      EXPECT_NEAR(ref.sums[k], o.sums[k], 1e-12 * std::fabs(ref.sums[k]) + 1e-300) << key << " sum " << k;
+      EXPECT_NEAR(ref.sums[k], o.sums[k], 1e-12 * std::fabs(ref.sums[k]) + 1e-300)
+          << key << " sum " << k;
     }
   }
 }
@@ -106,13 +110,15 @@ Outcome outcome(const std::string& key, Fn fn, bool compare = true) {
   auto serial = [&]() -> const Outcome& {
     auto& cache = serial_outcomes();
     auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, fn(Tag<Kokkos::Serial>{})).first;
+    if (it == cache.end())
+      it = cache.emplace(key, fn(Tag<Kokkos::Serial>{})).first;
     return it->second;
   };
   if constexpr (std::is_same_v<Space, Kokkos::Serial>) {
     return serial();
   } else {
-    if (!compare) return serial();
+    if (!compare)
+      return serial();
     Outcome o = fn(Tag<Space>{});
     expect_same(serial(), o, key);
     return o;
@@ -126,7 +132,7 @@ struct Watched {
   Watchdog<Space> dog;
   std::optional<WatchdogFailure> failure;
   double max_overlap = 0;
-  std::function<void()> on_check;  // after every passed check (e.g. to record energies)
+  std::function<void()> on_check; // after every passed check (e.g. to record energies)
   long layout_ = -1;
   std::vector<int> index_;
 
@@ -143,11 +149,14 @@ struct Watched {
   }
 
   bool check() {
-    if (failure) return false;
+    if (failure)
+      return false;
     failure = dog.check(sim);
-    if (failure) return false;
+    if (failure)
+      return false;
     max_overlap = std::max(max_overlap, dog.last_scan().overlap);
-    if (on_check) on_check();
+    if (on_check)
+      on_check();
     return true;
   }
   // Up to n steps, checking every kWatchdogEvery steps (and after the last); `each` runs after
@@ -157,8 +166,10 @@ struct Watched {
     for (long k = 1; k <= n; ++k) {
       sim.step(record);
       const bool more = each();
-      if ((sim.steps() % kWatchdogEvery == 0 || k == n || !more) && !check()) return false;
-      if (!more) break;
+      if ((sim.steps() % kWatchdogEvery == 0 || k == n || !more) && !check())
+        return false;
+      if (!more)
+        break;
     }
     return true;
   }
@@ -167,7 +178,8 @@ struct Watched {
   }
 
   std::string verdict() const {
-    if (!failure) return "";
+    if (!failure)
+      return "";
     return failure->guard + " at step " + std::to_string(failure->step) + ", particle " +
            std::to_string(failure->particle.id);
   }
@@ -184,7 +196,8 @@ void add_state(Outcome& o, const Simulation<Space>& sim) {
   auto v = by_id(sim, sim.particles().v);
   auto w = by_id(sim, sim.particles().omega);
   for (int i = 0; i < sim.n(); ++i)
-    for (int d = 0; d < 3; ++d) o.state.insert(o.state.end(), {x(i, d), v(i, d), w(i, d)});
+    for (int d = 0; d < 3; ++d)
+      o.state.insert(o.state.end(), {x(i, d), v(i, d), w(i, d)});
 }
 
 template <class Space>
@@ -248,7 +261,8 @@ scene::Scene sphere_on_plane(RollingModel model, double psi, double slope_deg) {
   auto& p = s.particles[0];
   p.velocity = {0, 0, 0};
   // Hertz equilibrium under the normal component of gravity.
-  p.position[2] = test::fig1::kR - std::pow(test::fig1::kMass * g * std::cos(th) / test::fig1::kK, 2.0 / 3.0);
+  p.position[2] =
+      test::fig1::kR - std::pow(test::fig1::kMass * g * std::cos(th) / test::fig1::kK, 2.0 / 3.0);
   return s;
 }
 
@@ -278,11 +292,12 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
   bool rolled = false;
   double t_stop = -1, v_max = 0;
   run.advance(static_cast<long>(0.6 / run.sim.dt()), [&] {
-    auto v = host(run.sim.particles().v);  // no copy on host backends
+    auto v = host(run.sim.particles().v); // no copy on host backends
     auto w = host(run.sim.particles().omega);
     const int i = run.at(0);
     v_max = std::max(v_max, std::fabs(v(i, 0)));
-    if (std::fabs(v(i, 0) - w(i, 1) * test::fig1::kR) < 1e-4) rolled = true;
+    if (std::fabs(v(i, 0) - w(i, 1) * test::fig1::kR) < 1e-4)
+      rolled = true;
     if (rolled && v(i, 0) <= 1e-6) {
       t_stop = run.sim.time();
       return false;
@@ -299,19 +314,22 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
   return o;
 }
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     for (double f : {0.05, 0.2, 0.5, 1.0, 2.0, 3.0}) {
       const Outcome o = outcome<TypeParam>(
           std::string("rolling ") + model_name(model) + " " + std::to_string(f),
-          [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); }, f == 3.0);
+          [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); },
+          f == 3.0);
       // The DEM sphere's stopping distance converges to the rigid-body one: EPSD's rolling spring
       // stores ~2e-4 of it (4e-4 measured at 3 t_R); CDT's stick spring, k_r = I / (5 dt_s)^2,
       // takes ~4 steps to reach the cap while the sphere spins up: measured 6.6e-5 at 0.05 t_R and
-      // 7.2e-5 at 0.2 (dt_s = 0.2 t_R for both), then first order in dt (3.6e-4 at 1, 1.09e-3 at 3).
-      EXPECT_LT(std::fabs(o.at("distance_error")), f <= 2.0 ? 1e-3 : 1.5e-3) << model_name(model) << " f " << f;
+      // 7.2e-5 at 0.2 (dt_s = 0.2 t_R for both), then first order in dt (3.6e-4 at 1, 1.09e-3 at
+      // 3).
+      EXPECT_LT(std::fabs(o.at("distance_error")), f <= 2.0 ? 1e-3 : 1.5e-3)
+          << model_name(model) << " f " << f;
       EXPECT_GT(o.at("t_stop"), 0) << model_name(model) << " f " << f;
       EXPECT_EQ(o.verdict, "") << model_name(model) << " f " << f;
     }
@@ -322,7 +340,8 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
     const double past = model == RollingModel::Cdt ? 6.5 : 5.0;
     const Outcome o = outcome<TypeParam>(
         std::string("rolling ") + model_name(model) + " past",
-        [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, past); }, false);
+        [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, past); },
+        false);
     EXPECT_LT(o.at("t_stop"), 0) << model_name(model);
     EXPECT_LE(o.at("v_max"), test::fig1::kV0 * (1 + 1e-9)) << model_name(model);
   }
@@ -336,16 +355,20 @@ TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
     double creeps = -1, stopped = -1;
     for (double f = 3.5; f <= 12.01 && stopped < 0; f += 0.5) {
       const std::string key = std::string("rolling ") + model_name(model) + " " + std::to_string(f);
-      auto point = [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, f); };
+      auto point = [&](auto t) {
+        return rolling_sweep_point<typename decltype(t)::type>(model, f);
+      };
       const Outcome o = outcome<TypeParam>(key, point, false);
-      if (creeps < 0 && o.at("t_stop") < 0) creeps = f;
+      if (creeps < 0 && o.at("t_stop") < 0)
+        creeps = f;
       if (!o.verdict.empty()) {
         stopped = f;
-        outcome<TypeParam>(key, point);  // the stopped run, on every backend
+        outcome<TypeParam>(key, point); // the stopped run, on every backend
       }
     }
     printf("[ measured ] rolling sphere %s: never comes to rest from dt = %.1f t_R, stopped by the "
-           "watchdog from %.1f t_R\n", model_name(model), creeps, stopped);
+           "watchdog from %.1f t_R\n",
+           model_name(model), creeps, stopped);
     EXPECT_GT(creeps, 3.0) << model_name(model);
     EXPECT_LE(creeps, model == RollingModel::Cdt ? 7.0 : 5.0) << model_name(model);
     EXPECT_GT(stopped, 0) << model_name(model) << ": not stopped up to 12 t_R";
@@ -361,19 +384,22 @@ Outcome pack_sweep_point(RollingModel model, double f) {
   Outcome o = finish(run);
   double zc = 0;
   auto x = by_id(run.sim, run.sim.particles().x);
-  for (int i = 0; i < run.sim.n(); ++i) zc += x(i, 2) / run.sim.n();
+  for (int i = 0; i < run.sim.n(); ++i)
+    zc += x(i, 2) / run.sim.n();
   o.m["zc"] = zc;
   o.m["ke"] = run.dog.last_scan().kinetic;
   o.m["saved_finite"] = run.failure ? saved_state_is_finite(run) : 1;
-  o.m["mentions_dt"] = run.failure && run.failure->message.find("Rayleigh time") != std::string::npos;
+  o.m["mentions_dt"] =
+      run.failure && run.failure->message.find("Rayleigh time") != std::string::npos;
   printf("[ measured ] pack %s dt = %.2f t_R: centre height %.4f mm, kinetic energy %.3e J, "
          "deepest overlap %.3f r, watchdog \"%s\"\n",
          model_name(model), f, 1e3 * zc, o.at("ke"), o.at("max_overlap"), o.verdict.c_str());
-  if (run.failure) printf("             %s\n", run.failure->message.c_str());
+  if (run.failure)
+    printf("             %s\n", run.failure->message.c_str());
   return o;
 }
 
-}  // namespace
+} // namespace
 
 // Measured onset (dt / t_R, 0.1 resolution): frictionless 1.8, CDT 1.5, EPSD 1.4 (see
 // docs/results.md). Below 1: the deposit is the same as at 0.05 t_R in the bulk (centre of
@@ -381,9 +407,9 @@ Outcome pack_sweep_point(RollingModel model, double f) {
 TYPED_TEST(StabilityLong, SweepPackIsStableBelowTheOnsetAndStoppedAboveIt) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt, RollingModel::Epsd}) {
     auto point = [&](double f) {
-      return outcome<TypeParam>(std::string("pack ") + model_name(model) + " " + std::to_string(f),
-                                [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); },
-                                f >= 1.0);
+      return outcome<TypeParam>(
+          std::string("pack ") + model_name(model) + " " + std::to_string(f),
+          [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); }, f >= 1.0);
     };
     const Outcome ref = point(0.05);
     ASSERT_EQ(ref.verdict, "");
@@ -410,22 +436,26 @@ TYPED_TEST(StabilityLong, SweepPackIsStableBelowTheOnsetAndStoppedAboveIt) {
 TEST(StabilityGrids, BlownUpCoordinatesKeepTheHostGridsSmall) {
   const int n = 6;
   Kokkos::View<double* [3], Kokkos::HostSpace> x("x", n);
-  const double inf = HUGE_VAL, values[n][3] = {{0, 0, 0},       {1e-3, 2e-3, 0},  {1e300, -1e300, 5},
-                                               {inf, 0, -inf},  {std::nan(""), 1, 2}, {-3e200, 1e250, 0}};
+  const double inf = HUGE_VAL,
+               values[n][3] = {{0, 0, 0},      {1e-3, 2e-3, 0},      {1e300, -1e300, 5},
+                               {inf, 0, -inf}, {std::nan(""), 1, 2}, {-3e200, 1e250, 0}};
   for (int i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) x(i, d) = values[i][d];
+    for (int d = 0; d < 3; ++d)
+      x(i, d) = values[i][d];
   SlabColoring<Kokkos::Serial> slabs;
   slabs.build(x, n, 2.5e-3);
   EXPECT_GE(slabs.n_slabs, 1);
   EXPECT_LE(slabs.n_slabs, n);
   std::vector<int> seen(n, 0);
-  for (int k = 0; k < n; ++k) ++seen.at(slabs.order(k));
+  for (int k = 0; k < n; ++k)
+    ++seen.at(slabs.order(k));
   EXPECT_EQ(seen, std::vector<int>(n, 1)) << "every particle in exactly one slab";
   EXPECT_EQ(slabs.slab_offset(slabs.n_slabs), n);
   const std::vector<int> perm = spatial_order(x, n, 2.5e-3);
   std::vector<int> sorted = perm;
   std::sort(sorted.begin(), sorted.end());
-  for (int i = 0; i < n; ++i) EXPECT_EQ(sorted[i], i) << "a permutation";
+  for (int i = 0; i < n; ++i)
+    EXPECT_EQ(sorted[i], i) << "a permutation";
   // The grids of a normal cloud are those of floor(extent / cell), uncapped.
   EXPECT_EQ(grid_cells(0.1, 2.5e-3, 1000), 40);
   EXPECT_EQ(grid_cells(0.1, 2.5e-3, 10), 10);
@@ -435,8 +465,9 @@ TEST(StabilityGrids, BlownUpCoordinatesKeepTheHostGridsSmall) {
 
 TYPED_TEST(Stability, BlowingUpPackIsStoppedAndTheCauseNamed) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt, RollingModel::Epsd}) {
-    const Outcome bad = outcome<TypeParam>(std::string("pack ") + model_name(model) + " " + std::to_string(2.0),
-                                           [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, 2.0); });
+    const Outcome bad = outcome<TypeParam>(
+        std::string("pack ") + model_name(model) + " " + std::to_string(2.0),
+        [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, 2.0); });
     EXPECT_NE(bad.verdict, "") << model_name(model);
     EXPECT_EQ(bad.at("saved_finite"), 1) << model_name(model);
     EXPECT_EQ(bad.at("mentions_dt"), 1) << model_name(model);
@@ -450,10 +481,11 @@ TYPED_TEST(StabilityLong, SweepPackOnsetOfInstability) {
     double onset = -1;
     for (int k = 10; k <= 20 && onset < 0; ++k) {
       const double f = 0.1 * k;
-      const Outcome o = outcome<TypeParam>(std::string("pack ") + model_name(model) + " " + std::to_string(f),
-                                           [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); },
-                                           false);
-      if (!o.verdict.empty()) onset = f;
+      const Outcome o = outcome<TypeParam>(
+          std::string("pack ") + model_name(model) + " " + std::to_string(f),
+          [&](auto t) { return pack_sweep_point<typename decltype(t)::type>(model, f); }, false);
+      if (!o.verdict.empty())
+        onset = f;
     }
     printf("[ measured ] pack %s: unstable from dt = %.1f t_R\n", model_name(model), onset);
     EXPECT_GT(onset, 1.05) << model_name(model);
@@ -468,30 +500,32 @@ Outcome collision_point(double e, double v0, double f, double r2 = 1e-3) {
   Watched<Space> run(head_on(e, v0, f, r2));
   const double r1 = 1e-3;
   int apart = 0;
-  double deepest = 0;  // the watchdog samples every 100 steps; the contact lasts ~10-100
+  double deepest = 0; // the watchdog samples every 100 steps; the contact lasts ~10-100
   // Until clearly apart, then 100 more steps, so the watchdog has a check after the contact.
   run.advance(200000, [&] {
     auto x = host(run.sim.particles().x);
     const double gap = x(run.at(1), 0) - x(run.at(0), 0) - (r1 + r2);
     deepest = std::max(deepest, -gap / std::min(r1, r2));
-    if (gap > 1e-4) ++apart;
+    if (gap > 1e-4)
+      ++apart;
     return apart < 100;
   });
   auto v = by_id(run.sim, run.sim.particles().v);
   Outcome o = finish(run);
   o.m["max_overlap"] = deepest;
-  const double m1 = r1 * r1 * r1, m2 = r2 * r2 * r2;  // masses / (rho 4/3 pi)
+  const double m1 = r1 * r1 * r1, m2 = r2 * r2 * r2; // masses / (rho 4/3 pi)
   const double p0 = (m1 - m2) * v0 / 2, p1 = m1 * v(0, 0) + m2 * v(1, 0);
   o.m["e"] = (v(1, 0) - v(0, 0)) / v0;
   o.m["momentum_error"] = std::fabs(p1 - p0) / ((m1 + m2) * v0 / 2);
-  printf("[ measured ] head-on e = %.2f, v = %g m/s, r2/r1 = %g, dt = %.2f t_R: e_sim %.5f (rel err "
-         "%+.2e), |dp|/p %.1e, deepest overlap %.3f r, watchdog \"%s\"\n",
-         e, v0, r2 / r1, f, o.at("e"), o.at("e") / e - 1, o.at("momentum_error"), o.at("max_overlap"),
-         o.verdict.c_str());
+  printf(
+      "[ measured ] head-on e = %.2f, v = %g m/s, r2/r1 = %g, dt = %.2f t_R: e_sim %.5f (rel err "
+      "%+.2e), |dp|/p %.1e, deepest overlap %.3f r, watchdog \"%s\"\n",
+      e, v0, r2 / r1, f, o.at("e"), o.at("e") / e - 1, o.at("momentum_error"), o.at("max_overlap"),
+      o.verdict.c_str());
   return o;
 }
 
-}  // namespace
+} // namespace
 
 // Measured: at 0.2 t_R the restitution is within 1.1% up to 10 m/s (2.4% at 30 m/s, e = 0.5);
 // at 0.5 t_R errors reach 5-15% at 10-30 m/s; at 2 t_R the pair leaves several times faster
@@ -499,8 +533,9 @@ Outcome collision_point(double e, double v0, double f, double r2 = 1e-3) {
 TYPED_TEST(Stability, SweepHeadOnCollisionsAreAccurateAtTheDefaultStepAndStoppedWhenUnstable) {
   for (double v0 : {1.0, 10.0}) {
     auto point = [&](double f) {
-      return outcome<TypeParam>("head-on " + std::to_string(v0) + " " + std::to_string(f),
-                                [&](auto t) { return collision_point<typename decltype(t)::type>(0.75, v0, f); });
+      return outcome<TypeParam>(
+          "head-on " + std::to_string(v0) + " " + std::to_string(f),
+          [&](auto t) { return collision_point<typename decltype(t)::type>(0.75, v0, f); });
     };
     const Outcome good = point(0.2);
     EXPECT_NEAR(good.at("e"), 0.75, 0.011 * 0.75) << "v0 " << v0;
@@ -554,15 +589,18 @@ Outcome gas_run(double e, double friction_deg, double psi, RollingModel model, l
   return o;
 }
 
-}  // namespace
+} // namespace
 
 // Bound: |E - E0| < 2e-3 E0 at every check over 1e5 steps (measured 7.4e-4: the energy stored
 // in the Hertz contacts at a check is exact, the integration error of the contacts in progress
 // is what shows). On other backends: the first 2e4 steps, bit for bit.
 TYPED_TEST(StabilityLong, ElasticGasInAClosedBoxConservesEnergy) {
-  const Outcome o = outcome<TypeParam>("gas elastic", [&](auto t) {
-    return gas_run<typename decltype(t)::type>(1.0, 0, 0, RollingModel::None, 100000);
-  }, false);
+  const Outcome o = outcome<TypeParam>(
+      "gas elastic",
+      [&](auto t) {
+        return gas_run<typename decltype(t)::type>(1.0, 0, 0, RollingModel::None, 100000);
+      },
+      false);
   EXPECT_EQ(o.verdict, "");
   EXPECT_LT(o.at("max_dev"), 2e-3);
   const Outcome early = outcome<TypeParam>("gas elastic 20000", [&](auto t) {
@@ -574,12 +612,18 @@ TYPED_TEST(StabilityLong, ElasticGasInAClosedBoxConservesEnergy) {
 TYPED_TEST(StabilityLong, DampedGasNeverGainsEnergy) {
   for (RollingModel model : {RollingModel::None, RollingModel::Cdt}) {
     const bool rough = model != RollingModel::None;
-    const Outcome o = outcome<TypeParam>(std::string("gas damped ") + model_name(model), [&](auto t) {
-      return gas_run<typename decltype(t)::type>(0.75, rough ? 30 : 0, rough ? 20 : 0, model, 30000);
-    }, false);
-    const Outcome early = outcome<TypeParam>(std::string("gas damped 5000 ") + model_name(model), [&](auto t) {
-      return gas_run<typename decltype(t)::type>(0.75, rough ? 30 : 0, rough ? 20 : 0, model, 5000);
-    });
+    const Outcome o = outcome<TypeParam>(
+        std::string("gas damped ") + model_name(model),
+        [&](auto t) {
+          return gas_run<typename decltype(t)::type>(0.75, rough ? 30 : 0, rough ? 20 : 0, model,
+                                                     30000);
+        },
+        false);
+    const Outcome early =
+        outcome<TypeParam>(std::string("gas damped 5000 ") + model_name(model), [&](auto t) {
+          return gas_run<typename decltype(t)::type>(0.75, rough ? 30 : 0, rough ? 20 : 0, model,
+                                                     5000);
+        });
     EXPECT_LE(early.at("max_rise"), 0.0) << model_name(model);
     EXPECT_EQ(o.verdict, "");
     EXPECT_LE(o.at("max_rise"), 0.0) << model_name(model);
@@ -592,7 +636,7 @@ TYPED_TEST(StabilityLong, DampedGasNeverGainsEnergy) {
 namespace {
 
 struct RestStats {
-  double v = 0, w = 0, drift = 0;  // largest |v|, |w|, |x - x_start| over particles and steps
+  double v = 0, w = 0, drift = 0; // largest |v|, |w|, |x - x_start| over particles and steps
 };
 
 // `steps` steps, sampled every 10: the largest speed, spin and displacement since the start.
@@ -603,7 +647,8 @@ RestStats watch_rest(Watched<Space>& run, long steps) {
   Kokkos::deep_copy(start, x0);
   RestStats r;
   run.advance(steps, [&] {
-    if (run.sim.steps() % 10) return true;
+    if (run.sim.steps() % 10)
+      return true;
     auto x = host(run.sim.particles().x);
     auto v = host(run.sim.particles().v);
     auto w = host(run.sim.particles().omega);
@@ -611,7 +656,8 @@ RestStats watch_rest(Watched<Space>& run, long steps) {
       const int i = run.at(k);
       r.v = std::max(r.v, std::hypot(v(i, 0), v(i, 1), v(i, 2)));
       r.w = std::max(r.w, std::hypot(w(i, 0), w(i, 1), w(i, 2)));
-      r.drift = std::max(r.drift, std::hypot(x(i, 0) - start(k, 0), x(i, 1) - start(k, 1), x(i, 2) - start(k, 2)));
+      r.drift = std::max(
+          r.drift, std::hypot(x(i, 0) - start(k, 0), x(i, 1) - start(k, 1), x(i, 2) - start(k, 2)));
     }
     return true;
   });
@@ -625,7 +671,8 @@ Outcome sphere_rest(RollingModel model, double psi, double slope_deg, long steps
   Watched<Space> run(sphere_on_plane(model, psi, slope_deg));
   const RestStats r = watch_rest(run, steps);
   auto v1 = by_id(run.sim, run.sim.particles().v);
-  const double x1 = by_id(run.sim, run.sim.particles().x)(0, 0), vx1 = v1(0, 0), t1 = run.sim.time();
+  const double x1 = by_id(run.sim, run.sim.particles().x)(0, 0), vx1 = v1(0, 0),
+               t1 = run.sim.time();
   run.advance(late);
   auto v2 = by_id(run.sim, run.sim.particles().v);
   auto w2 = by_id(run.sim, run.sim.particles().omega);
@@ -647,16 +694,17 @@ Outcome sphere_rest(RollingModel model, double psi, double slope_deg, long steps
   return o;
 }
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(StabilityLong, SphereOnAPlaneStaysAtRest) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
-    const Outcome o = outcome<TypeParam>(std::string("rest sphere ") + model_name(model), [&](auto t) {
-      return sphere_rest<typename decltype(t)::type>(model, 15, 0, 100000);
-    }, false);
+    const Outcome o = outcome<TypeParam>(
+        std::string("rest sphere ") + model_name(model),
+        [&](auto t) { return sphere_rest<typename decltype(t)::type>(model, 15, 0, 100000); },
+        false);
     outcome<TypeParam>(std::string("rest sphere 5000 ") + model_name(model), [&](auto t) {
       return sphere_rest<typename decltype(t)::type>(model, 15, 0, 5000);
-    });  // compared on every backend
+    }); // compared on every backend
     EXPECT_EQ(o.verdict, "");
     // Started at the Hertz equilibrium: rounding only.
     EXPECT_LT(o.at("v"), 1e-9) << model_name(model);
@@ -675,7 +723,8 @@ TYPED_TEST(Stability, CdtStickSpringIsTheSameAtFinerSteps) {
     s.simulation.dt_rayleigh_fraction = f;
     Simulation<TypeParam> sim(simulation_config(s));
     const double x0 = by_id(sim, sim.particles().x)(0, 0);
-    while (sim.time() < 0.05) sim.step();
+    while (sim.time() < 0.05)
+      sim.step();
     EXPECT_LT(std::fabs(by_id(sim, sim.particles().v)(0, 0)), 1e-9) << "f " << f;
     return std::pair{by_id(sim, sim.particles().x)(0, 0) - x0, sim.stick_dt() / sim.rayleigh_dt()};
   };
@@ -683,13 +732,14 @@ TYPED_TEST(Stability, CdtStickSpringIsTheSameAtFinerSteps) {
   const auto [d1, s1] = settle(0.1);
   const auto [d4, s4] = settle(0.4);
   printf("[ measured ] CDT on a 7 deg slope: settled deflection %.4e m (dt 0.2 t_R), %.4e m (0.1), "
-         "%.4e m (0.4)\n", d2, d1, d4);
+         "%.4e m (0.4)\n",
+         d2, d1, d4);
   EXPECT_GT(d2, 0);
   EXPECT_LT(std::fabs(d1 / d2 - 1), 2e-3);
   EXPECT_NEAR(s2, 0.2, 1e-12);
   EXPECT_NEAR(s1, 0.2, 1e-12);
   EXPECT_NEAR(s4, 0.4, 1e-12);
-  EXPECT_GT(d4 / d2 - 1, 1e-2);  // the softer spring of the coarser step deflects more
+  EXPECT_GT(d4 / d2 - 1, 1e-2); // the softer spring of the coarser step deflects more
 }
 
 // Rolling starts where gravity's moment about the contact, m g sin(theta) r, beats the rolling
@@ -701,21 +751,26 @@ TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
   const double psi = 10, g = test::fig1::kG;
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     for (double slope : {0.5, 7.0}) {
-      const Outcome stays = outcome<TypeParam>("slope " + std::to_string(slope) + " " + model_name(model),
-                                               [&](auto t) {
-        return sphere_rest<typename decltype(t)::type>(model, psi, slope, 20000, 60000);
-      }, false);
+      const Outcome stays = outcome<TypeParam>(
+          "slope " + std::to_string(slope) + " " + model_name(model),
+          [&](auto t) {
+            return sphere_rest<typename decltype(t)::type>(model, psi, slope, 20000, 60000);
+          },
+          false);
       EXPECT_EQ(stays.verdict, "");
       EXPECT_LT(stays.at("late_drift"), 1e-12) << slope << " " << model_name(model);
       EXPECT_LT(stays.at("late_v"), 1e-12) << slope << " " << model_name(model);
       EXPECT_LT(stays.at("late_w") * test::fig1::kR, 1e-12) << slope << " " << model_name(model);
     }
-    const Outcome rolls = outcome<TypeParam>(std::string("slope 13 ") + model_name(model), [&](auto t) {
-      return sphere_rest<typename decltype(t)::type>(model, psi, 13, 10000, 20000);
-    }, false);
+    const Outcome rolls = outcome<TypeParam>(
+        std::string("slope 13 ") + model_name(model),
+        [&](auto t) {
+          return sphere_rest<typename decltype(t)::type>(model, psi, 13, 10000, 20000);
+        },
+        false);
     outcome<TypeParam>(std::string("slope 7 short ") + model_name(model), [&](auto t) {
       return sphere_rest<typename decltype(t)::type>(model, psi, 7, 3000, 3000);
-    });  // compared on every backend
+    }); // compared on every backend
     const double th = 13 * kDeg;
     const double a = g * (std::sin(th) - std::tan(psi * kDeg) * std::cos(th)) / 1.4;
     EXPECT_EQ(rolls.verdict, "");
@@ -746,21 +801,23 @@ Outcome pack_rest(RollingModel model, long steps, double deposit = 0.15, double 
   o.m["ke"] = run.dog.last_scan().kinetic;
   printf("[ measured ] settled pack of %d, %s, then %ld steps undamped: kinetic energy %.2e -> "
          "%.2e J, max |v| %.2e m/s, |w| %.2e rad/s, drift %.2e m, watchdog \"%s\"\n",
-         run.sim.n(), model_name(model), steps, ke0, o.at("ke"), r.v, r.w, r.drift, o.verdict.c_str());
+         run.sim.n(), model_name(model), steps, ke0, o.at("ke"), r.v, r.w, r.drift,
+         o.verdict.c_str());
   return o;
 }
 
-}  // namespace
+} // namespace
 
 // EPSD holds a pack: what moves after the settling is a residual oscillation of ~1e-9 m and the
 // free twist of spheres (no torsional resistance in the model).
 TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithEpsd) {
-  const Outcome o = outcome<TypeParam>("rest pack epsd", [&](auto t) {
-    return pack_rest<typename decltype(t)::type>(RollingModel::Epsd, 100000);
-  }, false);
+  const Outcome o = outcome<TypeParam>(
+      "rest pack epsd",
+      [&](auto t) { return pack_rest<typename decltype(t)::type>(RollingModel::Epsd, 100000); },
+      false);
   outcome<TypeParam>("rest pack epsd short", [&](auto t) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Epsd, 2000, 0.03, 0.02);
-  });  // compared on every backend
+  }); // compared on every backend
   EXPECT_EQ(o.verdict, "");
   EXPECT_LT(o.at("v"), 1e-5);
   EXPECT_LT(o.at("w"), 1e-1);
@@ -770,12 +827,13 @@ TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithEpsd) {
 // CDT holds a pack as EPSD does (its stick spring; the viscous CDT of before let spheres perched
 // in the surface creep off and fall: max |v| 7.5e-2 m/s over these 1e5 steps).
 TYPED_TEST(StabilityLong, SettledPackStaysAtRestWithCdt) {
-  const Outcome o = outcome<TypeParam>("rest pack cdt", [&](auto t) {
-    return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 100000);
-  }, false);
+  const Outcome o = outcome<TypeParam>(
+      "rest pack cdt",
+      [&](auto t) { return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 100000); },
+      false);
   outcome<TypeParam>("rest pack cdt short", [&](auto t) {
     return pack_rest<typename decltype(t)::type>(RollingModel::Cdt, 2000, 0.03, 0.02);
-  });  // compared on every backend
+  }); // compared on every backend
   EXPECT_EQ(o.verdict, "");
   EXPECT_LT(o.at("v"), 1e-5);
   EXPECT_LT(o.at("w"), 1e-1);
@@ -804,12 +862,14 @@ Outcome ten_to_one_rest(double duration = 0.1) {
   s.simulation.duration = 1;
   Watched<Space> run(s);
   run.sim.set_damping_rate(500);
-  run.advance(static_cast<long>(duration / run.sim.dt()), [] { return true; }, true);
+  run.advance(
+      static_cast<long>(duration / run.sim.dt()), [] { return true; }, true);
   Outcome o = finish(run);
   const auto loads = run.sim.wall_loads();
   double weight = 0;
-  for (const auto& p : s.particles) weight += 2500 * 4.0 / 3.0 * kPi * p.radius * p.radius * p.radius * 9.81;
-  o.m["floor"] = -loads[0].force.z / weight;  // the floor pushes back: force on it is -z
+  for (const auto& p : s.particles)
+    weight += 2500 * 4.0 / 3.0 * kPi * p.radius * p.radius * p.radius * 9.81;
+  o.m["floor"] = -loads[0].force.z / weight; // the floor pushes back: force on it is -z
   o.m["big_z"] = by_id(run.sim, run.sim.particles().x)(100, 2) - (z - 1e-5);
   o.m["big_v"] = std::fabs(by_id(run.sim, run.sim.particles().v)(100, 2));
   o.sums.push_back(loads[0].force.z);
@@ -821,16 +881,17 @@ Outcome ten_to_one_rest(double duration = 0.1) {
   return o;
 }
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(StabilityLong, SizeRatioTenToOne) {
-  const Outcome rest =
-      outcome<TypeParam>("10:1 rest", [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(); }, false);
-  outcome<TypeParam>("10:1 rest short", [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(0.005); });
+  const Outcome rest = outcome<TypeParam>(
+      "10:1 rest", [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(); }, false);
+  outcome<TypeParam>("10:1 rest short",
+                     [](auto t) { return ten_to_one_rest<typename decltype(t)::type>(0.005); });
   EXPECT_EQ(rest.verdict, "");
   EXPECT_NEAR(rest.at("floor"), 1.0, 1e-6);
   EXPECT_LT(rest.at("big_v"), 1e-6);
-  EXPECT_LT(-rest.at("big_z"), 1e-5);  // Hertz deflections of the bed: microns
+  EXPECT_LT(-rest.at("big_z"), 1e-5); // Hertz deflections of the bed: microns
   // Head on: small sphere at 5 m/s into the big one at rest frame (relative speed 5 m/s).
   const Outcome hit = outcome<TypeParam>("10:1 head-on", [](auto t) {
     return collision_point<typename decltype(t)::type>(0.75, 5.0, 0.2, 10e-3);
@@ -860,7 +921,8 @@ Outcome corner() {
   run.sim.set_damping_rate(0);
   run.dog.rebase(run.sim.rayleigh_dt());
   const RestStats rest = watch_rest(run, 10000);
-  run.advance(1, [] { return true; }, true);
+  run.advance(
+      1, [] { return true; }, true);
   const auto loads = run.sim.wall_loads();
   const double m = 2500 * 4.0 / 3.0 * kPi * r * r * r;
   Outcome o = finish(run);
@@ -875,10 +937,11 @@ Outcome corner() {
   return o;
 }
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(Stability, SphereInACornerOfTwoWalls) {
-  const Outcome o = outcome<TypeParam>("corner", [](auto t) { return corner<typename decltype(t)::type>(); });
+  const Outcome o =
+      outcome<TypeParam>("corner", [](auto t) { return corner<typename decltype(t)::type>(); });
   EXPECT_EQ(o.verdict, "");
   EXPECT_NEAR(o.at("floor"), 1.0, 1e-9);
   EXPECT_NEAR(o.at("left"), 1.0, 1e-9);
@@ -904,7 +967,8 @@ Outcome twelve_on_one(double e, double v0) {
     }
   for (auto d : dirs) {
     const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    for (double& c : d) c /= n;
+    for (double& c : d)
+      c /= n;
     const double dist = 2 * r + gap;
     s.particles.push_back(test::ball(r, {dist * d[0], dist * d[1], dist * d[2]},
                                      {-v0 * d[0], -v0 * d[1], -v0 * d[2]}, "glass"));
@@ -936,7 +1000,7 @@ Outcome twelve_on_one(double e, double v0) {
   return o;
 }
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(Stability, TwelveSpheresHitOneAtOnce) {
   for (double e : {1.0, 0.75}) {
@@ -944,7 +1008,7 @@ TYPED_TEST(Stability, TwelveSpheresHitOneAtOnce) {
       return twelve_on_one<typename decltype(t)::type>(e, 1.0);
     });
     EXPECT_EQ(o.verdict, "") << e;
-    EXPECT_LT(o.at("centre_v"), 1e-12) << e;  // by symmetry: rounding only
+    EXPECT_LT(o.at("centre_v"), 1e-12) << e; // by symmetry: rounding only
     EXPECT_LT(o.at("spread"), 1e-9) << e;
     if (e == 1.0) {
       EXPECT_NEAR(o.at("energy_ratio"), 1.0, 1e-3);
@@ -968,19 +1032,23 @@ Outcome wall_into_pack(double e, double v_wall) {
   for (int k = 0; k < 6; ++k)
     for (int j = 0; j < 6; ++j)
       for (int i = 0; i < 6; ++i)
-        s.particles.push_back(test::ball(r, {r + 2 * r * i, r + 2 * r * j, r + 2 * r * k}, {0, 0, 0}, "glass"));
+        s.particles.push_back(
+            test::ball(r, {r + 2 * r * i, r + 2 * r * j, r + 2 * r * k}, {0, 0, 0}, "glass"));
   s.simulation.duration = 1;
   Watched<Space> run(s);
   run.sim.set_wall_velocity(2, {-v_wall, 0, 0});
   const long steps = static_cast<long>(1e-4 / v_wall / run.sim.dt());
   double work = 0, f_max = 0, f_prev = 0;
-  run.advance(steps, [&] {
-    const double f = run.sim.wall_loads()[2].force.x;  // particles push the wall along +x
-    f_max = std::max(f_max, f);
-    work += 0.5 * (f + f_prev) * v_wall * run.sim.dt();  // trapezoid over the step
-    f_prev = f;
-    return true;
-  }, true);
+  run.advance(
+      steps,
+      [&] {
+        const double f = run.sim.wall_loads()[2].force.x; // particles push the wall along +x
+        f_max = std::max(f_max, f);
+        work += 0.5 * (f + f_prev) * v_wall * run.sim.dt(); // trapezoid over the step
+        f_prev = f;
+        return true;
+      },
+      true);
   Outcome o = finish(run);
   o.m["work"] = work;
   o.m["energy"] = run.energy();
@@ -994,7 +1062,7 @@ Outcome wall_into_pack(double e, double v_wall) {
   return o;
 }
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(Stability, WallDrivenIntoADensePack) {
   for (double e : {1.0, 0.75}) {
@@ -1004,7 +1072,7 @@ TYPED_TEST(Stability, WallDrivenIntoADensePack) {
     EXPECT_EQ(o.verdict, "") << e;
     EXPECT_GT(o.at("f_max"), 0) << e;
     if (e == 1.0) {
-      EXPECT_NEAR(o.at("energy"), o.at("work"), 1e-3 * o.at("work"));  // measured 1.2e-4
+      EXPECT_NEAR(o.at("energy"), o.at("work"), 1e-3 * o.at("work")); // measured 1.2e-4
     } else {
       EXPECT_LT(o.at("energy"), o.at("work"));
     }

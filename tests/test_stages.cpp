@@ -1,14 +1,14 @@
 // Stage logic: wall ramp, per-stage contact tables, trimming, eq. (6) on a hand-built
 // configuration, and the pack round trip through a running Simulation.
-#include "setup/mixing_rules.hpp"
-#include "setup/simulation_config.hpp"
-#include "setup/state_pack.hpp"
-#include "setup/stage_physics.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/spatial_sort.hpp"
 #include "scene/pack_io.hpp"
 #include "scene_builders.hpp"
+#include "setup/mixing_rules.hpp"
+#include "setup/simulation_config.hpp"
+#include "setup/stage_physics.hpp"
+#include "setup/state_pack.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -50,7 +50,8 @@ TEST(Ramp, FactorAndDistanceAreConsistent) {
   double sum = 0;
   const int n = 100000;
   const double t_end = 3 * T;
-  for (int k = 0; k < n; ++k) sum += ramp_factor((k + 0.5) * t_end / n, T) * t_end / n;
+  for (int k = 0; k < n; ++k)
+    sum += ramp_factor((k + 0.5) * t_end / n, T) * t_end / n;
   EXPECT_NEAR(ramp_distance(t_end, T), sum, 1e-12);
   EXPECT_NEAR(ramp_distance(t_end, T), t_end - T / 2, 1e-15);
   for (double d : {1e-6, 0.001, 0.004, 0.02}) {
@@ -66,7 +67,7 @@ TEST(StageTable, OverridesFrictionlessAndModulusScale) {
   ContactTable t = stage_contact_table(s, st);
   EXPECT_NEAR(t.at(0, 0).mu, std::tan(10 * M_PI / 180), 1e-15);
   EXPECT_EQ(t.at(0, 0).mu_r, 0);
-  EXPECT_EQ(t.at(0, 0).rolling, RollingModel::None);  // psi = 0 means no rolling code
+  EXPECT_EQ(t.at(0, 0).rolling, RollingModel::None); // psi = 0 means no rolling code
   scene::Stage soft;
   soft.frictionless = true;
   soft.modulus_scale = 0.01;
@@ -109,8 +110,10 @@ void put_tags(const HostView& h, int f) {
   using T = typename HostView::non_const_value_type;
   for (int i = 0; i < static_cast<int>(h.extent(0)); ++i)
     for (int c = 0; c < static_cast<int>(h.extent(1)); ++c) {
-      if constexpr (HostView::rank == 1) h(i) = field_tag<T>(i, f, 0);
-      else h(i, c) = field_tag<T>(i, f, c);
+      if constexpr (HostView::rank == 1)
+        h(i) = field_tag<T>(i, f, 0);
+      else
+        h(i, c) = field_tag<T>(i, f, c);
     }
 }
 // Rows k of h whose values are not those of particle from[k].
@@ -121,8 +124,10 @@ int wrong_rows(const HostView& h, int f, const std::vector<int>& from) {
   for (int k = 0; k < static_cast<int>(h.extent(0)); ++k) {
     bool ok = true;
     for (int c = 0; c < static_cast<int>(h.extent(1)); ++c) {
-      if constexpr (HostView::rank == 1) ok &= h(k) == field_tag<T>(from[k], f, 0);
-      else ok &= h(k, c) == field_tag<T>(from[k], f, c);
+      if constexpr (HostView::rank == 1)
+        ok &= h(k) == field_tag<T>(from[k], f, 0);
+      else
+        ok &= h(k, c) == field_tag<T>(from[k], f, c);
     }
     wrong += !ok;
   }
@@ -137,21 +142,26 @@ TYPED_TEST_SUITE(Stages, rolldem::test::Backends, BackendNames);
 // h_c and P of eq. (6) follow from Hertz's law by hand.
 TYPED_TEST(Stages, WallPressureOfHandBuiltContacts) {
   scene::Scene s = base_scene();
-  s.materials[0].restitution = 1;  // no damping: forces are exactly elastic
+  s.materials[0].restitution = 1; // no damping: forces are exactly elastic
   s.walls.push_back(wall("gamma", {0.2, 0, 0}, {-1, 0, 0}));
   const double r = 0.001;
   const double overlaps[3] = {1e-6, 2e-6, 0.5e-6};
   const double heights[3] = {0.01, 0.05, 0.03};
   for (int k = 0; k < 3; ++k)
-    s.particles.push_back(
-        {"p" + std::to_string(k), r, {0.2 - r + overlaps[k], 0.005, heights[k]}, {0, 0, 0}, {0, 0, 0}, "glass"});
+    s.particles.push_back({"p" + std::to_string(k),
+                           r,
+                           {0.2 - r + overlaps[k], 0.005, heights[k]},
+                           {0, 0, 0},
+                           {0, 0, 0},
+                           "glass"});
   s.particles.push_back({"free", r, {0.1, 0.005, 0.08}, {0, 0, 0}, {0, 0, 0}, "glass"});
   Simulation<TypeParam> sim(simulation_config(s));
   const auto loads = sim.wall_loads();
   ASSERT_EQ(loads.size(), 1u);
   const double e_star = 1 / (2 * (1 - 0.25 * 0.25) / 3e9);
   double fx = 0;
-  for (double d : overlaps) fx += 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(d, 1.5);
+  for (double d : overlaps)
+    fx += 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(d, 1.5);
   // Overlaps come from positions near x = 0.2 m rounded to ~4e-17 m: ~1e-10 relative in
   // delta^{3/2} for delta ~ 1e-6 m, hence the 1e-9 relative tolerance.
   EXPECT_EQ(loads[0].contacts, 3);
@@ -166,18 +176,21 @@ TYPED_TEST(Stages, RemoveAboveTrimsExactlyTheParticlesAboveH) {
   const double h = 0.1;
   int expected_kept = 0;
   for (int k = 0; k < 40; ++k) {
-    const double z = 0.05 + 0.0025 * k;  // straddles h; one centre exactly at h (kept)
-    s.particles.push_back({"q" + std::to_string(k), 0.001, {0.003 * (k % 5), 0.0, z}, {0, 0, 0}, {0, 0, 0}, "glass"});
+    const double z = 0.05 + 0.0025 * k; // straddles h; one centre exactly at h (kept)
+    s.particles.push_back(
+        {"q" + std::to_string(k), 0.001, {0.003 * (k % 5), 0.0, z}, {0, 0, 0}, {0, 0, 0}, "glass"});
     expected_kept += z <= h ? 1 : 0;
   }
   Simulation<TypeParam> sim(simulation_config(s));
   const int removed = sim.remove_above(h);
   EXPECT_EQ(removed, 40 - expected_kept);
   EXPECT_EQ(sim.n(), expected_kept);
-  for (const auto& p : sim.snapshot()) EXPECT_LE(p.position[2], h);
+  for (const auto& p : sim.snapshot())
+    EXPECT_LE(p.position[2], h);
   // Names (ids) survive the compaction in order.
   const auto snap = scene_particles(sim.snapshot(), s);
-  for (int k = 0; k < expected_kept; ++k) EXPECT_EQ(snap[k].name, "q" + std::to_string(k));
+  for (int k = 0; k < expected_kept; ++k)
+    EXPECT_EQ(snap[k].name, "q" + std::to_string(k));
 }
 
 // The spatial sort and remove_above move particles with gather_particles over the field list:
@@ -198,15 +211,17 @@ TYPED_TEST(Stages, EveryParticleFieldMovesWithItsParticle) {
       [](const char*, const auto& v, const auto& m) { Kokkos::deep_copy(v, m); }, p, h);
   EXPECT_GE(n_fields, 14);
 
-  std::vector<int> perm(n), keep;  // a shuffle (sort); every third particle removed (trim)
+  std::vector<int> perm(n), keep; // a shuffle (sort); every third particle removed (trim)
   std::iota(perm.begin(), perm.end(), 0);
   std::shuffle(perm.begin(), perm.end(), std::mt19937(12));
   for (int i = 0; i < n; ++i)
-    if (i % 3 != 1) keep.push_back(i);
+    if (i % 3 != 1)
+      keep.push_back(i);
   for (const auto& rows : {perm, keep}) {
     Kokkos::View<int*, Dev> rv("rows", rows.size());
     auto rh = Kokkos::create_mirror_view(rv);
-    for (size_t k = 0; k < rows.size(); ++k) rh(k) = rows[k];
+    for (size_t k = 0; k < rows.size(); ++k)
+      rh(k) = rows[k];
     Kokkos::deep_copy(rv, rh);
     const auto q = gather_particles(p, rv, TypeParam(), "test_gather");
     ASSERT_EQ(q.n, static_cast<int>(rows.size()));
@@ -229,15 +244,22 @@ TYPED_TEST(Stages, PackRoundTripIsExact) {
   s.simulation.gravity = {0, 0, -9.81};
   s.walls.push_back(wall("floor", {0, 0, 0}, {0, 0, 1}));
   for (int k = 0; k < 20; ++k)
-    s.particles.push_back({"", 0.001 + 1e-5 * k, {0.0025 * k, 0.0, 0.0015 + 0.0001 * k}, {0.01 * k, 0, 0}, {0, 0.3 * k, 0}, "glass"});
+    s.particles.push_back({"",
+                           0.001 + 1e-5 * k,
+                           {0.0025 * k, 0.0, 0.0015 + 0.0001 * k},
+                           {0.01 * k, 0, 0},
+                           {0, 0.3 * k, 0},
+                           "glass"});
   Simulation<TypeParam> sim(simulation_config(s));
-  for (int k = 0; k < 200; ++k) sim.step();
+  for (int k = 0; k < 200; ++k)
+    sim.step();
   scene::Pack pack;
   pack.scene_name = "test";
   pack.time = sim.time();
   pack.particles = scene_particles(sim.snapshot(), s);
   const auto path = (std::filesystem::temp_directory_path() /
-                     ("rolldem_pack_" + std::string(TypeParam::name()) + ".csv")).string();
+                     ("rolldem_pack_" + std::string(TypeParam::name()) + ".csv"))
+                        .string();
   scene::write_pack(path, pack);
   const scene::Pack back = scene::read_pack(path);
   std::remove(path.c_str());
@@ -256,4 +278,4 @@ TYPED_TEST(Stages, PackRoundTripIsExact) {
   }
 }
 
-}  // namespace
+} // namespace

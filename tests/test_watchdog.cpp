@@ -3,12 +3,12 @@
 // domain (given and automatic), and what a failure reports: the particle by its input id (also
 // after the spatial sort renumbered it), the quantity, the step and time, and the last good
 // state. The energy rule is exercised by test_stability (unstable steps, moving walls).
-#include "setup/simulation_config.hpp"
-#include "setup/state_pack.hpp"
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/watchdog.hpp"
 #include "scene_builders.hpp"
+#include "setup/simulation_config.hpp"
+#include "setup/state_pack.hpp"
 
 #include <cmath>
 #include <string>
@@ -37,21 +37,24 @@ scene::Scene row(int n) {
 // Sets component d of particle `id`'s velocity (by id, whatever its current index).
 template <class Space>
 void poke_velocity(const Simulation<Space>& sim, int id, int d, double value) {
-  auto v = sim.particles().v;  // a View handle: writes reach the simulation's data
+  auto v = sim.particles().v; // a View handle: writes reach the simulation's data
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
   h(sim.index_of_ids().at(id), d) = value;
   Kokkos::deep_copy(v, h);
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
-}  // namespace
+} // namespace
 
 TYPED_TEST(WatchdogTest, NonFiniteValueNamesTheParticleByIdAfterSorting) {
   Simulation<TypeParam> sim(simulation_config(row(20)));
   sim.set_sort_interval(1);
   Watchdog<TypeParam> dog(sim);
-  for (int k = 0; k < 3; ++k) sim.step(false);
+  for (int k = 0; k < 3; ++k)
+    sim.step(false);
   ASSERT_FALSE(dog.check(sim)) << "a row at rest passes";
   ASSERT_GE(sim.sorts(), 1);
   ASSERT_NE(sim.index_of_ids()[13], 13) << "the sort must have renumbered the row for this test";
@@ -74,15 +77,18 @@ TYPED_TEST(WatchdogTest, NonFiniteValueNamesTheParticleByIdAfterSorting) {
 // The kept state is the last one that passed, in id order, and finite.
 TYPED_TEST(WatchdogTest, FailureStateIsTheLastGoodCheck) {
   scene::Scene s = row(8);
-  for (auto& p : s.particles) p.velocity = {0.1, 0, 0};
+  for (auto& p : s.particles)
+    p.velocity = {0.1, 0, 0};
   Simulation<TypeParam> sim(simulation_config(s));
   sim.set_sort_interval(1);
   Watchdog<TypeParam> dog(sim);
-  for (int k = 0; k < 50; ++k) sim.step(false);
+  for (int k = 0; k < 50; ++k)
+    sim.step(false);
   ASSERT_FALSE(dog.check(sim));
   const auto good = scene_particles(sim.snapshot(), s);
   const double t_good = sim.time();
-  for (int k = 0; k < 30; ++k) sim.step(false);
+  for (int k = 0; k < 30; ++k)
+    sim.step(false);
   poke_velocity(sim, 5, 0, HUGE_VAL);
   ASSERT_TRUE(dog.check(sim));
   EXPECT_EQ(dog.good_step(), 50);
@@ -109,16 +115,17 @@ TYPED_TEST(WatchdogTest, OverlapOfAPairBeyondTheLimit) {
   s.simulation.duration = 1;
   {
     Simulation<TypeParam> sim(simulation_config(s));
-    sim.step(false);  // builds the neighbour list the scan walks
+    sim.step(false); // builds the neighbour list the scan walks
     Watchdog<TypeParam> dog(sim);
     const auto f = dog.check(sim);
     ASSERT_TRUE(f);
     EXPECT_EQ(f->guard, "overlap");
     EXPECT_EQ(f->particle.id, 0);
     EXPECT_NEAR(f->value, dog.last_scan().overlap_depth / r, 1e-12);
-    EXPECT_NEAR(f->value, 0.3, 0.05);  // after one step of the Hertz repulsion
+    EXPECT_NEAR(f->value, 0.3, 0.05); // after one step of the Hertz repulsion
     EXPECT_TRUE(contains(f->message, "overlaps particle 1 by ")) << f->message;
-    EXPECT_TRUE(contains(f->message, "more than simulation.max_overlap_fraction = 0.1")) << f->message;
+    EXPECT_TRUE(contains(f->message, "more than simulation.max_overlap_fraction = 0.1"))
+        << f->message;
   }
   s.simulation.max_overlap_fraction = 0.5;
   Simulation<TypeParam> sim(simulation_config(s));
@@ -147,8 +154,9 @@ TYPED_TEST(WatchdogTest, OverlapWithAWallNamesTheWall) {
   ASSERT_TRUE(f);
   EXPECT_EQ(f->guard, "overlap");
   EXPECT_NEAR(f->value, 0.2, 1e-12);
-  EXPECT_TRUE(contains(f->message, "particle 0 \"ball\" overlaps wall 0 \"floor\" by 0.0002 m = 0.2 "
-                                   "of the smaller radius"))
+  EXPECT_TRUE(contains(f->message,
+                       "particle 0 \"ball\" overlaps wall 0 \"floor\" by 0.0002 m = 0.2 "
+                       "of the smaller radius"))
       << f->message;
 }
 
@@ -164,10 +172,11 @@ TYPED_TEST(WatchdogTest, ParticleLeavingTheDomain) {
   std::optional<WatchdogFailure> f;
   while (!f && sim.time() < 0.01) {
     sim.step(false);
-    if (sim.steps() % kWatchdogEvery == 0) f = dog.check(sim);
+    if (sim.steps() % kWatchdogEvery == 0)
+      f = dog.check(sim);
   }
   ASSERT_TRUE(f);
-  const double crossed = 5e-3 / 1.0;  // free flight at 1 m/s
+  const double crossed = 5e-3 / 1.0; // free flight at 1 m/s
   EXPECT_EQ(f->guard, "domain");
   EXPECT_EQ(f->particle.id, 2);
   EXPECT_GE(f->time, crossed - 1e-12);
@@ -213,9 +222,10 @@ TEST(WatchdogMessage, BlamesALargeTimeStep) {
   who.index = 4;
   who.id = 9;
   const WatchdogFailure f = describe(v, scan, nullptr, ctx, settings, who, {}, {});
-  EXPECT_EQ(f.message,
-            "watchdog stopped the run at step 1200, t = 0.0123 s (stage \"push\"): particle 9 force fz "
-            "= inf is not a finite number. Likely cause: dt = 4.1e-06 s is 1.1x the Rayleigh time "
-            "3.7e-06 s of the smallest particle (at this stage's moduli), and packs go unstable from "
-            "about 1.5x it (docs/results.md); use dt = \"auto\" (dt_fraction 0.2).");
+  EXPECT_EQ(
+      f.message,
+      "watchdog stopped the run at step 1200, t = 0.0123 s (stage \"push\"): particle 9 force fz "
+      "= inf is not a finite number. Likely cause: dt = 4.1e-06 s is 1.1x the Rayleigh time "
+      "3.7e-06 s of the smallest particle (at this stage's moduli), and packs go unstable from "
+      "about 1.5x it (docs/results.md); use dt = \"auto\" (dt_fraction 0.2).");
 }

@@ -12,11 +12,11 @@
 // DIR/params.in   index variables the run template reads: dt, skin, wall velocity, wall x
 //
 // Material types are the scene's material indices + 1; a wall's material is its type.
-#include "setup/stage_physics.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/time_step.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
+#include "setup/stage_physics.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -42,7 +42,8 @@ std::string num(double v) {
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f || !(f << text) || !f.flush()) throw std::runtime_error("cannot write " + path.string());
+  if (!f || !(f << text) || !f.flush())
+    throw std::runtime_error("cannot write " + path.string());
 }
 
 // The pair's coefficient of restitution by rolldem's mixing rule (kernels/contact_table.cpp:
@@ -52,7 +53,8 @@ double pair_restitution(const Scene& s, int a, int b) {
   double e = 0.5 * (s.materials[a].restitution + s.materials[b].restitution);
   for (const auto& ov : s.interactions) {
     const int ia = s.material_index(ov.materials[0]), ib = s.material_index(ov.materials[1]);
-    if (((ia == a && ib == b) || (ia == b && ib == a)) && ov.restitution) e = *ov.restitution;
+    if (((ia == a && ib == b) || (ia == b && ib == a)) && ov.restitution)
+      e = *ov.restitution;
   }
   return e;
 }
@@ -66,7 +68,7 @@ int axis_of(const rolldem::scene::Vec3d& n) {
   return -1;
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"export a rolldem push stage and pack to LIGGGHTS input"};
@@ -81,8 +83,10 @@ int main(int argc, char** argv) {
     const Scene base = scene::parse_scene_file(scene_path, false);
     const Stage* push = nullptr;
     for (const auto& st : base.stages)
-      if (!st.move_wall.empty()) push = &st;
-    if (!push) throw std::runtime_error("the scene has no stage that moves a wall");
+      if (!st.move_wall.empty())
+        push = &st;
+    if (!push)
+      throw std::runtime_error("the scene has no stage that moves a wall");
     std::vector<scene::MaterialOverride> overrides;
     bool found = false;
     for (const auto& v : base.variants)
@@ -90,11 +94,12 @@ int main(int argc, char** argv) {
         overrides = v.materials;
         found = true;
       }
-    if (!found && !base.variants.empty()) throw std::runtime_error("no variant " + variant);
+    if (!found && !base.variants.empty())
+      throw std::runtime_error("no variant " + variant);
     Scene sc = with_overrides(base, overrides);
     sc.particles = scene::read_pack(pack_path).particles;
     const ContactTable table = stage_contact_table(sc, *push);
-    const Scene mat_scene = with_overrides(sc, push->materials);  // restitution overrides too
+    const Scene mat_scene = with_overrides(sc, push->materials); // restitution overrides too
     const int nm = table.n_materials;
 
     bool rolling = false;
@@ -106,7 +111,8 @@ int main(int argc, char** argv) {
 
     // Box: the pack's extent (spheres included) plus 3 r_max on each side and a quarter of
     // its height on top (boundary f: nothing may leave it during the push).
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, r_max = 0, r_min = 1e300;
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, r_max = 0,
+           r_min = 1e300;
     for (const auto& p : sc.particles) {
       for (int d = 0; d < 3; ++d) {
         lo[d] = std::min(lo[d], p.position[d] - p.radius);
@@ -133,30 +139,35 @@ int main(int argc, char** argv) {
     // Data file.
     std::ostringstream data;
     data << "LIGGGHTS data file from " << pack_path << " (scene " << sc.name << ")\n\n"
-         << sc.particles.size() << " atoms\n" << nm << " atom types\n\n"
+         << sc.particles.size() << " atoms\n"
+         << nm << " atom types\n\n"
          << num(lo[0]) << " " << num(hi[0]) << " xlo xhi\n"
          << num(lo[1]) << " " << num(hi[1]) << " ylo yhi\n"
          << num(lo[2]) << " " << num(hi[2]) << " zlo zhi\n\nAtoms\n\n";
     for (size_t i = 0; i < sc.particles.size(); ++i) {
       const auto& p = sc.particles[i];
       const int m = sc.material_index(p.material);
-      data << i + 1 << " " << m + 1 << " " << num(2 * p.radius) << " " << num(sc.materials[m].density);
-      for (double x : p.position) data << " " << num(x);
+      data << i + 1 << " " << m + 1 << " " << num(2 * p.radius) << " "
+           << num(sc.materials[m].density);
+      for (double x : p.position)
+        data << " " << num(x);
       data << "\n";
     }
     data << "\nVelocities\n\n";
     for (size_t i = 0; i < sc.particles.size(); ++i) {
       const auto& p = sc.particles[i];
       data << i + 1;
-      for (double v : p.velocity) data << " " << num(v);
-      for (double w : p.angular_velocity) data << " " << num(w);
+      for (double v : p.velocity)
+        data << " " << num(v);
+      for (double w : p.angular_velocity)
+        data << " " << num(w);
       data << "\n";
     }
     write_file(dir / "pack.data", data.str());
 
     // Materials and pair style.
-    const std::string models = std::string("model hertz tangential history") +
-                               (rolling ? " rolling_friction cdt" : "");
+    const std::string models =
+        std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
     std::ostringstream in;
     in << "# Written by export_liggghts: scene " << scene_path << ", pack " << pack_path
        << ", variant " << variant << ", stage " << push->name << "\n"
@@ -164,22 +175,28 @@ int main(int argc, char** argv) {
        << "communicate single vel yes\nread_data ${dir}/pack.data\n\n";
     // LIGGGHTS refuses E > 1e9 Pa in SI units unless told the particles are meant to be hard.
     double e_max = 0;
-    for (const auto& m : mat_scene.materials) e_max = std::max(e_max, m.youngs_modulus * push->modulus_scale);
-    if (e_max > 1e9) in << "hard_particles yes\n";
+    for (const auto& m : mat_scene.materials)
+      e_max = std::max(e_max, m.youngs_modulus * push->modulus_scale);
+    if (e_max > 1e9)
+      in << "hard_particles yes\n";
     auto per_type = [&](const char* name, auto value) {
       in << "fix m_" << name << " all property/global " << name << " peratomtype";
-      for (int a = 0; a < nm; ++a) in << " " << num(value(a));
+      for (int a = 0; a < nm; ++a)
+        in << " " << num(value(a));
       in << "\n";
     };
     auto per_pair = [&](const char* name, auto value) {
       in << "fix m_" << name << " all property/global " << name << " peratomtypepair " << nm;
       for (int a = 0; a < nm; ++a)
-        for (int b = 0; b < nm; ++b) in << " " << num(value(a, b));
+        for (int b = 0; b < nm; ++b)
+          in << " " << num(value(a, b));
       in << "\n";
     };
-    per_type("youngsModulus", [&](int a) { return mat_scene.materials[a].youngs_modulus * push->modulus_scale; });
+    per_type("youngsModulus",
+             [&](int a) { return mat_scene.materials[a].youngs_modulus * push->modulus_scale; });
     per_type("poissonsRatio", [&](int a) { return mat_scene.materials[a].poisson_ratio; });
-    per_pair("coefficientRestitution", [&](int a, int b) { return pair_restitution(mat_scene, a, b); });
+    per_pair("coefficientRestitution",
+             [&](int a, int b) { return pair_restitution(mat_scene, a, b); });
     per_pair("coefficientFriction", [&](int a, int b) { return table.at(a, b).mu; });
     if (rolling)
       per_pair("coefficientRollingFriction", [&](int a, int b) { return table.at(a, b).mu_r; });
@@ -196,13 +213,15 @@ int main(int argc, char** argv) {
     std::string moving_name;
     double moving_x = 0;
     for (const auto& w : sc.walls) {
-      if (w.type != "plane") throw std::runtime_error("wall " + w.name + ": only planes are exported");
+      if (w.type != "plane")
+        throw std::runtime_error("wall " + w.name + ": only planes are exported");
       const int k = axis_of(w.normal);
-      if (k < 0) throw std::runtime_error("wall " + w.name + ": only axis-aligned planes are exported");
+      if (k < 0)
+        throw std::runtime_error("wall " + w.name + ": only axis-aligned planes are exported");
       const int type = sc.material_index(w.material) + 1;
       if (w.name != push->move_wall) {
-        in << "fix wall_" << w.name << " all wall/gran " << models << " primitive type " << type << " "
-           << axis_name[k] << "plane " << num(w.point[k]) << " limitForce on\n";
+        in << "fix wall_" << w.name << " all wall/gran " << models << " primitive type " << type
+           << " " << axis_name[k] << "plane " << num(w.point[k]) << " limitForce on\n";
         continue;
       }
       // The moving wall: a rectangle spanning the box in the two other axes (just inside it).
@@ -221,9 +240,10 @@ int main(int argc, char** argv) {
       const std::string tris[2][3] = {{corner(u0, v0), corner(u1, v0), corner(u1, v1)},
                                       {corner(u0, v0), corner(u1, v1), corner(u0, v1)}};
       for (const auto& t : tris) {
-        stl << "facet normal " << num(w.normal[0]) << " " << num(w.normal[1]) << " " << num(w.normal[2])
-            << "\nouter loop\n";
-        for (const auto& c : t) stl << "vertex " << c << "\n";
+        stl << "facet normal " << num(w.normal[0]) << " " << num(w.normal[1]) << " "
+            << num(w.normal[2]) << "\nouter loop\n";
+        for (const auto& c : t)
+          stl << "vertex " << c << "\n";
         stl << "endloop\nendfacet\n";
       }
       stl << "endsolid " << w.name << "\n";
@@ -231,15 +251,16 @@ int main(int argc, char** argv) {
       in << "fix mesh_" << w.name << " all mesh/surface/planar file ${dir}/" << w.name
          << ".stl type " << type << "\n";
       const auto& vel = push->wall_velocity;
-      in << "fix move_" << w.name << " all move/mesh mesh mesh_" << w.name << " linear " << num(vel[0])
-         << " " << num(vel[1]) << " " << num(vel[2]) << "\n";
+      in << "fix move_" << w.name << " all move/mesh mesh mesh_" << w.name << " linear "
+         << num(vel[0]) << " " << num(vel[1]) << " " << num(vel[2]) << "\n";
       // store_force only where P(t) is recorded (a per-atom store costs a little every step).
       in << "fix wall_" << w.name << " all wall/gran " << models << " mesh n_meshes 1 meshes mesh_"
          << w.name << " store_force ${store_force} limitForce on\n";
       moving_name = w.name;
       moving_x = w.point[k];
     }
-    if (moving_name.empty()) throw std::runtime_error("moving wall " + push->move_wall + " not found");
+    if (moving_name.empty())
+      throw std::runtime_error("moving wall " + push->move_wall + " not found");
     write_file(dir / "setup.in", in.str());
 
     // Run parameters: the same dt and skin rolldem uses for this stage (overridable with -var).
