@@ -204,10 +204,10 @@ private:
     if (!st.save_pack.empty()) {
       const ProfilingRegion region("rolldem::save_pack");
       const std::string path = dir_ + "/" + st.save_pack;
-      write_state(path);
+      const scene::Pack pack = state_pack(scene_, sim_.time(), sim_.snapshot(), wall_points());
+      scene::write_pack(path, pack);
       pack_path_ = path;
-      report_pack(st.name, path, scene_particles(sim_.snapshot(), scene_), scene_,
-                  summary_entries_);
+      report_pack(st.name, path, pack.particles, scene_, summary_entries_);
     }
   }
 

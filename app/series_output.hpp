@@ -6,6 +6,7 @@
 #include "app/run_checkpoint.hpp"
 #include "app/series_writer.hpp"
 #include "kernels/simulation.hpp"
+#include "kernels/view_element.hpp"
 #include "scene/scene.hpp"
 #include "setup/stage_physics.hpp"
 
@@ -84,16 +85,16 @@ public:
       const auto& p = sim.particles();
       switch (pc.quantity) {
       case 'v':
-        row.push_back(element(p.v, i, pc.component));
+        row.push_back(view_element(p.v, i, pc.component));
         break;
       case 'w':
-        row.push_back(element(p.omega, i, pc.component));
+        row.push_back(view_element(p.omega, i, pc.component));
         break;
       case 'f':
-        row.push_back(element(p.force, i, pc.component));
+        row.push_back(view_element(p.force, i, pc.component));
         break;
       default:
-        row.push_back(element(p.x, i, pc.component));
+        row.push_back(view_element(p.x, i, pc.component));
         break;
       }
     }
@@ -128,15 +129,6 @@ private:
     char quantity; // 'x' position, 'v' velocity, 'w' angular velocity, 'f' force
     int component;
   };
-
-  // One particle's field for a probe column (one element copied, any memory space).
-  template <class View>
-  static double element(const View& v, int i, int d) {
-    auto one = Kokkos::subview(v, i, d);
-    auto h = Kokkos::create_mirror_view(one);
-    Kokkos::deep_copy(h, one);
-    return h();
-  }
 
   // Current index of a named particle (indices change when particles are removed or sorted).
   int index_of(const Simulation<ExecSpace>& sim, const std::string& name) {

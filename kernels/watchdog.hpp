@@ -6,6 +6,7 @@
 #pragma once
 #include "particle_snapshot.hpp"
 #include "simulation.hpp"
+#include "view_element.hpp"
 #include "watchdog_rules.hpp"
 
 #include <algorithm>
@@ -99,20 +100,12 @@ private:
       return o;
     const auto& p = sim.particles();
     o.index = i;
-    o.id = element(p.id, i);
+    o.id = view_element(p.id, i);
     o.name = sim.labels().particles.at(o.id);
-    o.radius = element(p.radius, i);
-    o.x = {element(p.x, i, 0), element(p.x, i, 1), element(p.x, i, 2)};
-    o.v = {element(p.v, i, 0), element(p.v, i, 1), element(p.v, i, 2)};
+    o.radius = view_element(p.radius, i);
+    o.x = {view_element(p.x, i, 0), view_element(p.x, i, 1), view_element(p.x, i, 2)};
+    o.v = {view_element(p.v, i, 0), view_element(p.v, i, 1), view_element(p.v, i, 2)};
     return o;
-  }
-
-  // One element of a View in any memory space.
-  template <class View, class... Index>
-  static auto element(const View& v, Index... i) {
-    auto one = Kokkos::subview(v, i...);
-    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), one);
-    return h();
   }
 
   void keep_good_state(const Simulation<ExecSpace>& sim) {

@@ -1,7 +1,7 @@
 #include "setup/simulation_config.hpp"
 
-#include "kernels/time_step.hpp"
 #include "setup/mixing_rules.hpp"
+#include "setup/stage_physics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,19 +28,16 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
   for (const auto& m : scene.materials)
     c.density.push_back(m.density);
   auto& p = c.particles;
-  c.rayleigh_time = std::numeric_limits<double>::infinity();
   for (const auto& sp : scene.particles) {
     const int mi = scene.material_index(sp.material);
-    const auto& m = scene.materials[mi];
     p.radius.push_back(sp.radius);
     p.position.push_back(sp.position);
     p.velocity.push_back(sp.velocity);
     p.angular_velocity.push_back(sp.angular_velocity);
     p.material.push_back(mi);
     c.labels.particles.push_back(sp.name);
-    c.rayleigh_time = std::min(
-        c.rayleigh_time, rayleigh_time(sp.radius, m.density, m.youngs_modulus, m.poisson_ratio));
   }
+  c.rayleigh_time = smallest_rayleigh_time(scene);
   c.dt = sim.dt ? *sim.dt : sim.dt_rayleigh_fraction * c.rayleigh_time;
   c.skin_fraction = sim.skin_fraction;
   c.table = build_contact_table(scene);

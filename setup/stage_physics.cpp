@@ -76,16 +76,20 @@ ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& 
   return table;
 }
 
-double stage_dt(const scene::Scene& scene, const scene::Stage& stage) {
-  if (scene.simulation.dt)
-    return *scene.simulation.dt;
+double smallest_rayleigh_time(const scene::Scene& scene, double modulus_scale) {
   double t = std::numeric_limits<double>::infinity();
   for (const auto& p : scene.particles) {
     const auto& m = scene.materials[scene.material_index(p.material)];
-    t = std::min(t, rayleigh_time(p.radius, m.density, m.youngs_modulus * stage.modulus_scale,
-                                  m.poisson_ratio));
+    t = std::min(
+        t, rayleigh_time(p.radius, m.density, m.youngs_modulus * modulus_scale, m.poisson_ratio));
   }
-  return scene.simulation.dt_rayleigh_fraction * t;
+  return t;
+}
+
+double stage_dt(const scene::Scene& scene, const scene::Stage& stage) {
+  if (scene.simulation.dt)
+    return *scene.simulation.dt;
+  return scene.simulation.dt_rayleigh_fraction * smallest_rayleigh_time(scene, stage.modulus_scale);
 }
 
 std::vector<scene::Stage> effective_stages(const scene::Scene& scene) {

@@ -24,6 +24,9 @@ scene::Scene with_overrides(const scene::Scene& scene,
 // tan(phi) = tan(psi) = 0 for every pair.
 ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& stage);
 
+//! The smallest Rayleigh time of the scene's particles with every Young's modulus x scale.
+double smallest_rayleigh_time(const scene::Scene& scene, double modulus_scale = 1);
+
 // dt for a stage: explicit dt as given; "auto" = fraction x Rayleigh time at the stage's moduli.
 double stage_dt(const scene::Scene& scene, const scene::Stage& stage);
 
