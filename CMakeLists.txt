@@ -26,6 +26,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(rolldem_warnings INTERFACE)
 target_compile_options(rolldem_warnings INTERFACE -Wall -Wextra)
+# The pair launch's lane loop is an `omp simd` loop (kernels/pair_forces.hpp): honoured without
+# the OpenMP runtime. sqrt need not set errno (it kept the loop scalar: a library call per lane).
+target_compile_options(rolldem_warnings INTERFACE -fopenmp-simd -fno-math-errno)
 if(ROLLDEM_NATIVE)
   target_compile_options(rolldem_warnings INTERFACE -march=native)
 endif()

@@ -17,6 +17,7 @@ struct ContactKinematics {
   real m_eff;        // m* (wall: m_i)
   real inertia_eff;  // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT dashpot (relative spin)
   real inertia_roll; // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
+                     // = 3.5 inertia_eff for solid spheres (I = 2/5 m r^2)
   Vec3 dv;           // v_i - v_j at t + dt/2 (velocity Verlet's half step)
   Vec3 w_lever;      // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
   Vec3 dv_pred;      // the same two predicted at t + dt, where the force is evaluated: used
@@ -34,39 +35,44 @@ struct ContactResult {
 };
 
 // Removes the normal component of a stored tangential vector and restores its length, so
-// history follows the contact plane as the pair rotates.
-// Between two steps the normal turns by ~|w| dt, so q = (h.n)^2/|h|^2 is tiny and the length
-// factor 1/sqrt(1 - q) is taken from its series (error < q^3 < 1e-12 for q < 1e-4).
+// history follows the contact plane as the pair rotates. Branch-free (a zero vector, or one
+// along n, comes back zero).
 KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
   const real m0 = dot(h, h);
-  if (m0 == 0)
-    return h;
-  const real hn = dot(h, n);
-  h = h - hn * n;
-  const real q = hn * hn / m0;
-  if (q < real(1e-4))
-    return (1 + q * (real(0.5) + real(0.375) * q)) * h;
+  h = h - dot(h, n) * n;
   const real m1 = dot(h, h);
-  return m1 > 0 ? math::sqrt(m0 / m1) * h : Vec3{0, 0, 0};
+  return (m1 > 0 ? math::sqrt(m0 / m1) : real(0)) * h;
 }
 
 // The plastic limit both rolling springs share: a spring beyond mu_r r_ij |F_n| is cut back to it
 // and is then the moment (perfectly plastic, dashpot off); below it the moment is spring +
-// dashpot, that total capped at the limit too.
+// dashpot, that total capped at the limit too. One square root: only one of the two is capped.
 KOKKOS_FORCEINLINE_FUNCTION Vec3 capped_rolling_moment(Vec3& spring, Vec3 dashpot, real m_plastic) {
+  const real limit2 = m_plastic * m_plastic;
   const real h2 = dot(spring, spring);
-  if (h2 > m_plastic * m_plastic) {
-    spring = (m_plastic / math::sqrt(h2)) * spring;
-    return spring;
-  }
-  const Vec3 total = spring + dashpot;
-  const real t2 = dot(total, total);
-  return t2 > m_plastic * m_plastic ? (m_plastic / math::sqrt(t2)) * total : total;
+  const bool plastic = h2 > limit2;
+  const Vec3 m = select(plastic, spring, spring + dashpot);
+  const real m2 = plastic ? h2 : dot(m, m);
+  const Vec3 capped = (m2 > limit2 ? m_plastic / math::sqrt(m2) : real(1)) * m;
+  spring = select(plastic, capped, spring);
+  return capped;
 }
 
 // CDT's stick spring: k_r = I_eff / (kCdtStepsPerRadian dt)^2 (see cdt_moment).
 constexpr real kCdtStepsPerRadian = 5;
 constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
+
+//! What the contact law needs of the step, computed once per launch on the host (no division
+//! by dt per contact).
+struct StepConstants {
+  real dt_hist;     //!< the time the histories advance by: dt in a step, 0 to re-evaluate
+  real cdt_k_per_i; //!< CDT k_r / I_eff = 1 / (kCdtStepsPerRadian stick_dt)^2
+  real cdt_c_per_i; //!< CDT dashpot / (eta_r I_eff) = 2 / (kCdtStepsPerRadian stick_dt)
+  KOKKOS_INLINE_FUNCTION static StepConstants of(real stick_dt, real dt_hist) {
+    return {dt_hist, 1 / (kCdtStepsPerRadian2 * stick_dt * stick_dt),
+            (2 / kCdtStepsPerRadian) / stick_dt};
+  }
+};
 
 //! CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n| while the pair rolls, any sub-limit
 //! moment held without turning once it stops. An elastic-plastic spring on the whole w_rel:
@@ -74,37 +80,35 @@ constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
 //! dashpot 2 eta_r sqrt(I_eff k_r) below the cap mu_r r_ij |F_n|; kept in the lab frame.
 //! Derivation, stability bound (14 contacts at eta_r = 0.3) and history: docs/design.md.
 KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c,
-                                            real fn, real dt, real dt_hist, Vec3& spring) {
-  const real k_r = c.inertia_eff / (kCdtStepsPerRadian2 * dt * dt);
-  spring += (-k_r * dt_hist) * c.w_rel;
-  const real c_r =
-      p.rolling_damping * (2 / kCdtStepsPerRadian) * c.inertia_eff / dt; // 2 eta sqrt(I k_r)
+                                            real fn, const StepConstants& k, Vec3& spring) {
+  spring += (-k.cdt_k_per_i * c.inertia_eff * k.dt_hist) * c.w_rel;
+  const real c_r = p.rolling_damping * k.cdt_c_per_i * c.inertia_eff; // 2 eta sqrt(I k_r)
   return capped_rolling_moment(spring, (-c_r) * c.w_rel, p.mu_r * c.r_eff * fn);
 }
 
 //! EPSD (Ai et al. 2011, model C): an incremental spring on the rolling part of w_rel (twist
 //! excluded), k_r = 2.25 S_n mu_r^2 r_ij^2 (Iwashita & Oda), plus a dashpot
 //! eta_r 2 sqrt(I_r k_r), the total capped at mu_r r_ij |F_n| (docs/design.md: why the total).
-//! dt_hist: the time the spring advances by (0 when forces are re-evaluated without a step).
 KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c,
-                                             real fn, real s_n, real dt_hist, Vec3& spring) {
+                                             real fn, real s_n, const StepConstants& k,
+                                             Vec3& spring) {
   const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
   const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
   spring = rotate_into_plane(spring, c.n);
-  spring += (-k_r * dt_hist) * w_roll;
+  spring += (-k_r * k.dt_hist) * w_roll;
   const real c_r = p.rolling_damping * 2 * math::sqrt(c.inertia_roll * k_r);
   return capped_rolling_moment(spring, (-c_r) * w_roll, p.mu_r * c.r_eff * fn);
 }
 
+// The law itself, branch-free (selects only), so that a loop over contacts vectorises.
 // shear: tangential spring displacement of this contact (history, updated in place);
 // spring: the rolling spring moment of CDT or EPSD (history, updated in place; unused otherwise).
-// dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the
-// histories advance by, dt in a step and 0 when the forces of the current state are re-evaluated
-// (set-up, stage changes).
+// The overlap must be >= 0 (a pair kernel passes 0 for pairs apart and discards the result).
 template <bool Friction, bool Damping, RollingModels Rolling>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
-                                                        const ContactKinematics& c, real dt,
-                                                        real dt_hist, Vec3& shear, Vec3& spring) {
+                                                        const ContactKinematics& c,
+                                                        const StepConstants& k, Vec3& shear,
+                                                        Vec3& spring) {
   ContactResult out;
   const real sqrt_rd = math::sqrt(c.r_eff * c.delta);
   const real s_n = 2 * p.e_star * sqrt_rd;   // normal tangent stiffness dF_n/d(delta)
@@ -125,7 +129,7 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
     const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
     const Vec3 v_t = v_c - dot(v_c, c.n) * c.n;
     shear = rotate_into_plane(shear, c.n);
-    shear += dt_hist * v_t;
+    shear += k.dt_hist * v_t;
     Vec3 f_damp{0, 0, 0};
     // sqrt(m* S_t) = sqrt(m* S_n) sqrt(4 G*/E*): the second factor is a pair constant.
     if constexpr (Damping) {
@@ -133,14 +137,13 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
       const Vec3 u_t = u_c - dot(u_c, c.n) * c.n;
       f_damp = (-p.gamma_n * damp_n * p.sqrt_st_over_sn) * u_t;
     }
-    Vec3 f_t = (-s_t) * shear + f_damp;
+    const Vec3 f_spring = (-s_t) * shear + f_damp;
     const real f_max = p.mu * fn;
-    const real f_mag2 = dot(f_t, f_t);
-    if (f_mag2 > f_max * f_max) {
-      // Sliding: cap at Coulomb and reset the spring so it holds the capped force.
-      f_t = (f_max / math::sqrt(f_mag2)) * f_t;
-      shear = (real(-1) / s_t) * (f_t - f_damp);
-    }
+    const real f_mag2 = dot(f_spring, f_spring);
+    // Sliding: cap at Coulomb and reset the spring so it holds the capped force.
+    const bool slide = f_mag2 > f_max * f_max;
+    const Vec3 f_t = (slide ? f_max / math::sqrt(f_mag2) : real(1)) * f_spring;
+    shear = select(slide, (real(-1) / s_t) * (f_t - f_damp), shear);
     out.force += f_t;
     out.n_cross_ft = cross(c.n, f_t);
   } else {
@@ -148,19 +151,31 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
   }
 
   if constexpr (Rolling == kCdtBit) {
-    out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
+    out.rolling = cdt_moment(p, c, fn, k, spring);
   } else if constexpr (Rolling == kEpsdBit) {
-    out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
+    out.rolling = epsd_moment(p, c, fn, s_n, k, spring);
   } else if constexpr (Rolling == kCdtAndEpsd) { // both: the pair's model decides
-    if (p.rolling == RollingModel::Cdt)
-      out.rolling = cdt_moment(p, c, fn, dt, dt_hist, spring);
-    else if (p.rolling == RollingModel::Epsd)
-      out.rolling = epsd_moment(p, c, fn, s_n, dt_hist, spring);
+    Vec3 s_cdt = spring, s_epsd = spring;
+    const Vec3 m_cdt = cdt_moment(p, c, fn, k, s_cdt);
+    const Vec3 m_epsd = epsd_moment(p, c, fn, s_n, k, s_epsd);
+    const bool cdt = p.rolling == RollingModel::Cdt, epsd = p.rolling == RollingModel::Epsd;
+    out.rolling = select(cdt, m_cdt, select(epsd, m_epsd, Vec3{0, 0, 0}));
+    spring = select(cdt, s_cdt, select(epsd, s_epsd, spring));
   } else {
     (void)spring;
-    (void)dt;
   }
   return out;
+}
+
+// dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the
+// histories advance by, dt in a step and 0 when the forces of the current state are re-evaluated
+// (set-up, stage changes).
+template <bool Friction, bool Damping, RollingModels Rolling>
+KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
+                                                        const ContactKinematics& c, real dt,
+                                                        real dt_hist, Vec3& shear, Vec3& spring) {
+  return contact_force<Friction, Damping, Rolling>(p, c, StepConstants::of(dt, dt_hist), shear,
+                                                   spring);
 }
 
 // A step's evaluation: the histories advance by dt.

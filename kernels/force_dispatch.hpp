@@ -1,38 +1,22 @@
-// Picks, once on the host, the ForceKernel instantiation a scene's features need: no branch
-// on friction, damping, rolling model, moving walls or recording is left in device code.
+// A step's contact forces as two launches (pair_forces.hpp, then particle_forces.hpp), and the
+// choice, once on the host, of the instantiation a scene's features need: no branch on
+// friction, damping, rolling model, moving walls or recording is left in device code.
 #pragma once
-#include "force_kernel.hpp"
-#include "slab_coloring.hpp"
+#include "pair_forces.hpp"
+#include "particle_forces.hpp"
 
 #include <string>
 
 namespace rolldem {
 
-// CPUs (host-readable memory): three coloured launches over slabs, plain adds, a fixed order.
-// Elsewhere (GPUs): one launch over particles with atomic adds.
-template <class ExecSpace>
-constexpr bool kColoredScatter =
-    Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
-
-template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec,
-          bool Atomic = !kColoredScatter<ExecSpace>>
+template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec>
 void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
-  using Kernel = ForceKernel<ExecSpace, F, D, R, M, Rec, Atomic>;
-  if constexpr (Atomic) {
-    Kokkos::parallel_for(
-        "rolldem::contact_forces",
-        Kokkos::RangePolicy<ExecSpace, typename Kernel::PerParticle>(space, 0, v.p.n), Kernel{v});
-  } else {
-    Kernel k{v};
-    for (int c = 0; c < SlabColoring<ExecSpace>::kColors; ++c) {
-      k.s.first_slab = c;
-      const int slabs = c < v.n_slabs ? (v.n_slabs - c + 2) / 3 : 0;
-      Kokkos::parallel_for("rolldem::contact_forces",
-                           Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>,
-                                               typename Kernel::PerSlab>(space, 0, slabs),
-                           k);
-    }
-  }
+  using Pairs = PairForceKernel<ExecSpace, F, D, R>;
+  Kokkos::parallel_for("rolldem::pair_forces",
+                       Kokkos::RangePolicy<ExecSpace>(space, 0, Pairs::work_items(v.n_slots)),
+                       Pairs{v});
+  Kokkos::parallel_for("rolldem::particle_forces", Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n),
+                       ParticleForceKernel<ExecSpace, F, D, R, M, Rec>{v});
 }
 
 template <class ExecSpace>

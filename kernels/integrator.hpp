@@ -1,5 +1,7 @@
 // Velocity Verlet for translation and rotation (spheres: isotropic inertia, so the angular
-// update needs no rotation matrices). Second order for smooth forces; named kernels.
+// update needs no rotation matrices). Second order for smooth forces. The first half is its
+// own launch (kick_drift); the second half (kick_particle) runs inside the per-particle force
+// launch (particle_forces.hpp), so a step has one fork-join fewer.
 #pragma once
 #include "particles.hpp"
 
@@ -8,10 +10,10 @@
 namespace rolldem {
 
 // v(t+dt/2) = v(t) + dt/2 a(t);  x(t+dt) = x(t) + dt v(t+dt/2); same for w with T/I.
+// Also predicts v(t+dt) ~ v(t+dt/2) + dt/2 a(t) (and w) into v_pred, omega_pred: the dashpots'
+// velocity, second order in dt.
 // Returns max_i |x_i - x_ref_i|^2 over the new positions (x_ref: positions at the last
 // neighbour build), so the skin check costs no extra pass over the particles.
-// Also clears force_prev and torque_prev (the step before last's, no longer needed): the
-// caller swaps them with force/torque, and the force kernel adds into the cleared buffers.
 template <class ExecSpace, class Device, class RefView>
 real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
                 ExecSpace space = ExecSpace()) {
@@ -24,13 +26,16 @@ real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
         const real im = p.inv_mass(i), ii = p.inv_inertia(i);
         real d2 = 0;
         for (int d = 0; d < 3; ++d) {
-          const real v = p.v(i, d) + h * im * p.force(i, d);
+          const real a = h * im * p.force(i, d);
+          const real v = p.v(i, d) + a;
           p.v(i, d) = v;
+          p.v_pred(i, d) = v + a;
           const real x = p.x(i, d) + dt * v;
           p.x(i, d) = x;
-          p.omega(i, d) += h * ii * p.torque(i, d);
-          p.force_prev(i, d) = 0;
-          p.torque_prev(i, d) = 0;
+          const real b = h * ii * p.torque(i, d);
+          const real w = p.omega(i, d) + b;
+          p.omega(i, d) = w;
+          p.omega_pred(i, d) = w + b;
           if (check)
             d2 += (x - x_ref(i, d)) * (x - x_ref(i, d));
         }
@@ -42,18 +47,13 @@ real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(t+dt); same for w. `decay` = exp(-rate dt) of an optional
 // background damping (1 = none): exact exponential decay, stable for any rate, and it leaves
-// static equilibria unchanged (only packing stages use it).
-template <class ExecSpace, class Device>
-void kick(const ParticleViews<Device>& p, real dt, real decay = 1, ExecSpace space = ExecSpace()) {
-  const real h = real(0.5) * dt;
-  Kokkos::parallel_for(
-      "rolldem::kick", Kokkos::RangePolicy<ExecSpace>(space, 0, p.n), KOKKOS_LAMBDA(const int i) {
-        const real im = p.inv_mass(i), ii = p.inv_inertia(i);
-        for (int d = 0; d < 3; ++d) {
-          p.v(i, d) = decay * (p.v(i, d) + h * im * p.force(i, d));
-          p.omega(i, d) = decay * (p.omega(i, d) + h * ii * p.torque(i, d));
-        }
-      });
+// static equilibria unchanged (only packing stages use it). h = dt/2.
+template <class Device>
+KOKKOS_FORCEINLINE_FUNCTION void kick_particle(const ParticleViews<Device>& p, int i, Vec3 f,
+                                               Vec3 t, real h, real decay) {
+  const real im = p.inv_mass(i), ii = p.inv_inertia(i);
+  store3(p.v, i, decay * (load3(p.v, i) + (h * im) * f));
+  store3(p.omega, i, decay * (load3(p.omega, i) + (h * ii) * t));
 }
 
 } // namespace rolldem

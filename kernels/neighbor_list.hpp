@@ -1,12 +1,13 @@
 // Half Verlet neighbour list with a skin, and the per-contact history that lives in its slots.
 // Each pair is stored once, in the row of its lower index (j > i): the contact law runs once per
-// pair and the force kernel adds the reaction to j (force_kernel.hpp says how that stays free of
-// races and atomics on CPUs). Rows are sorted by neighbour index, which (1) fixes the order of
-// every force sum (Serial == OpenMP bit for bit) and (2) turns the history transfer at a rebuild
-// into a merge of two sorted rows (or, after a spatial sort, a binary search in the old row).
+// pair; each particle gathers its slots' results through the ContactIndex built here
+// (contact_index.hpp), so no force is scattered. Rows are sorted by neighbour index, which (1)
+// fixes the order of every force sum (Serial == OpenMP bit for bit) and (2) turns the history
+// transfer at a rebuild into a merge of two sorted rows (or, after a spatial sort, a binary
+// search in the old row).
 #pragma once
 #include "cell_list.hpp"
-#include "slab_coloring.hpp"
+#include "contact_index.hpp"
 #include "types.hpp"
 
 namespace rolldem {
@@ -16,7 +17,9 @@ class NeighborList {
 public:
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   using int_view = Kokkos::View<int*, device_type>;
-  using hist_view = Kokkos::View<real* [3], device_type>;
+  // Histories per slot, each component contiguous: the pair launch's SIMD lanes load and
+  // store whole vectors of consecutive slots.
+  using hist_view = Kokkos::View<real* [3], Kokkos::LayoutLeft, device_type>;
 
   // Compressed rows (CSR): row i is neighbors(offset(i) .. offset(i) + count(i)); a slot's
   // history lives at the same position. No padding: the force kernel streams only used slots.
@@ -30,7 +33,7 @@ public:
   };
 
   Buffers cur, old;
-  SlabColoring<ExecSpace> slabs; // launch order of the force kernel on CPUs (rebuilt here)
+  ContactIndex<ExecSpace> index;                // slot owners and columns of cur (rebuilt with it)
   Kokkos::View<real* [3], device_type> x_build; // positions at the last build
   real skin = 0;
   int capacity = 0; // slots allocated in cur (>= pairs)
@@ -107,11 +110,7 @@ public:
     if (static_cast<int>(x_build.extent(0)) != n)
       x_build = Kokkos::View<real* [3], device_type>("x_build", n);
     Kokkos::deep_copy(space, x_build, Kokkos::subview(x, Kokkos::make_pair(0, n), Kokkos::ALL));
-    if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace,
-                                             typename ExecSpace::memory_space>::accessible) {
-      space.fence(); // the host reads the positions
-      slabs.build(x, n, 2 * r_max + skin);
-    }
+    build_index(n, space);
     ++builds;
     permuted_ = false;
     Kokkos::Profiling::popRegion();
@@ -129,6 +128,11 @@ public:
     (void)space;
     const int n = static_cast<int>(cur.count.extent(0));
     return n > 0 ? static_cast<double>(pairs) / n : 0.0;
+  }
+
+  // The contact index of cur (after a build, or after cur was read from a checkpoint).
+  void build_index(int n, ExecSpace space = ExecSpace()) {
+    index.build(cur.offset, cur.count, cur.neighbors, n, pairs, space);
   }
 
   // Forgets all history (e.g. after particles were removed or reordered).

@@ -21,20 +21,20 @@ constexpr unsigned snapshot = 1; //!< read by particles_in_id_order (the watchdo
 //! Every field has one row per particle (extent 0 = n) and is permuted, trimmed, mirrored and
 //! checkpointed with its particle; any rank and value type a View and the archive support.
 #define ROLLDEM_PARTICLE_FIELDS(X)                                                                 \
-  X(real* [3], x, field::snapshot)       /* centre position [m] */                                 \
-  X(real* [3], v, field::snapshot)       /* velocity [m/s] */                                      \
-  X(real* [3], omega, field::snapshot)   /* angular velocity [rad/s] */                            \
-  X(real* [3], force, field::none)       /* total force of the current step [N] */                 \
-  X(real* [3], torque, field::none)      /* total torque of the current step [N m] */              \
-  X(real* [3], force_prev, field::none)  /* force, torque of the previous step (swapped */         \
-  X(real* [3], torque_prev, field::none) /* with them each step): v(t+dt) for dashpots */          \
-  X(real* [3], x_ref, field::none)       /* reference for displacements (stage/run start) */       \
-  X(real*, radius, field::snapshot)      /* [m] */                                                 \
-  X(real*, mass, field::none)            /* [kg] */                                                \
-  X(real*, inv_mass, field::none)        /* [1/kg] */                                              \
-  X(real*, inv_inertia, field::none)     /* 1 / (2/5 m r^2) [1/(kg m^2)] */                        \
-  X(int*, material, field::snapshot)     /* index into the scene's material list */                \
-  X(int*, id, field::snapshot)           /* stable id (input order); survives trim and sort */
+  X(real* [3], x, field::snapshot)      /* centre position [m] */                                  \
+  X(real* [3], v, field::snapshot)      /* velocity [m/s] */                                       \
+  X(real* [3], omega, field::snapshot)  /* angular velocity [rad/s] */                             \
+  X(real* [3], force, field::none)      /* total force of the current step [N] */                  \
+  X(real* [3], torque, field::none)     /* total torque of the current step [N m] */               \
+  X(real* [3], v_pred, field::none)     /* v, omega predicted at t + dt (kick_drift): */           \
+  X(real* [3], omega_pred, field::none) /* what the dashpots see (contact_law.hpp) */              \
+  X(real* [3], x_ref, field::none)      /* reference for displacements (stage/run start) */        \
+  X(real*, radius, field::snapshot)     /* [m] */                                                  \
+  X(real*, mass, field::none)           /* [kg] */                                                 \
+  X(real*, inv_mass, field::none)       /* [1/kg] */                                               \
+  X(real*, inv_inertia, field::none)    /* 1 / (2/5 m r^2) [1/(kg m^2)] */                         \
+  X(int*, material, field::snapshot)    /* index into the scene's material list */                 \
+  X(int*, id, field::snapshot)          /* stable id (input order); survives trim and sort */
 
 //! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.
 template <template <class> class Member>

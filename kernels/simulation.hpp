@@ -3,7 +3,7 @@
 // Explicitly instantiated for every enabled backend (simulation_<backend>.cpp).
 #pragma once
 #include "contact_table.hpp"
-#include "force_kernel.hpp"
+#include "force_views.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
 #include "simulation_config.hpp"
@@ -21,9 +21,9 @@ namespace rolldem {
 // Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
 // fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
 struct StepProfile {
-  double integrate = 0; // kick_drift + kick
+  double integrate = 0; // kick_drift (the closing kick runs in the particle launch)
   double neighbor = 0;  // cell binning + list fill + history transfer (rebuild steps only)
-  double forces = 0;    // contact_forces: pair + wall contacts, rolling, gravity
+  double forces = 0;    // pair launch + particle launch (sums, walls, gravity, closing kick)
   long steps = 0;
   long builds = 0;
   double total() const { return integrate + neighbor + forces; }
@@ -126,6 +126,7 @@ private:
   void compute_forces(bool record, bool advance);
   void upload_particles(const ParticleArrays& list, const std::vector<double>& density);
   void allocate_wall_history();
+  bool walls_moved_half_skin() const;
   void sort_particles();
   void rebuild_neighbors(); // spatial sort if due, then the list build
 
@@ -143,6 +144,10 @@ private:
   Kokkos::View<real**[3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
   Kokkos::View<unsigned*, device_type> wall_touch_;
+  Kokkos::View<unsigned*, device_type> wall_near_; // bit w: within r + skin of wall w at the build
+  WallSet walls_at_build_;       // wall positions at the last list build (rebuild on half skin)
+  unsigned wall_tangential_ = 0; // bit w: wall w has friction or rolling with some material
+  SlotResults<ExecSpace> slot_;  // the pair launch's per-slot results (scratch of a step)
   ForceFn force_fn_[2] = {nullptr, nullptr}; // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};

@@ -5,9 +5,9 @@
 // itself (the caller constructs the simulation from the same scene first), the pair-parameter
 // View and the kernel choice (from the stored contact table and features), the cell list (built
 // from scratch at every neighbour build), the neighbour list's second buffer (a rebuild
-// rewrites it), the slab colouring (rebuilt from the stored build positions: the same slabs,
-// so the same order of every force sum) and the spatial sort's permutation (a sort is always
-// followed at once by a list build, so none is pending between steps).
+// rewrites it), the contact index (rebuilt from the stored rows: the same order of every force
+// sum), the per-slot results (scratch of one step) and the spatial sort's permutation (a sort is
+// always followed at once by a list build, so none is pending between steps).
 #pragma once
 #include "checkpoint.hpp"
 #include "simulation.hpp"
@@ -22,7 +22,9 @@ namespace detail {
 constexpr const char* kSimulationMagic = "rolldem simulation state";
 // Bump when checkpoint_fields or the particle field list (particles.hpp) changes; older
 // checkpoints are then refused with a clear message.
-constexpr std::uint32_t kSimulationVersion = 2; // 2: CSR neighbour list, spatial sort
+// 2: CSR neighbour list, spatial sort; 3: predicted velocities instead of the previous force,
+// near-wall mask and the walls at the last build.
+constexpr std::uint32_t kSimulationVersion = 3;
 } // namespace detail
 
 template <class ExecSpace>
@@ -49,7 +51,10 @@ void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   ar("wall_spring", s.wall_spring_);
   ar("wall_load", s.wall_load_);
   ar("wall_touch", s.wall_touch_);
+  ar("wall_near", s.wall_near_);
+  ar("wall_tangential", s.wall_tangential_);
   ar("walls", s.walls_); // points, normals, velocities, materials
+  ar("walls_at_build", s.walls_at_build_);
 
   ar("table_n_materials", s.table_.n_materials);
   ar("table_pairs", s.table_.pairs);
@@ -120,7 +125,8 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
   if (nb.capacity < 0 || nb.pairs < 0 || nb.pairs > nb.capacity || nb.cur.count.extent(0) != n ||
       nb.cur.offset.extent(0) != n + 1 || nb.cur.neighbors.extent(0) != cap ||
       nb.cur.shear.extent(0) != cap || nb.cur.spring.extent(0) != (nb.rolling_history ? cap : 0) ||
-      nb.x_build.extent(0) != n || next.wall_touch_.extent(0) != n)
+      nb.x_build.extent(0) != n || next.wall_touch_.extent(0) != n ||
+      next.wall_near_.extent(0) != n)
     fail("the neighbour list does not match the particles");
   { // rows packed in order and holding valid, higher indices: the kernels trust them
     const auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.cur.offset);
@@ -154,10 +160,8 @@ void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
     host(k) = next.table_.pairs[k];
   Kokkos::deep_copy(next.pairs_, host);
   next.pick_kernels();
-  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace,
-                                           typename ExecSpace::memory_space>::accessible)
-    if (nb.builds > 0)
-      nb.slabs.build(nb.x_build, p.n, 2 * next.r_max_ + nb.skin);
+  if (nb.builds > 0)
+    nb.build_index(p.n, next.space_);
   ++next.layout_version_; // particle indices may differ from this simulation's: caches refresh
   *this = next;
 }

@@ -22,6 +22,7 @@ Simulation<ExecSpace>::Simulation(const SimulationConfig& config, ExecSpace spac
     throw std::invalid_argument("Simulation: at most " + std::to_string(kMaxWalls) + " walls");
   gravity_ = config.gravity;
   walls_ = config.walls;
+  walls_at_build_ = walls_;
   upload_particles(config.particles, config.density);
   rayleigh_ = config.rayleigh_time;
   dt_ = config.dt;
@@ -69,6 +70,8 @@ void Simulation<ExecSpace>::allocate_wall_history() {
     wall_shear_ = decltype(wall_shear_)("wall_shear", n, nw);
     wall_load_ = decltype(wall_load_)("wall_load", n, nw);
     wall_touch_ = decltype(wall_touch_)("wall_touch", n);
+    wall_near_ = decltype(wall_near_)("wall_near", n);
+    Kokkos::deep_copy(wall_near_, ~0u); // every wall, until the next build marks the near ones
   }
   const int rn = neighbors_.rolling_history ? n : 0;
   if (wall_spring_.extent(0) != static_cast<size_t>(rn) ||
@@ -94,6 +97,13 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
     neighbors_.rolling_history = spring;
     neighbors_.invalidate(); // the next build allocates (or drops) the rolling springs
   }
+  wall_tangential_ = 0;
+  for (int w = 0; w < walls_.n; ++w)
+    for (int m = 0; m < table_.n_materials; ++m) {
+      const PairParams& p = table_.at(m, walls_.w[w].material);
+      if (p.mu > 0 || (p.rolling != RollingModel::None && p.mu_r > 0))
+        wall_tangential_ |= 1u << w;
+    }
   pick_kernels();
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
@@ -120,28 +130,29 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
+  const bool friction = features_.friction, roll = neighbors_.rolling_history;
+  slot_.allocate(neighbors_.capacity, friction, roll);
   ForceViews<ExecSpace> v{particles_,
                           neighbors_.cur,
+                          neighbors_.index,
+                          slot_,
+                          neighbors_.pairs,
+                          advance ? particles_.v_pred : particles_.v,
+                          advance ? particles_.omega_pred : particles_.omega,
                           wall_shear_,
                           wall_spring_,
                           wall_load_,
                           wall_touch_,
+                          wall_near_,
+                          wall_tangential_,
                           pairs_,
                           table_.n_materials,
                           walls_,
                           gravity_,
-                          dt_,
-                          stick_dt(),
-                          advance ? 1.0 : 0.0,
-                          neighbors_.slabs.order,
-                          neighbors_.slabs.slab_offset,
-                          neighbors_.slabs.n_slabs,
-                          0};
-  // The kernel adds into force and torque; in a step kick_drift has cleared them.
-  if (!advance) {
-    Kokkos::deep_copy(space_, particles_.force, 0);
-    Kokkos::deep_copy(space_, particles_.torque, 0);
-  }
+                          StepConstants::of(stick_dt(), advance ? dt_ : 0.0),
+                          advance,
+                          0.5 * dt_,
+                          damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0};
   force_fn_[record ? 1 : 0](v, space_);
   loads_valid_ = record;
 }
@@ -160,23 +171,28 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
   for (int w = 0; w < walls_.n; ++w)
     walls_.w[w].point += dt_ * walls_.w[w].velocity;
-  // This step's forces go to the other buffer; the last step's stay readable for prediction.
-  std::swap(particles_.force, particles_.force_prev);
-  std::swap(particles_.torque, particles_.torque_prev);
   lap(profile_.integrate);
-  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin) {
+  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin ||
+      walls_moved_half_skin()) {
     rebuild_neighbors();
     ++profile_.builds;
     lap(profile_.neighbor);
   }
-  compute_forces(record_loads, true);
+  compute_forces(record_loads, true); // ends with the closing kick
   lap(profile_.forces);
-  kick<ExecSpace>(particles_, dt_, damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0,
-                  space_);
-  lap(profile_.integrate);
   ++profile_.steps;
   time_ += dt_;
   ++steps_;
+}
+
+template <class ExecSpace>
+bool Simulation<ExecSpace>::walls_moved_half_skin() const {
+  for (int w = 0; w < walls_.n; ++w) {
+    const Vec3 d = walls_.w[w].point - walls_at_build_.w[w].point;
+    if (4 * dot(d, d) > neighbors_.skin * neighbors_.skin)
+      return true;
+  }
+  return false;
 }
 
 template <class ExecSpace>
@@ -184,13 +200,15 @@ void Simulation<ExecSpace>::rebuild_neighbors() {
   if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_)
     sort_particles();
   neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  mark_near_walls(particles_, walls_, neighbors_.skin, wall_near_, space_);
+  walls_at_build_ = walls_;
 }
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::sort_particles() {
   if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace,
                                             typename ExecSpace::memory_space>::accessible) {
-    return; // device backends: not implemented (the atomic force launch needs no order)
+    return; // device backends: not implemented (locality matters less there)
   } else {
     Kokkos::Profiling::pushRegion("rolldem::spatial_sort");
     space_.fence();

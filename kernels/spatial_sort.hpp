@@ -1,7 +1,7 @@
 // Periodic spatial sorting of the particles for cache locality: neighbours in space become
-// neighbours in memory, so the force kernel's loads of x_j, v_j, ... hit the cache. The order is
-// the force kernel's launch order (slabs along the longest axis, see slab_coloring.hpp), then
-// cells across the slab, then the previous index (a stable, deterministic permutation).
+// neighbours in memory, so the pair launch's loads of x_j, v_j, ... hit the cache. The order is
+// slabs along the longest axis, then cells across the slab, then the previous index (a stable,
+// deterministic permutation).
 #pragma once
 #include "host_grid.hpp"
 #include "particles.hpp"
@@ -28,7 +28,7 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
     if (hi[d] - lo[d] > hi[a] - lo[a])
       a = d;
   const int b = (a + 1) % 3, c = (a + 2) % 3;
-  // Along a: the force kernel's slabs (the same count). Across: at most ~8 cells per particle
+  // Along a: slabs one cell thick. Across: at most ~8 cells per particle
   // in all (a dense pack has fewer than one), so that a sparse or blown-up cloud cannot ask for
   // a huge key table.
   int dims[3];

@@ -58,6 +58,10 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 cross(Vec3 a, Vec3 b) {
 KOKKOS_FORCEINLINE_FUNCTION real norm(Vec3 a) {
   return math::sqrt(dot(a, a));
 }
+// c ? a : b per component: branch-free kernels select instead of branching (blend on SIMD).
+KOKKOS_FORCEINLINE_FUNCTION Vec3 select(bool c, Vec3 a, Vec3 b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
 
 // Row access for N x 3 Views (any layout).
 template <class View>

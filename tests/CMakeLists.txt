@@ -35,7 +35,7 @@ rolldem_add_kernel_test(test_neighbor_list test_neighbor_list.cpp)
 rolldem_add_kernel_test(test_integrator test_integrator.cpp)
 rolldem_add_kernel_test(test_rolling_sphere test_rolling_sphere.cpp)
 rolldem_add_kernel_test(test_backends_agree test_backends_agree.cpp)
-rolldem_add_kernel_test(test_force_scatter test_force_scatter.cpp)
+rolldem_add_kernel_test(test_force_launches test_force_launches.cpp)
 rolldem_add_kernel_test(test_watchdog test_watchdog.cpp)
 # End to end: the retaining-wall experiment on its --quick settings (label slow: not under sanitizers).
 add_test(NAME quick_push COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_quick_push.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})

@@ -132,33 +132,25 @@ TYPED_TEST(NeighborListTest, MatchesBruteForceOnAClusteredPolydisperseCloud) {
   EXPECT_GT(pairs, 10000u);
   EXPECT_EQ(nl.builds, 1);
 
-  // The force kernel's launch order: `order` is a permutation grouped by slab, ascending within
-  // a slab, and every pair joins the same or adjacent slabs, so that slabs three apart (one
-  // colour) never write to the same particle.
-  const auto& sl = nl.slabs;
-  auto order = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sl.order);
-  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sl.slab_offset);
-  ASSERT_GE(sl.n_slabs, 6) << "the cloud must span several slabs";
-  ASSERT_EQ(off(0), 0);
-  ASSERT_EQ(off(sl.n_slabs), c.n());
-  std::vector<int> slab_of(c.n(), -1);
-  for (int s = 0; s < sl.n_slabs; ++s)
-    for (int k = off(s); k < off(s + 1); ++k) {
-      ASSERT_EQ(slab_of[order(k)], -1) << "particle listed twice";
-      slab_of[order(k)] = s;
-      if (k > off(s)) {
-        ASSERT_LT(order(k - 1), order(k));
-      }
+  // The contact index (kernels/contact_index.hpp): every slot's owner is its row, and the
+  // column of j lists exactly the slots whose neighbour is j, ascending (the fixed order of the
+  // reaction sums, whatever order the parallel fill wrote them in).
+  auto own = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.index.owner);
+  auto coff = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.index.col_offset);
+  auto cs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.index.col_slot);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
+  std::vector<std::vector<int>> column(c.n());
+  for (int i = 0; i < c.n(); ++i)
+    for (size_t m = 0; m < rows[i].size(); ++m) {
+      ASSERT_EQ(own(off(i) + m), i);
+      column[rows[i][m]].push_back(off(i) + static_cast<int>(m)); // ascending slots
     }
-  for (int i = 0; i < c.n(); ++i) {
-    ASSERT_GE(slab_of[i], 0) << "particle " << i << " in no slab";
-    for (int j : rows[i])
-      ASSERT_LE(std::abs(slab_of[i] - slab_of[j]), 1) << i << " " << j;
+  ASSERT_EQ(coff(0), 0);
+  for (int j = 0; j < c.n(); ++j) {
+    ASSERT_EQ(coff(j + 1) - coff(j), static_cast<int>(column[j].size())) << "column " << j;
+    for (size_t m = 0; m < column[j].size(); ++m)
+      ASSERT_EQ(cs(coff(j) + m), column[j][m]) << "column " << j;
   }
-  int total = 0;
-  for (int col = 0; col < SlabColoring<TypeParam>::kColors; ++col)
-    total += sl.slabs_of_color(col);
-  EXPECT_EQ(total, sl.n_slabs);
 }
 
 TYPED_TEST(NeighborListTest, StrayParticleAndTinyCounts) {

@@ -14,8 +14,8 @@
 // (per-particle state and the watchdog's verdict; sums by parallel reductions to 1e-12).
 // Measured numbers are printed as "[ measured ]" and summarised in docs/results.md.
 #include "backends.hpp"
+#include "kernels/host_grid.hpp"
 #include "kernels/simulation.hpp"
-#include "kernels/slab_coloring.hpp"
 #include "kernels/spatial_sort.hpp"
 #include "kernels/watchdog.hpp"
 #include "rolling_sphere.hpp"
@@ -430,9 +430,9 @@ TYPED_TEST(StabilityLong, SweepPackIsStableBelowTheOnsetAndStoppedAboveIt) {
 // The same deposit at 2 t_R (a few hundred steps): the watchdog stops it before anything is
 // written, blames dt, and the state it keeps is finite.
 // Between two checks a blowing-up run has huge, infinite or NaN positions: the host grids of
-// the slab colouring and the spatial sort must stay small (at most one slab per particle, a key
-// table of at most 8n + 64 cells) and still give a valid order, or a list rebuild would try to
-// allocate gigabytes (measured before the cap: 9 minutes and ~4 GB for one rebuild).
+// the spatial sort must stay small (a key table of at most 8n + 64 cells) and still give a valid
+// order, or a list rebuild would try to allocate gigabytes (measured before the cap: 9 minutes and
+// ~4 GB for one rebuild).
 TEST(StabilityGrids, BlownUpCoordinatesKeepTheHostGridsSmall) {
   const int n = 6;
   Kokkos::View<double* [3], Kokkos::HostSpace> x("x", n);
@@ -442,15 +442,6 @@ TEST(StabilityGrids, BlownUpCoordinatesKeepTheHostGridsSmall) {
   for (int i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d)
       x(i, d) = values[i][d];
-  SlabColoring<Kokkos::Serial> slabs;
-  slabs.build(x, n, 2.5e-3);
-  EXPECT_GE(slabs.n_slabs, 1);
-  EXPECT_LE(slabs.n_slabs, n);
-  std::vector<int> seen(n, 0);
-  for (int k = 0; k < n; ++k)
-    ++seen.at(slabs.order(k));
-  EXPECT_EQ(seen, std::vector<int>(n, 1)) << "every particle in exactly one slab";
-  EXPECT_EQ(slabs.slab_offset(slabs.n_slabs), n);
   const std::vector<int> perm = spatial_order(x, n, 2.5e-3);
   std::vector<int> sorted = perm;
   std::sort(sorted.begin(), sorted.end());

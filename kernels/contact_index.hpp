@@ -1,0 +1,72 @@
+// The two indices that turn the half neighbour list into a flat list of contacts: the owner
+// (row i) of every slot, so a contact kernel runs one slot per lane or thread without knowing
+// rows, and the column index (for each particle j, the slots where it is the neighbour, in
+// ascending slot order), so every particle gathers its contacts' forces itself: no scatter, no
+// atomics, and one fixed order of every sum on every backend (Serial == OpenMP == GPU).
+// Built at every list rebuild (count -> scan -> fill, then each column sorted).
+#pragma once
+#include "types.hpp"
+
+namespace rolldem {
+
+template <class ExecSpace>
+struct ContactIndex {
+  using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
+  using int_view = Kokkos::View<int*, device_type>;
+
+  int_view owner;      // (capacity) row of each slot
+  int_view col_offset; // (n + 1) start of each particle's column in col_slot
+  int_view col_slot;   // (capacity) slots whose neighbour is this particle, ascending
+
+  // offset/count/neighbors: the CSR rows of the half list (neighbor_list.hpp), `pairs` slots.
+  void build(const int_view& offset, const int_view& count, const int_view& neighbors, int n,
+             int pairs, ExecSpace space = ExecSpace()) {
+    Kokkos::Profiling::pushRegion("rolldem::contact_index");
+    const size_t cap = neighbors.extent(0);
+    if (owner.extent(0) != cap) {
+      owner = int_view(Kokkos::view_alloc("slot_owner", Kokkos::WithoutInitializing), cap);
+      col_slot = int_view(Kokkos::view_alloc("col_slot", Kokkos::WithoutInitializing), cap);
+    }
+    if (col_offset.extent(0) != static_cast<size_t>(n + 1))
+      col_offset = int_view("col_offset", n + 1);
+    auto own = owner, coff = col_offset, cs = col_slot;
+    int_view fill("col_fill", n);
+    Kokkos::deep_copy(space, coff, 0);
+    Kokkos::parallel_for(
+        "rolldem::contact_index_count", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int i) {
+          for (int k = offset(i); k < offset(i) + count(i); ++k) {
+            own(k) = i;
+            Kokkos::atomic_increment(&coff(neighbors(k) + 1));
+          }
+        });
+    Kokkos::parallel_scan(
+        "rolldem::contact_index_scan", Kokkos::RangePolicy<ExecSpace>(space, 0, n + 1),
+        KOKKOS_LAMBDA(const int j, int& sum, const bool final) {
+          sum += coff(j);
+          if (final)
+            coff(j) = sum;
+        });
+    Kokkos::parallel_for(
+        "rolldem::contact_index_fill", Kokkos::RangePolicy<ExecSpace>(space, 0, pairs),
+        KOKKOS_LAMBDA(const int k) {
+          const int j = neighbors(k);
+          cs(coff(j) + Kokkos::atomic_fetch_add(&fill(j), 1)) = k;
+        });
+    // The fill order depends on thread timing: sort each (short) column.
+    Kokkos::parallel_for(
+        "rolldem::contact_index_sort", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int j) {
+          for (int a = coff(j) + 1; a < coff(j + 1); ++a) {
+            const int k = cs(a);
+            int b = a;
+            for (; b > coff(j) && cs(b - 1) > k; --b)
+              cs(b) = cs(b - 1);
+            cs(b) = k;
+          }
+        });
+    Kokkos::Profiling::popRegion();
+  }
+};
+
+} // namespace rolldem

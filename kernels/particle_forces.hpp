@@ -1,0 +1,157 @@
+// The particle launch: each particle sums the pair launch's results of its slots in one fixed
+// order (its row, then its column: contact_index.hpp), adds gravity and its wall contacts,
+// stores force and torque, and in a step finishes velocity Verlet (kick_particle). No particle
+// writes another's memory: no colouring, no atomics, the same sums on every backend.
+// Walls: only those within r + skin at the last list build are tested (wall_near); walls with
+// neither friction nor rolling for any material run the normal force only and keep no history.
+#pragma once
+#include "force_views.hpp"
+#include "integrator.hpp"
+
+namespace rolldem {
+
+template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling, bool MovingWalls,
+          bool Record>
+struct ParticleForceKernel {
+  static constexpr bool kSpring = Rolling != 0;
+  static constexpr bool kWallHistory = Friction || kSpring;
+  ForceViews<ExecSpace> s;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    const auto& p = s.p;
+    const real ri = p.radius(i);
+    Vec3 f = p.mass(i) * s.gravity;
+    Vec3 t{0, 0, 0};
+    // The row: contacts with higher indices, as the pair launch saw them (from i).
+    for (int k = s.nb.offset(i), end = k + s.nb.count(i); k < end; ++k) {
+      f += load3(s.slot.force, k);
+      if constexpr (Friction)
+        t += ri * load3(s.slot.n_cross_ft, k);
+      if constexpr (kSpring)
+        t += load3(s.slot.rolling, k);
+    }
+    // The column: contacts with lower indices, seen from the other body, so reversed: the
+    // friction torque acts at -r_i n with the reversed force (the same n x f_t), the rolling
+    // moment is opposite.
+    for (int c = s.index.col_offset(i), end = s.index.col_offset(i + 1); c < end; ++c) {
+      const int k = s.index.col_slot(c);
+      f = f - load3(s.slot.force, k);
+      if constexpr (Friction)
+        t += ri * load3(s.slot.n_cross_ft, k);
+      if constexpr (kSpring)
+        t = t - load3(s.slot.rolling, k);
+    }
+    wall_contacts(i, f, t);
+    store3(p.force, i, f);
+    store3(p.torque, i, t);
+    if (s.kick)
+      kick_particle(p, i, f, t, s.half_dt, s.decay);
+  }
+
+private:
+  KOKKOS_FORCEINLINE_FUNCTION void wall_contacts(const int i, Vec3& f, Vec3& t) const {
+    const unsigned near = s.wall_near(i);
+    if (!Record && near == 0)
+      return; // interior particles: the common case
+    const auto& p = s.p;
+    const Vec3 xi = load3(p.x, i);
+    const real ri = p.radius(i);
+    const Vec3 none{0, 0, 0};
+    // Wall histories are touched only for walls in contact now or at the last step (bit w of
+    // wall_touch).
+    const unsigned touched = kWallHistory ? s.wall_touch(i) : 0u;
+    unsigned touching = 0;
+    for (int w = 0; w < s.walls.n; ++w) {
+      const WallParams& wall = s.walls.w[w];
+      const unsigned bit = 1u << w;
+      const real dist = dot(xi - wall.point, wall.normal);
+      if (!(near & bit) || dist >= ri) {
+        if (kWallHistory && (touched & bit)) {
+          if constexpr (Friction)
+            store3_hist(s.wall_shear, i, w, none);
+          if constexpr (kSpring)
+            store3_hist(s.wall_spring, i, w, none);
+        }
+        if constexpr (Record)
+          record(i, w, none, kNoContactZ);
+        continue;
+      }
+      const real mi = p.mass(i), ii = 1 / p.inv_inertia(i);
+      ContactKinematics c{};
+      c.n = -wall.normal;
+      c.delta = ri - dist;
+      c.lever = ri;
+      c.r_eff = ri;
+      c.m_eff = mi;
+      c.inertia_eff = ii;
+      c.inertia_roll = real(3.5) * ii; // I + m r^2 for a solid sphere
+      const Vec3 vi = load3(p.v, i), wi = load3(p.omega, i);
+      c.dv = MovingWalls ? vi - wall.velocity : vi;
+      c.w_lever = ri * wi;
+      c.w_rel = wi;
+      if constexpr (Damping) {
+        const Vec3 vp = load3(s.v_dash, i);
+        c.dv_pred = MovingWalls ? vp - wall.velocity : vp;
+        c.w_lever_pred = ri * load3(s.omega_dash, i);
+      }
+      const PairParams& pp = s.pairs(p.material(i) * s.n_materials + wall.material);
+      ContactResult r;
+      if (kWallHistory && (s.wall_tangential & bit)) {
+        touching |= bit;
+        const bool had = touched & bit;
+        Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
+        Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
+        r = contact_force<Friction, Damping, Rolling>(pp, c, s.k, shear, spring);
+        if constexpr (Friction)
+          store3_hist(s.wall_shear, i, w, shear);
+        if constexpr (kSpring)
+          store3_hist(s.wall_spring, i, w, spring);
+      } else { // frictionless, rolling-free wall: normal force only, no history
+        Vec3 shear = none, spring = none;
+        r = contact_force<false, Damping, kNoRolling>(pp, c, s.k, shear, spring);
+      }
+      f += r.force;
+      t += ri * r.n_cross_ft + r.rolling;
+      if constexpr (Record)
+        record(i, w, -r.force, xi.z + ri * c.n.z);
+    }
+    if (kWallHistory && touching != touched)
+      s.wall_touch(i) = touching;
+  }
+
+  template <class H>
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3 load3_hist(const H& h, int i, int k) {
+    return {h(i, k, 0), h(i, k, 1), h(i, k, 2)};
+  }
+  template <class H>
+  KOKKOS_FORCEINLINE_FUNCTION static void store3_hist(const H& h, int i, int k, Vec3 a) {
+    h(i, k, 0) = a.x;
+    h(i, k, 1) = a.y;
+    h(i, k, 2) = a.z;
+  }
+  KOKKOS_INLINE_FUNCTION void record(int i, int w, Vec3 f_on_wall, real z) const {
+    s.wall_load(i, w, 0) = f_on_wall.x;
+    s.wall_load(i, w, 1) = f_on_wall.y;
+    s.wall_load(i, w, 2) = f_on_wall.z;
+    s.wall_load(i, w, 3) = z;
+  }
+};
+
+// Bit w of near(i): particle i is within r_i + skin of wall w. Valid until either has moved
+// half the skin (Simulation rebuilds the list then; walls are checked too).
+template <class ExecSpace, class Device>
+void mark_near_walls(const ParticleViews<Device>& p, const WallSet& walls, real skin,
+                     const Kokkos::View<unsigned*, Device>& near, ExecSpace space) {
+  Kokkos::parallel_for(
+      "rolldem::near_walls", Kokkos::RangePolicy<ExecSpace>(space, 0, p.n),
+      KOKKOS_LAMBDA(const int i) {
+        const Vec3 xi = load3(p.x, i);
+        const real reach = p.radius(i) + skin;
+        unsigned bits = 0;
+        for (int w = 0; w < walls.n; ++w)
+          bits |= dot(xi - walls.w[w].point, walls.w[w].normal) < reach ? 1u << w : 0u;
+        near(i) = bits;
+      });
+}
+
+} // namespace rolldem
