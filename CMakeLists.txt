@@ -28,7 +28,7 @@ add_library(rolldem_warnings INTERFACE)
 target_compile_options(rolldem_warnings INTERFACE -Wall -Wextra)
 # The pair launch's lane loop is an `omp simd` loop (kernels/pair_forces.hpp): honoured without
 # the OpenMP runtime. sqrt need not set errno (it kept the loop scalar: a library call per lane).
-target_compile_options(rolldem_warnings INTERFACE -fopenmp-simd -fno-math-errno)
+target_compile_options(rolldem_warnings INTERFACE -fopenmp-simd -fno-math-errno -ffp-contract=off)
 if(ROLLDEM_NATIVE)
   target_compile_options(rolldem_warnings INTERFACE -march=native)
 endif()

@@ -5,18 +5,76 @@
 #include "pair_forces.hpp"
 #include "particle_forces.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace rolldem {
 
+// CPUs: the two launches fused and cache-blocked. Each thread takes one stripe of particles
+// (rows) and walks it in chunks: the pair lanes of a chunk's rows, then the sums of the chunk's
+// particles, while the chunk's slot results are still in cache. A particle's column holds
+// slots of lower rows only, so it is complete once its chunk is done, unless a slot comes from
+// the previous stripe (another thread): those few particles are summed in a second, short
+// launch. The sums themselves are the same, in the same order, as the two-launch form.
+template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec>
+struct BlockedForceKernel {
+  static constexpr int kChunk = 256; // particles per chunk: ~1000 slots, their results in L2
+  using Pairs = PairForceKernel<ExecSpace, F, D, R>;
+  using Particles = ParticleForceKernel<ExecSpace, F, D, R, M, Rec>;
+  Pairs pairs;
+  Particles particles;
+  int n, stripes;
+
+  struct Stripes {};
+  struct Deferred {};
+  KOKKOS_INLINE_FUNCTION int stripe_begin(int t) const {
+    return static_cast<int>(static_cast<long>(n) * t / stripes);
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(Stripes, const int t) const {
+    const int a = stripe_begin(t), b = stripe_begin(t + 1);
+    const auto& offset = pairs.s.nb.offset;
+    for (int c0 = a; c0 < b; c0 += kChunk) {
+      const int c1 = c0 + kChunk < b ? c0 + kChunk : b;
+      for (int k = offset(c0), end = offset(c1); k < end; k += Pairs::kLanes)
+        pairs.slots(k, k + Pairs::kLanes < end ? k + Pairs::kLanes : end);
+      for (int i = c0; i < c1; ++i)
+        if (particles.first_row_reaching(i) >= a)
+          particles.particle(i);
+    }
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(Deferred, const int i) const {
+    int t = static_cast<int>(static_cast<long>(i) * stripes / n);
+    while (stripe_begin(t + 1) <= i)
+      ++t;
+    if (particles.first_row_reaching(i) < stripe_begin(t))
+      particles.particle(i);
+  }
+};
+
 template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec>
 void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
   using Pairs = PairForceKernel<ExecSpace, F, D, R>;
-  Kokkos::parallel_for("rolldem::pair_forces",
-                       Kokkos::RangePolicy<ExecSpace>(space, 0, Pairs::work_items(v.n_slots)),
-                       Pairs{v});
-  Kokkos::parallel_for("rolldem::particle_forces", Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n),
-                       ParticleForceKernel<ExecSpace, F, D, R, M, Rec>{v});
+  using Particles = ParticleForceKernel<ExecSpace, F, D, R, M, Rec>;
+  if constexpr (kHostLanes<ExecSpace>) {
+    using Blocked = BlockedForceKernel<ExecSpace, F, D, R, M, Rec>;
+    const int stripes = v.p.n > 0 ? std::min(space.concurrency(), v.p.n) : 0;
+    const Blocked k{Pairs{v}, Particles{v}, v.p.n, stripes};
+    Kokkos::parallel_for(
+        "rolldem::contact_forces",
+        Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Static>, typename Blocked::Stripes>(
+            space, 0, stripes),
+        k);
+    if (stripes > 1)
+      Kokkos::parallel_for(
+          "rolldem::contact_forces_deferred",
+          Kokkos::RangePolicy<ExecSpace, typename Blocked::Deferred>(space, 0, v.p.n), k);
+  } else {
+    Kokkos::parallel_for("rolldem::pair_forces",
+                         Kokkos::RangePolicy<ExecSpace>(space, 0, Pairs::work_items(v.n_slots)),
+                         Pairs{v});
+    Kokkos::parallel_for("rolldem::particle_forces",
+                         Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n), Particles{v});
+  }
 }
 
 template <class ExecSpace>

@@ -5,6 +5,7 @@
 #include "contact_index.hpp"
 #include "contact_law.hpp"
 #include "neighbor_list.hpp"
+#include "pair_state.hpp"
 #include "particles.hpp"
 #include "walls.hpp"
 
@@ -41,6 +42,7 @@ template <class ExecSpace>
 struct ForceViews {
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   ParticleViews<device_type> p;
+  PairStateView<device_type> state; // the pair launch's packed particle rows (pair_state.hpp)
   typename NeighborList<ExecSpace>::Buffers nb;
   ContactIndex<ExecSpace> index;
   SlotResults<ExecSpace> slot;
@@ -55,6 +57,7 @@ struct ForceViews {
   unsigned wall_tangential; // bit w: wall w has friction or rolling with some material
   Kokkos::View<const PairParams*, device_type> pairs;
   int n_materials;
+  int one_pair; // pairs index when every particle has the same material (walls aside), else -1
   WallSet walls;
   Vec3 gravity;
   StepConstants k;

@@ -3,6 +3,7 @@
 // own launch (kick_drift); the second half (kick_particle) runs inside the per-particle force
 // launch (particle_forces.hpp), so a step has one fork-join fewer.
 #pragma once
+#include "pair_state.hpp"
 #include "particles.hpp"
 
 #include <limits>
@@ -13,13 +14,15 @@ namespace rolldem {
 // Also predicts v(t+dt) ~ v(t+dt/2) + dt/2 a(t) (and w) into v_pred, omega_pred: the dashpots'
 // velocity, second order in dt.
 // Returns max_i |x_i - x_ref_i|^2 over the new positions (x_ref: positions at the last
-// neighbour build), so the skin check costs no extra pass over the particles.
+// neighbour build), so the skin check costs no extra pass over the particles. Writes the pair
+// launch's record of each particle (pair_state.hpp) when `state` has its rows.
 template <class ExecSpace, class Device, class RefView>
 real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
-                ExecSpace space = ExecSpace()) {
+                const PairStateView<Device>& state, ExecSpace space = ExecSpace()) {
   const real h = real(0.5) * dt;
   real max_d2 = 0;
   const bool check = x_ref.extent(0) == static_cast<size_t>(p.n);
+  const bool pack = state.extent(0) == static_cast<size_t>(p.n);
   Kokkos::parallel_reduce(
       "rolldem::kick_drift", Kokkos::RangePolicy<ExecSpace>(space, 0, p.n),
       KOKKOS_LAMBDA(const int i, real& m) {
@@ -40,6 +43,8 @@ real kick_drift(const ParticleViews<Device>& p, real dt, const RefView& x_ref,
             d2 += (x - x_ref(i, d)) * (x - x_ref(i, d));
         }
         m = d2 > m ? d2 : m;
+        if (pack)
+          write_pair_state(state, p, i, p.v_pred, p.omega_pred);
       },
       Kokkos::Max<real>(max_d2));
   return check ? max_d2 : std::numeric_limits<real>::infinity();

@@ -50,37 +50,49 @@ struct PairForceKernel {
   // The memory a lane touches, as plain pointers, taken once per block.
   struct Lanes {
     const int *owner, *neighbor;
+    const real* state; // PairStateView rows, pair_state::kWidth apart
     SlotColumns force, n_cross_ft, rolling, shear, spring;
+    KOKKOS_FORCEINLINE_FUNCTION real get(int i, int field) const {
+      return state[pair_state::kWidth * i + field];
+    }
+    KOKKOS_FORCEINLINE_FUNCTION Vec3 get3(int i, int field) const {
+      const int at = pair_state::kWidth * i + field; // an index, not a pointer: gcc 12 vectorises
+      return {state[at], state[at + 1], state[at + 2]}; // only this form into gathers
+    }
   };
 
   KOKKOS_INLINE_FUNCTION void operator()(const int block) const {
     const int k0 = block * kLanes;
-    const int k1 = k0 + kLanes < s.n_slots ? k0 + kLanes : s.n_slots;
+    slots(k0, k0 + kLanes < s.n_slots ? k0 + kLanes : s.n_slots);
+  }
+
+  // Slots k0 .. k1 - 1 as one lane loop (k1 - k0 <= kLanes keeps the loop's state in cache).
+  KOKKOS_INLINE_FUNCTION void slots(const int k0, const int k1) const {
     const Lanes l{s.index.owner.data(),
                   s.nb.neighbors.data(),
+                  s.state.data(),
                   SlotColumns::of(s.slot.force),
                   SlotColumns::of(s.slot.n_cross_ft),
                   SlotColumns::of(s.slot.rolling),
                   SlotColumns::of(s.nb.shear),
                   SlotColumns::of(s.nb.spring)};
-    if (s.n_materials == 1) { // one pair type: its parameters stay in registers
-      const PairParams pp = s.pairs(0);
+    if (s.one_pair >= 0) { // one pair type: its parameters stay in registers
+      const PairParams pp = s.pairs(s.one_pair);
       ROLLDEM_SIMD_LOOP
       for (int k = k0; k < k1; ++k)
         slot(l, k, pp);
     } else {
       ROLLDEM_SIMD_LOOP
       for (int k = k0; k < k1; ++k)
-        slot(l, k,
-             s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k])));
+        slot(l, k, s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k])));
     }
   }
 
   KOKKOS_FORCEINLINE_FUNCTION void slot(const Lanes& l, const int k, const PairParams& pp) const {
-    const auto& p = s.p;
     const int i = l.owner[k], j = l.neighbor[k];
-    const Vec3 d = load3(p.x, j) - load3(p.x, i);
-    const real ri = p.radius(i), rj = p.radius(j);
+    using namespace pair_state;
+    const Vec3 d = l.get3(j, kX) - l.get3(i, kX);
+    const real ri = l.get(i, kRadius), rj = l.get(j, kRadius);
     const real rsum = ri + rj;
     const real d2 = dot(d, d);
     const bool touch = d2 < rsum * rsum;
@@ -90,8 +102,8 @@ struct PairForceKernel {
     c.delta = touch ? rsum - dist : real(0);
     c.lever = ri;
     // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij) from one division.
-    const real inv_mi = p.inv_mass(i), inv_mj = p.inv_mass(j);
-    const real inv_ii = p.inv_inertia(i), inv_ij = p.inv_inertia(j);
+    const real inv_mi = l.get(i, kInvMass), inv_mj = l.get(j, kInvMass);
+    const real inv_ii = l.get(i, kInvInertia), inv_ij = l.get(j, kInvInertia);
     {
       const real sm = inv_mi + inv_mj, si = inv_ii + inv_ij;
       const real q = 1 / (rsum * sm * si);
@@ -100,13 +112,13 @@ struct PairForceKernel {
       c.inertia_eff = rsum * sm * q;
     }
     c.inertia_roll = real(3.5) * c.inertia_eff; // I + m r^2 = 3.5 I for solid spheres
-    const Vec3 wi = load3(p.omega, i), wj = load3(p.omega, j);
-    c.dv = load3(p.v, i) - load3(p.v, j);
+    const Vec3 wi = l.get3(i, kOmega), wj = l.get3(j, kOmega);
+    c.dv = l.get3(i, kV) - l.get3(j, kV);
     c.w_lever = ri * wi + rj * wj;
     c.w_rel = wi - wj;
     if constexpr (Damping) {
-      c.dv_pred = load3(s.v_dash, i) - load3(s.v_dash, j);
-      c.w_lever_pred = ri * load3(s.omega_dash, i) + rj * load3(s.omega_dash, j);
+      c.dv_pred = l.get3(i, kVDash) - l.get3(j, kVDash);
+      c.w_lever_pred = ri * l.get3(i, kOmegaDash) + rj * l.get3(j, kOmegaDash);
     }
     const Vec3 zero{0, 0, 0};
     Vec3 shear = Friction ? l.shear.load(k) : zero;

@@ -17,7 +17,9 @@ struct ParticleForceKernel {
   static constexpr bool kWallHistory = Friction || kSpring;
   ForceViews<ExecSpace> s;
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const { particle(i); }
+
+  KOKKOS_FORCEINLINE_FUNCTION void particle(const int i) const {
     const auto& p = s.p;
     const real ri = p.radius(i);
     Vec3 f = p.mass(i) * s.gravity;
@@ -46,6 +48,13 @@ struct ParticleForceKernel {
     store3(p.torque, i, t);
     if (s.kick)
       kick_particle(p, i, f, t, s.half_dt, s.decay);
+  }
+
+  // The smallest row whose slots reach particle i (its column's first slot), or n if none: i's
+  // sums are complete once the slots of rows from there to i have been evaluated.
+  KOKKOS_FORCEINLINE_FUNCTION int first_row_reaching(const int i) const {
+    const int c = s.index.col_offset(i);
+    return c < s.index.col_offset(i + 1) ? s.index.owner(s.index.col_slot(c)) : i;
   }
 
 private:

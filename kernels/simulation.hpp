@@ -133,8 +133,9 @@ private:
   ExecSpace space_;
   SimulationLabels labels_;
   WatchdogSettings watchdog_settings_;
-  int n_ids_ = 0;       // particles at construction: ids are 0 .. n_ids_ - 1
-  int n_materials_ = 0; // of the contact table at construction
+  int n_ids_ = 0;              // particles at construction: ids are 0 .. n_ids_ - 1
+  int n_materials_ = 0;        // of the contact table at construction
+  int particle_material_ = -1; // the material of every particle, or -1 if they differ
   ParticleViews<device_type> particles_;
   NeighborList<ExecSpace> neighbors_;
   ContactTable table_;
@@ -148,6 +149,8 @@ private:
   WallSet walls_at_build_;       // wall positions at the last list build (rebuild on half skin)
   unsigned wall_tangential_ = 0; // bit w: wall w has friction or rolling with some material
   SlotResults<ExecSpace> slot_;  // the pair launch's per-slot results (scratch of a step)
+  PairStateView<device_type> pair_state_;    // the pair launch's packed rows (pair_state.hpp)
+  bool pair_state_fresh_ = false;            // kick_drift packed them for this step's launch
   ForceFn force_fn_[2] = {nullptr, nullptr}; // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};

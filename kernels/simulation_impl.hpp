@@ -57,7 +57,9 @@ void Simulation<ExecSpace>::upload_particles(const ParticleArrays& list,
     h.id(i) = i;
     r_max_ = std::max(r_max_, radius);
     r_min_ = std::min(r_min_, radius);
+    particle_material_ = i == 0 || mi == particle_material_ ? mi : -2;
   }
+  particle_material_ = std::max(particle_material_, -1); // -2 (mixed) and empty: -1
   for_each_particle_field([](const char*, auto& v, const auto& m) { Kokkos::deep_copy(v, m); },
                           particles_, h);
 }
@@ -132,27 +134,39 @@ template <class ExecSpace>
 void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   const bool friction = features_.friction, roll = neighbors_.rolling_history;
   slot_.allocate(neighbors_.capacity, friction, roll);
-  ForceViews<ExecSpace> v{particles_,
-                          neighbors_.cur,
-                          neighbors_.index,
-                          slot_,
-                          neighbors_.pairs,
-                          advance ? particles_.v_pred : particles_.v,
-                          advance ? particles_.omega_pred : particles_.omega,
-                          wall_shear_,
-                          wall_spring_,
-                          wall_load_,
-                          wall_touch_,
-                          wall_near_,
-                          wall_tangential_,
-                          pairs_,
-                          table_.n_materials,
-                          walls_,
-                          gravity_,
-                          StepConstants::of(stick_dt(), advance ? dt_ : 0.0),
-                          advance,
-                          0.5 * dt_,
-                          damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0};
+  const auto v_dash = advance ? particles_.v_pred : particles_.v;
+  const auto omega_dash = advance ? particles_.omega_pred : particles_.omega;
+  if (!advance || !pair_state_fresh_) {
+    if (pair_state_.extent(0) != static_cast<size_t>(particles_.n))
+      pair_state_ = PairStateView<device_type>(
+          Kokkos::view_alloc(std::string("pair_state"), Kokkos::WithoutInitializing), particles_.n);
+    pack_pair_state(pair_state_, particles_, v_dash, omega_dash, space_);
+  }
+  pair_state_fresh_ = false;
+  ForceViews<ExecSpace> v{
+      particles_,
+      pair_state_,
+      neighbors_.cur,
+      neighbors_.index,
+      slot_,
+      neighbors_.pairs,
+      v_dash,
+      omega_dash,
+      wall_shear_,
+      wall_spring_,
+      wall_load_,
+      wall_touch_,
+      wall_near_,
+      wall_tangential_,
+      pairs_,
+      table_.n_materials,
+      particle_material_ >= 0 ? particle_material_ * table_.n_materials + particle_material_ : -1,
+      walls_,
+      gravity_,
+      StepConstants::of(stick_dt(), advance ? dt_ : 0.0),
+      advance,
+      0.5 * dt_,
+      damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0};
   force_fn_[record ? 1 : 0](v, space_);
   loads_valid_ = record;
 }
@@ -168,7 +182,9 @@ void Simulation<ExecSpace>::step(bool record_loads) {
     phase += timer.seconds();
     timer.reset();
   };
-  const real moved2 = kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, space_);
+  const real moved2 =
+      kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, pair_state_, space_);
+  pair_state_fresh_ = pair_state_.extent(0) == static_cast<size_t>(particles_.n);
   for (int w = 0; w < walls_.n; ++w)
     walls_.w[w].point += dt_ * walls_.w[w].velocity;
   lap(profile_.integrate);
@@ -226,6 +242,7 @@ void Simulation<ExecSpace>::sort_particles() {
       permute_rows(wall_spring_, perm, space_);
       permute_rows(wall_load_, perm, space_);
       permute_rows(wall_touch_, perm, space_);
+      pair_state_fresh_ = false; // packed under the old numbering
       if (neighbors_.builds > 0)
         neighbors_.set_permutation(perm);
       ++sorts_;

@@ -133,7 +133,8 @@ int material_index(const Body& b) {
 }
 
 template <class Space, RollingModels Rolling>
-Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double dt) {
+Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double dt,
+              int materials_in_cloud) {
   using Dev = Kokkos::Device<Space, typename Space::memory_space>;
   const int n = static_cast<int>(bodies.size());
   ParticleViews<Dev> p(n);
@@ -176,7 +177,10 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
   slot.allocate(nl.capacity, true, nl.rolling_history);
   Kokkos::View<unsigned*, Dev> near("near", n);
   mark_near_walls(p, walls, nl.skin, near, Space());
+  PairStateView<Dev> state("state", n);
+  pack_pair_state(state, p, p.v, p.omega, Space());
   ForceViews<Space> fv{p,
+                       state,
                        nl.cur,
                        nl.index,
                        slot,
@@ -191,6 +195,7 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
                        tangential,
                        pairs,
                        table.n_materials,
+                       materials_in_cloud == 1 ? 0 : -1,
                        walls,
                        Vec3{0, 0, -9.81},
                        StepConstants::of(dt, dt),
@@ -276,8 +281,9 @@ void check(scene::RollingModel model, bool two_materials) {
   const int n = static_cast<int>(bodies.size());
   const ContactTable table = build_contact_table(cloud_scene(model, two_materials));
   const double dt = 5e-7;
-  const Launch got = launch<Space, Rolling>(bodies, table, dt);
-  const Launch serial = launch<Kokkos::Serial, Rolling>(bodies, table, dt);
+  const int materials = two_materials ? 2 : 1; // one: the single-pair-type path
+  const Launch got = launch<Space, Rolling>(bodies, table, dt, materials);
+  const Launch serial = launch<Kokkos::Serial, Rolling>(bodies, table, dt, materials);
 
   // Reference: every ordered pair in contact, from both sides, with the contact law itself.
   const Vec3 floor_p{0, 0, kFloorZ}, floor_n{0, 0, 1}, side_p{kSideX, 0, 0}, side_n{1, 0, 0};
