@@ -23,7 +23,8 @@
 //
 // Agreement: after the timed steps each backend writes x, v, omega by particle id; the parent
 // reports the largest difference from Serial. Serial and OpenMP are designed to agree bit for bit
-// (tolerance 0); backends with atomic scatter (GPUs) sum in another order, tolerance 1e-9 m in x.
+// (tolerance 0); device backends (GPUs) sum in the same order but their compilers may contract
+// multiply-adds differently: tolerance 1e-9 m in x.
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
 #include "bench/push_scene.hpp"

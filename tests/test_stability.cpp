@@ -290,27 +290,37 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
   Watched<Space> run(s);
   const auto ex = test::fig1::exact(15);
   bool rolled = false;
-  double t_stop = -1, v_max = 0;
+  double t_stop = -1, v_max = 0, x_stop = 0, v_end = 0;
+  // Runs to 0.6 s (the exact stop is at 0.38 s): the first time v <= 0 after rolling is the
+  // stop (distance and time are taken there); |v| at 0.6 s tells a sphere at rest from one that
+  // still rocks on its tangential spring (past its stability limit it swings through v = 0):
+  // "at rest" is |v| below 0.1 % of v0 there.
   run.advance(static_cast<long>(0.6 / run.sim.dt()), [&] {
     auto v = host(run.sim.particles().v); // no copy on host backends
     auto w = host(run.sim.particles().omega);
     const int i = run.at(0);
     v_max = std::max(v_max, std::fabs(v(i, 0)));
+    v_end = std::fabs(v(i, 0));
     if (std::fabs(v(i, 0) - w(i, 1) * test::fig1::kR) < 1e-4)
       rolled = true;
-    if (rolled && v(i, 0) <= 1e-6) {
+    if (rolled && t_stop < 0 && v(i, 0) <= 1e-6) {
       t_stop = run.sim.time();
-      return false;
+      x_stop = by_id(run.sim, run.sim.particles().x)(0, 0);
     }
     return true;
   });
   Outcome o = finish(run);
-  o.m["distance_error"] = by_id(run.sim, run.sim.particles().x)(0, 0) / ex.s - 1;
+  o.m["distance_error"] = (t_stop > 0 ? x_stop : by_id(run.sim, run.sim.particles().x)(0, 0)) /
+                              ex.s -
+                          1;
   o.m["t_stop"] = t_stop;
+  o.m["at_rest"] = t_stop > 0 && v_end < 1e-3 * test::fig1::kV0 ? 1 : 0; // < 0.1 % of v0
+  o.m["v_end"] = v_end;
   o.m["v_max"] = v_max;
   printf("[ measured ] rolling sphere %s dt = %.2f t_R: distance rel err %+.2e, stops at %.4f s "
-         "(exact %.4f), max |vx| %.3f m/s, watchdog \"%s\"\n",
-         model_name(model), f, o.at("distance_error"), t_stop, ex.t_stop, v_max, o.verdict.c_str());
+         "(exact %.4f), |vx| %.1e m/s at 0.6 s, max |vx| %.3f m/s, watchdog \"%s\"\n",
+         model_name(model), f, o.at("distance_error"), t_stop, ex.t_stop, v_end, v_max,
+         o.verdict.c_str());
   return o;
 }
 
@@ -331,24 +341,25 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
       EXPECT_LT(std::fabs(o.at("distance_error")), f <= 2.0 ? 1e-3 : 1.5e-3)
           << model_name(model) << " f " << f;
       EXPECT_GT(o.at("t_stop"), 0) << model_name(model) << " f " << f;
+      EXPECT_EQ(o.at("at_rest"), 1) << model_name(model) << " f " << f;
       EXPECT_EQ(o.verdict, "") << model_name(model) << " f " << f;
     }
     // At 5 t_R (EPSD) or 7 t_R (CDT, whose stiff stick spring holds the spin and so the
     // rocking on the tangential spring down) the tangential spring (period ~ 4.8 t_R x 2 pi / 2
     // here) is past its stability limit: the Coulomb cap keeps it bounded, but the sphere never
-    // comes to rest.
-    const double past = model == RollingModel::Cdt ? 6.5 : 5.0;
+    // comes to rest (it still rocks at 2-3 mm/s at 0.6 s, 0.22 s after the exact stop).
+    const double past = model == RollingModel::Cdt ? 7.0 : 5.0;
     const Outcome o = outcome<TypeParam>(
         std::string("rolling ") + model_name(model) + " past",
         [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, past); },
         false);
-    EXPECT_LT(o.at("t_stop"), 0) << model_name(model);
+    EXPECT_EQ(o.at("at_rest"), 0) << model_name(model);
     EXPECT_LE(o.at("v_max"), test::fig1::kV0 * (1 + 1e-9)) << model_name(model);
   }
 }
 
 // Beyond: the tangential spring's limit (~4.8 t_R; CDT's stick spring damps the rocking it
-// drives until ~6.5 t_R) and the normal one (~8 t_R, where the sphere starts to bounce and the
+// drives below 0.1 % of v0 until ~5.5 t_R) and the normal one (~8 t_R, where the sphere starts to bounce and the
 // watchdog stops it).
 TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
@@ -359,7 +370,7 @@ TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
         return rolling_sweep_point<typename decltype(t)::type>(model, f);
       };
       const Outcome o = outcome<TypeParam>(key, point, false);
-      if (creeps < 0 && o.at("t_stop") < 0)
+      if (creeps < 0 && o.at("at_rest") == 0)
         creeps = f;
       if (!o.verdict.empty()) {
         stopped = f;
