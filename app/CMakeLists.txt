@@ -1,5 +1,5 @@
 add_library(rolldem_app STATIC run_driver.cpp run_report.cpp series_writer.cpp atomic_file.cpp
-  interrupt.cpp run_checkpoint.cpp
+  interrupt.cpp run_checkpoint.cpp wait_policy.cpp
   render_command.cpp)
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render PRIVATE rolldem_warnings)

@@ -9,6 +9,7 @@
 #include "run_checkpoint.hpp"
 #include "run_driver.hpp"
 #include "scene/scene.hpp"
+#include "wait_policy.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -30,6 +31,9 @@ std::vector<std::string> available_backends() {
 } // namespace
 
 int main(int argc, char** argv) {
+#ifdef KOKKOS_ENABLE_OPENMP
+  rolldem::default_to_passive_waits(argv); // before anything else: it may re-execute
+#endif
   CLI::App app{"rolldem: discrete element method for granular media with rolling friction\n"
                "(Kokkos kernels; see docs/scene-file.md for the scene format)"};
   app.require_subcommand(1);

@@ -9,20 +9,19 @@
 namespace rolldem {
 
 namespace pair_state {
-constexpr int kX = 0, kRadius = 3, kV = 4, kInvMass = 7, kOmega = 8, kInvInertia = 11,
-              kVDash = 12, kOmegaDash = 15;
+constexpr int kX = 0, kRadius = 3, kV = 4, kInvMass = 7, kOmega = 8, kInvInertia = 11, kVDash = 12,
+              kOmegaDash = 15;
 constexpr int kWidth = 24; // 18 used; padded to whole cache lines
 } // namespace pair_state
 
 template <class Device>
-using PairStateView = Kokkos::View<real* [pair_state::kWidth], Kokkos::LayoutRight, Device>;
+using PairStateView = Kokkos::View<real * [pair_state::kWidth], Kokkos::LayoutRight, Device>;
 
 //! Row i of the record from the particle fields; v_dash, omega_dash: the dashpots' velocities.
 template <class Device, class VecView>
-KOKKOS_FORCEINLINE_FUNCTION void write_pair_state(const PairStateView<Device>& s,
-                                                  const ParticleViews<Device>& p, int i,
-                                                  const VecView& v_dash,
-                                                  const VecView& omega_dash) {
+KOKKOS_FORCEINLINE_FUNCTION void
+write_pair_state(const PairStateView<Device>& s, const ParticleViews<Device>& p, int i,
+                 const VecView& v_dash, const VecView& omega_dash) {
   using namespace pair_state;
   for (int d = 0; d < 3; ++d) {
     s(i, kX + d) = p.x(i, d);

@@ -310,9 +310,8 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
     return true;
   });
   Outcome o = finish(run);
-  o.m["distance_error"] = (t_stop > 0 ? x_stop : by_id(run.sim, run.sim.particles().x)(0, 0)) /
-                              ex.s -
-                          1;
+  o.m["distance_error"] =
+      (t_stop > 0 ? x_stop : by_id(run.sim, run.sim.particles().x)(0, 0)) / ex.s - 1;
   o.m["t_stop"] = t_stop;
   o.m["at_rest"] = t_stop > 0 && v_end < 1e-3 * test::fig1::kV0 ? 1 : 0; // < 0.1 % of v0
   o.m["v_end"] = v_end;
@@ -359,8 +358,8 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
 }
 
 // Beyond: the tangential spring's limit (~4.8 t_R; CDT's stick spring damps the rocking it
-// drives below 0.1 % of v0 until ~5.5 t_R) and the normal one (~8 t_R, where the sphere starts to bounce and the
-// watchdog stops it).
+// drives below 0.1 % of v0 until ~5.5 t_R) and the normal one (~8 t_R, where the sphere starts to
+// bounce and the watchdog stops it).
 TYPED_TEST(StabilityLong, SweepRollingSphereOnsetOfInstability) {
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     double creeps = -1, stopped = -1;
