@@ -46,7 +46,9 @@ struct ForceViews {
   typename NeighborList<ExecSpace>::Buffers nb;
   ContactIndex<ExecSpace> index;
   SlotResults<ExecSpace> slot;
-  int n_slots;                                       // slots in use (NeighborList::pairs)
+  int n_slots;       // slots in use (NeighborList::pairs)
+  bool vector_lanes; // pair launch: SIMD lanes over every slot, or a scalar loop skipping pairs
+                     // apart
   Kokkos::View<real* [3], device_type> v_dash;       // the dashpots' velocities: v_pred in a
   Kokkos::View<real* [3], device_type> omega_dash;   // step, v and omega to re-evaluate
   Kokkos::View<real** [3], device_type> wall_shear;  // (n, n_walls)

@@ -76,18 +76,43 @@ struct PairForceKernel {
                   SlotColumns::of(s.slot.rolling),
                   SlotColumns::of(s.nb.shear),
                   SlotColumns::of(s.nb.spring)};
+    if (s.vector_lanes)
+      lane_loop<true>(l, k0, k1);
+    else
+      lane_loop<false>(l, k0, k1);
+  }
+
+  // Vector: every slot through the branch-free law, SIMD lanes. Scalar: slots of pairs apart
+  // skip the law (just their zeros are stored). Both give the same bits for every slot
+  // (-ffp-contract=off); which is faster depends on the cache (Simulation picks, design.md).
+  template <bool Vector>
+  KOKKOS_FORCEINLINE_FUNCTION void lane_loop(const Lanes& l, const int k0, const int k1) const {
     if (s.one_pair >= 0) { // one pair type: its parameters stay in registers
       const PairParams pp = s.pairs(s.one_pair);
-      ROLLDEM_SIMD_LOOP
-      for (int k = k0; k < k1; ++k)
-        slot(l, k, pp);
+      if constexpr (Vector) {
+        ROLLDEM_SIMD_LOOP
+        for (int k = k0; k < k1; ++k)
+          slot<false>(l, k, pp);
+      } else {
+        for (int k = k0; k < k1; ++k)
+          slot<true>(l, k, pp);
+      }
     } else {
-      ROLLDEM_SIMD_LOOP
-      for (int k = k0; k < k1; ++k)
-        slot(l, k, s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k])));
+      auto pp = [&](int k) {
+        return s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k]));
+      };
+      if constexpr (Vector) {
+        ROLLDEM_SIMD_LOOP
+        for (int k = k0; k < k1; ++k)
+          slot<false>(l, k, pp(k));
+      } else {
+        for (int k = k0; k < k1; ++k)
+          slot<true>(l, k, pp(k));
+      }
     }
   }
 
+  template <bool SkipApart>
   KOKKOS_FORCEINLINE_FUNCTION void slot(const Lanes& l, const int k, const PairParams& pp) const {
     const int i = l.owner[k], j = l.neighbor[k];
     using namespace pair_state;
@@ -96,6 +121,21 @@ struct PairForceKernel {
     const real rsum = ri + rj;
     const real d2 = dot(d, d);
     const bool touch = d2 < rsum * rsum;
+    const Vec3 zero{0, 0, 0};
+    if constexpr (SkipApart) {
+      if (!touch) {
+        l.force.store(k, zero);
+        if constexpr (Friction) {
+          l.shear.store(k, zero);
+          l.n_cross_ft.store(k, zero);
+        }
+        if constexpr (kSpring) {
+          l.spring.store(k, zero);
+          l.rolling.store(k, zero);
+        }
+        return;
+      }
+    }
     const real dist = math::sqrt(d2);
     ContactKinematics c{};
     c.n = (1 / dist) * d;
@@ -120,7 +160,6 @@ struct PairForceKernel {
       c.dv_pred = l.get3(i, kVDash) - l.get3(j, kVDash);
       c.w_lever_pred = ri * l.get3(i, kOmegaDash) + rj * l.get3(j, kOmegaDash);
     }
-    const Vec3 zero{0, 0, 0};
     Vec3 shear = Friction ? l.shear.load(k) : zero;
     Vec3 spring = kSpring ? l.spring.load(k) : zero;
     const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.k, shear, spring);

@@ -96,6 +96,13 @@ public:
   //! Particles the simulation started with (ids run 0 .. initial_particles() - 1).
   int initial_particles() const { return n_ids_; }
 
+  // The pair launch's loop (pair_forces.hpp): SIMD lanes over every slot from this many
+  // particles on, a scalar loop skipping pairs apart below. Measured (docs/results.md): the
+  // scalar loop is faster while the particles' data sit in cache (2,187 spheres: 88 against
+  // 115-170 ns per particle-step on one core), the SIMD lanes once they do not (27,384: 208
+  // against 215 on one core, 82-85 against 107 on two). The threshold lies between the two
+  // measured sizes and is not tuned further.
+  static constexpr int kVectorLanesFrom = 10000;
   double dt() const { return dt_; }
   double rayleigh_dt() const { return rayleigh_; } // Rayleigh time of the smallest particle
   // The step CDT's stick spring is sized for (kernels/contact_law.hpp): the default step,

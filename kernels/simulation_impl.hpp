@@ -150,6 +150,7 @@ void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
       neighbors_.index,
       slot_,
       neighbors_.pairs,
+      particles_.n >= kVectorLanesFrom,
       v_dash,
       omega_dash,
       wall_shear_,

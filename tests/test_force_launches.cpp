@@ -4,7 +4,8 @@
 // a slick side wall (no friction, no rolling: the normal-force path). Every particle must get the
 // force and torque of its full set of contacts, gravity included; the histories of pairs apart
 // must be zero; the results must be the same bit for bit as Serial's on every backend (the
-// sums have one fixed order); and the contact index must list every slot once, in order.
+// sums have one fixed order) and for both pair loops (SIMD lanes, scalar skipping pairs apart);
+// and the contact index must list every slot once, in order.
 #include "backends.hpp"
 #include "kernels/contact_table.hpp"
 #include "kernels/force_dispatch.hpp"
@@ -134,7 +135,7 @@ int material_index(const Body& b) {
 
 template <class Space, RollingModels Rolling>
 Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double dt,
-              int materials_in_cloud) {
+              int materials_in_cloud, bool vector_lanes) {
   using Dev = Kokkos::Device<Space, typename Space::memory_space>;
   const int n = static_cast<int>(bodies.size());
   ParticleViews<Dev> p(n);
@@ -185,6 +186,7 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
                        nl.index,
                        slot,
                        nl.pairs,
+                       vector_lanes,
                        p.v,
                        p.omega,
                        Kokkos::View<real** [3], Dev>("ws", n, walls.n),
@@ -282,8 +284,10 @@ void check(scene::RollingModel model, bool two_materials) {
   const ContactTable table = build_contact_table(cloud_scene(model, two_materials));
   const double dt = 5e-7;
   const int materials = two_materials ? 2 : 1; // one: the single-pair-type path
-  const Launch got = launch<Space, Rolling>(bodies, table, dt, materials);
-  const Launch serial = launch<Kokkos::Serial, Rolling>(bodies, table, dt, materials);
+  const Launch got = launch<Space, Rolling>(bodies, table, dt, materials, true);
+  const Launch serial = launch<Kokkos::Serial, Rolling>(bodies, table, dt, materials, true);
+  // The scalar loop that skips pairs apart: the same bits as the SIMD lanes.
+  const Launch scalar = launch<Space, Rolling>(bodies, table, dt, materials, false);
 
   // Reference: every ordered pair in contact, from both sides, with the contact law itself.
   const Vec3 floor_p{0, 0, kFloorZ}, floor_n{0, 0, 1}, side_p{kSideX, 0, 0}, side_n{1, 0, 0};
@@ -335,17 +339,23 @@ void check(scene::RollingModel model, bool two_materials) {
   // The reference evaluates the kinematics in another order (rounding only).
   EXPECT_LT(f_err, 1e-9 * f_scale);
   EXPECT_LT(t_err, 1e-9 * t_scale);
-  // Bit for bit as Serial.
-  for (int i = 0; i < n; ++i)
-    for (auto [a, b] : {std::make_pair(got.force[i], serial.force[i]),
-                        std::make_pair(got.torque[i], serial.torque[i])}) {
-      ASSERT_EQ(a.x, b.x) << "particle " << i;
-      ASSERT_EQ(a.y, b.y) << "particle " << i;
-      ASSERT_EQ(a.z, b.z) << "particle " << i;
-    }
-  for (int k = 0; k < got.slots; ++k) {
-    ASSERT_EQ(got.shear[k].x, serial.shear[k].x) << "slot " << k;
-    ASSERT_EQ(got.spring[k].y, serial.spring[k].y) << "slot " << k;
+  // Bit for bit as Serial, and the scalar loop as the SIMD lanes.
+  for (const Launch* other : {&serial, &scalar}) {
+    const char* what = other == &serial ? "Serial" : "scalar loop";
+    for (int i = 0; i < n; ++i)
+      for (auto [a, b] : {std::make_pair(got.force[i], other->force[i]),
+                          std::make_pair(got.torque[i], other->torque[i])}) {
+        ASSERT_EQ(a.x, b.x) << what << ", particle " << i;
+        ASSERT_EQ(a.y, b.y) << what << ", particle " << i;
+        ASSERT_EQ(a.z, b.z) << what << ", particle " << i;
+      }
+    for (int k = 0; k < got.slots; ++k)
+      for (auto [a, b] : {std::make_pair(got.shear[k], other->shear[k]),
+                          std::make_pair(got.spring[k], other->spring[k])}) {
+        ASSERT_EQ(a.x, b.x) << what << ", slot " << k;
+        ASSERT_EQ(a.y, b.y) << what << ", slot " << k;
+        ASSERT_EQ(a.z, b.z) << what << ", slot " << k;
+      }
   }
 }
 
