@@ -13,4 +13,15 @@ SceneFeatures features_of(const ContactTable& table) {
   return f;
 }
 
+unsigned tangential_walls(const ContactTable& table, const WallSet& walls) {
+  unsigned bits = 0;
+  for (int w = 0; w < walls.n; ++w)
+    for (int m = 0; m < table.n_materials; ++m) {
+      const PairParams& p = table.at(m, walls.w[w].material);
+      if (p.mu > 0 || (p.rolling != RollingModel::None && p.mu_r > 0))
+        bits |= 1u << w;
+    }
+  return bits;
+}
+
 } // namespace rolldem

@@ -2,6 +2,7 @@
 //! it from a scene) and the kernel features it implies. Plain data: no scene types.
 #pragma once
 #include "pair_params.hpp"
+#include "walls.hpp"
 
 #include <vector>
 
@@ -16,5 +17,9 @@ struct ContactTable {
 
 //! Which code paths the table needs (moving walls are the Simulation's to add).
 SceneFeatures features_of(const ContactTable& table);
+
+//! Bit w: wall w has friction or rolling resistance against some material, so its contacts
+//! need the full law and a history; the others run the normal force only (particle_forces.hpp).
+unsigned tangential_walls(const ContactTable& table, const WallSet& walls);
 
 } // namespace rolldem

@@ -99,13 +99,7 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
     neighbors_.rolling_history = spring;
     neighbors_.invalidate(); // the next build allocates (or drops) the rolling springs
   }
-  wall_tangential_ = 0;
-  for (int w = 0; w < walls_.n; ++w)
-    for (int m = 0; m < table_.n_materials; ++m) {
-      const PairParams& p = table_.at(m, walls_.w[w].material);
-      if (p.mu > 0 || (p.rolling != RollingModel::None && p.mu_r > 0))
-        wall_tangential_ |= 1u << w;
-    }
+  wall_tangential_ = tangential_walls(table_, walls_);
   pick_kernels();
   allocate_wall_history();
   if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))

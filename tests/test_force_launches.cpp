@@ -167,12 +167,7 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
   walls.n = 2;
   walls.w[0] = WallParams{{0, 0, kFloorZ}, {0, 0, 1}, {0, 0, 0}, 0}; // rough floor: material g
   walls.w[1] = WallParams{{kSideX, 0, 0}, {1, 0, 0}, {0, 0, 0}, 1};  // slick side wall
-  unsigned tangential = 0;
-  for (int w = 0; w < walls.n; ++w)
-    for (int m = 0; m < table.n_materials; ++m) {
-      const PairParams& pp = table.at(m, walls.w[w].material);
-      tangential |= pp.mu > 0 || (pp.rolling != RollingModel::None && pp.mu_r > 0) ? 1u << w : 0u;
-    }
+  const unsigned tangential = tangential_walls(table, walls);
   EXPECT_EQ(tangential, 1u) << "the floor is rough, the side wall slick";
   SlotResults<Space> slot;
   slot.allocate(nl.capacity, true, nl.rolling_history);
