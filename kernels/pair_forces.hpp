@@ -11,6 +11,10 @@
 #define ROLLDEM_SIMD_LOOP
 #else
 #define ROLLDEM_SIMD_LOOP _Pragma("omp simd")
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define ROLLDEM_AVX512_STAGING
+#endif
 #endif
 
 namespace rolldem {
@@ -52,13 +56,27 @@ struct PairForceKernel {
     const int *owner, *neighbor;
     const real* state; // PairStateView rows, pair_state::kWidth apart
     SlotColumns force, n_cross_ft, rolling, shear, spring;
-    KOKKOS_FORCEINLINE_FUNCTION real get(int i, int field) const {
-      return state[pair_state::kWidth * i + field];
+  };
+
+  // One body's record as the law reads it: field f at a[f * Stride]. Stride 1 is a row of the
+  // packed state itself; Stride kLanes is a lane of a staged block (below).
+  template <int Stride>
+  struct Record {
+    const real* a;
+    KOKKOS_FORCEINLINE_FUNCTION real get(int f) const { return a[f * Stride]; }
+    KOKKOS_FORCEINLINE_FUNCTION Vec3 get3(int f) const {
+      return {a[f * Stride], a[(f + 1) * Stride], a[(f + 2) * Stride]};
     }
-    KOKKOS_FORCEINLINE_FUNCTION Vec3 get3(int i, int field) const {
-      const int at = pair_state::kWidth * i + field; // an index, not a pointer: gcc 12 vectorises
-      return {state[at], state[at + 1], state[at + 2]}; // only this form into gathers
-    }
+  };
+
+  // A block's records transposed into lanes before the vector law runs: field f of lane q at
+  // side[f][q]. Gathering the 18 used fields of both bodies cost more than the law itself
+  // (AVX-512 gathers: 62 % of the launch's samples); the copy is plain loads and stores, and
+  // the law then reads whole vectors. The values are the same, so are the results' bits.
+  static constexpr int kStagedFields = pair_state::kOmegaDash + 3;
+  struct Staged {
+    alignas(64) real i[kStagedFields][kLanes];
+    alignas(64) real j[kStagedFields][kLanes];
   };
 
   KOKKOS_INLINE_FUNCTION void operator()(const int block) const {
@@ -89,35 +107,95 @@ struct PairForceKernel {
   KOKKOS_FORCEINLINE_FUNCTION void lane_loop(const Lanes& l, const int k0, const int k1) const {
     if (s.one_pair >= 0) { // one pair type: its parameters stay in registers
       const PairParams pp = s.pairs(s.one_pair);
-      if constexpr (Vector) {
-        ROLLDEM_SIMD_LOOP
-        for (int k = k0; k < k1; ++k)
-          slot<false>(l, k, pp);
-      } else {
-        for (int k = k0; k < k1; ++k)
-          slot<true>(l, k, pp);
-      }
+      lane_loop<Vector>(l, k0, k1, [&](int) -> const PairParams& { return pp; });
     } else {
-      auto pp = [&](int k) {
+      lane_loop<Vector>(l, k0, k1, [&](int k) -> const PairParams& {
         return s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k]));
-      };
-      if constexpr (Vector) {
-        ROLLDEM_SIMD_LOOP
-        for (int k = k0; k < k1; ++k)
-          slot<false>(l, k, pp(k));
-      } else {
-        for (int k = k0; k < k1; ++k)
-          slot<true>(l, k, pp(k));
+      });
+    }
+  }
+
+  template <bool Vector, class PairOf>
+  KOKKOS_FORCEINLINE_FUNCTION void lane_loop(const Lanes& l, const int k0, const int k1,
+                                             const PairOf& pair_of) const {
+    using namespace pair_state;
+    if constexpr (Vector) {
+      Staged st;
+      stage(l, k0, k1, st);
+      ROLLDEM_SIMD_LOOP
+      for (int k = k0; k < k1; ++k)
+        slot<false>(l, k, Record<kLanes>{&st.i[0][k - k0]}, Record<kLanes>{&st.j[0][k - k0]},
+                    pair_of(k));
+    } else {
+      for (int k = k0; k < k1; ++k)
+        slot<true>(l, k, Record<1>{l.state + kWidth * l.owner[k]},
+                   Record<1>{l.state + kWidth * l.neighbor[k]}, pair_of(k));
+    }
+  }
+
+  // Both bodies' records of slots k0 .. k1 - 1 into lanes: with AVX-512, eight records at a
+  // time as three 8 x 8 transposes in registers; otherwise (and for the tail) copied one by one.
+  KOKKOS_FORCEINLINE_FUNCTION static void stage(const Lanes& l, const int k0, const int k1,
+                                                Staged& st) {
+    int k = k0;
+#if defined(ROLLDEM_AVX512_STAGING)
+    for (; k + 8 <= k1; k += 8) {
+      transpose_records(l.state, l.owner + k, &st.i[0][k - k0]);
+      transpose_records(l.state, l.neighbor + k, &st.j[0][k - k0]);
+    }
+#endif
+    for (; k < k1; ++k) {
+      const real* a = l.state + pair_state::kWidth * l.owner[k];
+      const real* b = l.state + pair_state::kWidth * l.neighbor[k];
+      const int q = k - k0;
+      for (int f = 0; f < kStagedFields; ++f) {
+        st.i[f][q] = a[f];
+        st.j[f][q] = b[f];
       }
     }
   }
 
-  template <bool SkipApart>
-  KOKKOS_FORCEINLINE_FUNCTION void slot(const Lanes& l, const int k, const PairParams& pp) const {
-    const int i = l.owner[k], j = l.neighbor[k];
+#if defined(ROLLDEM_AVX512_STAGING)
+#pragma GCC diagnostic push
+// gcc 12's intrinsics start from _mm512_undefined_pd(), which it then reports (its bug 105593).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+  // Records of particles id[0..7] (three cache lines each) to out[f * kLanes + q] = field f of
+  // record q: per line, unpack pairs, then swap 128-bit lanes twice (24 shuffles per line).
+  static void transpose_records(const real* state, const int* id, real* out) {
+    for (int line = 0; line * 8 < kStagedFields; ++line) {
+      __m512d r[8];
+      for (int q = 0; q < 8; ++q)
+        r[q] = _mm512_loadu_pd(state + pair_state::kWidth * id[q] + 8 * line);
+      __m512d lo[4], hi[4];
+      for (int m = 0; m < 4; ++m) {
+        lo[m] = _mm512_unpacklo_pd(r[2 * m], r[2 * m + 1]); // fields 0 2 4 6 of two records
+        hi[m] = _mm512_unpackhi_pd(r[2 * m], r[2 * m + 1]); // fields 1 3 5 7
+      }
+      __m512d out_field[8];
+      for (int h = 0; h < 2; ++h) {
+        const __m512d* t = h == 0 ? lo : hi;
+        const __m512d x0 = _mm512_shuffle_f64x2(t[0], t[1], 0x88); // fields 0, 4: records 0-3
+        const __m512d y0 = _mm512_shuffle_f64x2(t[0], t[1], 0xDD); // fields 2, 6
+        const __m512d x1 = _mm512_shuffle_f64x2(t[2], t[3], 0x88); // records 4-7
+        const __m512d y1 = _mm512_shuffle_f64x2(t[2], t[3], 0xDD);
+        out_field[h + 0] = _mm512_shuffle_f64x2(x0, x1, 0x88);
+        out_field[h + 4] = _mm512_shuffle_f64x2(x0, x1, 0xDD);
+        out_field[h + 2] = _mm512_shuffle_f64x2(y0, y1, 0x88);
+        out_field[h + 6] = _mm512_shuffle_f64x2(y0, y1, 0xDD);
+      }
+      for (int f = 0; f < 8 && 8 * line + f < kStagedFields; ++f)
+        _mm512_store_pd(out + (8 * line + f) * kLanes, out_field[f]);
+    }
+  }
+#pragma GCC diagnostic pop
+#endif
+
+  template <bool SkipApart, class Ri, class Rj>
+  KOKKOS_FORCEINLINE_FUNCTION void slot(const Lanes& l, const int k, const Ri& bi, const Rj& bj,
+                                        const PairParams& pp) const {
     using namespace pair_state;
-    const Vec3 d = l.get3(j, kX) - l.get3(i, kX);
-    const real ri = l.get(i, kRadius), rj = l.get(j, kRadius);
+    const Vec3 d = bj.get3(kX) - bi.get3(kX);
+    const real ri = bi.get(kRadius), rj = bj.get(kRadius);
     const real rsum = ri + rj;
     const real d2 = dot(d, d);
     const bool touch = d2 < rsum * rsum;
@@ -142,8 +220,8 @@ struct PairForceKernel {
     c.delta = touch ? rsum - dist : real(0);
     c.lever = ri;
     // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij) from one division.
-    const real inv_mi = l.get(i, kInvMass), inv_mj = l.get(j, kInvMass);
-    const real inv_ii = l.get(i, kInvInertia), inv_ij = l.get(j, kInvInertia);
+    const real inv_mi = bi.get(kInvMass), inv_mj = bj.get(kInvMass);
+    const real inv_ii = bi.get(kInvInertia), inv_ij = bj.get(kInvInertia);
     {
       const real sm = inv_mi + inv_mj, si = inv_ii + inv_ij;
       const real q = 1 / (rsum * sm * si);
@@ -152,13 +230,13 @@ struct PairForceKernel {
       c.inertia_eff = rsum * sm * q;
     }
     c.inertia_roll = real(3.5) * c.inertia_eff; // I + m r^2 = 3.5 I for solid spheres
-    const Vec3 wi = l.get3(i, kOmega), wj = l.get3(j, kOmega);
-    c.dv = l.get3(i, kV) - l.get3(j, kV);
+    const Vec3 wi = bi.get3(kOmega), wj = bj.get3(kOmega);
+    c.dv = bi.get3(kV) - bj.get3(kV);
     c.w_lever = ri * wi + rj * wj;
     c.w_rel = wi - wj;
     if constexpr (Damping) {
-      c.dv_pred = l.get3(i, kVDash) - l.get3(j, kVDash);
-      c.w_lever_pred = ri * l.get3(i, kOmegaDash) + rj * l.get3(j, kOmegaDash);
+      c.dv_pred = bi.get3(kVDash) - bj.get3(kVDash);
+      c.w_lever_pred = ri * bi.get3(kOmegaDash) + rj * bj.get3(kOmegaDash);
     }
     Vec3 shear = Friction ? l.shear.load(k) : zero;
     Vec3 spring = kSpring ? l.spring.load(k) : zero;
