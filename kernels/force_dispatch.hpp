@@ -8,6 +8,12 @@
 #include <algorithm>
 #include <string>
 
+#if defined(__GNUC__)
+#define ROLLDEM_NOINLINE __attribute__((noinline))
+#else
+#define ROLLDEM_NOINLINE
+#endif
+
 namespace rolldem {
 
 // CPUs: the two launches fused and cache-blocked. Each thread takes one stripe of particles
@@ -37,10 +43,15 @@ struct BlockedForceKernel {
       const int c1 = c0 + kChunk < b ? c0 + kChunk : b;
       for (int k = offset(c0), end = offset(c1); k < end; k += Pairs::kLanes)
         pairs.slots(k, k + Pairs::kLanes < end ? k + Pairs::kLanes : end);
-      for (int i = c0; i < c1; ++i)
-        if (particles.first_row_reaching(i) >= a)
-          particles.particle(i);
+      sum_chunk(c0, c1, a);
     }
+  }
+  // A function of its own: inlined into the stripe loop beside the pair lanes, gcc spilled
+  // even the sums' registers to the stack (no measurable time, but clean loops).
+  KOKKOS_FUNCTION ROLLDEM_NOINLINE void sum_chunk(const int c0, const int c1, const int a) const {
+    for (int i = c0; i < c1; ++i)
+      if (particles.first_row_reaching(i) >= a)
+        particles.particle(i);
   }
   KOKKOS_INLINE_FUNCTION void operator()(Deferred, const int i) const {
     int t = static_cast<int>(static_cast<long>(i) * stripes / n);
