@@ -39,7 +39,7 @@ public:
   void write(const Simulation<ExecSpace>& sim) {
     const ProfilingRegion region("rolldem::render_frame");
     renderer_->set_walls(render::wall_planes(sim));
-    const auto image = renderer_->render_frame(sim.particles(), sim.time());
+    const auto& image = renderer_->render_frame(sim.particles(), sim.time());
     char name[64];
     std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
     render::write_png(dir_ + name, image);

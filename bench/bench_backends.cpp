@@ -217,7 +217,7 @@ int worker(const Options& o) {
     Kokkos::Profiling::pushRegion("rolldem::bench::render");
     for (int k = 0; k < 3; ++k) {
       Kokkos::Timer t;
-      const auto image = r.render_frame(sim.particles(), sim.time());
+      const auto& image = r.render_frame(sim.particles(), sim.time());
       frame = std::min(frame, t.seconds());
       t.reset();
       render::write_png(png, image);

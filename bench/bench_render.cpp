@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
       double field = 0, draw = 0, draw_cpu = 0, readback = 0, write = 0, total = 0;
       for (int f = 0; f < frames; ++f) {
         const auto t0 = Clock::now();
-        const auto image = renderer.render_frame(p, 0.1234 + f * 1e-3);
+        const auto& image = renderer.render_frame(p, 0.1234 + f * 1e-3);
         const auto t1 = Clock::now();
         rolldem::render::write_png(png, image);
         const auto t2 = Clock::now();

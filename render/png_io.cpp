@@ -40,9 +40,10 @@ bool write_rows(std::FILE* f, png_bytepp rows, int width, int height, bool alpha
   }
   png_init_io(png, f);
   png_set_compression_level(png, level);
-  // Rendered frames are flat regions and smooth shading: the "sub" and "up" filters do well.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE,
-                 level <= 3 ? PNG_FILTER_SUB | PNG_FILTER_UP : PNG_ALL_FILTERS);
+  // Rendered frames are flat regions and smooth shading. At fast levels one filter, "sub": with
+  // "sub" and "up" libpng filters every row twice to choose, which doubled the write time
+  // (bench_render) for files 1 % larger than "sub" alone on a pack's frame.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, level <= 3 ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);

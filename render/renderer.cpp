@@ -22,6 +22,7 @@ struct Renderer::Impl {
   Camera gl_camera; // the same view at supersample x the resolution (what GL draws)
   int ss = 1;
   std::vector<std::uint8_t> ss_buffer; // the supersampled frame, before averaging
+  Image frame; // the last frame: reused, so a frame costs no allocation (page faults)
   int legend_px = 0;
   std::unique_ptr<GlContext> gl;
   std::unique_ptr<GlDrawer> drawer;
@@ -165,7 +166,7 @@ int Renderer::layers() const {
   return impl_->settings.layers;
 }
 
-Image Renderer::render_host_arrays(const SphereArrays& spheres, double time) {
+const Image& Renderer::render_host_arrays(const SphereArrays& spheres, double time) {
   float vmin = 0, vmax = 0;
   bool any = false;
   for (int i = 0; i < spheres.n; ++i) {
@@ -179,8 +180,8 @@ Image Renderer::render_host_arrays(const SphereArrays& spheres, double time) {
   return draw(spheres, vmin, vmax, time, 0);
 }
 
-Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double time,
-                     double field_ms) {
+const Image& Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double time,
+                            double field_ms) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
 
@@ -223,7 +224,13 @@ Image Renderer::draw(const SphereArrays& spheres, float vmin, float vmax, double
   };
   const Rgba bg = {to8(m.settings.background[0]), to8(m.settings.background[1]),
                    to8(m.settings.background[2]), 255};
-  Image image(width(), height(), bg);
+  Image& image = m.frame;
+  if (image.width != width() || image.height != height())
+    image = Image(width(), height(), bg);
+  else // the view's rows are all overwritten below; the legend band below them is not
+    for (std::size_t i = static_cast<std::size_t>(width()) * m.camera.height() * 4;
+         i < image.rgba.size(); i += 4)
+      std::copy(bg.begin(), bg.end(), image.rgba.begin() + static_cast<std::ptrdiff_t>(i));
   if (m.ss == 1) {
     m.drawer->read_pixels(image.rgba.data(), m.camera.width(), m.camera.height());
   } else { // box filter: each image pixel is the mean of ss x ss drawn pixels

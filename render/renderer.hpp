@@ -2,7 +2,7 @@
 // RGBA image (OSMesa, no X server), written as PNG. See docs/render.md.
 //
 //   rolldem::render::Renderer r(settings, box_lo, box_hi, walls);  // RenderSettings, WallPlanes
-//   auto image = r.render_frame(particles, time);       // any DeviceType
+//   const auto& image = r.render_frame(particles, time); // any DeviceType
 //   rolldem::render::write_png("frame_0001.png", image);
 #pragma once
 #include "kernels/particles.hpp"
@@ -73,12 +73,13 @@ public:
   // Fixed colour range [lo, hi] in SI units of the field, or empty = automatic per frame.
   void set_range(const std::optional<std::array<double, 2>>& range);
 
-  // Draws particles 0 .. p.n-1 at simulated time `time` [s].
+  // Draws particles 0 .. p.n-1 at simulated time `time` [s]. The image is the renderer's own,
+  // valid until its next frame (copy it to keep it).
   template <class DeviceType>
-  Image render_frame(const ParticleViews<DeviceType>& p, double time);
+  const Image& render_frame(const ParticleViews<DeviceType>& p, double time);
 
   // The same from arrays already in host memory (strides as in SphereArrays, values in SI).
-  Image render_host_arrays(const SphereArrays& spheres, double time);
+  const Image& render_host_arrays(const SphereArrays& spheres, double time);
 
   int width() const;       // image size [px]
   int height() const;      // = view height + legend band
@@ -92,7 +93,8 @@ public:
 
 private:
   // The host half of a frame (GL, text); the value range [vmin, vmax] is over particles.
-  Image draw(const SphereArrays& spheres, float vmin, float vmax, double time, double field_ms);
+  const Image& draw(const SphereArrays& spheres, float vmin, float vmax, double time,
+                    double field_ms);
 
   int layers() const;
 
@@ -102,7 +104,7 @@ private:
 };
 
 template <class DeviceType>
-Image Renderer::render_frame(const ParticleViews<DeviceType>& p, double time) {
+const Image& Renderer::render_frame(const ParticleViews<DeviceType>& p, double time) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = p.n;
   if (n < 0 ||
