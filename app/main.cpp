@@ -64,6 +64,10 @@ int main(int argc, char** argv) {
   run->add_option("--variant", only_variant,
                   "With [[variants]]: run only this variant, from the pack a previous run saved "
                   "in the output folder (variants can so run side by side)");
+  bool repack = false;
+  run->add_flag("--repack", repack,
+                "With [[variants]]: run the packing stages even when the output folder holds a "
+                "pack made from the same ones (by default that pack is reused)");
   run->add_flag("--quick", quick,
                 "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
   std::string resume_dir;
@@ -142,6 +146,7 @@ int main(int argc, char** argv) {
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
   options.watchdog = !no_watchdog;
   options.resume = !resume_dir.empty();
+  options.repack = repack;
   rolldem::install_interrupt_handlers();
   try {
     options.scene_hash = rolldem::scene_file_hash(scene_path, quick);

@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 #include "kernels/checkpoint.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 
@@ -113,6 +114,27 @@ std::uint64_t run_fingerprint(std::uint64_t file_hash, const scene::Scene& scene
     f.add(p.angular_velocity.data(), sizeof p.angular_velocity);
   }
   return f.h;
+}
+
+// Raise when a code change changes the packs the same scene makes (the packing stages' physics,
+// generation, dt rules): saved packs then no longer match and are made again.
+constexpr std::uint32_t kPackingCode = 1;
+
+std::string pack_fingerprint(const scene::Scene& scene) {
+  Fnv1a f;
+  f.add(&kPackingCode, sizeof kPackingCode);
+  f.add(scene.packing_recipe);
+  for (const auto& p : scene.particles) {
+    f.add(p.name);
+    f.add(p.material);
+    f.add(&p.radius, sizeof p.radius);
+    f.add(p.position.data(), sizeof p.position);
+    f.add(p.velocity.data(), sizeof p.velocity);
+    f.add(p.angular_velocity.data(), sizeof p.angular_velocity);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
 }
 
 void write_run_checkpoint(const std::string& path, const CheckpointHeader& header,

@@ -59,6 +59,10 @@ std::uint64_t scene_file_hash(const std::string& path, bool quick);
 // The fingerprint of one run (the shared stages, or one variant): the file hash, the run's
 // name and its initial particles (a variant starts from the pack saved in the output folder).
 std::uint64_t run_fingerprint(std::uint64_t file_hash, const scene::Scene& scene);
+// The fingerprint of the pack a scene's packing stages make (16 hex digits): its packing recipe
+// (scene/packing_recipe.hpp), the particles it starts from, and kPackingCode. A saved pack
+// whose "# recipe" header holds it can be reused instead of packing again.
+std::string pack_fingerprint(const scene::Scene& scene);
 
 // Writes header, state, then simulation(out), atomically.
 void write_run_checkpoint(const std::string& path, const CheckpointHeader& header,

@@ -204,7 +204,8 @@ private:
     if (!st.save_pack.empty()) {
       const ProfilingRegion region("rolldem::save_pack");
       const std::string path = dir_ + "/" + st.save_pack;
-      const scene::Pack pack = state_pack(scene_, sim_.time(), sim_.snapshot(), wall_points());
+      scene::Pack pack = state_pack(scene_, sim_.time(), sim_.snapshot(), wall_points());
+      pack.recipe = pack_fingerprint(scene_);
       scene::write_pack(path, pack);
       pack_path_ = path;
       report_pack(st.name, path, pack.particles, scene_, summary_entries_);
@@ -394,6 +395,17 @@ private:
 
 } // namespace
 
+// The "# recipe" of the pack at `path`, or "" if there is none (or no readable pack).
+static std::string saved_pack_recipe(const std::string& path) {
+  if (!std::filesystem::exists(path))
+    return "";
+  try {
+    return scene::read_pack(path).recipe;
+  } catch (const scene::SceneError&) {
+    return ""; // a damaged pack is made again
+  }
+}
+
 template <class ExecSpace>
 RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
   const auto stages = effective_stages(scene);
@@ -430,7 +442,14 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     if (!options.resume)
       for (const auto& v : scene.variants)
         std::filesystem::remove(options.out_dir + "/" + v.name + "/checkpoint.bin");
-    total = run_in(scene, options.out_dir, shared, nothing);
+    const std::string recipe = pack_fingerprint(scene);
+    if (!options.resume && !options.repack && saved_pack_recipe(pack_path) == recipe)
+      std::fprintf(stderr,
+                   "rolldem: reusing the pack %s: it was made from the same packing stages "
+                   "(recipe %s); --repack makes it again\n",
+                   pack_path.c_str(), recipe.c_str());
+    else
+      total = run_in(scene, options.out_dir, shared, nothing);
   } else if (!std::filesystem::exists(pack_path)) {
     throw scene::SceneError("--variant " + options.only_variant + ": no saved pack " + pack_path +
                             " (run the scene once, e.g. with --shared-only, to make it)");

@@ -32,6 +32,8 @@ struct RunOptions {
   // Continue from the checkpoints in out_dir (`--resume`): each run (the shared stages, each
   // variant) that finished is skipped, one that was interrupted continues from its checkpoint.
   bool resume = false;
+  // Pack again even when the saved pack's recipe matches the scene (`--repack`).
+  bool repack = false;
   // scene_file_hash of the scene file: checkpoints record it, resuming checks it.
   std::uint64_t scene_hash = 0;
 };

@@ -37,6 +37,8 @@ void write_pack(const std::string& path, const Pack& pack) {
     }
     out << "\n";
   }
+  if (!pack.recipe.empty())
+    out << "# recipe " << field(pack.recipe) << "\n";
   out << "# particles " << pack.particles.size() << "\n";
   out << kHeader << "\n";
   for (size_t i = 0; i < pack.particles.size(); ++i) {
@@ -111,6 +113,8 @@ Pack read_pack(const std::string& path) {
         pack.scene_name = line.substr(8);
       else if (line.rfind("# time ", 0) == 0)
         pack.time = header_number(line.substr(7), fail);
+      else if (line.rfind("# recipe ", 0) == 0)
+        pack.recipe = line.substr(9);
       else if (line.rfind("# particles ", 0) == 0) {
         const double n = header_number(line.substr(12), fail);
         if (!(n >= 0 && n <= 1e15 && n == std::floor(n)))

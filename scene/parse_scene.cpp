@@ -2,6 +2,7 @@
 //! in docs/scene-file.md; every rejection is a SceneError "<source>:<line>:<col>: <key path>:
 //! <why>". A short pipeline: characters check -> TOML parse -> [quick] overlay -> section readers
 //! -> particle sources ([generate], [pack]) -> geometry checks.
+#include "scene/packing_recipe.hpp"
 #include "scene/particle_sources.hpp"
 #include "scene/quick_overlay.hpp"
 #include "scene/read_sections.hpp"
@@ -25,7 +26,9 @@ Scene parse_scene_string(const std::string& text, const std::string& source_name
     rep.fail(&e.source(), "", "TOML syntax error: " + std::string(e.description()));
   }
   apply_quick_overlay(root, quick, rep);
+  std::string recipe = packing_recipe(root);
   SceneDescription d = read_sections(root, source_name);
+  d.scene.packing_recipe = std::move(recipe);
   add_particle_sources(d.scene, d.where);
   check_geometry(d.scene, d.where);
   return std::move(d.scene);

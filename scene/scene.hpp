@@ -160,6 +160,9 @@ struct Scene {
   std::string pack_file; // [pack] file: initial particles from a saved pack (resolved path)
   std::vector<Stage> stages;
   std::vector<Variant> variants;
+  // Everything that decides the saved pack, as canonical TOML (packing_recipe.hpp): an earlier
+  // run's pack is reused when this and the particles it starts from are the same.
+  std::string packing_recipe;
 
   int material_index(const std::string& material_name) const; // -1 if absent
 };

@@ -67,3 +67,7 @@ add_test(NAME watchdog_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdo
 # sanitizers in test_scene, so this one is labelled slow.
 add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_input PROPERTIES LABELS slow TIMEOUT 600)
+# A saved pack is reused when the packing stages are unchanged, made again when they changed or
+# with --repack (six small packs: ~7 s in Release; slow under the sanitizers, so labelled slow).
+add_test(NAME pack_reuse COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_pack_reuse.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(pack_reuse PROPERTIES LABELS slow TIMEOUT 600)

@@ -927,6 +927,54 @@ TEST(ScenePack, LoadsAWrittenPackExactly) {
   EXPECT_TRUE(bitwise_equal(g.particles[5].position[0], pack.particles[0].position[0]));
 }
 
+TEST(ScenePack, RecipeRoundTripsAndIsOptional) {
+  const TempDir dir;
+  Pack pack;
+  pack.scene_name = "deposit";
+  pack.particles = awkward_particles();
+  pack.recipe = "0123456789abcdef";
+  const std::string path = (dir.path() / "pack.csv").string();
+  write_pack(path, pack);
+  EXPECT_EQ(read_pack(path).recipe, pack.recipe);
+  pack.recipe.clear(); // packs of older versions have no recipe line
+  write_pack(path, pack);
+  EXPECT_EQ(read_pack(path).recipe, "");
+  EXPECT_EQ(read_pack(path).particles.size(), pack.particles.size());
+}
+
+// What decides the saved pack: a change in a packing stage, a material or [generate] changes the
+// recipe; comments, [output], [render], [[probes]], [[variants]] and the push after the pack do
+// not.
+TEST(SceneStages, PackingRecipeCoversExactlyWhatMakesThePack) {
+  std::ifstream in(kScenes + "/stages.toml");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string base = buf.str();
+  const std::string source = kScenes + "/stages.toml";
+  auto recipe = [&](const std::string& text, bool quick = false) {
+    return parse_scene_string(text, source, quick).packing_recipe;
+  };
+  auto edit = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = base.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    std::string t = base;
+    return t.replace(at, from.size(), to);
+  };
+  const std::string r = recipe(base);
+  EXPECT_NE(r.find("remove_above"), std::string::npos);
+  EXPECT_EQ(r.find("wall_velocity"), std::string::npos); // the push is not in it
+  EXPECT_EQ(recipe("# a comment\n" + base + "\n# another\n"), r);
+  EXPECT_EQ(recipe(edit("wall_velocity = [-0.05, 0, 0]", "wall_velocity = [-0.1, 0, 0]")), r);
+  EXPECT_EQ(recipe(edit("name = \"baseline\"", "name = \"other\"")), r);
+  EXPECT_EQ(recipe(edit("fields = [\"x\", \"z\"]", "fields = [\"z\"]")), r);
+  EXPECT_EQ(recipe(base + "[render]\nevery = 0.5\n"), r);
+  EXPECT_NE(recipe(edit("remove_above = 0.1", "remove_above = 0.09")), r);
+  EXPECT_NE(recipe(edit("count = 300", "count = 301")), r);
+  EXPECT_NE(recipe(edit("youngs_modulus = 5.0e6", "youngs_modulus = 6.0e6")), r);
+  EXPECT_NE(recipe(base, true), r); // [quick] changes [generate]
+  EXPECT_EQ(recipe(base, true), recipe(base, true));
+}
+
 TEST(ScenePack, BadPacksAreClearErrors) {
   const TempDir dir;
   const std::string scene = dir.file("scene.toml", kPackScene);
