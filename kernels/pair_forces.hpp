@@ -6,6 +6,8 @@
 #pragma once
 #include "force_views.hpp"
 
+#include <cstddef>
+
 // The lane loop's vectorisation request (host compilers; -fopenmp-simd or -fopenmp).
 #if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
 #define ROLLDEM_SIMD_LOOP
@@ -128,9 +130,14 @@ struct PairForceKernel {
                     pair_of(k));
     } else {
       for (int k = k0; k < k1; ++k)
-        slot<true>(l, k, Record<1>{l.state + kWidth * l.owner[k]},
-                   Record<1>{l.state + kWidth * l.neighbor[k]}, pair_of(k));
+        slot<true>(l, k, Record<1>{row(l.state, l.owner[k])},
+                   Record<1>{row(l.state, l.neighbor[k])}, pair_of(k));
     }
+  }
+
+  // Particle i's record (64-bit offsets: kWidth * i overflows int beyond 89 million particles).
+  KOKKOS_FORCEINLINE_FUNCTION static const real* row(const real* state, const int i) {
+    return state + static_cast<std::ptrdiff_t>(pair_state::kWidth) * i;
   }
 
   // Both bodies' records of slots k0 .. k1 - 1 into lanes: with AVX-512, eight records at a
@@ -145,8 +152,8 @@ struct PairForceKernel {
     }
 #endif
     for (; k < k1; ++k) {
-      const real* a = l.state + pair_state::kWidth * l.owner[k];
-      const real* b = l.state + pair_state::kWidth * l.neighbor[k];
+      const real* a = row(l.state, l.owner[k]);
+      const real* b = row(l.state, l.neighbor[k]);
       const int q = k - k0;
       for (int f = 0; f < kStagedFields; ++f) {
         st.i[f][q] = a[f];
@@ -165,7 +172,7 @@ struct PairForceKernel {
     for (int line = 0; line * 8 < kStagedFields; ++line) {
       __m512d r[8];
       for (int q = 0; q < 8; ++q)
-        r[q] = _mm512_loadu_pd(state + pair_state::kWidth * id[q] + 8 * line);
+        r[q] = _mm512_loadu_pd(row(state, id[q]) + 8 * line);
       __m512d lo[4], hi[4];
       for (int m = 0; m < 4; ++m) {
         lo[m] = _mm512_unpacklo_pd(r[2 * m], r[2 * m + 1]); // fields 0 2 4 6 of two records
