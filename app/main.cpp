@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
     options.scene_hash = rolldem::scene_file_hash(scene_path, quick);
 #ifdef KOKKOS_ENABLE_OPENMP
     if (backend == "openmp") {
-      options.threads = Kokkos::OpenMP::impl_thread_pool_size();
+      options.threads = Kokkos::OpenMP().concurrency(); // public in 3.4 (static) and 4.x
       rolldem::run_scene<Kokkos::OpenMP>(scene, options);
     } else
 #endif

@@ -28,6 +28,17 @@ struct Fnv1a {
   }
 };
 
+void add_particles(Fnv1a& f, const std::vector<scene::Particle>& particles) {
+  for (const auto& p : particles) {
+    f.add(p.name);
+    f.add(p.material);
+    f.add(&p.radius, sizeof p.radius);
+    f.add(p.position.data(), sizeof p.position);
+    f.add(p.velocity.data(), sizeof p.velocity);
+    f.add(p.angular_velocity.data(), sizeof p.angular_velocity);
+  }
+}
+
 void write_header(checkpoint::Writer& w, const CheckpointHeader& h) {
   w.put_string(kMagic);
   w.put(kVersion);
@@ -105,14 +116,7 @@ std::uint64_t run_fingerprint(std::uint64_t file_hash, const scene::Scene& scene
   Fnv1a f;
   f.add(&file_hash, sizeof file_hash);
   f.add(scene.name);
-  for (const auto& p : scene.particles) {
-    f.add(p.name);
-    f.add(p.material);
-    f.add(&p.radius, sizeof p.radius);
-    f.add(p.position.data(), sizeof p.position);
-    f.add(p.velocity.data(), sizeof p.velocity);
-    f.add(p.angular_velocity.data(), sizeof p.angular_velocity);
-  }
+  add_particles(f, scene.particles);
   return f.h;
 }
 
@@ -124,14 +128,7 @@ std::string pack_fingerprint(const scene::Scene& scene) {
   Fnv1a f;
   f.add(&kPackingCode, sizeof kPackingCode);
   f.add(scene.packing_recipe);
-  for (const auto& p : scene.particles) {
-    f.add(p.name);
-    f.add(p.material);
-    f.add(&p.radius, sizeof p.radius);
-    f.add(p.position.data(), sizeof p.position);
-    f.add(p.velocity.data(), sizeof p.velocity);
-    f.add(p.angular_velocity.data(), sizeof p.angular_velocity);
-  }
+  add_particles(f, scene.particles);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   return hex;

@@ -16,12 +16,9 @@ endif()
 # Header-only toml++, so that its parser is instrumented too.
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
-add_executable(fuzz_scene fuzz_scene.cpp
-  ${rolldem_root}/scene/parse_scene.cpp ${rolldem_root}/scene/toml_reader.cpp
-  ${rolldem_root}/scene/quick_overlay.cpp ${rolldem_root}/scene/read_sections.cpp
-  ${rolldem_root}/scene/particle_sources.cpp ${rolldem_root}/scene/validate_geometry.cpp
-  ${rolldem_root}/scene/pack_io.cpp ${rolldem_root}/scene/generate_particles.cpp
-  ${rolldem_root}/scene/memory_check.cpp ${rolldem_root}/scene/toml_characters.cpp)
+include(${rolldem_root}/scene/sources.cmake)
+list(TRANSFORM ROLLDEM_SCENE_SOURCES PREPEND ${rolldem_root}/scene/)
+add_executable(fuzz_scene fuzz_scene.cpp ${ROLLDEM_SCENE_SOURCES})
 target_include_directories(fuzz_scene PRIVATE ${rolldem_root} ${TOMLPP_INCLUDE_DIR})
 target_compile_definitions(fuzz_scene PRIVATE TOML_HEADER_ONLY=1
   ROLLDEM_FUZZ_SCENE_DIR="${rolldem_root}/tests/scenes/bad")

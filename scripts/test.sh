@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite: Release build, the format check, ctest (slow tests included), then a Debug build with
+# The whole test suite: Release build, the format check, ctest (slow tests included), the same
+# against Kokkos 4.6.01 (scripts/check_kokkos4.sh, tests not labelled slow), then a Debug build with
 # address and undefined-behaviour sanitizers running the tests not labelled slow, then (if clang
 # is installed) the scene-parser fuzzer: its regression inputs and a reproducible 40,000-input run.
 set -euo pipefail
@@ -16,6 +17,8 @@ else
   echo "[test] no clang-format and not root: format check skipped (apt-get install clang-format)"
 fi
 (cd "$here/build" && ctest --output-on-failure -j1)
+# The same code against a current Kokkos 4.x (when its source is beside the repository).
+bash "$here/scripts/check_kokkos4.sh"
 if [ "${ROLLDEM_SKIP_SANITIZE:-0}" != 1 ]; then
   echo "[test] Debug build with sanitizers"
   ROLLDEM_BUILD_DIR="$here/build-sanitize" ROLLDEM_BUILD_TYPE=Debug \
