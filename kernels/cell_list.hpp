@@ -63,7 +63,7 @@ public:
         KOKKOS_LAMBDA(const int i) {
           const int c = g.index(g.coord(x(i, 0), 0), g.coord(x(i, 1), 1), g.coord(x(i, 2), 2));
           cof(i) = c;
-          Kokkos::atomic_increment(&cur(c));
+          Kokkos::atomic_add(&cur(c), 1); // atomic_increment: deprecated in 4.x
         });
     Kokkos::parallel_scan(
         "rolldem::cell_scan", Kokkos::RangePolicy<ExecSpace>(space, 0, nc),

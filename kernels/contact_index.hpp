@@ -37,7 +37,7 @@ struct ContactIndex {
         KOKKOS_LAMBDA(const int i) {
           for (int k = offset(i); k < offset(i) + count(i); ++k) {
             own(k) = i;
-            Kokkos::atomic_increment(&coff(neighbors(k) + 1));
+            Kokkos::atomic_add(&coff(neighbors(k) + 1), 1);
           }
         });
     Kokkos::parallel_scan(

@@ -166,6 +166,7 @@ struct PairForceKernel {
 #pragma GCC diagnostic push
 // gcc 12's intrinsics start from _mm512_undefined_pd(), which it then reports (its bug 105593).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
   // Records of particles id[0..7] (three cache lines each) to out[f * kLanes + q] = field f of
   // record q: per line, unpack pairs, then swap 128-bit lanes twice (24 shuffles per line).
   static void transpose_records(const real* state, const int* id, real* out) {
