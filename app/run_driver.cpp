@@ -442,14 +442,21 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     if (!options.resume)
       for (const auto& v : scene.variants)
         std::filesystem::remove(options.out_dir + "/" + v.name + "/checkpoint.bin");
+    // A matching saved pack is reused. With --resume only if no checkpoint of the packing
+    // stages is there to continue; without, the old one goes: it may be of another version of
+    // the file, which a later --resume would refuse.
     const std::string recipe = pack_fingerprint(scene);
-    if (!options.resume && !options.repack && saved_pack_recipe(pack_path) == recipe)
+    const std::string shared_checkpoint = options.out_dir + "/checkpoint.bin";
+    if (!options.repack && saved_pack_recipe(pack_path) == recipe &&
+        !(options.resume && std::filesystem::exists(shared_checkpoint))) {
+      std::filesystem::remove(shared_checkpoint);
       std::fprintf(stderr,
                    "rolldem: reusing the pack %s: it was made from the same packing stages "
                    "(recipe %s); --repack makes it again\n",
                    pack_path.c_str(), recipe.c_str());
-    else
+    } else {
       total = run_in(scene, options.out_dir, shared, nothing);
+    }
   } else if (!std::filesystem::exists(pack_path)) {
     throw scene::SceneError("--variant " + options.only_variant + ": no saved pack " + pack_path +
                             " (run the scene once, e.g. with --shared-only, to make it)");

@@ -13,7 +13,7 @@
 #define ROLLDEM_SIMD_LOOP
 #else
 #define ROLLDEM_SIMD_LOOP _Pragma("omp simd")
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && !defined(__CUDACC__) && !defined(__HIPCC__)
 #include <immintrin.h>
 #define ROLLDEM_AVX512_STAGING
 #endif
@@ -72,13 +72,13 @@ struct PairForceKernel {
   };
 
   // A block's records transposed into lanes before the vector law runs: field f of lane q at
-  // side[f][q]. Gathering the 18 used fields of both bodies cost more than the law itself
+  // side[f * kLanes + q]. Gathering the 18 used fields of both bodies cost more than the law itself
   // (AVX-512 gathers: 62 % of the launch's samples); the copy is plain loads and stores, and
   // the law then reads whole vectors. The values are the same, so are the results' bits.
   static constexpr int kStagedFields = pair_state::kOmegaDash + 3;
   struct Staged {
-    alignas(64) real i[kStagedFields][kLanes];
-    alignas(64) real j[kStagedFields][kLanes];
+    alignas(64) real i[kStagedFields * kLanes];
+    alignas(64) real j[kStagedFields * kLanes];
   };
 
   KOKKOS_INLINE_FUNCTION void operator()(const int block) const {
@@ -120,18 +120,17 @@ struct PairForceKernel {
   template <bool Vector, class PairOf>
   KOKKOS_FORCEINLINE_FUNCTION void lane_loop(const Lanes& l, const int k0, const int k1,
                                              const PairOf& pair_of) const {
-    using namespace pair_state;
-    if constexpr (Vector) {
+    if constexpr (Vector && kLanes > 1) {
       Staged st;
       stage(l, k0, k1, st);
       ROLLDEM_SIMD_LOOP
       for (int k = k0; k < k1; ++k)
-        slot<false>(l, k, Record<kLanes>{&st.i[0][k - k0]}, Record<kLanes>{&st.j[0][k - k0]},
+        slot<false>(l, k, Record<kLanes>{st.i + (k - k0)}, Record<kLanes>{st.j + (k - k0)},
                     pair_of(k));
-    } else {
+    } else { // scalar, or one slot per GPU thread (nothing to stage)
       for (int k = k0; k < k1; ++k)
-        slot<true>(l, k, Record<1>{row(l.state, l.owner[k])},
-                   Record<1>{row(l.state, l.neighbor[k])}, pair_of(k));
+        slot<!Vector>(l, k, Record<1>{row(l.state, l.owner[k])},
+                      Record<1>{row(l.state, l.neighbor[k])}, pair_of(k));
     }
   }
 
@@ -146,18 +145,19 @@ struct PairForceKernel {
                                                 Staged& st) {
     int k = k0;
 #if defined(ROLLDEM_AVX512_STAGING)
-    for (; k + 8 <= k1; k += 8) {
-      transpose_records(l.state, l.owner + k, &st.i[0][k - k0]);
-      transpose_records(l.state, l.neighbor + k, &st.j[0][k - k0]);
-    }
+    if constexpr (kLanes % 8 == 0)
+      for (; k + 8 <= k1; k += 8) {
+        transpose_records(l.state, l.owner + k, st.i + (k - k0));
+        transpose_records(l.state, l.neighbor + k, st.j + (k - k0));
+      }
 #endif
     for (; k < k1; ++k) {
       const real* a = row(l.state, l.owner[k]);
       const real* b = row(l.state, l.neighbor[k]);
       const int q = k - k0;
       for (int f = 0; f < kStagedFields; ++f) {
-        st.i[f][q] = a[f];
-        st.j[f][q] = b[f];
+        st.i[f * kLanes + q] = a[f];
+        st.j[f * kLanes + q] = b[f];
       }
     }
   }
@@ -165,7 +165,9 @@ struct PairForceKernel {
 #if defined(ROLLDEM_AVX512_STAGING)
 #pragma GCC diagnostic push
 // gcc 12's intrinsics start from _mm512_undefined_pd(), which it then reports (its bug 105593).
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC diagnostic ignored "-Wuninitialized"
   // Records of particles id[0..7] (three cache lines each) to out[f * kLanes + q] = field f of
   // record q: per line, unpack pairs, then swap 128-bit lanes twice (24 shuffles per line).

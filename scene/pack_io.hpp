@@ -13,7 +13,7 @@ struct Pack {
   double time = 0;                                  // simulated time when written
   std::vector<Particle> particles;                  // material given by name
   std::vector<std::pair<std::string, Vec3d>> walls; // wall name -> point when written (walls move)
-  std::string recipe; // fingerprint of what made it (app/pack_reuse.hpp), hex; may be empty
+  std::string recipe; // fingerprint of what made it (app/run_checkpoint.hpp), hex; may be empty
 };
 
 // Writes atomically (temporary file + rename).

@@ -12,9 +12,10 @@ if [ ! -f "$src" ]; then
   exit 0
 fi
 if [ -f "$(dirname "$src")/SHA256SUMS" ]; then
-  (cd "$(dirname "$src")" && sha256sum --quiet -c SHA256SUMS)
+  (cd "$(dirname "$src")" && grep -F " $(basename "$src")" SHA256SUMS | sha256sum --quiet -c -)
 fi
-name=$(basename "$src" .tar.xz)
+name=$(basename "$src")
+name=${name%.tar.*} # the release's top folder, as its tarball is packed
 prefix=$here/.cache/$name
 if [ ! -f "$prefix/.complete" ]; then
   echo "[kokkos4] building $name (Serial + OpenMP) into $prefix"

@@ -14,8 +14,10 @@ mkdir -p "$out"
 pa=$!
 "$bin" run "$b" --quick --out "$out/$lb" --backend serial --quiet --repack > "$out/$lb.log" 2>&1 &
 pb=$!
-wait $pa
-wait $pb
+ra=0 rb=0
+wait $pa || ra=$?
+wait $pb || rb=$?
+[ "$ra" = 0 ] && [ "$rb" = 0 ] || { echo "compare_packings: a run failed (see $out/$la.log, $out/$lb.log)" >&2; exit 1; }
 for f in "$la" "$lb"; do
   printf "%s: %s particles, %s kg, height %s m, pack %s s wall\n" "$f" \
     "$(sed -n 's/.*"pack_particles": \([0-9]*\).*/\1/p' "$out/$f/summary.json")" \
@@ -23,12 +25,14 @@ for f in "$la" "$lb"; do
     "$(sed -n 's/.*"pack_height_m": \([0-9.e-]*\).*/\1/p' "$out/$f/summary.json")" \
     "$(sed -n 's/.*"wall_seconds": \([0-9.e-]*\).*/\1/p' "$out/$f/summary.json" | head -1)"
 done | tee "$out/result.txt"
-for v in $(ls -d "$out/$la"/*/ | xargs -n1 basename); do
-  [ -f "$out/$lb/$v/series.csv" ] || continue
+for d in "$out/$la"/*/; do
+  v=$(basename "$d")
+  [ -f "$out/$la/$v/series.csv" ] && [ -f "$out/$lb/$v/series.csv" ] || continue
   awk -F, -v v="$v" -v la="$la" -v lb="$lb" '
     FNR == 1 { for (i = 1; i <= NF; i++) { if ($i == "gamma.P") c = i; if ($i == "gamma.disp") d = i } f++; next }
     { k = int($d * 1e5 + 0.5); s[f, k] += $c; n[f, k]++; if ($c > pk[f]) pk[f] = $c; if (k > km) km = k }
     END { for (k = 0; k <= km; k++) if (n[1, k] && n[2, k]) { e = s[1, k] / n[1, k] - s[2, k] / n[2, k]; se += e * e; sr += (s[1, k] / n[1, k])^2; m++ }
+          if (m == 0 || sr == 0 || pk[1] == 0) { printf "%s: no common points with P > 0\n", v; exit }
           printf "%s: peak P %s %.3f N/m, %s %.3f N/m (%+.1f %%); RMS difference of P over the push %.3f N/m (%.1f %% of RMS P, %d points of 0.01 mm)\n",
                  v, la, pk[1], lb, pk[2], 100 * (pk[2] / pk[1] - 1), sqrt(se / m), 100 * sqrt(se / sr), m }' \
     "$out/$la/$v/series.csv" "$out/$lb/$v/series.csv"

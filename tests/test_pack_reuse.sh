@@ -28,6 +28,12 @@ echo "# a comment" >>"$work/scene.toml"
 log=$(pack)
 reused "$log" || fail "a push-only change made the pack again"
 
+# --resume of that folder: nothing of the packing stages to continue (the reuse removed their
+# checkpoint of the older file), so the matching pack is reused, not refused.
+log=$("$rolldem" run "$work/scene.toml" --backend serial --quiet --shared-only --resume "$work/out" 2>&1) ||
+  fail "--resume after a reuse failed: $log"
+reused "$log" || fail "--resume after a reuse did not reuse the pack"
+
 log=$(pack --repack)
 reused "$log" && fail "--repack reused the pack"
 cmp -s "$work/out/pack.csv" "$work/first.csv" || fail "packing again gave another pack"

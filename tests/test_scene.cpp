@@ -942,9 +942,9 @@ TEST(ScenePack, RecipeRoundTripsAndIsOptional) {
   EXPECT_EQ(read_pack(path).particles.size(), pack.particles.size());
 }
 
-// What decides the saved pack: a change in a packing stage, a material or [generate] changes the
-// recipe; comments, [output], [render], [[probes]], [[variants]] and the push after the pack do
-// not.
+// What decides the saved pack: a change in a packing stage, a material, [generate] or the series
+// spacing that "settled" is tested on changes the recipe; comments, checkpoints, [render],
+// [[probes]], [[variants]] and the push after the pack do not.
 TEST(SceneStages, PackingRecipeCoversExactlyWhatMakesThePack) {
   std::ifstream in(kScenes + "/stages.toml");
   std::stringstream buf;
@@ -968,6 +968,9 @@ TEST(SceneStages, PackingRecipeCoversExactlyWhatMakesThePack) {
   EXPECT_EQ(recipe(edit("name = \"baseline\"", "name = \"other\"")), r);
   EXPECT_EQ(recipe(edit("fields = [\"x\", \"z\"]", "fields = [\"z\"]")), r);
   EXPECT_EQ(recipe(base + "[render]\nevery = 0.5\n"), r);
+  const std::string with_output = base + "[output]\nevery = 0.01\n";
+  EXPECT_NE(recipe(with_output), r);
+  EXPECT_EQ(recipe(with_output + "checkpoint_every = 0.1\n"), recipe(with_output));
   EXPECT_NE(recipe(edit("remove_above = 0.1", "remove_above = 0.09")), r);
   EXPECT_NE(recipe(edit("count = 300", "count = 301")), r);
   EXPECT_NE(recipe(edit("youngs_modulus = 5.0e6", "youngs_modulus = 6.0e6")), r);
