@@ -1,8 +1,51 @@
 #include "scene/packing_recipe.hpp"
 
+#include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 namespace rolldem::scene {
+namespace {
+
+// A canonical text of a node: tables in key order (toml++ keeps them sorted), values tagged by
+// type, doubles with 17 digits. Not toml++'s toml_formatter: its line-length estimate converts
+// log10 of a small double to size_t (undefined behaviour the scene fuzzer found).
+void write_node(std::ostream& out, const toml::node& n) {
+  if (const toml::table* t = n.as_table()) {
+    out << '{';
+    for (auto&& [key, value] : *t) {
+      out << std::quoted(std::string(key.str())) << '=';
+      write_node(out, value);
+      out << ';';
+    }
+    out << '}';
+  } else if (const toml::array* a = n.as_array()) {
+    out << '[';
+    for (const toml::node& value : *a) {
+      write_node(out, value);
+      out << ',';
+    }
+    out << ']';
+  } else if (const auto* v = n.as_string()) {
+    out << 's' << std::quoted(v->get());
+  } else if (const auto* v = n.as_integer()) {
+    out << 'i' << v->get();
+  } else if (const auto* v = n.as_floating_point()) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "d%.17g", v->get());
+    out << buf;
+  } else if (const auto* v = n.as_boolean()) {
+    out << (v->get() ? "true" : "false");
+  } else if (const auto* v = n.as_date()) {
+    out << 'D' << *v;
+  } else if (const auto* v = n.as_time()) {
+    out << 'T' << *v;
+  } else if (const auto* v = n.as_date_time()) {
+    out << 'W' << *v;
+  }
+}
+
+} // namespace
 
 std::string packing_recipe(const toml::table& root) {
   toml::table t = root;
@@ -21,7 +64,7 @@ std::string packing_recipe(const toml::table& root) {
       stages->pop_back();
   }
   std::ostringstream out;
-  out << toml::toml_formatter(t, toml::format_flags::none);
+  write_node(out, t);
   return out.str();
 }
 
