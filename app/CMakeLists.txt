@@ -1,8 +1,8 @@
 add_library(rolldem_app STATIC run_driver.cpp run_report.cpp series_writer.cpp atomic_file.cpp
   interrupt.cpp run_checkpoint.cpp wait_policy.cpp
-  render_command.cpp)
+  render_command.cpp validate_command.cpp)
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render PRIVATE rolldem_warnings)
+target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render rolldem_validate PRIVATE rolldem_warnings)
 
 add_executable(rolldem main.cpp)
 target_link_libraries(rolldem PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)

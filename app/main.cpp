@@ -1,5 +1,5 @@
 // rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]
-// [--resume DIR]`, `rolldem render PACK`, `rolldem backends`.
+// [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem backends`.
 // Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, checkpoint), 128 + signal
 // when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
 #include "interrupt.hpp"
@@ -9,6 +9,7 @@
 #include "run_checkpoint.hpp"
 #include "run_driver.hpp"
 #include "scene/scene.hpp"
+#include "validate_command.hpp"
 #include "wait_policy.hpp"
 
 #include <CLI/CLI.hpp>
@@ -101,6 +102,16 @@ int main(int argc, char** argv) {
   render->add_option("--height", rc.height, "Image height [px] (0 = from the view)");
   render->add_option("--out", rc.out, "PNG file (default PACK.<field>.png)");
 
+  rolldem::ValidateCommand vc;
+  auto* validate = app.add_subcommand(
+      "validate", "Run the exact-answer cases (docs/validation.md): a table and DIR/validate.json");
+  validate->add_option("--out", vc.out, "Output folder (default out/validate/)");
+  validate->add_option("--backend", vc.backend, "Kokkos backend (default serial)")
+      ->check(CLI::IsMember(backends));
+  validate->add_option("--threads", vc.threads, "Threads for the OpenMP backend (default 1)")
+      ->check(CLI::PositiveNumber);
+  validate->footer("Exit status: 0 every case within its tolerance; 1 one is not; 2 bad options.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -111,6 +122,17 @@ int main(int argc, char** argv) {
     for (const auto& b : backends)
       std::printf("%s\n", b.c_str());
     return 0;
+  }
+  if (*validate) {
+    if (vc.backend == "serial")
+      vc.threads = 1;
+    rolldem::KokkosSession kokkos(vc.threads);
+    try {
+      return rolldem::run_validate_command(vc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 1;
+    }
   }
   if (*render) {
     rolldem::KokkosSession kokkos(1);

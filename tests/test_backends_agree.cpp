@@ -11,9 +11,9 @@
 #include "kernels/force_dispatch.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/scene.hpp"
-#include "scene_builders.hpp"
 #include "setup/mixing_rules.hpp"
 #include "setup/simulation_config.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,11 +26,11 @@ using namespace rolldem;
 
 scene::Material material(const std::string& name, double psi, scene::RollingModel model,
                          double e = 0.75, double phi = 30) {
-  return test::glass_material(name, e, phi, psi, model);
+  return validation::glass_material(name, e, phi, psi, model);
 }
 
 scene::Wall wall(const std::string& name, scene::Vec3d point, scene::Vec3d normal) {
-  return test::plane_wall(name, point, normal, "wall");
+  return validation::plane_wall(name, point, normal, "wall");
 }
 
 struct State {
@@ -101,7 +101,7 @@ TYPED_TEST_SUITE(Dispatch, rolldem::test::Backends, BackendNames);
 
 TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
 #ifdef KOKKOS_ENABLE_OPENMP
-  const scene::Scene s = test::falling_box();
+  const scene::Scene s = validation::falling_box();
   const int steps = 4000;
   const State a = run<Kokkos::Serial>(s, steps);
   const State b = run<Kokkos::OpenMP>(s, steps);
@@ -266,7 +266,7 @@ TEST(Features, MixedTables) {
 // rebuild and sorted only once (at set-up, before any history exists) differ only by the order of
 // force additions (rounding, amplified a little by the collisions over 4000 steps).
 TEST(SpatialSort, KeepsThePhysics) {
-  const scene::Scene s = test::falling_box();
+  const scene::Scene s = validation::falling_box();
   const State never = run<Kokkos::Serial>(s, 4000, 0);
   const State always = run<Kokkos::Serial>(s, 4000, 1);
   EXPECT_LE(never.sorts, 1);

@@ -5,8 +5,8 @@
 #include "backends.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
-#include "scene_builders.hpp"
 #include "setup/simulation_config.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <sstream>
 #include <string>
@@ -19,7 +19,7 @@ using namespace rolldem;
 // The falling box with a wall pushed inward and background damping: every history (sliding,
 // EPSD and CDT rolling, wall springs), moving walls, damping and neighbour rebuilds are in play.
 scene::Scene pushed_box() {
-  scene::Scene s = test::falling_box();
+  scene::Scene s = validation::falling_box();
   s.walls[2].velocity = {-0.2, 0, 0}; // "right"
   return s;
 }

@@ -11,8 +11,8 @@
 #include "kernels/force_dispatch.hpp"
 #include "kernels/neighbor_list.hpp"
 #include "kernels/particles.hpp"
-#include "scene_builders.hpp"
 #include "setup/mixing_rules.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <cmath>
 #include <random>
@@ -107,10 +107,10 @@ struct Launch {
 
 scene::Scene cloud_scene(scene::RollingModel model, bool two_materials) {
   scene::Scene sc;
-  sc.materials = {test::glass_material("g", 0.75, 30, 20, model),
-                  test::glass_material("slick", 0.9, 0, 0)};
+  sc.materials = {validation::glass_material("g", 0.75, 30, 20, model),
+                  validation::glass_material("slick", 0.9, 0, 0)};
   if (two_materials) { // the second particle material: EPSD with the first, as an override
-    sc.materials.push_back(test::glass_material("h", 0.6, 20, 10, scene::RollingModel::Epsd));
+    sc.materials.push_back(validation::glass_material("h", 0.6, 20, 10, scene::RollingModel::Epsd));
     scene::Interaction in;
     in.materials = {"g", "h"};
     in.rolling_model = scene::RollingModel::Epsd;

@@ -7,9 +7,9 @@
 // threshold) to 0.5 %.
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
-#include "rolling_sphere.hpp"
 #include "scene/scene.hpp"
 #include "setup/simulation_config.hpp"
+#include "validate/rolling_sphere.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +19,7 @@
 namespace {
 
 using namespace rolldem;
-using namespace rolldem::test::fig1;
+using namespace rolldem::validation::fig1;
 
 struct Track {
   double t_roll = -1, t_stop = -1, t_rest = -1;

@@ -18,9 +18,9 @@
 #include "kernels/simulation.hpp"
 #include "kernels/spatial_sort.hpp"
 #include "kernels/watchdog.hpp"
-#include "rolling_sphere.hpp"
-#include "scene_builders.hpp"
 #include "setup/simulation_config.hpp"
+#include "validate/rolling_sphere.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -225,44 +225,14 @@ bool saved_state_is_finite(const Watched<Space>& run) {
 
 // --- scenes ---------------------------------------------------------------------------------
 
-// 200 spheres, diameters 1.5..2.5 mm, dropped from rest into a 20 x 20 mm box (a few mm fall),
-// E = 30 MPa (the quick settings of the retaining wall), friction 30 deg, psi 30 deg (or a
-// frictionless one for model None).
-scene::Scene pack_scene(RollingModel model, double dt_fraction, int count = 200) {
-  const bool rough = model != RollingModel::None;
-  auto glass = test::glass_material("glass", 0.75, rough ? 30 : 0, rough ? 30 : 0, model);
-  glass.youngs_modulus = 3e7;
-  scene::Scene s = test::empty_scene({glass}, {0, 0, -9.81});
-  const scene::Vec3d lo{0, 0, 0}, hi{0.02, 0.02, 0.05};
-  s.walls = test::box_walls(lo, hi, "glass", false);
-  s.particles = test::cloud(count, 1.5e-3, 2.5e-3, lo, hi, "glass", 7);
-  s.simulation.dt_rayleigh_fraction = dt_fraction;
-  s.simulation.duration = 0.1;
-  return s;
-}
-
 // Two glass spheres of radius 1 mm meeting head on at relative speed v0 (no gravity).
 scene::Scene head_on(double e, double v0, double dt_fraction, double r2 = 1e-3) {
-  scene::Scene s = test::empty_scene({test::glass_material("glass", e, 0, 0)});
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", e, 0, 0)});
   const double r1 = 1e-3, gap = 1e-5;
-  s.particles = {test::ball(r1, {-r1 - gap / 2, 0, 0}, {v0 / 2, 0, 0}, "glass"),
-                 test::ball(r2, {r2 + gap / 2, 0, 0}, {-v0 / 2, 0, 0}, "glass")};
+  s.particles = {validation::ball(r1, {-r1 - gap / 2, 0, 0}, {v0 / 2, 0, 0}, "glass"),
+                 validation::ball(r2, {r2 + gap / 2, 0, 0}, {-v0 / 2, 0, 0}, "glass")};
   s.simulation.dt_rayleigh_fraction = dt_fraction;
   s.simulation.duration = 1;
-  return s;
-}
-
-// One sphere of the Fig. 1 kind resting on the floor (v0 = 0), psi, with gravity tilted by
-// `slope` about y (a floor inclined by `slope`, downhill +x).
-scene::Scene sphere_on_plane(RollingModel model, double psi, double slope_deg) {
-  scene::Scene s = test::fig1::fig1_scene({psi}, model);
-  const double th = slope_deg * kDeg, g = test::fig1::kG;
-  s.simulation.gravity = {g * std::sin(th), 0, -g * std::cos(th)};
-  auto& p = s.particles[0];
-  p.velocity = {0, 0, 0};
-  // Hertz equilibrium under the normal component of gravity.
-  p.position[2] =
-      test::fig1::kR - std::pow(test::fig1::kMass * g * std::cos(th) / test::fig1::kK, 2.0 / 3.0);
   return s;
 }
 
@@ -284,11 +254,11 @@ const char* model_name(RollingModel m) {
 // Fig. 1 sphere, psi = 15 deg: stopping distance against the exact solution.
 template <class Space>
 Outcome rolling_sweep_point(RollingModel model, double f) {
-  scene::Scene s = test::fig1::fig1_scene({15}, model);
+  scene::Scene s = validation::fig1::fig1_scene({15}, model);
   s.simulation.dt_rayleigh_fraction = f;
   s.simulation.duration = 1;
   Watched<Space> run(s);
-  const auto ex = test::fig1::exact(15);
+  const auto ex = validation::fig1::exact(15);
   bool rolled = false;
   double t_stop = -1, v_max = 0, x_stop = 0, v_end = 0;
   // Runs to 0.6 s (the exact stop is at 0.38 s): the first time v <= 0 after rolling is the
@@ -301,7 +271,7 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
     const int i = run.at(0);
     v_max = std::max(v_max, std::fabs(v(i, 0)));
     v_end = std::fabs(v(i, 0));
-    if (std::fabs(v(i, 0) - w(i, 1) * test::fig1::kR) < 1e-4)
+    if (std::fabs(v(i, 0) - w(i, 1) * validation::fig1::kR) < 1e-4)
       rolled = true;
     if (rolled && t_stop < 0 && v(i, 0) <= 1e-6) {
       t_stop = run.sim.time();
@@ -313,7 +283,7 @@ Outcome rolling_sweep_point(RollingModel model, double f) {
   o.m["distance_error"] =
       (t_stop > 0 ? x_stop : by_id(run.sim, run.sim.particles().x)(0, 0)) / ex.s - 1;
   o.m["t_stop"] = t_stop;
-  o.m["at_rest"] = t_stop > 0 && v_end < 1e-3 * test::fig1::kV0 ? 1 : 0; // < 0.1 % of v0
+  o.m["at_rest"] = t_stop > 0 && v_end < 1e-3 * validation::fig1::kV0 ? 1 : 0; // < 0.1 % of v0
   o.m["v_end"] = v_end;
   o.m["v_max"] = v_max;
   printf("[ measured ] rolling sphere %s dt = %.2f t_R: distance rel err %+.2e, stops at %.4f s "
@@ -353,7 +323,7 @@ TYPED_TEST(StabilityLong, SweepRollingSphereIsAccurateUpToThreeRayleighTimes) {
         [&](auto t) { return rolling_sweep_point<typename decltype(t)::type>(model, past); },
         false);
     EXPECT_EQ(o.at("at_rest"), 0) << model_name(model);
-    EXPECT_LE(o.at("v_max"), test::fig1::kV0 * (1 + 1e-9)) << model_name(model);
+    EXPECT_LE(o.at("v_max"), validation::fig1::kV0 * (1 + 1e-9)) << model_name(model);
   }
 }
 
@@ -389,7 +359,7 @@ namespace {
 
 template <class Space>
 Outcome pack_sweep_point(RollingModel model, double f) {
-  Watched<Space> run(pack_scene(model, f));
+  Watched<Space> run(validation::pack_scene(model, f));
   run.advance(static_cast<long>(0.05 / run.sim.dt()));
   Outcome o = finish(run);
   double zc = 0;
@@ -551,23 +521,11 @@ TYPED_TEST(Stability, SweepHeadOnCollisionsAreAccurateAtTheDefaultStepAndStopped
 
 namespace {
 
-// 64 spheres, diameters 1.6..2.4 mm, in a closed 10 mm box, random velocities up to 1 m/s per
-// component, no gravity; e and friction as given.
-scene::Scene gas(double e, double friction_deg, double psi, RollingModel model) {
-  scene::Scene s = test::empty_scene({test::glass_material("glass", e, friction_deg, psi, model)});
-  const scene::Vec3d lo{0, 0, 0}, hi{0.01, 0.01, 0.01};
-  s.walls = test::box_walls(lo, hi, "glass", true);
-  s.particles = test::cloud(64, 1.6e-3, 2.4e-3, lo, hi, "glass", 11);
-  test::randomise_velocities(s.particles, 1.0, 12);
-  s.simulation.duration = 1;
-  return s;
-}
-
 // Kinetic + Hertz elastic energy at every check (every kWatchdogEvery steps): the largest
 // deviation from the start and the largest rise between two checks, relative to the start.
 template <class Space>
 Outcome gas_run(double e, double friction_deg, double psi, RollingModel model, long steps) {
-  Watched<Space> run(gas(e, friction_deg, psi, model));
+  Watched<Space> run(validation::gas_box(e, friction_deg, psi, model));
   const double e0 = run.energy();
   double max_dev = 0, max_rise = 0, prev = e0, contacts = 0;
   run.on_check = [&] {
@@ -669,7 +627,7 @@ RestStats watch_rest(Watched<Space>& run, long steps) {
 // part tell creep (constant rate) from a transient, and its mean acceleration a rolling one.
 template <class Space>
 Outcome sphere_rest(RollingModel model, double psi, double slope_deg, long steps, long late = 0) {
-  Watched<Space> run(sphere_on_plane(model, psi, slope_deg));
+  Watched<Space> run(validation::fig1::sphere_on_plane(model, psi, slope_deg));
   const RestStats r = watch_rest(run, steps);
   auto v1 = by_id(run.sim, run.sim.particles().v);
   const double x1 = by_id(run.sim, run.sim.particles().x)(0, 0), vx1 = v1(0, 0),
@@ -691,7 +649,7 @@ Outcome sphere_rest(RollingModel model, double psi, double slope_deg, long steps
          "|w| %.2e rad/s, drift %.2e m; over the next %ld: moved %.3e m, |v| %.3e m/s, |w| r %.3e "
          "m/s, acceleration %.5f m/s^2; watchdog \"%s\"\n",
          slope_deg, psi, model_name(model), steps, r.v, r.w, r.drift, late, o.at("late_drift"),
-         o.at("late_v"), o.at("late_w") * test::fig1::kR, o.at("late_a"), o.verdict.c_str());
+         o.at("late_v"), o.at("late_w") * validation::fig1::kR, o.at("late_a"), o.verdict.c_str());
   return o;
 }
 
@@ -720,7 +678,7 @@ TYPED_TEST(StabilityLong, SphereOnAPlaneStaysAtRest) {
 // would shrink 4x: ~8 % of the whole here); from 0.4 t_R on it follows dt (stability).
 TYPED_TEST(Stability, CdtStickSpringIsTheSameAtFinerSteps) {
   auto settle = [](double f) {
-    scene::Scene s = sphere_on_plane(RollingModel::Cdt, 10, 7);
+    scene::Scene s = validation::fig1::sphere_on_plane(RollingModel::Cdt, 10, 7);
     s.simulation.dt_rayleigh_fraction = f;
     Simulation<TypeParam> sim(simulation_config(s));
     const double x0 = by_id(sim, sim.particles().x)(0, 0);
@@ -749,7 +707,7 @@ TYPED_TEST(Stability, CdtStickSpringIsTheSameAtFinerSteps) {
 // take the moment up elastically and hold: nothing creeps (the viscous CDT of before crept at
 // w* = m g sin(theta) r dt / I, 3e-5 m/s on the 7 deg slope).
 TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
-  const double psi = 10, g = test::fig1::kG;
+  const double psi = 10, g = validation::fig1::kG;
   for (RollingModel model : {RollingModel::Cdt, RollingModel::Epsd}) {
     for (double slope : {0.5, 7.0}) {
       const Outcome stays = outcome<TypeParam>(
@@ -761,7 +719,8 @@ TYPED_TEST(StabilityLong, OnASlopeSteeperThanPsiItRollsGentlerItStays) {
       EXPECT_EQ(stays.verdict, "");
       EXPECT_LT(stays.at("late_drift"), 1e-12) << slope << " " << model_name(model);
       EXPECT_LT(stays.at("late_v"), 1e-12) << slope << " " << model_name(model);
-      EXPECT_LT(stays.at("late_w") * test::fig1::kR, 1e-12) << slope << " " << model_name(model);
+      EXPECT_LT(stays.at("late_w") * validation::fig1::kR, 1e-12)
+          << slope << " " << model_name(model);
     }
     const Outcome rolls = outcome<TypeParam>(
         std::string("slope 13 ") + model_name(model),
@@ -787,7 +746,7 @@ namespace {
 // 1.6 cm/s, 0.2 mm), 0.5 s at 50/s does not.
 template <class Space>
 Outcome pack_rest(RollingModel model, long steps, double deposit = 0.15, double settle = 0.5) {
-  Watched<Space> run(pack_scene(model, 0.2, 150));
+  Watched<Space> run(validation::pack_scene(model, 0.2, 150));
   run.advance(static_cast<long>(deposit / run.sim.dt()));
   run.sim.set_damping_rate(50);
   run.advance(static_cast<long>(settle / run.sim.dt()));
@@ -850,16 +809,18 @@ namespace {
 // the whole weight, nothing blows up (dt from the small spheres, 10x below the big one's).
 template <class Space>
 Outcome ten_to_one_rest(double duration = 0.1) {
-  scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 30, 0)}, {0, 0, -9.81});
+  scene::Scene s =
+      validation::empty_scene({validation::glass_material("glass", 0.75, 30, 0)}, {0, 0, -9.81});
   const double r = 1e-3, big = 10e-3, l = 20e-3;
-  s.walls = test::box_walls({0, 0, 0}, {l, l, 0.1}, "glass", false);
+  s.walls = validation::box_walls({0, 0, 0}, {l, l, 0.1}, "glass", false);
   for (int j = 0; j < 10; ++j)
     for (int i = 0; i < 10; ++i)
-      s.particles.push_back(test::ball(r, {r + 2 * r * i, r + 2 * r * j, r}, {0, 0, 0}, "glass"));
+      s.particles.push_back(
+          validation::ball(r, {r + 2 * r * i, r + 2 * r * j, r}, {0, 0, 0}, "glass"));
   // Rests on the four small spheres around the centre, (9 and 11 mm, 9 and 11 mm): their centres
   // are sqrt(2) mm off the axis, so the big one's centre is at r + sqrt((r + R)^2 - 2 r^2).
   const double z = r + std::sqrt((r + big) * (r + big) - 2 * r * r) + 1e-5;
-  s.particles.push_back(test::ball(big, {l / 2, l / 2, z}, {0, 0, 0}, "glass"));
+  s.particles.push_back(validation::ball(big, {l / 2, l / 2, z}, {0, 0, 0}, "glass"));
   s.simulation.duration = 1;
   Watched<Space> run(s);
   run.sim.set_damping_rate(500);
@@ -910,11 +871,11 @@ namespace {
 template <class Space>
 Outcome corner() {
   const double th = 30 * kDeg, g = 9.81, r = 1e-3;
-  scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 0, 0)},
-                                     {-g * std::sin(th), 0, -g * std::cos(th)});
-  s.walls = {test::plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass"),
-             test::plane_wall("left", {0, 0, 0}, {1, 0, 0}, "glass")};
-  s.particles = {test::ball(r, {r + 1e-6, 0, r + 1e-6}, {0, 0, 0}, "glass")};
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", 0.75, 0, 0)},
+                                           {-g * std::sin(th), 0, -g * std::cos(th)});
+  s.walls = {validation::plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass"),
+             validation::plane_wall("left", {0, 0, 0}, {1, 0, 0}, "glass")};
+  s.particles = {validation::ball(r, {r + 1e-6, 0, r + 1e-6}, {0, 0, 0}, "glass")};
   s.simulation.duration = 1;
   Watched<Space> run(s);
   run.sim.set_damping_rate(2000);
@@ -956,9 +917,9 @@ namespace {
 // are 1.05 diameters apart) hit a thirteenth at rest, all at v0 and at the same instant.
 template <class Space>
 Outcome twelve_on_one(double e, double v0) {
-  scene::Scene s = test::empty_scene({test::glass_material("glass", e, 30, 0)});
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", e, 30, 0)});
   const double r = 1e-3, gap = 2e-5, phi = (1 + std::sqrt(5.0)) / 2;
-  s.particles = {test::ball(r, {0, 0, 0}, {0, 0, 0}, "glass")};
+  s.particles = {validation::ball(r, {0, 0, 0}, {0, 0, 0}, "glass")};
   std::vector<scene::Vec3d> dirs;
   for (double a : {-1.0, 1.0})
     for (double b : {-phi, phi}) {
@@ -971,8 +932,8 @@ Outcome twelve_on_one(double e, double v0) {
     for (double& c : d)
       c /= n;
     const double dist = 2 * r + gap;
-    s.particles.push_back(test::ball(r, {dist * d[0], dist * d[1], dist * d[2]},
-                                     {-v0 * d[0], -v0 * d[1], -v0 * d[2]}, "glass"));
+    s.particles.push_back(validation::ball(r, {dist * d[0], dist * d[1], dist * d[2]},
+                                           {-v0 * d[0], -v0 * d[1], -v0 * d[2]}, "glass"));
   }
   s.simulation.duration = 1;
   Watched<Space> run(s);
@@ -1028,13 +989,13 @@ namespace {
 template <class Space>
 Outcome wall_into_pack(double e, double v_wall) {
   const double r = 1e-3, l = 12e-3;
-  scene::Scene s = test::empty_scene({test::glass_material("glass", e, 0, 0)});
-  s.walls = test::box_walls({0, 0, 0}, {l, l, l}, "glass", true);
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", e, 0, 0)});
+  s.walls = validation::box_walls({0, 0, 0}, {l, l, l}, "glass", true);
   for (int k = 0; k < 6; ++k)
     for (int j = 0; j < 6; ++j)
       for (int i = 0; i < 6; ++i)
         s.particles.push_back(
-            test::ball(r, {r + 2 * r * i, r + 2 * r * j, r + 2 * r * k}, {0, 0, 0}, "glass"));
+            validation::ball(r, {r + 2 * r * i, r + 2 * r * j, r + 2 * r * k}, {0, 0, 0}, "glass"));
   s.simulation.duration = 1;
   Watched<Space> run(s);
   run.sim.set_wall_velocity(2, {-v_wall, 0, 0});

@@ -4,11 +4,11 @@
 #include "kernels/simulation.hpp"
 #include "kernels/spatial_sort.hpp"
 #include "scene/pack_io.hpp"
-#include "scene_builders.hpp"
 #include "setup/mixing_rules.hpp"
 #include "setup/simulation_config.hpp"
 #include "setup/stage_physics.hpp"
 #include "setup/state_pack.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -22,11 +22,11 @@ namespace {
 using namespace rolldem;
 
 scene::Material glass() {
-  return test::glass_material("glass", 0.75, 30, 30, scene::RollingModel::Cdt);
+  return validation::glass_material("glass", 0.75, 30, 30, scene::RollingModel::Cdt);
 }
 
 scene::Wall wall(const std::string& name, scene::Vec3d point, scene::Vec3d normal) {
-  return test::plane_wall(name, point, normal, "glass");
+  return validation::plane_wall(name, point, normal, "glass");
 }
 
 scene::Scene base_scene() {

@@ -6,9 +6,9 @@
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
 #include "kernels/watchdog.hpp"
-#include "scene_builders.hpp"
 #include "setup/simulation_config.hpp"
 #include "setup/state_pack.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <cmath>
 #include <string>
@@ -25,9 +25,9 @@ TYPED_TEST_SUITE(WatchdogTest, rolldem::test::Backends, BackendNames);
 // A row of n unit spheres (r = 1 mm) along x, in reverse order of id (so that the spatial sort
 // renumbers them), 3 mm apart, at rest, no gravity.
 scene::Scene row(int n) {
-  scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 30, 0)});
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", 0.75, 30, 0)});
   for (int k = 0; k < n; ++k) {
-    s.particles.push_back(test::ball(1e-3, {-3e-3 * k, 0, 0}, {0, 0, 0}, "glass"));
+    s.particles.push_back(validation::ball(1e-3, {-3e-3 * k, 0, 0}, {0, 0, 0}, "glass"));
     s.particles.back().name = "p" + std::to_string(k);
   }
   s.simulation.duration = 1;
@@ -109,9 +109,9 @@ TYPED_TEST(WatchdogTest, FailureStateIsTheLastGoodCheck) {
 // the half list).
 TYPED_TEST(WatchdogTest, OverlapOfAPairBeyondTheLimit) {
   const double r = 1e-3, delta = 0.3 * r;
-  scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 30, 0)});
-  s.particles = {test::ball(r, {0, 0, 0}, {0, 0, 0}, "glass"),
-                 test::ball(r, {2 * r - delta, 0, 0}, {-0.5, 0, 0}, "glass")};
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", 0.75, 30, 0)});
+  s.particles = {validation::ball(r, {0, 0, 0}, {0, 0, 0}, "glass"),
+                 validation::ball(r, {2 * r - delta, 0, 0}, {-0.5, 0, 0}, "glass")};
   s.simulation.duration = 1;
   {
     Simulation<TypeParam> sim(simulation_config(s));
@@ -143,9 +143,9 @@ TYPED_TEST(WatchdogTest, OverlapOfAPairBeyondTheLimit) {
 
 TYPED_TEST(WatchdogTest, OverlapWithAWallNamesTheWall) {
   const double r = 1e-3;
-  scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 30, 0)});
-  s.walls = {test::plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass")};
-  s.particles = {test::ball(r, {0, 0, 0.8 * r}, {0, 0, 0}, "glass")};
+  scene::Scene s = validation::empty_scene({validation::glass_material("glass", 0.75, 30, 0)});
+  s.walls = {validation::plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass")};
+  s.particles = {validation::ball(r, {0, 0, 0.8 * r}, {0, 0, 0}, "glass")};
   s.particles[0].name = "ball";
   s.simulation.duration = 1;
   Simulation<TypeParam> sim(simulation_config(s));
@@ -188,10 +188,11 @@ TYPED_TEST(WatchdogTest, ParticleLeavingTheDomain) {
 // Without domain_min/max: the particles' and walls' bounding box, grown on every side by its
 // longest edge plus v T + |g| T^2 / 2 (the farthest anything can fly in the run).
 TEST(WatchdogSettings, AutomaticDomain) {
-  scene::Scene s = test::empty_scene({test::glass_material("glass", 0.75, 30, 0)}, {0, 0, -10});
-  s.particles = {test::ball(1e-3, {0, 0, 0}, {3, 0, 4}, "glass"),
-                 test::ball(1e-3, {0.01, 0, 0}, {0, 0, 0}, "glass")};
-  s.walls = {test::plane_wall("floor", {0, 0, -0.02}, {0, 0, 1}, "glass")};
+  scene::Scene s =
+      validation::empty_scene({validation::glass_material("glass", 0.75, 30, 0)}, {0, 0, -10});
+  s.particles = {validation::ball(1e-3, {0, 0, 0}, {3, 0, 4}, "glass"),
+                 validation::ball(1e-3, {0.01, 0, 0}, {0, 0, 0}, "glass")};
+  s.walls = {validation::plane_wall("floor", {0, 0, -0.02}, {0, 0, 1}, "glass")};
   s.simulation.duration = 0.1;
   const WatchdogSettings w = watchdog_settings(s);
   const double edge = 0.02 + 1e-3, margin = edge + 5 * 0.1 + 0.5 * 10 * 0.01;

@@ -1,6 +1,7 @@
-// Building blocks of the programmatic test scenes: the paper's glass (2500 kg/m^3, 3 GPa,
-// nu = 0.25) with chosen contact properties, plane walls and boxes of them, single spheres,
-// random clouds (the [generate] cloud of the scene format), and a small box of colliding spheres.
+// Building blocks of the programmatic scenes of the tests and of `rolldem validate`: the paper's
+// glass (2500 kg/m^3, 3 GPa, nu = 0.25) with chosen contact properties, plane walls and boxes of
+// them, single spheres, random clouds (the [generate] cloud of the scene format), a small box of
+// colliding spheres.
 #pragma once
 #include "scene/generate_particles.hpp"
 #include "scene/scene.hpp"
@@ -9,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace rolldem::test {
+namespace rolldem::validation {
 
 inline scene::Material glass_material(const std::string& name, double restitution,
                                       double friction_deg, double rolling_deg,
@@ -135,4 +136,32 @@ inline scene::Scene falling_box() {
   return s;
 }
 
-} // namespace rolldem::test
+// 200 spheres, diameters 1.5..2.5 mm, dropped from rest into a 20 x 20 mm box (a few mm fall),
+// E = 30 MPa (the quick settings of the retaining wall), friction 30 deg, psi 30 deg (or a
+// frictionless one for model None).
+inline scene::Scene pack_scene(scene::RollingModel model, double dt_fraction, int count = 200) {
+  const bool rough = model != scene::RollingModel::None;
+  auto glass = glass_material("glass", 0.75, rough ? 30 : 0, rough ? 30 : 0, model);
+  glass.youngs_modulus = 3e7;
+  scene::Scene s = empty_scene({glass}, {0, 0, -9.81});
+  const scene::Vec3d lo{0, 0, 0}, hi{0.02, 0.02, 0.05};
+  s.walls = box_walls(lo, hi, "glass", false);
+  s.particles = cloud(count, 1.5e-3, 2.5e-3, lo, hi, "glass", 7);
+  s.simulation.dt_rayleigh_fraction = dt_fraction;
+  s.simulation.duration = 0.1;
+  return s;
+}
+
+// 64 spheres, diameters 1.6..2.4 mm, in a closed 10 mm box, random velocities up to 1 m/s per
+// component, no gravity; e and friction as given.
+inline scene::Scene gas_box(double e, double friction_deg, double psi, scene::RollingModel model) {
+  scene::Scene s = empty_scene({glass_material("glass", e, friction_deg, psi, model)});
+  const scene::Vec3d lo{0, 0, 0}, hi{0.01, 0.01, 0.01};
+  s.walls = box_walls(lo, hi, "glass", true);
+  s.particles = cloud(64, 1.6e-3, 2.4e-3, lo, hi, "glass", 11);
+  randomise_velocities(s.particles, 1.0, 12);
+  s.simulation.duration = 1;
+  return s;
+}
+
+} // namespace rolldem::validation

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace rolldem::test::fig1 {
+namespace rolldem::validation::fig1 {
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDeg = kPi / 180;
@@ -81,4 +81,17 @@ inline scene::Scene fig1_scene(const std::vector<double>& psis, scene::RollingMo
   return s;
 }
 
-} // namespace rolldem::test::fig1
+// One sphere of the Fig. 1 kind resting on the floor (v0 = 0), psi, with gravity tilted by
+// `slope` about y (a floor inclined by `slope`, downhill +x).
+inline scene::Scene sphere_on_plane(scene::RollingModel model, double psi, double slope_deg) {
+  scene::Scene s = fig1_scene({psi}, model);
+  const double th = slope_deg * kDeg, g = kG;
+  s.simulation.gravity = {g * std::sin(th), 0, -g * std::cos(th)};
+  auto& p = s.particles[0];
+  p.velocity = {0, 0, 0};
+  // Hertz equilibrium under the normal component of gravity.
+  p.position[2] = kR - std::pow(kMass * g * std::cos(th) / kK, 2.0 / 3.0);
+  return s;
+}
+
+} // namespace rolldem::validation::fig1
