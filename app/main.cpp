@@ -2,6 +2,7 @@
 // [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem backends`.
 // Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, checkpoint), 128 + signal
 // when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
+#include "error_vs_time_command.hpp"
 #include "interrupt.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/kokkos_session.hpp"
@@ -110,7 +111,30 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(backends));
   validate->add_option("--threads", vc.threads, "Threads for the OpenMP backend (default 1)")
       ->check(CLI::PositiveNumber);
+  validate
+      ->add_option("--dt-fraction", vc.dt_fraction,
+                   "Time step in Rayleigh times (default 0.2, the scene default): to see what "
+                   "another step costs against the same tolerances")
+      ->check(CLI::PositiveNumber);
   validate->footer("Exit status: 0 every case within its tolerance; 1 one is not; 2 bad options.");
+
+  rolldem::ErrorVsTimeCommand ec;
+  auto* bench = app.add_subcommand("bench", "Benchmarks (docs/validation.md)");
+  bench->require_subcommand(1);
+  auto* evt = bench->add_subcommand(
+      "error-vs-time", "Run time against error of every case at every setting of the sweep: "
+                       "error_vs_time.csv, error_vs_time.md and bench_error_vs_time.png in DIR");
+  evt->add_flag("--quick", ec.quick, "The coarser documented sweep (within 15 min here)");
+  evt->add_option("--out", ec.out, "Output folder (default out/bench_error_vs_time/)");
+  evt->add_option("--threads", ec.threads,
+                  "OpenMP threads of the retaining-wall runs (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  evt->add_option("--wall-scene", ec.wall_scene,
+                  "Scene of the retaining-wall case (default "
+                  "examples/validation/retaining_wall_mid.toml)")
+      ->check(CLI::ExistingFile);
+  bool no_wall = false;
+  evt->add_flag("--no-wall", no_wall, "Only the small cases (seconds)");
 
   try {
     app.parse(argc, argv);
@@ -129,6 +153,19 @@ int main(int argc, char** argv) {
     rolldem::KokkosSession kokkos(vc.threads);
     try {
       return rolldem::run_validate_command(vc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (*evt) {
+    ec.wall = !no_wall;
+    rolldem::KokkosSession kokkos(ec.threads);
+    try {
+      return rolldem::run_error_vs_time_command(ec);
+    } catch (const rolldem::scene::SceneError& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       return 1;

@@ -15,6 +15,8 @@ int run_validate_command(const ValidateCommand& command) {
   using namespace validation;
   ValidationOptions options;
   options.progress = stdout;
+  if (command.dt_fraction > 0)
+    options.numerics.dt_fraction = command.dt_fraction;
   std::printf("[validate] backend %s, %d thread(s), dt = %.2f Rayleigh times, skin %.2f r_min\n",
               command.backend.c_str(), command.threads, options.numerics.dt_fraction,
               options.numerics.skin_fraction);

@@ -9,6 +9,7 @@ struct ValidateCommand {
   std::string out = "out/validate";
   std::string backend = "serial";
   int threads = 1;
+  double dt_fraction = 0; //!< 0: the scene default; else a step to study (same tolerances)
 };
 
 //! Exit status: 0 every record passed, 1 one failed (or the run could not be done).

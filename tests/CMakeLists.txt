@@ -71,3 +71,10 @@ set_tests_properties(bad_input PROPERTIES LABELS slow TIMEOUT 600)
 # with --repack (six small packs: ~7 s in Release; slow under the sanitizers, so labelled slow).
 add_test(NAME pack_reuse COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_pack_reuse.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(pack_reuse PROPERTIES LABELS slow TIMEOUT 600)
+# The validation's front, records and sweep table (host); `rolldem validate` end to end: every
+# case passes at the defaults, and a coarse step makes it fail (exit 1). ~20 s in Release; slow
+# under the sanitizers, so labelled slow.
+rolldem_add_host_test(test_validation test_validation.cpp)
+target_link_libraries(test_validation PRIVATE rolldem_validate)
+add_test(NAME validate_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_validate_run.sh $<TARGET_FILE:rolldem>)
+set_tests_properties(validate_run PROPERTIES LABELS slow TIMEOUT 900)

@@ -157,9 +157,9 @@ RestRun watch_rest(Simulation<Space>& sim, long steps) {
     for (int k = 0; k < n; ++k) {
       const int i = index[k];
       out.max_speed = std::max(out.max_speed, std::hypot(v(i, 0), v(i, 1), v(i, 2)));
-      out.max_drift = std::max(out.max_drift, std::hypot(x(i, 0) - start[3 * k],
-                                                         x(i, 1) - start[3 * k + 1],
-                                                         x(i, 2) - start[3 * k + 2]));
+      out.max_drift =
+          std::max(out.max_drift, std::hypot(x(i, 0) - start[3 * k], x(i, 1) - start[3 * k + 1],
+                                             x(i, 2) - start[3 * k + 2]));
     }
   }
   clock.stop();
@@ -212,11 +212,11 @@ EnergyRun elastic_gas(long steps, const Numerics& numerics = {}) {
 }
 
 struct PackRun {
-  RestRun rest;            //!< over the undamped steps after the settling
-  double floor_load = 0;   //!< mean vertical floor load over those steps / total weight
-  double kinetic_end = 0;  //!< [J] at the end
+  RestRun rest;           //!< over the undamped steps after the settling
+  double floor_load = 0;  //!< mean vertical floor load over those steps / total weight
+  double kinetic_end = 0; //!< [J] at the end
   int particles = 0;
-  double run_seconds = 0;  //!< deposit + settle + rest
+  double run_seconds = 0; //!< deposit + settle + rest
 };
 
 //! The 200-sphere pack of pack_scene (E = 30 MPa, friction and psi 30 deg, `model`), with side

@@ -6,9 +6,9 @@
 #pragma once
 #include "kernels/restitution.hpp"
 #include "kernels/simulation.hpp"
+#include "numerics.hpp"
 #include "scene/scene.hpp"
 #include "scene_builders.hpp"
-#include "numerics.hpp"
 #include "setup/simulation_config.hpp"
 
 #include <cmath>

@@ -56,8 +56,7 @@ std::string to_json(const std::vector<Record>& records) {
     const Record& r = records[k];
     o << (k ? ",\n  " : "\n  ") << "{\"case\": " << json_string(r.case_name)
       << ", \"quantity\": " << json_string(r.quantity) << ", \"value\": " << json_number(r.value)
-      << ", \"reference\": " << json_number(r.reference)
-      << ", \"scale\": " << json_number(r.scale)
+      << ", \"reference\": " << json_number(r.reference) << ", \"scale\": " << json_number(r.scale)
       << ", \"rel_error\": " << json_number(r.rel_error)
       << ", \"tolerance\": " << json_number(r.tolerance)
       << ", \"pass\": " << (r.pass ? "true" : "false") << "}";

@@ -88,8 +88,8 @@ std::vector<Record> run_validation(const ValidationOptions& options) {
     const double psi = 10, th = 13 * fig1::kDeg;
     const double a = fig1::kG * (std::sin(th) - std::tan(psi * fig1::kDeg) * std::cos(th)) / 1.4;
     const SlopeRun rolls = sphere_on_slope<Space>(model, psi, 13, 10000, 20000, num);
-    add(make_record(std::string("slope 13 deg psi=10 ") + model_name(model),
-                    "acceleration [m/s^2]", rolls.acceleration, a, 2e-3));
+    add(make_record(std::string("slope 13 deg psi=10 ") + model_name(model), "acceleration [m/s^2]",
+                    rolls.acceleration, a, 2e-3));
     const SlopeRun held = sphere_on_slope<Space>(model, psi, 7, 20000, 60000, num);
     add(make_record(std::string("slope 7 deg psi=10 ") + model_name(model), "drift / radius",
                     held.drift / fig1::kR, 0, 1e-9, 1));
@@ -99,8 +99,8 @@ std::vector<Record> run_validation(const ValidationOptions& options) {
   {
     Group g(options.progress, "elastic gas");
     const EnergyRun run = elastic_gas<Space>(100000, num);
-    add(make_record("elastic gas 64 spheres 1e5 steps", "max |E - E0| / E0", run.max_deviation,
-                    0, 2e-3, 1));
+    add(make_record("elastic gas 64 spheres 1e5 steps", "max |E - E0| / E0", run.max_deviation, 0,
+                    2e-3, 1));
   }
 
   // No creep: the Fig. 1 sphere at rest on a level floor (1e5 steps), per sqrt(g r) and r.
@@ -108,8 +108,8 @@ std::vector<Record> run_validation(const ValidationOptions& options) {
     Group g(options.progress, std::string("sphere at rest ") + model_name(model));
     const RestRun run = sphere_at_rest<Space>(model, 15, 100000, num);
     const std::string c = std::string("sphere at rest ") + model_name(model);
-    add(make_record(c, "max speed / sqrt(g r)", run.max_speed / std::sqrt(fig1::kG * fig1::kR),
-                    0, 1e-8, 1));
+    add(make_record(c, "max speed / sqrt(g r)", run.max_speed / std::sqrt(fig1::kG * fig1::kR), 0,
+                    1e-8, 1));
     add(make_record(c, "max drift / radius", run.max_drift / fig1::kR, 0, 1e-9, 1));
   }
 
@@ -120,8 +120,8 @@ std::vector<Record> run_validation(const ValidationOptions& options) {
     const PackRun run = settled_pack<Space>(model, 0.15, 0.5, 100000, num);
     const double r_min = 0.75e-3;
     const std::string c = std::string("settled pack ") + model_name(model);
-    add(make_record(c, "max speed / sqrt(g r_min)", run.rest.max_speed / std::sqrt(9.81 * r_min),
-                    0, 1e-4, 1));
+    add(make_record(c, "max speed / sqrt(g r_min)", run.rest.max_speed / std::sqrt(9.81 * r_min), 0,
+                    1e-4, 1));
     add(make_record(c, "max drift / r_min", run.rest.max_drift / r_min, 0, 1e-4, 1));
     add(make_record(c, "floor load / weight", run.floor_load, 1, 1e-6));
   }

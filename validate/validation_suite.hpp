@@ -10,8 +10,8 @@
 namespace rolldem::validation {
 
 struct ValidationOptions {
-  Numerics numerics;               //!< the defaults unless a caller studies them
-  std::FILE* progress = nullptr;   //!< one line per case group, or nothing
+  Numerics numerics;             //!< the defaults unless a caller studies them
+  std::FILE* progress = nullptr; //!< one line per case group, or nothing
 };
 
 //! Runs every case on Space (explicitly instantiated for the enabled host backends).

@@ -1,0 +1,467 @@
+// The error-vs-time sweep. The small cases (validate/cases.hpp) run on Serial, one thread: a
+// few spheres, where threads only add synchronisation. The retaining wall runs on OpenMP (when
+// built in) at the chosen thread count, every setting alike, through run_scene as a user's run
+// would: its packs and pushes are ordinary output folders under DIR/wall/, their logs go to
+// DIR/wall/runs.log.
+#include "error_vs_time_command.hpp"
+
+#include "atomic_file.hpp"
+#include "run_driver.hpp"
+#include "scene/pack_io.hpp"
+#include "kernels/restitution.hpp"
+#include "validate/cases.hpp"
+#include "validate/sweep_table.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#ifndef ROLLDEM_SOURCE_DIR
+#define ROLLDEM_SOURCE_DIR "."
+#endif
+
+namespace rolldem {
+
+namespace {
+
+using namespace validation;
+namespace fs = std::filesystem;
+using scene::RollingModel;
+
+constexpr double kDefaultDt = scene::Simulation{}.dt_rayleigh_fraction;
+constexpr double kDefaultSkin = scene::Simulation{}.skin_fraction;
+const std::vector<double> kDts = {0.05, 0.1, 0.2, 0.35, 0.5};
+const std::vector<double> kSkins = {0.1, 0.25, 0.5};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Runs `once` (returning {seconds, error}) until `min_seconds` have passed (at least `min_runs`,
+// at most 50 times): the median time; the error of the first run (the runs are deterministic).
+template <class Once>
+std::pair<double, double> timed(Once once, int min_runs, double min_seconds) {
+  std::vector<double> seconds;
+  double error = 0, total = 0;
+  while ((static_cast<int>(seconds.size()) < min_runs || total < min_seconds) &&
+         seconds.size() < 50) {
+    const auto [s, e] = once();
+    if (seconds.empty())
+      error = e;
+    seconds.push_back(s);
+    total += s;
+  }
+  return {median(seconds), error};
+}
+
+SweepRow row(const std::string& name, const Numerics& n, double seconds, double error) {
+  SweepRow r;
+  r.case_name = name;
+  r.dt_fraction = n.dt_fraction;
+  r.skin = n.skin_fraction;
+  r.run_seconds = seconds;
+  r.error = std::isfinite(error) ? error : HUGE_VAL;
+  r.is_default = n.dt_fraction == kDefaultDt && n.skin_fraction == kDefaultSkin;
+  return r;
+}
+
+void print_row(const SweepRow& r) {
+  std::printf("[bench] %-30s dt %.2f t_R  skin %.2f  stiffness x%-5g %10.4g s  error %.3e", r.case_name.c_str(),
+              r.dt_fraction, r.skin, r.stiffness_scale, r.run_seconds, r.error);
+  if (std::isfinite(r.peak_error))
+    std::printf("  peak error %.3e", r.peak_error);
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+// --- the small cases --------------------------------------------------------------------------
+
+// Fig. 1: the largest relative stop-distance error of the three spheres (psi = 5, 15, 25).
+void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) {
+  const std::string name = std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD");
+  const std::vector<double> psis = {5, 15, 25};
+  for (double skin : kSkins)
+    for (double dt : kDts) {
+      const Numerics n{dt, skin};
+      const auto [s, e] = timed(
+          [&] {
+            const RollingRun run = rolling_stops<Kokkos::Serial>(model, psis, n);
+            double err = 0;
+            for (size_t k = 0; k < psis.size(); ++k)
+              err = std::max(err, std::fabs(run.spheres[k].distance / fig1::exact(psis[k]).s - 1));
+            return std::pair{run.run_seconds, std::isnan(err) ? HUGE_VAL : err};
+          },
+          repeats, 0);
+      rows.push_back(row(name, n, s, e));
+      print_row(rows.back());
+    }
+}
+
+// Hertz head-on collisions (e = 0.75; v = 0.2 and 3 m/s; r2/r1 = 1 and 2): the larger of the
+// duration and restitution errors over the four. Each collision takes well under a millisecond:
+// repeated until 0.2 s have passed.
+void collision_case(int repeats, std::vector<SweepRow>& rows) {
+  const double e = 0.75, r1 = 1e-3;
+  for (double skin : kSkins)
+    for (double dt : kDts) {
+      const Numerics n{dt, skin};
+      const auto [s, err] = timed(
+          [&] {
+            double seconds = 0, worst = 0;
+            for (double ratio : {1.0, 2.0})
+              for (double v0 : {0.2, 3.0}) {
+                const double r2 = ratio * r1;
+                const Measured m = pair_collision<Kokkos::Serial>(e, r1, r2, v0, n);
+                const double m1 = mass_of(r1), m2 = mass_of(r2);
+                const double t = hertz_duration(damping_for_restitution(e), m1 * m2 / (m1 + m2),
+                                                r1 * r2 / (r1 + r2), v0);
+                worst = std::max({worst, std::fabs(m.duration / t - 1),
+                                  std::fabs(m.restitution / e - 1)});
+                if (!std::isfinite(m.duration) || m.duration <= 0)
+                  worst = HUGE_VAL;
+                seconds += m.run_seconds;
+              }
+            return std::pair{seconds, worst};
+          },
+          repeats, 0.2);
+      rows.push_back(row("hertz collision", n, s, err));
+      print_row(rows.back());
+    }
+}
+
+// --- the retaining wall -----------------------------------------------------------------------
+
+// Sends stderr to a file while alive (run_scene's messages: one block per run).
+class StderrTo {
+public:
+  explicit StderrTo(const std::string& path) {
+    std::fflush(stderr);
+    saved_ = dup(2);
+    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      dup2(fd, 2);
+      close(fd);
+    }
+  }
+  ~StderrTo() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      dup2(saved_, 2);
+      close(saved_);
+    }
+  }
+  StderrTo(const StderrTo&) = delete;
+  StderrTo& operator=(const StderrTo&) = delete;
+
+private:
+  int saved_ = -1;
+};
+
+struct Push {
+  std::vector<double> disp, pressure; // the moved wall's displacement [m] and P of eq. (6)
+  double seconds = 0;
+  bool failed = false;
+  double peak() const {
+    return pressure.empty() ? std::nan("") : *std::max_element(pressure.begin(), pressure.end());
+  }
+};
+
+// The moved wall's displacement and P columns of a series.csv.
+Push read_push(const std::string& path, const std::string& wall) {
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("no series " + path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ','))
+      head.push_back(c);
+  }
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    if (it == head.end())
+      throw std::runtime_error(path + ": no column " + name);
+    return static_cast<size_t>(it - head.begin());
+  };
+  const size_t cd = col(wall + ".disp"), cp = col(wall + ".P");
+  Push p;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ','))
+      cells.push_back(c);
+    if (cells.size() <= std::max(cd, cp))
+      continue;
+    p.disp.push_back(std::stod(cells[cd]));
+    p.pressure.push_back(std::stod(cells[cp]));
+  }
+  return p;
+}
+
+// Linear interpolation of the reference's P at displacement d (clamped at its ends).
+double reference_at(const Push& ref, double d) {
+  const auto it = std::lower_bound(ref.disp.begin(), ref.disp.end(), d);
+  if (it == ref.disp.begin())
+    return ref.pressure.front();
+  if (it == ref.disp.end())
+    return ref.pressure.back();
+  const size_t k = it - ref.disp.begin();
+  const double f = (d - ref.disp[k - 1]) / (ref.disp[k] - ref.disp[k - 1]);
+  return ref.pressure[k - 1] + f * (ref.pressure[k] - ref.pressure[k - 1]);
+}
+
+// RMS over the push of P - P_ref (at the same wall displacement), over the RMS of P_ref.
+double pressure_error(const Push& run, const Push& ref) {
+  if (run.failed || run.pressure.empty())
+    return HUGE_VAL;
+  double d2 = 0, r2 = 0;
+  for (size_t k = 0; k < run.disp.size(); ++k) {
+    const double pr = reference_at(ref, run.disp[k]);
+    d2 += (run.pressure[k] - pr) * (run.pressure[k] - pr);
+    r2 += pr * pr;
+  }
+  return r2 > 0 ? std::sqrt(d2 / r2) : HUGE_VAL;
+}
+
+template <class Space>
+class WallCase {
+public:
+  WallCase(const std::string& scene_path, const std::string& dir, int threads)
+      : base_(scene::parse_scene_file(scene_path)), dir_(dir), threads_(threads) {
+    if (base_.variants.size() != 1)
+      throw scene::SceneError(scene_path + ": the wall case needs exactly one [[variants]]");
+    for (const auto& st : base_.stages)
+      if (!st.move_wall.empty())
+        wall_ = st.move_wall;
+    fs::create_directories(dir_);
+    log_ = (fs::path(dir_) / "runs.log").string();
+  }
+
+  // The pack at stiffness scale s (scaled(s)), made once and reused while the scene is unchanged.
+  std::string pack(double s) {
+    const std::string d = dir_ + "/pack_E" + tag(s);
+    StderrTo quiet(log_);
+    run_scene<Space>(scaled(s), options(d, false));
+    return d + "/pack.csv";
+  }
+
+  // One push from `pack_path` at stiffness s with these numerics.
+  Push push(const std::string& pack_path, double s, const Numerics& n, const std::string& name) {
+    const std::string d = dir_ + "/" + name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    fs::copy_file(pack_path, d + "/pack.csv");
+    scene::Scene sc = scaled(s);
+    apply(n, sc);
+    Push p;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      StderrTo quiet(log_);
+      RunOptions o = options(d, true);
+      run_scene<Space>(sc, o);
+      p = read_push(d + "/" + base_.variants[0].name + "/series.csv", wall_);
+    } catch (const WatchdogError&) {
+      p.failed = true; // unstable at this setting: no error to give
+    }
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return p;
+  }
+
+  // The pack with every centre moved by a uniform random amount in [-a, a] per coordinate.
+  std::string jittered(const std::string& pack_path, double a, unsigned seed) {
+    scene::Pack pack = scene::read_pack(pack_path);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-a, a);
+    for (auto& p : pack.particles)
+      for (double& c : p.position)
+        c += u(rng);
+    const std::string path = dir_ + "/pack_jitter_" + std::to_string(seed) + ".csv";
+    scene::write_pack(path, pack);
+    return path;
+  }
+
+private:
+  static std::string tag(double s) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", s);
+    return b;
+  }
+  // Every modulus x s. The packing stages keep their absolute moduli (modulus_scale / s) up to
+  // the scaled material's: the same soft deposit, ending at the scaled stiffness (at s = 0.01
+  // this is the --quick schedule of examples/retaining_wall.toml). Scaling them too would
+  // deposit at 1e-5 E, where impacts overlap spheres by more than the watchdog allows.
+  scene::Scene scaled(double s) const {
+    scene::Scene sc = base_;
+    for (auto& m : sc.materials)
+      m.youngs_modulus *= s;
+    int last_pack = -1;
+    for (size_t k = 0; k < sc.stages.size(); ++k)
+      if (!sc.stages[k].save_pack.empty())
+        last_pack = static_cast<int>(k);
+    for (int k = 0; k <= last_pack; ++k)
+      sc.stages[k].modulus_scale = std::min(sc.stages[k].modulus_scale / s, 1.0);
+    // The saved pack's fingerprint covers the parsed file; these edits are made here, so they
+    // are added to it (a pack of another scale or schedule is never reused).
+    sc.packing_recipe += "\n# rolldem bench error-vs-time: stiffness x" + tag(s) + ", packing "
+                         "stages at min(modulus_scale / s, 1)\n";
+    return sc;
+  }
+  RunOptions options(const std::string& d, bool push_only) const {
+    RunOptions o;
+    o.out_dir = d;
+    o.backend = std::is_same_v<Space, Kokkos::Serial> ? "serial" : "openmp";
+    o.threads = threads_;
+    o.progress = false;
+    o.shared_only = !push_only;
+    if (push_only)
+      o.only_variant = base_.variants[0].name;
+    return o;
+  }
+
+  scene::Scene base_;
+  std::string dir_, log_, wall_;
+  int threads_;
+};
+
+template <class Space>
+void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>& rows,
+               std::string& noise_csv) {
+  const std::string name = "retaining wall";
+  WallCase<Space> wall(cmd.wall_scene, cmd.out + "/wall", threads);
+  // Reference: dt = 0.05 t_R (quick: 0.1), default skin, true stiffness.
+  const double ref_dt = cmd.quick ? 0.1 : 0.05;
+  const std::vector<double> stiffness = {1, 0.1, 0.01};
+  const std::vector<double> dts =
+      cmd.quick ? std::vector<double>{0.1, 0.2, 0.5} : std::vector<double>{0.05, 0.1, 0.2, 0.35, 0.5};
+  const int members = 5;
+  const double jitter = 1e-9; // m per coordinate: far below any physical scale of the pack
+
+  std::printf("[bench] retaining wall: packs (reused when unchanged) ...\n");
+  std::fflush(stdout);
+  std::map<double, std::string> packs;
+  for (double s : stiffness)
+    packs[s] = wall.pack(s);
+  const Numerics ref_n{ref_dt, kDefaultSkin};
+  const Push ref = wall.push(packs[1], 1, ref_n, "reference");
+  if (ref.failed)
+    throw std::runtime_error("the retaining wall's reference run failed");
+
+  // The noise floor: the same reference settings from jittered packs.
+  std::ostringstream nc;
+  nc << "member,seed,jitter_m,error,peak_P,peak_error\n";
+  nc << "reference,0,0,0," << ref.peak() << ",0\n";
+  std::vector<double> errs, peaks = {ref.peak()};
+  for (int k = 1; k <= members; ++k) {
+    const Push p = wall.push(wall.jittered(packs[1], jitter, k), 1, ref_n, "noise");
+    const double e = pressure_error(p, ref);
+    errs.push_back(e);
+    peaks.push_back(p.peak());
+    nc << k << ',' << k << ',' << jitter << ',' << e << ',' << p.peak() << ','
+       << std::fabs(p.peak() / ref.peak() - 1) << '\n';
+    std::printf("[bench] retaining wall noise member %d: error %.3e, peak P %.2f N/m (%.1f s)\n", k,
+                e, p.peak(), p.seconds);
+    std::fflush(stdout);
+  }
+  double floor2 = 0, mean = 0, var = 0;
+  for (double e : errs)
+    floor2 += e * e / errs.size();
+  for (double p : peaks)
+    mean += p / peaks.size();
+  for (double p : peaks)
+    var += (p - mean) * (p - mean) / (peaks.size() - 1);
+  const double floor = std::sqrt(floor2);
+  std::printf("[bench] retaining wall noise floor (RMS of %d jittered packs' errors): %.3e; peak P "
+              "%.2f +- %.2f N/m over %zu packs\n",
+              members, floor, mean, std::sqrt(var), peaks.size());
+  noise_csv = nc.str();
+
+  auto add = [&](double s, const Numerics& n, const Push& p) {
+    SweepRow r = row(name, n, p.seconds, pressure_error(p, ref));
+    r.stiffness_scale = s;
+    r.is_default = r.is_default && s == 1;
+    r.peak_error = p.failed ? HUGE_VAL : std::fabs(p.peak() / ref.peak() - 1);
+    r.noise_floor = floor;
+    rows.push_back(r);
+    print_row(r);
+  };
+  for (double s : stiffness)
+    for (double dt : dts) {
+      const Numerics n{dt, kDefaultSkin};
+      if (s == 1 && dt == ref_dt) {
+        add(s, n, ref); // the reference itself
+        continue;
+      }
+      add(s, n, wall.push(packs[s], s, n, "run"));
+    }
+  for (double skin : kSkins)
+    if (skin != kDefaultSkin) {
+      const Numerics n{kDefaultDt, skin};
+      add(1, n, wall.push(packs[1], 1, n, "run"));
+    }
+}
+
+} // namespace
+
+int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
+  ErrorVsTimeCommand c = cmd;
+  if (c.wall_scene.empty())
+    c.wall_scene = std::string(ROLLDEM_SOURCE_DIR) + "/examples/validation/retaining_wall_mid.toml";
+  fs::create_directories(c.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int repeats = c.quick ? 3 : 5;
+  std::vector<SweepRow> rows;
+  rolling_case(RollingModel::Cdt, repeats, rows);
+  rolling_case(RollingModel::Epsd, repeats, rows);
+  collision_case(repeats, rows);
+  std::string noise;
+  int threads = 1;
+  if (c.wall) {
+#ifdef KOKKOS_ENABLE_OPENMP
+    threads = Kokkos::OpenMP().concurrency();
+    wall_case<Kokkos::OpenMP>(c, threads, rows, noise);
+#else
+    wall_case<Kokkos::Serial>(c, threads, rows, noise);
+#endif
+  }
+  mark_fronts(rows);
+  const std::string csv = c.out + "/error_vs_time.csv", png = c.out + "/bench_error_vs_time.png";
+  write_file_atomic(csv, sweep_csv(rows));
+  write_file_atomic(c.out + "/error_vs_time.md", sweep_markdown(rows));
+  if (!noise.empty())
+    write_file_atomic(c.out + "/noise_floor.csv", noise);
+  const std::string gp = c.out + "/bench_error_vs_time.gp";
+  write_file_atomic(gp, sweep_gnuplot(rows, png));
+  const std::string plot = "gnuplot '" + gp + "'";
+  if (std::system(plot.c_str()) != 0)
+    std::fprintf(stderr, "rolldem: gnuplot failed or is missing: %s not drawn (the script is %s)\n",
+                 png.c_str(), gp.c_str());
+  std::printf("[bench] %zu rows in %.0f s (small cases: Serial, 1 thread; retaining wall: %d "
+              "thread(s)); wrote %s, %s/error_vs_time.md, %s\n",
+              rows.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), threads,
+              csv.c_str(), c.out.c_str(), png.c_str());
+  for (const auto& r : rows)
+    if (r.is_default && !r.on_front)
+      std::printf("[bench] note: the default of \"%s\" is not on its front\n", r.case_name.c_str());
+  return 0;
+}
+
+} // namespace rolldem

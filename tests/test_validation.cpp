@@ -1,0 +1,173 @@
+// Host tests of what `rolldem validate` and `rolldem bench error-vs-time` compute from their runs:
+// the run-time-against-error front (hand-made points), the records and their JSON, the sweep's
+// CSV, markdown and plot script. The cases' physics is tested through Simulation elsewhere
+// (test_rolling_sphere, test_collision, test_stability) and end to end by validate_run.
+#include "validate/pareto_front.hpp"
+#include "validate/sweep_table.hpp"
+#include "validate/validation_record.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace rolldem::validation;
+
+std::vector<bool> front(const std::vector<FrontPoint>& p, double floor = 0, double tol = 0) {
+  return pareto_front(p, floor, tol);
+}
+
+TEST(ParetoFront, KeepsExactlyTheUndominatedPoints) {
+  // (seconds, error): a is fastest, c most accurate, b between them on the front, d dominated
+  // by b (slower and less accurate), e dominated by c (same error, slower).
+  const std::vector<FrontPoint> p = {{1, 1e-1}, {2, 1e-2}, {4, 1e-4}, {3, 2e-2}, {5, 1e-4}};
+  EXPECT_EQ(front(p), (std::vector<bool>{true, true, true, false, false}));
+}
+
+TEST(ParetoFront, IdenticalPointsAreBothOnIt) {
+  const std::vector<FrontPoint> p = {{1, 1e-3}, {1, 1e-3}, {2, 1e-2}};
+  EXPECT_EQ(front(p), (std::vector<bool>{true, true, false}));
+}
+
+TEST(ParetoFront, FailedRunsAreNeverOnItAndDominateNothing) {
+  const std::vector<FrontPoint> p = {{1, HUGE_VAL}, {0.5, std::nan("")}, {3, 1e-2}};
+  EXPECT_EQ(front(p), (std::vector<bool>{false, false, true}));
+}
+
+TEST(ParetoFront, TimesWithinTheToleranceCountAsEqual) {
+  // Same error, 3 % apart in time: with a 5 % tolerance neither dominates, without it the
+  // faster one does; 10 % apart the faster one dominates either way.
+  const std::vector<FrontPoint> close = {{1.00, 1e-3}, {1.03, 1e-3}};
+  EXPECT_EQ(front(close, 0, 0.05), (std::vector<bool>{true, true}));
+  EXPECT_EQ(front(close, 0, 0), (std::vector<bool>{true, false}));
+  const std::vector<FrontPoint> apart = {{1.0, 1e-3}, {1.1, 1e-3}};
+  EXPECT_EQ(front(apart, 0, 0.05), (std::vector<bool>{true, false}));
+  // As fast within the tolerance and more accurate: the slightly faster point is dominated.
+  const std::vector<FrontPoint> better = {{1.00, 1e-3}, {1.03, 1e-4}};
+  EXPECT_EQ(front(better, 0, 0.05), (std::vector<bool>{false, true}));
+  EXPECT_EQ(front(better, 0, 0), (std::vector<bool>{true, true}));
+  EXPECT_EQ(kTimeTolerance, 0.05);
+}
+
+TEST(ParetoFront, ErrorsBelowTheNoiseFloorCannotBeToldApart) {
+  // Without a floor the slow accurate points are on the front; with a floor of 1e-2 they are
+  // all "as good as the floor", so only the fastest of them stays, and the point above the
+  // floor stays if it is faster still.
+  const std::vector<FrontPoint> p = {{10, 1e-5}, {5, 1e-4}, {2, 5e-3}, {1, 5e-2}};
+  EXPECT_EQ(front(p), (std::vector<bool>{true, true, true, true}));
+  EXPECT_EQ(front(p, 1e-2), (std::vector<bool>{false, false, true, true}));
+}
+
+TEST(ValidationRecord, RelativeErrorAndPass) {
+  const Record r = make_record("c", "q", 1.01, 1.0, 0.02);
+  EXPECT_NEAR(r.rel_error, 0.01, 1e-15);
+  EXPECT_EQ(r.scale, 1.0);
+  EXPECT_TRUE(r.pass);
+  EXPECT_FALSE(make_record("c", "q", 1.03, 1.0, 0.02).pass);
+  EXPECT_NEAR(make_record("c", "q", -0.5, -1.0, 0.6).rel_error, 0.5, 1e-15); // |reference|
+  EXPECT_TRUE(make_record("c", "q", 1.02, 1.0, 0.02 + 1e-15).pass);          // <= tolerance
+}
+
+TEST(ValidationRecord, ZeroReferenceNeedsAScaleAndNonFiniteValuesFail) {
+  EXPECT_THROW(make_record("c", "q", 1e-9, 0, 1e-6), std::invalid_argument);
+  const Record r = make_record("c", "drift / radius", 2e-9, 0, 1e-9, 1);
+  EXPECT_NEAR(r.rel_error, 2e-9, 1e-24);
+  EXPECT_FALSE(r.pass);
+  const Record never = make_record("c", "stop time", std::nan(""), 1.0, 1.0);
+  EXPECT_FALSE(never.pass);
+  EXPECT_TRUE(std::isinf(never.rel_error));
+  EXPECT_FALSE(all_pass({}));
+  EXPECT_FALSE(all_pass({make_record("a", "q", 1, 1, 0), never}));
+  EXPECT_TRUE(all_pass({make_record("a", "q", 1, 1, 0)}));
+}
+
+TEST(ValidationRecord, JsonHasTheDocumentedShape) {
+  const std::string j = to_json({make_record("rolling \"x\"", "s [m]", 0.5, 0.25, 2),
+                                 make_record("b", "t", std::nan(""), 1, 1)});
+  EXPECT_EQ(j, "{\"records\": [\n"
+               "  {\"case\": \"rolling \\\"x\\\"\", \"quantity\": \"s [m]\", \"value\": 0.5, "
+               "\"reference\": 0.25, \"scale\": 0.25, \"rel_error\": 1, \"tolerance\": 2, "
+               "\"pass\": true},\n"
+               "  {\"case\": \"b\", \"quantity\": \"t\", \"value\": null, \"reference\": 1, "
+               "\"scale\": 1, \"rel_error\": null, \"tolerance\": 1, \"pass\": false}\n"
+               "]}\n");
+}
+
+SweepRow make_row(const std::string& c, double dt, double seconds, double error,
+                  bool is_default = false, double floor = 0) {
+  SweepRow r;
+  r.case_name = c;
+  r.dt_fraction = dt;
+  r.skin = 0.25;
+  r.run_seconds = seconds;
+  r.error = error;
+  r.is_default = is_default;
+  r.noise_floor = floor;
+  return r;
+}
+
+TEST(SweepTable, FrontsArePerCase) {
+  // The same numbers in two cases: each case's front is its own (a's fast point would
+  // dominate b's slow one were they one case).
+  std::vector<SweepRow> rows = {make_row("a", 0.5, 1, 1e-3), make_row("a", 0.1, 5, 1e-5),
+                                make_row("b", 0.2, 10, 1e-3), make_row("b", 0.35, 20, 1e-2)};
+  mark_fronts(rows);
+  EXPECT_TRUE(rows[0].on_front);
+  EXPECT_TRUE(rows[1].on_front);
+  EXPECT_TRUE(rows[2].on_front);
+  EXPECT_FALSE(rows[3].on_front);
+  EXPECT_EQ(case_names(rows), (std::vector<std::string>{"a", "b"}));
+}
+
+TEST(SweepTable, NoiseFloorOfACaseDecidesItsFront) {
+  std::vector<SweepRow> rows = {make_row("wall", 0.05, 100, 0, false, 1e-2),
+                                make_row("wall", 0.2, 20, 3e-3, true, 1e-2),
+                                make_row("wall", 0.5, 10, 5e-2, false, 1e-2)};
+  mark_fronts(rows);
+  EXPECT_FALSE(rows[0].on_front); // the reference itself: as good as the default, 5x slower
+  EXPECT_TRUE(rows[1].on_front);
+  EXPECT_TRUE(rows[2].on_front);
+  EXPECT_TRUE(rows[0].within_noise());
+  EXPECT_TRUE(rows[1].within_noise());
+  EXPECT_FALSE(rows[2].within_noise());
+}
+
+TEST(SweepTable, CsvColumnsAndValues) {
+  std::vector<SweepRow> rows = {make_row("hertz collision", 0.2, 0.5, 6.5e-3, true),
+                                make_row("hertz collision", 5.0, 0.1, HUGE_VAL)};
+  rows[0].stiffness_scale = 0.1;
+  mark_fronts(rows);
+  std::istringstream in(sweep_csv(rows));
+  std::string head, a, b, extra;
+  std::getline(in, head);
+  std::getline(in, a);
+  std::getline(in, b);
+  EXPECT_FALSE(std::getline(in, extra));
+  EXPECT_EQ(head, "case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,"
+                  "noise_floor,within_noise,is_default,on_front");
+  EXPECT_EQ(a, "\"hertz collision\",0.2,double,0.25,0.1,0.5,0.0065,,0,0,1,1");
+  EXPECT_EQ(b, "\"hertz collision\",5,double,0.25,1,0.1,inf,,0,0,0,0");
+}
+
+TEST(SweepTable, MarkdownAndPlotNameEveryCase) {
+  std::vector<SweepRow> rows = {make_row("a", 0.2, 1, 1e-3, true), make_row("b", 0.2, 2, 0, true, 1e-2)};
+  mark_fronts(rows);
+  const std::string md = sweep_markdown(rows);
+  EXPECT_NE(md.find("| **a (default)** | 0.20 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("(within noise 1.0e-02)"), std::string::npos) << md;
+  const std::string gp = sweep_gnuplot(rows, "out.png");
+  EXPECT_NE(gp.find("set output \"out.png\""), std::string::npos);
+  EXPECT_NE(gp.find("set multiplot layout 1,2"), std::string::npos);
+  EXPECT_NE(gp.find("set title \"a\""), std::string::npos);
+  EXPECT_NE(gp.find("set title \"b\""), std::string::npos);
+  EXPECT_NE(gp.find("noise floor 1.0e-02"), std::string::npos);
+  // The zero error of the reference run is drawn at the floor, not dropped off the log axis.
+  EXPECT_NE(gp.find("$all1 << EOD\n2 0.01\nEOD"), std::string::npos) << gp;
+}
+
+} // namespace
