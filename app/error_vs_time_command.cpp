@@ -6,10 +6,11 @@
 #include "error_vs_time_command.hpp"
 
 #include "atomic_file.hpp"
+#include "kernels/restitution.hpp"
 #include "run_driver.hpp"
 #include "scene/pack_io.hpp"
-#include "kernels/restitution.hpp"
 #include "validate/cases.hpp"
+#include "validate/pareto_front.hpp"
 #include "validate/sweep_table.hpp"
 
 #include <Kokkos_Core.hpp>
@@ -40,8 +41,8 @@ using namespace validation;
 namespace fs = std::filesystem;
 using scene::RollingModel;
 
-constexpr double kDefaultDt = scene::Simulation{}.dt_rayleigh_fraction;
-constexpr double kDefaultSkin = scene::Simulation{}.skin_fraction;
+const double kDefaultDt = scene::Simulation{}.dt_rayleigh_fraction;
+const double kDefaultSkin = scene::Simulation{}.skin_fraction;
 const std::vector<double> kDts = {0.05, 0.1, 0.2, 0.35, 0.5};
 const std::vector<double> kSkins = {0.1, 0.25, 0.5};
 
@@ -80,8 +81,9 @@ SweepRow row(const std::string& name, const Numerics& n, double seconds, double 
 }
 
 void print_row(const SweepRow& r) {
-  std::printf("[bench] %-30s dt %.2f t_R  skin %.2f  stiffness x%-5g %10.4g s  error %.3e", r.case_name.c_str(),
-              r.dt_fraction, r.skin, r.stiffness_scale, r.run_seconds, r.error);
+  std::printf("[bench] %-30s dt %.2f t_R  skin %.2f  stiffness x%-5g %10.4g s  error %.3e",
+              r.case_name.c_str(), r.dt_fraction, r.skin, r.stiffness_scale, r.run_seconds,
+              r.error);
   if (std::isfinite(r.peak_error))
     std::printf("  peak error %.3e", r.peak_error);
   std::printf("\n");
@@ -92,7 +94,8 @@ void print_row(const SweepRow& r) {
 
 // Fig. 1: the largest relative stop-distance error of the three spheres (psi = 5, 15, 25).
 void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) {
-  const std::string name = std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD");
+  const std::string name =
+      std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD");
   const std::vector<double> psis = {5, 15, 25};
   for (double skin : kSkins)
     for (double dt : kDts) {
@@ -129,8 +132,8 @@ void collision_case(int repeats, std::vector<SweepRow>& rows) {
                 const double m1 = mass_of(r1), m2 = mass_of(r2);
                 const double t = hertz_duration(damping_for_restitution(e), m1 * m2 / (m1 + m2),
                                                 r1 * r2 / (r1 + r2), v0);
-                worst = std::max({worst, std::fabs(m.duration / t - 1),
-                                  std::fabs(m.restitution / e - 1)});
+                worst = std::max(
+                    {worst, std::fabs(m.duration / t - 1), std::fabs(m.restitution / e - 1)});
                 if (!std::isfinite(m.duration) || m.duration <= 0)
                   worst = HUGE_VAL;
                 seconds += m.run_seconds;
@@ -320,7 +323,8 @@ private:
       sc.stages[k].modulus_scale = std::min(sc.stages[k].modulus_scale / s, 1.0);
     // The saved pack's fingerprint covers the parsed file; these edits are made here, so they
     // are added to it (a pack of another scale or schedule is never reused).
-    sc.packing_recipe += "\n# rolldem bench error-vs-time: stiffness x" + tag(s) + ", packing "
+    sc.packing_recipe += "\n# rolldem bench error-vs-time: stiffness x" + tag(s) +
+                         ", packing "
                          "stages at min(modulus_scale / s, 1)\n";
     return sc;
   }
@@ -342,15 +346,15 @@ private:
 };
 
 template <class Space>
-void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>& rows,
+void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vector<SweepRow>& rows,
                std::string& noise_csv) {
   const std::string name = "retaining wall";
   WallCase<Space> wall(cmd.wall_scene, cmd.out + "/wall", threads);
   // Reference: dt = 0.05 t_R (quick: 0.1), default skin, true stiffness.
   const double ref_dt = cmd.quick ? 0.1 : 0.05;
   const std::vector<double> stiffness = {1, 0.1, 0.01};
-  const std::vector<double> dts =
-      cmd.quick ? std::vector<double>{0.1, 0.2, 0.5} : std::vector<double>{0.05, 0.1, 0.2, 0.35, 0.5};
+  const std::vector<double> dts = cmd.quick ? std::vector<double>{0.1, 0.2, 0.5}
+                                            : std::vector<double>{0.05, 0.1, 0.2, 0.35, 0.5};
   const int members = 5;
   const double jitter = 1e-9; // m per coordinate: far below any physical scale of the pack
 
@@ -368,12 +372,13 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>
   std::ostringstream nc;
   nc << "member,seed,jitter_m,error,peak_P,peak_error\n";
   nc << "reference,0,0,0," << ref.peak() << ",0\n";
-  std::vector<double> errs, peaks = {ref.peak()};
+  std::vector<double> errs, peaks = {ref.peak()}, ensemble_seconds = {ref.seconds};
   for (int k = 1; k <= members; ++k) {
     const Push p = wall.push(wall.jittered(packs[1], jitter, k), 1, ref_n, "noise");
     const double e = pressure_error(p, ref);
     errs.push_back(e);
     peaks.push_back(p.peak());
+    ensemble_seconds.push_back(p.seconds);
     nc << k << ',' << k << ',' << jitter << ',' << e << ',' << p.peak() << ','
        << std::fabs(p.peak() / ref.peak() - 1) << '\n';
     std::printf("[bench] retaining wall noise member %d: error %.3e, peak P %.2f N/m (%.1f s)\n", k,
@@ -388,9 +393,20 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>
   for (double p : peaks)
     var += (p - mean) * (p - mean) / (peaks.size() - 1);
   const double floor = std::sqrt(floor2);
+  // Timing noise: the ensemble's runs do the same work at the same settings, so the spread of
+  // their times is what a rerun of any setting varies by. Times within 2 standard deviations
+  // (at least 5 %) count as equal on this case's front.
+  double t_mean = 0, t_var = 0;
+  for (double t : ensemble_seconds)
+    t_mean += t / ensemble_seconds.size();
+  for (double t : ensemble_seconds)
+    t_var += (t - t_mean) * (t - t_mean) / (ensemble_seconds.size() - 1);
+  const double time_tolerance = std::max(kTimeTolerance, 2 * std::sqrt(t_var) / t_mean);
   std::printf("[bench] retaining wall noise floor (RMS of %d jittered packs' errors): %.3e; peak P "
-              "%.2f +- %.2f N/m over %zu packs\n",
-              members, floor, mean, std::sqrt(var), peaks.size());
+              "%.2f +- %.2f N/m over %zu packs; run time %.2f +- %.2f s (times within %.1f %% "
+              "count as equal)\n",
+              members, floor, mean, std::sqrt(var), peaks.size(), t_mean, std::sqrt(t_var),
+              100 * time_tolerance);
   noise_csv = nc.str();
 
   auto add = [&](double s, const Numerics& n, const Push& p) {
@@ -399,23 +415,35 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>
     r.is_default = r.is_default && s == 1;
     r.peak_error = p.failed ? HUGE_VAL : std::fabs(p.peak() / ref.peak() - 1);
     r.noise_floor = floor;
+    r.time_tolerance = time_tolerance;
     rows.push_back(r);
     print_row(r);
+  };
+  // Each setting runs `repeats` times (the same result each time: a run is deterministic on
+  // one backend and thread count): the median time. The reference's time is the median of the
+  // ensemble's, which ran at its settings.
+  auto timed_push = [&](double s, const Numerics& n) {
+    Push p = wall.push(packs[s], s, n, "run");
+    std::vector<double> t = {p.seconds};
+    for (int k = 1; k < repeats && !p.failed; ++k)
+      t.push_back(wall.push(packs[s], s, n, "run").seconds);
+    p.seconds = median(t);
+    return p;
   };
   for (double s : stiffness)
     for (double dt : dts) {
       const Numerics n{dt, kDefaultSkin};
       if (s == 1 && dt == ref_dt) {
-        add(s, n, ref); // the reference itself
+        Push r = ref;
+        r.seconds = median(ensemble_seconds);
+        add(s, n, r); // the reference itself
         continue;
       }
-      add(s, n, wall.push(packs[s], s, n, "run"));
+      add(s, n, timed_push(s, n));
     }
   for (double skin : kSkins)
-    if (skin != kDefaultSkin) {
-      const Numerics n{kDefaultDt, skin};
-      add(1, n, wall.push(packs[1], 1, n, "run"));
-    }
+    if (skin != kDefaultSkin)
+      add(1, Numerics{kDefaultDt, skin}, timed_push(1, Numerics{kDefaultDt, skin}));
 }
 
 } // namespace
@@ -436,9 +464,9 @@ int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
   if (c.wall) {
 #ifdef KOKKOS_ENABLE_OPENMP
     threads = Kokkos::OpenMP().concurrency();
-    wall_case<Kokkos::OpenMP>(c, threads, rows, noise);
+    wall_case<Kokkos::OpenMP>(c, threads, 3, rows, noise);
 #else
-    wall_case<Kokkos::Serial>(c, threads, rows, noise);
+    wall_case<Kokkos::Serial>(c, threads, 3, rows, noise);
 #endif
   }
   mark_fronts(rows);

@@ -10,9 +10,9 @@ namespace rolldem {
 struct ErrorVsTimeCommand {
   std::string out = "out/bench_error_vs_time";
   bool quick = false;
-  int threads = 0;          //!< the retaining wall's OpenMP threads (0: all cores)
-  std::string wall_scene;   //!< default: examples/validation/retaining_wall_mid.toml
-  bool wall = true;         //!< --no-wall: the small cases only
+  int threads = 0;        //!< the retaining wall's OpenMP threads (0: all cores)
+  std::string wall_scene; //!< default: examples/validation/retaining_wall_mid.toml
+  bool wall = true;       //!< --no-wall: the small cases only
 };
 
 //! Exit status: 0 written, 1 a run could not be done.

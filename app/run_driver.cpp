@@ -1,5 +1,6 @@
 #include "app/run_driver.hpp"
 
+#include "app/accuracy_report.hpp"
 #include "app/atomic_file.hpp"
 #include "app/checkpoint_policy.hpp"
 #include "app/frame_writer.hpp"
@@ -86,6 +87,7 @@ public:
     std::fprintf(stderr, "rolldem: scene %s -> %s: %d particles, backend %s, %d thread(s)\n",
                  scene_.name.c_str(), dir_.c_str(), sim_.n(), options_.backend.c_str(),
                  options_.threads);
+    print_accuracy(scene_.simulation);
     segment_start_ = std::chrono::steady_clock::now();
     checkpoints_.start_clock();
     const size_t first = resumed ? static_cast<size_t>(resumed->index) : 0;

@@ -1,5 +1,6 @@
 //! The section readers (read_sections.hpp).
 #include "scene/read_sections.hpp"
+#include "scene/accuracy_presets.hpp"
 
 #include "scene/memory_check.hpp"
 #include "scene/particle_sources.hpp"
@@ -57,7 +58,7 @@ private:
   void simulation(const Fields& top) {
     const Fields f(rep_, section(top, "simulation"), "simulation",
                    {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
-                    "max_overlap_fraction", "domain_min", "domain_max"});
+                    "max_overlap_fraction", "domain_min", "domain_max", "accuracy"});
     Simulation& s = scene_.simulation;
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
@@ -82,6 +83,18 @@ private:
         s.dt = Number{kPositive}(*v);
       }
     }
+    // The preset first: explicit dt_fraction and skin_fraction keys override its settings.
+    if (auto v = f.maybe("accuracy")) {
+      std::vector<std::string_view> names;
+      for (const auto& p : kAccuracyPresets)
+        names.push_back(p.name);
+      s.accuracy = Choice{names}(*v);
+    }
+    const AccuracyPreset& preset = *accuracy_preset(s.accuracy);
+    s.dt_rayleigh_fraction = preset.dt_fraction;
+    s.skin_fraction = preset.skin_fraction;
+    s.dt_fraction_given = f.has("dt_fraction");
+    s.skin_fraction_given = f.has("skin_fraction");
     f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});
     f.opt("gravity", s.gravity, Vec3{});
     f.opt("skin_fraction", s.skin_fraction, Number{kSkin});

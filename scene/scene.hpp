@@ -67,6 +67,10 @@ struct Simulation {
   double dt_rayleigh_fraction = 0.2; // dt = fraction * Rayleigh time of the smallest particle
   Vec3d gravity{0, 0, -9.81};
   double skin_fraction = 0.25; // Verlet skin as a fraction of the smallest radius
+  // The accuracy preset (accuracy_presets.hpp) that set dt_fraction and skin_fraction, and
+  // whether the file gave either key itself (which then overrides the preset's).
+  std::string accuracy = "balanced";
+  bool dt_fraction_given = false, skin_fraction_given = false;
   // Run-time watchdog (kernels/watchdog_rules.hpp): deepest overlap allowed, as a fraction of the
   // smaller radius, and the domain box (empty = automatic).
   double max_overlap_fraction = 0.1;

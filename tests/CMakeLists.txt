@@ -75,6 +75,6 @@ set_tests_properties(pack_reuse PROPERTIES LABELS slow TIMEOUT 600)
 # case passes at the defaults, and a coarse step makes it fail (exit 1). ~20 s in Release; slow
 # under the sanitizers, so labelled slow.
 rolldem_add_host_test(test_validation test_validation.cpp)
-target_link_libraries(test_validation PRIVATE rolldem_validate)
+target_link_libraries(test_validation PRIVATE rolldem_validate rolldem_app)
 add_test(NAME validate_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_validate_run.sh $<TARGET_FILE:rolldem>)
 set_tests_properties(validate_run PROPERTIES LABELS slow TIMEOUT 900)

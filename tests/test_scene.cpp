@@ -1,6 +1,7 @@
 // Scene-file parser and validator (host only): the good scenes, defaults, the corpus of broken
 // scenes under tests/scenes/bad/, the overlap grid against brute force, a 20,000-particle file,
 // stages and variants, the [quick] overlay, generated clouds and packs.
+#include "scene/accuracy_presets.hpp"
 #include "scene/generate_particles.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/scene.hpp"
@@ -222,6 +223,44 @@ TEST(SceneParse, DefaultsAreApplied) {
   EXPECT_DOUBLE_EQ(r.render.settings.margin, def.margin);
   EXPECT_EQ(r.render.settings.background, def.background);
   EXPECT_TRUE(r.render.settings.draw_walls);
+}
+
+// [simulation] accuracy: the preset sets dt_fraction and skin_fraction, the file's own keys
+// override it, and the default preset is the documented default step and skin.
+TEST(SceneParse, AccuracyPresetsPickTheStepAndSkin) {
+  auto with = [](const std::string& keys) {
+    std::string t = kMinimal;
+    t.replace(t.find("duration = 2.0"), 14, "duration = 2.0\n" + keys);
+    return parse_scene_string(t, "a.toml").simulation;
+  };
+  const auto def = with("");
+  EXPECT_EQ(def.accuracy, "balanced");
+  EXPECT_EQ(def.accuracy, kDefaultAccuracy);
+  EXPECT_FALSE(def.dt_fraction_given);
+  EXPECT_FALSE(def.skin_fraction_given);
+  const Simulation plain;
+  EXPECT_DOUBLE_EQ(accuracy_preset("balanced")->dt_fraction, plain.dt_rayleigh_fraction);
+  EXPECT_DOUBLE_EQ(accuracy_preset("balanced")->skin_fraction, plain.skin_fraction);
+  for (const auto& p : kAccuracyPresets) {
+    const auto s = with(std::string("accuracy = \"") + p.name + "\"");
+    EXPECT_EQ(s.accuracy, p.name);
+    EXPECT_DOUBLE_EQ(s.dt_rayleigh_fraction, p.dt_fraction) << p.name;
+    EXPECT_DOUBLE_EQ(s.skin_fraction, p.skin_fraction) << p.name;
+    EXPECT_STREQ(p.precision, "double") << p.name; // the only precision there is (issue 10)
+  }
+  // Finer to coarser: reference < balanced < fast in dt, and the errors they showed follow.
+  EXPECT_LT(accuracy_preset("reference")->dt_fraction, accuracy_preset("balanced")->dt_fraction);
+  EXPECT_LT(accuracy_preset("balanced")->dt_fraction, accuracy_preset("fast")->dt_fraction);
+  for (size_t k = 0; k < kAccuracyPresets[0].measured.size(); ++k)
+    EXPECT_LE(accuracy_preset("balanced")->measured[k].error,
+              accuracy_preset("fast")->measured[k].error)
+        << accuracy_preset("fast")->measured[k].case_name;
+  const auto own = with("accuracy = \"fast\"\ndt_fraction = 0.1\nskin_fraction = 0.5");
+  EXPECT_DOUBLE_EQ(own.dt_rayleigh_fraction, 0.1);
+  EXPECT_DOUBLE_EQ(own.skin_fraction, 0.5);
+  EXPECT_TRUE(own.dt_fraction_given);
+  EXPECT_TRUE(own.skin_fraction_given);
+  EXPECT_EQ(accuracy_preset("exact"), nullptr);
 }
 
 TEST(SceneParse, ExplicitAutoValues) {

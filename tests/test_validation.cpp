@@ -2,6 +2,7 @@
 // the run-time-against-error front (hand-made points), the records and their JSON, the sweep's
 // CSV, markdown and plot script. The cases' physics is tested through Simulation elsewhere
 // (test_rolling_sphere, test_collision, test_stability) and end to end by validate_run.
+#include "app/accuracy_report.hpp"
 #include "validate/pareto_front.hpp"
 #include "validate/sweep_table.hpp"
 #include "validate/validation_record.hpp"
@@ -137,6 +138,18 @@ TEST(SweepTable, NoiseFloorOfACaseDecidesItsFront) {
   EXPECT_FALSE(rows[2].within_noise());
 }
 
+TEST(SweepTable, TimeToleranceOfACaseDecidesItsFront) {
+  // 10 % faster at the same error: dominates with the default 5 %, not with a measured 15 %.
+  std::vector<SweepRow> rows = {make_row("wall", 0.2, 10, 1e-2, true),
+                                make_row("wall", 0.2, 9, 1e-2)};
+  mark_fronts(rows);
+  EXPECT_FALSE(rows[0].on_front);
+  rows[1].time_tolerance = 0.15;
+  mark_fronts(rows);
+  EXPECT_TRUE(rows[0].on_front);
+  EXPECT_TRUE(rows[1].on_front);
+}
+
 TEST(SweepTable, CsvColumnsAndValues) {
   std::vector<SweepRow> rows = {make_row("hertz collision", 0.2, 0.5, 6.5e-3, true),
                                 make_row("hertz collision", 5.0, 0.1, HUGE_VAL)};
@@ -149,13 +162,14 @@ TEST(SweepTable, CsvColumnsAndValues) {
   std::getline(in, b);
   EXPECT_FALSE(std::getline(in, extra));
   EXPECT_EQ(head, "case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,"
-                  "noise_floor,within_noise,is_default,on_front");
-  EXPECT_EQ(a, "\"hertz collision\",0.2,double,0.25,0.1,0.5,0.0065,,0,0,1,1");
-  EXPECT_EQ(b, "\"hertz collision\",5,double,0.25,1,0.1,inf,,0,0,0,0");
+                  "noise_floor,within_noise,time_tolerance,is_default,on_front");
+  EXPECT_EQ(a, "\"hertz collision\",0.2,double,0.25,0.1,0.5,0.0065,,0,0,0.05,1,1");
+  EXPECT_EQ(b, "\"hertz collision\",5,double,0.25,1,0.1,inf,,0,0,0.05,0,0");
 }
 
 TEST(SweepTable, MarkdownAndPlotNameEveryCase) {
-  std::vector<SweepRow> rows = {make_row("a", 0.2, 1, 1e-3, true), make_row("b", 0.2, 2, 0, true, 1e-2)};
+  std::vector<SweepRow> rows = {make_row("a", 0.2, 1, 1e-3, true),
+                                make_row("b", 0.2, 2, 0, true, 1e-2)};
   mark_fronts(rows);
   const std::string md = sweep_markdown(rows);
   EXPECT_NE(md.find("| **a (default)** | 0.20 |"), std::string::npos) << md;
@@ -168,6 +182,26 @@ TEST(SweepTable, MarkdownAndPlotNameEveryCase) {
   EXPECT_NE(gp.find("noise floor 1.0e-02"), std::string::npos);
   // The zero error of the reference run is drawn at the floor, not dropped off the log axis.
   EXPECT_NE(gp.find("$all1 << EOD\n2 0.01\nEOD"), std::string::npos) << gp;
+}
+
+TEST(AccuracyReport, NamesTheChoiceAndItsErrorsOrWhatOverridesIt) {
+  rolldem::scene::Simulation s; // the default preset, nothing overridden
+  const std::string line = rolldem::accuracy_line(s);
+  EXPECT_NE(line.find("accuracy \"balanced\": dt 0.20 Rayleigh times, skin 0.25 r_min, double"),
+            std::string::npos)
+      << line;
+  EXPECT_NE(line.find("hertz collision"), std::string::npos) << line;
+  EXPECT_NE(line.find("retaining wall"), std::string::npos) << line;
+  s.dt_fraction_given = true;
+  s.dt_rayleigh_fraction = 0.5;
+  const std::string own = rolldem::accuracy_line(s);
+  EXPECT_NE(own.find("dt_fraction = 0.5 overrides the preset"), std::string::npos) << own;
+  EXPECT_EQ(own.find("hertz collision"), std::string::npos) << own;
+  s.dt = 1e-6;
+  s.skin_fraction_given = true;
+  s.skin_fraction = 0.4;
+  EXPECT_NE(rolldem::accuracy_line(s).find("dt = 1e-06 s, skin_fraction = 0.4 overrides"),
+            std::string::npos);
 }
 
 } // namespace

@@ -20,14 +20,15 @@ void mark_fronts(std::vector<SweepRow>& rows) {
   for (const std::string& name : case_names(rows)) {
     std::vector<size_t> index;
     std::vector<FrontPoint> points;
-    double floor = 0;
+    double floor = 0, tolerance = 0;
     for (size_t k = 0; k < rows.size(); ++k)
       if (rows[k].case_name == name) {
         index.push_back(k);
         points.push_back({rows[k].run_seconds, rows[k].error});
         floor = std::max(floor, rows[k].noise_floor);
+        tolerance = std::max(tolerance, rows[k].time_tolerance);
       }
-    const std::vector<bool> on = pareto_front(points, floor);
+    const std::vector<bool> on = pareto_front(points, floor, tolerance);
     for (size_t k = 0; k < index.size(); ++k)
       rows[index[k]].on_front = on[k];
   }
@@ -50,13 +51,13 @@ std::string num(double v, const char* f = "%.6g") {
 std::string sweep_csv(const std::vector<SweepRow>& rows) {
   std::ostringstream o;
   o << "case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,"
-       "noise_floor,within_noise,is_default,on_front\n";
+       "noise_floor,within_noise,time_tolerance,is_default,on_front\n";
   for (const auto& r : rows)
     o << '"' << r.case_name << "\"," << num(r.dt_fraction) << ',' << r.precision << ','
       << num(r.skin) << ',' << num(r.stiffness_scale) << ',' << num(r.run_seconds) << ','
       << num(std::isfinite(r.error) ? r.error : HUGE_VAL) << ',' << num(r.peak_error) << ','
-      << num(r.noise_floor) << ',' << (r.within_noise() ? 1 : 0) << ',' << (r.is_default ? 1 : 0)
-      << ',' << (r.on_front ? 1 : 0) << '\n';
+      << num(r.noise_floor) << ',' << (r.within_noise() ? 1 : 0) << ',' << num(r.time_tolerance)
+      << ',' << (r.is_default ? 1 : 0) << ',' << (r.on_front ? 1 : 0) << '\n';
   return o.str();
 }
 
@@ -70,10 +71,9 @@ std::string sweep_markdown(const std::vector<SweepRow>& rows) {
     if (r.within_noise())
       err += " (within noise " + num(r.noise_floor, "%.1e") + ")";
     o << "| " << b << r.case_name << (r.is_default ? " (default)" : "") << b << " | "
-      << num(r.dt_fraction, "%.2f") << " | " << r.precision << " | " << num(r.skin, "%.2f")
-      << " | " << num(r.stiffness_scale, "%g") << " | " << num(r.run_seconds, "%.3g") << " | "
-      << b << err << b << " | " << num(r.peak_error, "%.2e") << " | "
-      << (r.on_front ? "yes" : "") << " |\n";
+      << num(r.dt_fraction, "%.2f") << " | " << r.precision << " | " << num(r.skin, "%.2f") << " | "
+      << num(r.stiffness_scale, "%g") << " | " << num(r.run_seconds, "%.3g") << " | " << b << err
+      << b << " | " << num(r.peak_error, "%.2e") << " | " << (r.on_front ? "yes" : "") << " |\n";
   }
   return o.str();
 }
@@ -141,8 +141,9 @@ std::string sweep_gnuplot(const std::vector<SweepRow>& rows, const std::string& 
       << "  $default" << c << " with points pt 6 ps 3 lw 2 lc rgb \"#d62728\" title \"" << label
       << "\"";
     if (floor > 0)
-      g << ", \\\n  " << num(floor) << " with lines dt 2 lw 1.5 lc rgb \"#2ca02c\" title \"noise floor "
-        << num(floor, "%.1e") << "\"";
+      g << ", \\\n  " << num(floor)
+        << " with lines dt 2 lw 1.5 lc rgb \"#2ca02c\" title \"noise floor " << num(floor, "%.1e")
+        << "\"";
     g << "\n";
   }
   g << "unset multiplot\n";

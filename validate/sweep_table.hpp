@@ -19,16 +19,18 @@ struct SweepRow {
   double error = 0;                 //!< the case's error measure (not finite: the run failed)
   double peak_error = std::nan(""); //!< retaining wall only: |peak P - reference| / reference
   double noise_floor = 0;           //!< the case's spread between equally good runs (0: exact)
+  double time_tolerance = 0.05;     //!< run times this close (relative) count as equal
   bool is_default = false;
   bool on_front = false;
   bool within_noise() const { return noise_floor > 0 && error <= noise_floor; }
 };
 
-//! Sets on_front for every row, per case (pareto_front.hpp, with the case's noise floor).
+//! Sets on_front for every row, per case (pareto_front.hpp, with the case's noise floor and
+//! time tolerance: the largest of its rows').
 void mark_fronts(std::vector<SweepRow>& rows);
 
 //! case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,noise_floor,
-//! within_noise,is_default,on_front (a failed run's error as "inf").
+//! within_noise,time_tolerance,is_default,on_front (a failed run's error as "inf").
 std::string sweep_csv(const std::vector<SweepRow>& rows);
 
 //! One markdown table: every row, the default in bold, the front marked.
