@@ -1,6 +1,7 @@
 add_library(rolldem_app STATIC run_driver.cpp run_report.cpp series_writer.cpp atomic_file.cpp
   interrupt.cpp run_checkpoint.cpp wait_policy.cpp
-  render_command.cpp validate_command.cpp error_vs_time_command.cpp accuracy_report.cpp)
+  render_command.cpp validate_command.cpp error_vs_time_command.cpp accuracy_report.cpp
+  version_info.cpp backends_command.cpp)
 # The benchmark's default wall scene lives in the source tree (examples/validation/).
 set_source_files_properties(error_vs_time_command.cpp PROPERTIES COMPILE_DEFINITIONS
   ROLLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -9,3 +10,18 @@ target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render rolldem_va
 
 add_executable(rolldem main.cpp)
 target_link_libraries(rolldem PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)
+
+# `rolldem --version`: the git commit, refreshed at every build (rewritten only when it changed).
+add_custom_target(rolldem_git_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/rolldem_git_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/rolldem_git_commit.h)
+add_dependencies(rolldem_app rolldem_git_commit)
+target_include_directories(rolldem_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+set_source_files_properties(version_info.cpp PROPERTIES COMPILE_DEFINITIONS ROLLDEM_VERSION="${PROJECT_VERSION}")
+
+# `cmake --install build --prefix P`: P/bin/rolldem and P/share/rolldem/{examples,docs,README.md}.
+install(TARGETS rolldem RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION share/rolldem/examples)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION share/rolldem/docs)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION share/rolldem)

@@ -52,10 +52,36 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Relative standard deviation of a sample (0 for fewer than two).
+double relative_sd(const std::vector<double>& v) {
+  if (v.size() < 2)
+    return 0;
+  double mean = 0, var = 0;
+  for (double x : v)
+    mean += x / v.size();
+  for (double x : v)
+    var += (x - mean) * (x - mean) / (v.size() - 1);
+  return mean > 0 ? std::sqrt(var) / mean : 0;
+}
+
+// Timing noise of one case: the relative sd of each setting's repeats (the same work), over all
+// its settings (the median, so one disturbed setting does not widen it). Times within twice it
+// (at least kTimeTolerance) count as equal on the case's front.
+class TimingNoise {
+public:
+  void add(const std::vector<double>& repeats) { sds_.push_back(relative_sd(repeats)); }
+  double tolerance() const {
+    return sds_.empty() ? kTimeTolerance : std::max(kTimeTolerance, 2 * median(sds_));
+  }
+
+private:
+  std::vector<double> sds_;
+};
+
 // Runs `once` (returning {seconds, error}) until `min_seconds` have passed (at least `min_runs`,
 // at most 50 times): the median time; the error of the first run (the runs are deterministic).
 template <class Once>
-std::pair<double, double> timed(Once once, int min_runs, double min_seconds) {
+std::pair<double, double> timed(Once once, int min_runs, double min_seconds, TimingNoise& noise) {
   std::vector<double> seconds;
   double error = 0, total = 0;
   while ((static_cast<int>(seconds.size()) < min_runs || total < min_seconds) &&
@@ -66,7 +92,16 @@ std::pair<double, double> timed(Once once, int min_runs, double min_seconds) {
     seconds.push_back(s);
     total += s;
   }
+  noise.add(seconds);
   return {median(seconds), error};
+}
+
+// Sets the case's time tolerance on its rows from `first` on.
+void set_tolerance(std::vector<SweepRow>& rows, size_t first, const TimingNoise& noise) {
+  for (size_t k = first; k < rows.size(); ++k)
+    rows[k].time_tolerance = noise.tolerance();
+  std::printf("[bench] %s: run-to-run timing spread -> times within %.1f %% count as equal\n",
+              rows[first].case_name.c_str(), 100 * noise.tolerance());
 }
 
 SweepRow row(const std::string& name, const Numerics& n, double seconds, double error) {
@@ -97,6 +132,8 @@ void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) 
   const std::string name =
       std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD");
   const std::vector<double> psis = {5, 15, 25};
+  const size_t first = rows.size();
+  TimingNoise noise;
   for (double skin : kSkins)
     for (double dt : kDts) {
       const Numerics n{dt, skin};
@@ -108,10 +145,11 @@ void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) 
               err = std::max(err, std::fabs(run.spheres[k].distance / fig1::exact(psis[k]).s - 1));
             return std::pair{run.run_seconds, std::isnan(err) ? HUGE_VAL : err};
           },
-          repeats, 0);
+          repeats, 0, noise);
       rows.push_back(row(name, n, s, e));
       print_row(rows.back());
     }
+  set_tolerance(rows, first, noise);
 }
 
 // Hertz head-on collisions (e = 0.75; v = 0.2 and 3 m/s; r2/r1 = 1 and 2): the larger of the
@@ -119,6 +157,8 @@ void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) 
 // repeated until 0.2 s have passed.
 void collision_case(int repeats, std::vector<SweepRow>& rows) {
   const double e = 0.75, r1 = 1e-3;
+  const size_t first = rows.size();
+  TimingNoise noise;
   for (double skin : kSkins)
     for (double dt : kDts) {
       const Numerics n{dt, skin};
@@ -140,10 +180,11 @@ void collision_case(int repeats, std::vector<SweepRow>& rows) {
               }
             return std::pair{seconds, worst};
           },
-          repeats, 0.2);
+          repeats, 0.2, noise);
       rows.push_back(row("hertz collision", n, s, err));
       print_row(rows.back());
     }
+  set_tolerance(rows, first, noise);
 }
 
 // --- the retaining wall -----------------------------------------------------------------------
@@ -446,12 +487,26 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
       add(1, Numerics{kDefaultDt, skin}, timed_push(1, Numerics{kDefaultDt, skin}));
 }
 
+// Installed (cmake --install): P/share/rolldem/examples/... beside P/bin/rolldem; else the
+// source tree the binary was built from.
+std::string default_wall_scene() {
+  const std::string rel = "examples/validation/retaining_wall_mid.toml";
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share/rolldem" / rel;
+    if (fs::exists(installed))
+      return installed.string();
+  }
+  return std::string(ROLLDEM_SOURCE_DIR) + "/" + rel;
+}
+
 } // namespace
 
 int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
   ErrorVsTimeCommand c = cmd;
   if (c.wall_scene.empty())
-    c.wall_scene = std::string(ROLLDEM_SOURCE_DIR) + "/examples/validation/retaining_wall_mid.toml";
+    c.wall_scene = default_wall_scene();
   fs::create_directories(c.out);
   const auto t0 = std::chrono::steady_clock::now();
   const int repeats = c.quick ? 3 : 5;

@@ -2,6 +2,7 @@
 // [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem backends`.
 // Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, checkpoint), 128 + signal
 // when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
+#include "backends_command.hpp"
 #include "error_vs_time_command.hpp"
 #include "interrupt.hpp"
 #include "kernels/checkpoint.hpp"
@@ -11,6 +12,7 @@
 #include "run_driver.hpp"
 #include "scene/scene.hpp"
 #include "validate_command.hpp"
+#include "version_info.hpp"
 #include "wait_policy.hpp"
 
 #include <CLI/CLI.hpp>
@@ -39,6 +41,9 @@ int main(int argc, char** argv) {
   CLI::App app{"rolldem: discrete element method for granular media with rolling friction\n"
                "(Kokkos kernels; see docs/scene-file.md for the scene format)"};
   app.require_subcommand(1);
+  app.set_version_flag(
+      "--version", [] { return rolldem::version_text(); },
+      "Version, git commit, Kokkos version, backends, default precision");
 
   std::string scene_path, out_dir, backend;
   int threads = 0;
@@ -136,6 +141,35 @@ int main(int argc, char** argv) {
   bool no_wall = false;
   evt->add_flag("--no-wall", no_wall, "Only the small cases (seconds)");
 
+  rolldem::BackendsCommand bc;
+  auto* bb = bench->add_subcommand(
+      "backends", "One scene on every backend built in (each in its own process): speed, "
+                  "speed-up, agreement with Serial; DIR/backends.csv");
+  bb->add_option("scene", bc.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  bb->add_option("--steps", bc.steps, "Timed steps (default 1000)")->check(CLI::PositiveNumber);
+  bb->add_option("--warmup", bc.warmup, "Steps before timing (default 100)");
+  bb->add_option("--threads", bc.threads, "OpenMP thread counts, e.g. 1,2 (default 1 .. all cores)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  bb->add_option("--pack", bc.pack,
+                 "Pack to push from (default: the scene's saved pack in out/<scene name>/)")
+      ->check(CLI::ExistingFile);
+  bb->add_option("--variant", bc.variant, "Variant of the push (default: the first)");
+  bb->add_option("--out", bc.out, "Output folder (default out/bench_backends/)");
+  bb->footer("The work: the scene's wall-pushing stage from its saved pack when it has both, "
+             "else the scene from its initial state. Host backends must agree with Serial bit "
+             "for bit, device backends to 1e-9 m. Exit status: 0 all agree; 1 one does not or "
+             "failed; 2 bad options.");
+  auto* bw = bench->add_subcommand("backends-worker", "")->group(""); // one backend (internal)
+  bw->add_option("scene", bc.scene)->required();
+  bw->add_option("--backend", bc.backend)->required();
+  bw->add_option("--worker-threads", bc.worker_threads);
+  bw->add_option("--steps", bc.steps);
+  bw->add_option("--warmup", bc.warmup);
+  bw->add_option("--state", bc.state)->required();
+  bw->add_option("--pack", bc.pack);
+  bw->add_option("--variant", bc.variant);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -153,6 +187,25 @@ int main(int argc, char** argv) {
     rolldem::KokkosSession kokkos(vc.threads);
     try {
       return rolldem::run_validate_command(vc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (*bw)
+    return rolldem::run_backends_worker(bc);
+  if (*bb) {
+    std::error_code ec;
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    if (ec) {
+      std::fprintf(stderr, "error: cannot find the rolldem executable (/proc/self/exe)\n");
+      return 1;
+    }
+    try {
+      return rolldem::run_backends_command(bc, self);
+    } catch (const rolldem::scene::SceneError& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       return 1;

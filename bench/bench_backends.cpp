@@ -27,10 +27,10 @@
 // multiply-adds differently: tolerance 1e-9 m in x.
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
-#include "bench/push_scene.hpp"
 #include "kernels/kokkos_session.hpp"
 #include "render/renderer.hpp"
 #include "render/simulation_frame.hpp"
+#include "setup/push_scene.hpp"
 #include "setup/simulation_config.hpp"
 
 #include <CLI/CLI.hpp>
@@ -130,9 +130,9 @@ void write_state(const Simulation<Exec>& sim, const std::string& path) {
 
 template <class Exec>
 int worker(const Options& o) {
-  bench::PushScene ps = bench::load_push(o.scene, o.pack, o.variant);
+  PushScene ps = load_push(o.scene, o.pack, o.variant);
   if (o.kind == "small")
-    bench::slice_push(ps, o.small_x);
+    slice_push(ps, o.small_x);
   const long steps = o.kind == "small" ? o.small_steps : o.steps;
   const double per = 1e9 / (static_cast<double>(steps) * ps.scene.particles.size());
   auto out = [](const char* key, double v) { std::printf("%s %.17g\n", key, v); };
@@ -141,7 +141,7 @@ int worker(const Options& o) {
   bench::KokkosCounters tool;
   // The run every backend is compared on.
   Simulation<Exec> sim(simulation_config(ps.scene));
-  bench::start_push(sim, ps);
+  start_push(sim, ps);
   const Timed full = run_steps(sim, o.warmup, steps, "rolldem::bench::steps");
   write_state(sim, o.state);
   out("particles", sim.n());
@@ -237,18 +237,18 @@ int worker(const Options& o) {
       p.rolling = RollingModel::None;
     }
     Simulation<Exec> s2(simulation_config(ps.scene));
-    bench::start_push(s2, ps, no_rolling);
+    start_push(s2, ps, no_rolling);
     const Timed t = run_steps(s2, o.warmup, steps, "rolldem::bench::steps_no_rolling");
     out("rolling", (full.profile.forces - t.profile.forces) * per);
   }
 
   // Walls: the same pack and steps with no walls at all.
   {
-    bench::PushScene bare = ps;
+    PushScene bare = ps;
     bare.scene.walls.clear();
     bare.wall = -1;
     Simulation<Exec> s3(simulation_config(bare.scene));
-    bench::start_push(s3, bare);
+    start_push(s3, bare);
     const Timed t = run_steps(s3, o.warmup, steps, "rolldem::bench::steps_no_walls");
     out("walls", (full.profile.forces - t.profile.forces) * per);
   }

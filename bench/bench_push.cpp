@@ -7,8 +7,8 @@
 // instantiation. --sort-interval N: steps between spatial sorts (0 = never).
 // --series: instead of timing, records the moving wall's load every N steps from the pack on
 // (no warm-up) and writes P(t) of eq. (6) to FILE (bench/compare_liggghts.sh compares it).
-#include "bench/push_scene.hpp"
 #include "kernels/kokkos_session.hpp"
+#include "setup/push_scene.hpp"
 #include "setup/simulation_config.hpp"
 
 #include <CLI/CLI.hpp>
@@ -63,10 +63,10 @@ int write_series(rolldem::Simulation<Exec>& sim, int wall, const Options& o) {
 template <class Exec>
 int run(const Options& o) {
   using namespace rolldem;
-  const bench::PushScene ps = bench::load_push(o.scene, o.pack, o.variant);
+  const PushScene ps = load_push(o.scene, o.pack, o.variant);
   Simulation<Exec> sim(simulation_config(ps.scene));
   sim.set_sort_interval(o.sort_interval);
-  bench::start_push(sim, ps);
+  start_push(sim, ps);
   if (!o.series.empty())
     return write_series(sim, ps.wall, o);
   for (long s = 0; s < o.warmup; ++s)

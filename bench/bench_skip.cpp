@@ -15,8 +15,8 @@
 //              [--threads N]
 #include "bench/cpu_time.hpp"
 #include "bench/kokkos_counters.hpp"
-#include "bench/push_scene.hpp"
 #include "kernels/kokkos_session.hpp"
+#include "setup/push_scene.hpp"
 #include "setup/simulation_config.hpp"
 
 #include <CLI/CLI.hpp>
@@ -83,7 +83,7 @@ void print_ratio(const char* what, const Cost& num, const Cost& den) {
 }
 
 template <class Exec>
-Case<Exec> make(const std::string& label, const bench::PushScene& ps, const ContactTable& table,
+Case<Exec> make(const std::string& label, const PushScene& ps, const ContactTable& table,
                 bool moving) {
   Case<Exec> c{label, std::make_unique<Simulation<Exec>>(simulation_config(ps.scene))};
   c.sim->set_contact_table(table);
@@ -104,8 +104,8 @@ void print_counts(const char* what, const bench::KokkosCounts& c, long steps) {
 
 template <class Exec>
 int run(const Options& o) {
-  const bench::PushScene p30 = bench::load_push(o.scene, o.pack, "psi30");
-  const bench::PushScene p0 = bench::load_push(o.scene, o.pack, "psi0");
+  const PushScene p30 = load_push(o.scene, o.pack, "psi30");
+  const PushScene p0 = load_push(o.scene, o.pack, "psi0");
   std::printf(
       "bench_skip: %s, %zu spheres, %s threads=%d, %ld steps in chunks of %ld after %ld warm-up\n",
       o.scene.c_str(), p30.scene.particles.size(), o.backend.c_str(), o.threads, o.steps, o.chunk,
@@ -145,7 +145,7 @@ int run(const Options& o) {
 
   std::printf("(c) walls no sphere touches cost a bound check\n");
   {
-    bench::PushScene far = p30;
+    PushScene far = p30;
     const double s = 1 / std::sqrt(2.0);
     const scene::Vec3d normals[10] = {{0, 0, 1},  {0, 0, -1}, {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
                                       {0, -1, 0}, {s, s, 0},  {-s, 0, s}, {0, s, -s}, {s, -s, 0}};
@@ -170,7 +170,7 @@ int run(const Options& o) {
   std::printf("(d) steps that write nothing do no output work and no copies\n");
   {
     Simulation<Exec> sim(simulation_config(p30.scene));
-    bench::start_push(sim, p30);
+    start_push(sim, p30);
     for (long s = 0; s < o.warmup; ++s)
       sim.step(false);
     double plain = 0, record = 0, plain_cpu = 0, record_cpu = 0;

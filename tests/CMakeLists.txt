@@ -78,3 +78,9 @@ rolldem_add_host_test(test_validation test_validation.cpp)
 target_link_libraries(test_validation PRIVATE rolldem_validate rolldem_app)
 add_test(NAME validate_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_validate_run.sh $<TARGET_FILE:rolldem>)
 set_tests_properties(validate_run PROPERTIES LABELS slow TIMEOUT 900)
+# The installed tool in a temporary prefix: --version, an installed example from another
+# folder, the error contract (seconds).
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR})
+# `rolldem bench backends` on the Fig. 1 scene (seconds).
+add_test(NAME bench_backends COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_backends.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_backends PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)

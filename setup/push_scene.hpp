@@ -1,6 +1,7 @@
-// The benchmarks' common work: a scene's wall-pushing stage started from a settled pack, with
-// the stage's physics (friction, the variant's rolling resistance, the wall at full speed from
-// the first step: no ramp, so every timed step does the same work).
+// The benchmarks' common work (bench/, `rolldem bench backends`): a scene's wall-pushing stage
+// started from a settled pack, with the stage's physics (friction, the variant's rolling
+// resistance, the wall at full speed from the first step: no ramp, so every timed step does the
+// same work).
 #pragma once
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
@@ -10,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace rolldem::bench {
+namespace rolldem {
 
 struct PushScene {
   scene::Scene scene; // the variant's materials, the pack's particles
@@ -74,4 +75,4 @@ void start_push(Simulation<Exec>& sim, const PushScene& ps) {
   start_push(sim, ps, ps.table);
 }
 
-} // namespace rolldem::bench
+} // namespace rolldem

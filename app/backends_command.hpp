@@ -1,0 +1,31 @@
+// `rolldem bench backends SCENE [--steps N] [--warmup N] [--threads LIST] [--pack FILE]
+// [--variant NAME] [--out DIR]`: one piece of work on every backend built into this binary
+// (Serial; OpenMP at each thread count of LIST; CUDA/HIP when the linked Kokkos has them and
+// rolldem instantiated them), each in a process of its own (a Kokkos process has one thread
+// count). The work is the scene's wall-pushing stage from its saved pack when it has both,
+// else the scene from its initial state with its first stage's physics. Each backend's final
+// state is checked against Serial's; DIR/backends.csv gets one row per backend.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace rolldem {
+
+struct BackendsCommand {
+  std::string scene;
+  std::string pack;    //!< default: the scene's saved pack in out/<scene name>/, if any
+  std::string variant; //!< default: the scene's first [[variants]]
+  std::string out = "out/bench_backends";
+  long steps = 1000, warmup = 100;
+  std::vector<int> threads; //!< OpenMP thread counts (default 1 .. all cores)
+  // Worker (one backend, internal)
+  std::string backend, state;
+  int worker_threads = 1;
+};
+
+//! The parent: every backend, the table, backends.csv. Exit 0 when all agree with Serial.
+int run_backends_command(const BackendsCommand& command, const std::string& self);
+//! One backend in this process (Kokkos initialised with worker_threads): prints "key value".
+int run_backends_worker(const BackendsCommand& command);
+
+} // namespace rolldem
