@@ -134,7 +134,8 @@ struct Result {
 Result run_child(const std::string& self, const BackendsCommand& c, const Backend& b) {
   Result r;
   r.backend = b;
-  const std::string state = (fs::path(c.out) / ("state_" + b.name + "_" + std::to_string(b.threads) + ".bin")).string();
+  const std::string state =
+      (fs::path(c.out) / ("state_" + b.name + "_" + std::to_string(b.threads) + ".bin")).string();
   std::ostringstream cmd;
   cmd << quote(self) << " bench backends-worker " << quote(c.scene) << " --backend " << b.name
       << " --worker-threads " << b.threads << " --steps " << c.steps << " --warmup " << c.warmup
@@ -152,7 +153,8 @@ Result run_child(const std::string& self, const BackendsCommand& c, const Backen
     if (!l.empty() && l.back() == '\n')
       l.pop_back();
     const auto sp = l.find(' ');
-    const std::string key = l.substr(0, sp), value = sp == std::string::npos ? "" : l.substr(sp + 1);
+    const std::string key = l.substr(0, sp),
+                      value = sp == std::string::npos ? "" : l.substr(sp + 1);
     if (key == "ns")
       r.ns = std::atof(value.c_str());
     else if (key == "particles")
@@ -213,7 +215,8 @@ int run_backends_command(const BackendsCommand& command, const std::string& self
               c.scene.c_str(), ref.what.c_str(), ref.particles, c.steps, c.warmup,
               ref.kernel.c_str());
   std::printf("%-8s %7s %18s %9s %14s %14s %16s  %s\n", "backend", "threads", "ns/particle-step",
-              "speed-up", "max |dx| [m]", "max |dv| [m/s]", "max |dw| [rad/s]", "agrees with Serial");
+              "speed-up", "max |dx| [m]", "max |dv| [m/s]", "max |dw| [rad/s]",
+              "agrees with Serial");
   std::ostringstream csv;
   csv << "backend,threads,ns_per_particle_step,speedup,max_dx,max_dv,max_dw,tolerance_dx,agrees\n";
   int rc = 0;

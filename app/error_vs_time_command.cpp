@@ -8,6 +8,7 @@
 #include "atomic_file.hpp"
 #include "kernels/restitution.hpp"
 #include "run_driver.hpp"
+#include "scene/accuracy_presets.hpp"
 #include "scene/pack_io.hpp"
 #include "validate/cases.hpp"
 #include "validate/pareto_front.hpp"
@@ -501,6 +502,27 @@ std::string default_wall_scene() {
   return std::string(ROLLDEM_SOURCE_DIR) + "/" + rel;
 }
 
+// The accuracy presets' table (scene/accuracy_presets.hpp) against this sweep: each preset's
+// settings must be on every case's front, and (full sweep only: --quick has another wall
+// reference) its recorded errors must be this sweep's.
+void check_presets(const std::vector<SweepRow>& rows, bool partial) {
+  for (const auto& p : scene::kAccuracyPresets)
+    for (const auto& m : p.measured) {
+      const SweepRow* hit = nullptr;
+      for (const auto& r : rows)
+        if (r.case_name == m.case_name && r.dt_fraction == p.dt_fraction &&
+            r.skin == p.skin_fraction && r.stiffness_scale == 1 && r.precision == p.precision)
+          hit = &r;
+      if (!hit)
+        continue;
+      const bool same = std::fabs(hit->error - m.error) <= 1e-3 * std::max(m.error, 1e-12) ||
+                        (m.error == 0 && hit->error < 1e-12);
+      std::printf("[bench] preset %-9s %-20s error %.3e (table %.3e)%s%s\n", p.name, m.case_name,
+                  hit->error, m.error, hit->on_front ? ", on the front" : ", NOT on the front",
+                  partial || same ? "" : "; the table is stale: update scene/accuracy_presets.hpp");
+    }
+}
+
 } // namespace
 
 int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
@@ -544,6 +566,7 @@ int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
   for (const auto& r : rows)
     if (r.is_default && !r.on_front)
       std::printf("[bench] note: the default of \"%s\" is not on its front\n", r.case_name.c_str());
+  check_presets(rows, c.quick || !c.wall);
   return 0;
 }
 

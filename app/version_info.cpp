@@ -34,8 +34,8 @@ std::string version_text() {
                              "." + std::to_string(kv % 100);
   const scene::AccuracyPreset& preset = *scene::accuracy_preset(scene::kDefaultAccuracy);
   return std::string("rolldem ") + ROLLDEM_VERSION + " (commit " + ROLLDEM_GIT_COMMIT + ")\n" +
-         "Kokkos " + kokkos + "; backends: " + backends + "\n" + "default precision: " +
-         preset.precision + " (accuracy \"" + preset.name + "\")\n";
+         "Kokkos " + kokkos + "; backends: " + backends + "\n" +
+         "default precision: " + preset.precision + " (accuracy \"" + preset.name + "\")\n";
 }
 
 } // namespace rolldem

@@ -2,8 +2,9 @@
 // picks (dt, skin, precision; never a material property, which would change the physics), and
 // the errors `rolldem bench error-vs-time` measured with them on its cases. The settings are
 // points of the measured fronts (docs/results.md, "Validation and run time against error");
-// the errors are those measurements, printed by `rolldem run` so a user sees what the preset
-// costs. Explicit dt_fraction or skin_fraction keys override a preset's.
+// the errors are those measurements (`rolldem bench error-vs-time`, full sweep, 2026-12-17;
+// errors are deterministic, so a rerun gives the same), printed by `rolldem run` so a user sees
+// what the preset costs. Explicit dt_fraction or skin_fraction keys override a preset's.
 #pragma once
 #include <array>
 #include <string_view>
@@ -32,8 +33,8 @@ inline constexpr std::array<AccuracyPreset, 3> kAccuracyPresets = {{
      {{{"rolling sphere CDT", 9.318e-05},
        {"rolling sphere EPSD", 2.742e-04},
        {"hertz collision", 9.171e-04},
-       {"retaining wall", 0.0}}},
-     0.0},
+       {"retaining wall", 0.0}}}, // it is the wall case's reference
+     0.2202},
     {"balanced",
      0.2,
      0.25,
@@ -41,8 +42,8 @@ inline constexpr std::array<AccuracyPreset, 3> kAccuracyPresets = {{
      {{{"rolling sphere CDT", 9.624e-05},
        {"rolling sphere EPSD", 2.830e-04},
        {"hertz collision", 6.878e-03},
-       {"retaining wall", 0.0}}},
-     0.0},
+       {"retaining wall", 1.261e-01}}},
+     0.2202},
     {"fast",
      0.35,
      0.25,
@@ -50,8 +51,8 @@ inline constexpr std::array<AccuracyPreset, 3> kAccuracyPresets = {{
      {{{"rolling sphere CDT", 1.687e-04},
        {"rolling sphere EPSD", 2.919e-04},
        {"hertz collision", 2.435e-02},
-       {"retaining wall", 0.0}}},
-     0.0},
+       {"retaining wall", 1.709e-01}}},
+     0.2202},
 }};
 
 inline constexpr std::string_view kDefaultAccuracy = "balanced";
