@@ -32,6 +32,20 @@ std::vector<std::string> available_backends() {
   return b;
 }
 
+// A command's own status, or the documented one for what it throws: 2 for a bad scene, 1 else.
+template <class Command>
+int exit_status_of(Command command) {
+  try {
+    return command();
+  } catch (const rolldem::scene::SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -185,12 +199,7 @@ int main(int argc, char** argv) {
     if (vc.backend == "serial")
       vc.threads = 1;
     rolldem::KokkosSession kokkos(vc.threads);
-    try {
-      return rolldem::run_validate_command(vc);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return 1;
-    }
+    return exit_status_of([&] { return rolldem::run_validate_command(vc); });
   }
   if (*bw)
     return rolldem::run_backends_worker(bc);
@@ -201,28 +210,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "error: cannot find the rolldem executable (/proc/self/exe)\n");
       return 1;
     }
-    try {
-      return rolldem::run_backends_command(bc, self);
-    } catch (const rolldem::scene::SceneError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return 1;
-    }
+    return exit_status_of([&] { return rolldem::run_backends_command(bc, self); });
   }
   if (*evt) {
     ec.wall = !no_wall;
     rolldem::KokkosSession kokkos(ec.threads);
-    try {
-      return rolldem::run_error_vs_time_command(ec);
-    } catch (const rolldem::scene::SceneError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return 1;
-    }
+    return exit_status_of([&] { return rolldem::run_error_vs_time_command(ec); });
   }
   if (*render) {
     rolldem::KokkosSession kokkos(1);

@@ -18,11 +18,6 @@
 
 namespace rolldem::validation {
 
-template <class View>
-auto host_view(const View& v) {
-  return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v); // no copy on host backends
-}
-
 // --- Fig. 1: the rolling sphere's stop -------------------------------------------------------
 
 struct RollingStop {
@@ -62,9 +57,9 @@ RollingRun rolling_stops(scene::RollingModel model, const std::vector<double>& p
       index = sim.index_of_ids();
       layout = sim.layout_version();
     }
-    auto x = host_view(sim.particles().x);
-    auto v = host_view(sim.particles().v);
-    auto w = host_view(sim.particles().omega);
+    auto x = host_mirror(sim.particles().x);
+    auto v = host_mirror(sim.particles().v);
+    auto w = host_mirror(sim.particles().omega);
     for (int k = 0; k < n; ++k) {
       const int i = index[k];
       if (!rolled[k] && std::fabs(v(i, 0) - w(i, 1) * fig1::kR) < 1e-4)
@@ -103,14 +98,14 @@ SlopeRun sphere_on_slope(scene::RollingModel model, double psi, double slope_deg
   clock.start();
   for (long k = 0; k < settle; ++k)
     sim.step();
-  auto x = host_view(sim.particles().x);
-  auto v = host_view(sim.particles().v);
+  auto x = host_mirror(sim.particles().x);
+  auto v = host_mirror(sim.particles().v);
   const double x1 = x(0, 0), v1 = v(0, 0), t1 = sim.time();
   for (long k = 0; k < measure; ++k)
     sim.step();
   clock.stop();
-  x = host_view(sim.particles().x);
-  v = host_view(sim.particles().v);
+  x = host_mirror(sim.particles().x);
+  v = host_mirror(sim.particles().v);
   SlopeRun out;
   out.acceleration = (v(0, 0) - v1) / (sim.time() - t1);
   out.drift = std::fabs(x(0, 0) - x1);
@@ -135,7 +130,7 @@ RestRun watch_rest(Simulation<Space>& sim, long steps) {
   std::vector<int> index = sim.index_of_ids();
   std::vector<double> start(3 * n);
   {
-    auto x = host_view(sim.particles().x);
+    auto x = host_mirror(sim.particles().x);
     for (int k = 0; k < n; ++k)
       for (int d = 0; d < 3; ++d)
         start[3 * k + d] = x(index[k], d);
@@ -152,8 +147,8 @@ RestRun watch_rest(Simulation<Space>& sim, long steps) {
       index = sim.index_of_ids();
       layout = sim.layout_version();
     }
-    auto x = host_view(sim.particles().x);
-    auto v = host_view(sim.particles().v);
+    auto x = host_mirror(sim.particles().x);
+    auto v = host_mirror(sim.particles().v);
     for (int k = 0; k < n; ++k) {
       const int i = index[k];
       out.max_speed = std::max(out.max_speed, std::hypot(v(i, 0), v(i, 1), v(i, 2)));

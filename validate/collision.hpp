@@ -13,10 +13,17 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace rolldem::validation {
 
 inline constexpr double kPi = 3.14159265358979323846;
+
+//! The host copy of a View (the View itself on host backends).
+template <class View>
+auto host_mirror(const View& v) {
+  return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+}
 
 //! Mass of a glass sphere of radius r (2500 kg/m^3).
 inline double mass_of(double r) {
@@ -79,6 +86,29 @@ inline scene::Scene collision_scene(double e, const Numerics& numerics) {
   return s;
 }
 
+//! Steps until the contact has ended and 5 more steps have passed apart, sampling every step
+//! `sample(x, f)` -> {gap, normal force on the first body}. Fills the clock's fields of `out`.
+template <class Space, class Sample>
+void time_contact(Simulation<Space>& sim, bool damped, Measured& out, Sample sample) {
+  out.dt = sim.dt();
+  ContactClock clock{damped, sim.dt()};
+  int after = 0;
+  Stopwatch stopwatch;
+  stopwatch.start();
+  for (int k = 0; k < 100000 && after < 5; ++k) {
+    sim.step();
+    const auto [gap, force] =
+        sample(host_mirror(sim.particles().x), host_mirror(sim.particles().force));
+    clock.sample(sim.time(), gap, force);
+    if (clock.t_end >= 0 && force == 0 && gap > 0)
+      ++after;
+  }
+  stopwatch.stop();
+  out.run_seconds = stopwatch.seconds();
+  out.duration = clock.t_end - clock.t_start;
+  out.steps_in_contact = clock.in_contact;
+}
+
 //! Two spheres head on at relative speed v0, along x.
 template <class Space>
 Measured pair_collision(double e, double r1, double r2, double v0, const Numerics& numerics = {}) {
@@ -89,31 +119,16 @@ Measured pair_collision(double e, double r1, double r2, double v0, const Numeric
   Simulation<Space> sim(simulation_config(s));
   const double m1 = mass_of(r1), m2 = mass_of(r2);
   Measured out;
-  out.dt = sim.dt();
-  ContactClock clock{e < 1, sim.dt()};
-  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
+  auto v = host_mirror(sim.particles().v);
   out.momentum_before = m1 * v(0, 0) + m2 * v(1, 0);
   out.momentum_scale = m1 * std::fabs(v(0, 0)) + m2 * std::fabs(v(1, 0));
   const double approach = v(0, 0) - v(1, 0);
-  int after = 0;
-  Stopwatch clock_time;
-  clock_time.start();
-  for (int k = 0; k < 100000 && after < 5; ++k) {
-    sim.step();
-    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
-    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().force);
-    const double g = x(1, 0) - x(0, 0) - (r1 + r2);
-    clock.sample(sim.time(), g, f(0, 0));
-    if (clock.t_end >= 0 && f(0, 0) == 0 && g > 0)
-      ++after;
-  }
-  clock_time.stop();
-  out.run_seconds = clock_time.seconds();
-  v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
+  time_contact(sim, e < 1, out, [&](const auto& x, const auto& f) {
+    return std::pair{x(1, 0) - x(0, 0) - (r1 + r2), f(0, 0)};
+  });
+  v = host_mirror(sim.particles().v);
   out.momentum_after = m1 * v(0, 0) + m2 * v(1, 0);
   out.restitution = (v(1, 0) - v(0, 0)) / approach;
-  out.duration = clock.t_end - clock.t_start;
-  out.steps_in_contact = clock.in_contact;
   return out;
 }
 
@@ -125,26 +140,10 @@ Measured wall_collision(double e, double r, double v0, const Numerics& numerics 
   s.particles = {ball(r, {0, 0, r + 1e-5}, {0, 0, -v0}, "glass")};
   Simulation<Space> sim(simulation_config(s));
   Measured out;
-  out.dt = sim.dt();
-  ContactClock clock{e < 1, sim.dt()};
-  int after = 0;
-  Stopwatch clock_time;
-  clock_time.start();
-  for (int k = 0; k < 100000 && after < 5; ++k) {
-    sim.step();
-    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
-    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().force);
-    const double g = x(0, 2) - r;
-    clock.sample(sim.time(), g, f(0, 2));
-    if (clock.t_end >= 0 && f(0, 2) == 0 && g > 0)
-      ++after;
-  }
-  clock_time.stop();
-  out.run_seconds = clock_time.seconds();
-  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
-  out.restitution = v(0, 2) / v0;
-  out.duration = clock.t_end - clock.t_start;
-  out.steps_in_contact = clock.in_contact;
+  time_contact(sim, e < 1, out, [&](const auto& x, const auto& f) {
+    return std::pair{x(0, 2) - r, f(0, 2)};
+  });
+  out.restitution = host_mirror(sim.particles().v)(0, 2) / v0;
   return out;
 }
 
