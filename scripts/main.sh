@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install, build, and run the paper's experiments with their figures.
 #   1. rolling sphere (Fig. 1)           -> out/rolling_sphere/
+#      and every exact-answer case (rolldem validate, ~15 s) -> out/validate/validate.json
 #   2. retaining wall (Figs. 3-5): pack once, then the psi = 0 and psi = 30 deg pushes from that
 #      same pack side by side, each on half the cores  -> out/retaining_wall/
 # Pass --quick to run the retaining wall on its coarse smoke-test settings.
@@ -15,6 +16,7 @@ rolldem=./build/app/rolldem
 
 $rolldem run examples/rolling_sphere.toml --out out/rolling_sphere
 bash scripts/plot_fig1.sh out/rolling_sphere
+$rolldem validate --out out/validate
 
 start=$(date +%s)
 $rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --shared-only
