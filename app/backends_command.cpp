@@ -24,10 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Host backends sum in the same order as Serial: bit for bit. A device's compiler may contract
-// multiply-adds differently: 1e-9 m in x.
-constexpr double kDeviceTolerance = 1e-9;
-
+// Every backend here is a host backend (Simulation is instantiated for Serial and OpenMP,
+// kernels/simulation_<backend>.cpp): they sum in the same order as Serial, so they must agree
+// with it bit for bit.
 struct Backend {
   std::string name;
   int threads;
@@ -221,21 +220,24 @@ int run_backends_command(const BackendsCommand& command, const std::string& self
   csv << "backend,threads,ns_per_particle_step,speedup,max_dx,max_dv,max_dw,tolerance_dx,agrees\n";
   int rc = 0;
   for (const auto& r : res) {
+    // The same particles, every value compared: a state of another size never agrees.
     double d[3] = {0, 0, 0};
-    for (size_t k = 0; k < r.state.size() && k < ref.state.size(); ++k) {
+    const bool same_size =
+        r.particles == ref.particles && r.state.size() == ref.state.size() && !ref.state.empty();
+    for (size_t k = 0; same_size && k < r.state.size(); ++k) {
       double& m = d[(k % 9) / 3];
       const double diff = std::fabs(r.state[k] - ref.state[k]);
       m = std::isnan(diff) ? HUGE_VAL : std::max(m, diff);
     }
-    const bool host = r.backend.name == "serial" || r.backend.name == "openmp";
-    const double tol = host ? 0 : kDeviceTolerance;
-    const bool agrees = host ? d[0] == 0 && d[1] == 0 && d[2] == 0 : d[0] <= tol;
+    const bool agrees = same_size && d[0] == 0 && d[1] == 0 && d[2] == 0;
     rc |= agrees ? 0 : 1;
     std::printf("%-8s %7d %18.1f %9.2f %14.3g %14.3g %16.3g  %s\n", r.backend.name.c_str(),
                 r.backend.threads, r.ns, ref.ns / r.ns, d[0], d[1], d[2],
-                agrees ? (host ? "yes (bit for bit)" : "yes (|dx| <= 1e-9 m)") : "NO");
+                agrees      ? "yes (bit for bit)"
+                : same_size ? "NO"
+                            : "NO (another particle count)");
     csv << r.backend.name << ',' << r.backend.threads << ',' << r.ns << ',' << ref.ns / r.ns << ','
-        << d[0] << ',' << d[1] << ',' << d[2] << ',' << tol << ',' << (agrees ? 1 : 0) << '\n';
+        << d[0] << ',' << d[1] << ',' << d[2] << ",0," << (agrees ? 1 : 0) << '\n';
   }
   const std::string path = (fs::path(c.out) / "backends.csv").string();
   write_file_atomic(path, csv.str());

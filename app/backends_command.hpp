@@ -1,10 +1,10 @@
 // `rolldem bench backends SCENE [--steps N] [--warmup N] [--threads LIST] [--pack FILE]
 // [--variant NAME] [--out DIR]`: one piece of work on every backend built into this binary
-// (Serial; OpenMP at each thread count of LIST; CUDA/HIP when the linked Kokkos has them and
-// rolldem instantiated them), each in a process of its own (a Kokkos process has one thread
-// count). The work is the scene's wall-pushing stage from its saved pack when it has both,
-// else the scene from its initial state with its first stage's physics. Each backend's final
-// state is checked against Serial's; DIR/backends.csv gets one row per backend.
+// (Serial; OpenMP at each thread count of LIST; rolldem instantiates no device backend yet),
+// each in a process of its own (a Kokkos process has one thread count). The work is the scene's
+// wall-pushing stage from its saved pack when it has both, else the scene from its initial state
+// with its first stage's physics. Each backend's final state is checked against Serial's;
+// DIR/backends.csv gets one row per backend.
 #pragma once
 #include <string>
 #include <vector>

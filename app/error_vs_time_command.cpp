@@ -13,6 +13,7 @@
 #include "validate/cases.hpp"
 #include "validate/pareto_front.hpp"
 #include "validate/sweep_table.hpp"
+#include "validate/validation_record.hpp"
 
 #include <Kokkos_Core.hpp>
 
@@ -141,10 +142,10 @@ void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) 
       const auto [s, e] = timed(
           [&] {
             const RollingRun run = rolling_stops<Kokkos::Serial>(model, psis, n);
-            double err = 0;
+            std::vector<std::pair<double, double>> measured;
             for (size_t k = 0; k < psis.size(); ++k)
-              err = std::max(err, std::fabs(run.spheres[k].distance / fig1::exact(psis[k]).s - 1));
-            return std::pair{run.run_seconds, std::isnan(err) ? HUGE_VAL : err};
+              measured.emplace_back(run.spheres[k].distance, fig1::exact(psis[k]).s);
+            return std::pair{run.run_seconds, worst_relative_error(measured)};
           },
           repeats, 0, noise);
       rows.push_back(row(name, n, s, e));
@@ -165,7 +166,8 @@ void collision_case(int repeats, std::vector<SweepRow>& rows) {
       const Numerics n{dt, skin};
       const auto [s, err] = timed(
           [&] {
-            double seconds = 0, worst = 0;
+            double seconds = 0;
+            std::vector<std::pair<double, double>> measured;
             for (double ratio : {1.0, 2.0})
               for (double v0 : {0.2, 3.0}) {
                 const double r2 = ratio * r1;
@@ -173,13 +175,12 @@ void collision_case(int repeats, std::vector<SweepRow>& rows) {
                 const double m1 = mass_of(r1), m2 = mass_of(r2);
                 const double t = hertz_duration(damping_for_restitution(e), m1 * m2 / (m1 + m2),
                                                 r1 * r2 / (r1 + r2), v0);
-                worst = std::max(
-                    {worst, std::fabs(m.duration / t - 1), std::fabs(m.restitution / e - 1)});
-                if (!std::isfinite(m.duration) || m.duration <= 0)
-                  worst = HUGE_VAL;
+                // A contact that never ended has duration -1 - t_start < 0: not finite below.
+                measured.emplace_back(m.duration > 0 ? m.duration : std::nan(""), t);
+                measured.emplace_back(m.restitution, e);
                 seconds += m.run_seconds;
               }
-            return std::pair{seconds, worst};
+            return std::pair{seconds, worst_relative_error(measured)};
           },
           repeats, 0.2, noise);
       rows.push_back(row("hertz collision", n, s, err));
@@ -195,8 +196,10 @@ class StderrTo {
 public:
   explicit StderrTo(const std::string& path) {
     std::fflush(stderr);
-    saved_ = dup(2);
-    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    saved_ = fcntl(2, F_DUPFD_CLOEXEC, 3);
+    if (saved_ < 0)
+      return; // cannot restore it later: leave stderr alone
+    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd >= 0) {
       dup2(fd, 2);
       close(fd);
@@ -293,9 +296,15 @@ public:
       : base_(scene::parse_scene_file(scene_path)), dir_(dir), threads_(threads) {
     if (base_.variants.size() != 1)
       throw scene::SceneError(scene_path + ": the wall case needs exactly one [[variants]]");
-    for (const auto& st : base_.stages)
+    for (const auto& st : base_.stages) {
       if (!st.move_wall.empty())
         wall_ = st.move_wall;
+      if (!st.save_pack.empty())
+        pack_name_ = st.save_pack;
+    }
+    if (wall_.empty() || pack_name_.empty())
+      throw scene::SceneError(scene_path + ": the wall case needs a save_pack stage and a stage "
+                                           "that moves a wall");
     fs::create_directories(dir_);
     log_ = (fs::path(dir_) / "runs.log").string();
   }
@@ -305,7 +314,7 @@ public:
     const std::string d = dir_ + "/pack_E" + tag(s);
     StderrTo quiet(log_);
     run_scene<Space>(scaled(s), options(d, false));
-    return d + "/pack.csv";
+    return d + "/" + pack_name_;
   }
 
   // One push from `pack_path` at stiffness s with these numerics.
@@ -313,7 +322,7 @@ public:
     const std::string d = dir_ + "/" + name;
     fs::remove_all(d);
     fs::create_directories(d);
-    fs::copy_file(pack_path, d + "/pack.csv");
+    fs::copy_file(pack_path, d + "/" + pack_name_);
     scene::Scene sc = scaled(s);
     apply(n, sc);
     Push p;
@@ -321,12 +330,19 @@ public:
     try {
       StderrTo quiet(log_);
       RunOptions o = options(d, true);
-      run_scene<Space>(sc, o);
+      const RunSummary summary = run_scene<Space>(sc, o);
       p = read_push(d + "/" + base_.variants[0].name + "/series.csv", wall_);
+      p.seconds = summary.wall_seconds; // the stage loop: steps, watchdog, series rows
     } catch (const WatchdogError&) {
       p.failed = true; // unstable at this setting: no error to give
+      std::printf("[bench] %s: the watchdog stopped the run (see %s)\n", name.c_str(),
+                  log_.c_str());
+    } catch (const std::exception& e) {
+      p.failed = true;
+      std::printf("[bench] %s: the run failed: %s\n", name.c_str(), e.what());
     }
-    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (p.failed)
+      p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return p;
   }
 
@@ -383,7 +399,7 @@ private:
   }
 
   scene::Scene base_;
-  std::string dir_, log_, wall_;
+  std::string dir_, log_, wall_, pack_name_;
   int threads_;
 };
 
@@ -407,8 +423,8 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
     packs[s] = wall.pack(s);
   const Numerics ref_n{ref_dt, kDefaultSkin};
   const Push ref = wall.push(packs[1], 1, ref_n, "reference");
-  if (ref.failed)
-    throw std::runtime_error("the retaining wall's reference run failed");
+  if (ref.failed || ref.pressure.size() < 2)
+    throw std::runtime_error("the retaining wall's reference run failed or wrote no P(t)");
 
   // The noise floor: the same reference settings from jittered packs.
   std::ostringstream nc;
@@ -417,6 +433,9 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
   std::vector<double> errs, peaks = {ref.peak()}, ensemble_seconds = {ref.seconds};
   for (int k = 1; k <= members; ++k) {
     const Push p = wall.push(wall.jittered(packs[1], jitter, k), 1, ref_n, "noise");
+    if (p.failed) // the floor is what equally good runs spread by: a failed one has no place
+      throw std::runtime_error("a run of the retaining wall's noise ensemble failed (member " +
+                               std::to_string(k) + ")");
     const double e = pressure_error(p, ref);
     errs.push_back(e);
     peaks.push_back(p.peak());
@@ -502,9 +521,9 @@ std::string default_wall_scene() {
   return std::string(ROLLDEM_SOURCE_DIR) + "/" + rel;
 }
 
-// The accuracy presets' table (scene/accuracy_presets.hpp) against this sweep: each preset's
-// settings must be on every case's front, and (full sweep only: --quick has another wall
-// reference) its recorded errors must be this sweep's.
+// Reports the accuracy presets' table (scene/accuracy_presets.hpp) against this sweep: whether
+// each preset's settings are on every case's front, and (full sweep only: --quick has another
+// wall reference) whether its recorded errors are this sweep's. It reports; it does not fail.
 void check_presets(const std::vector<SweepRow>& rows, bool partial) {
   for (const auto& p : scene::kAccuracyPresets)
     for (const auto& m : p.measured) {
@@ -554,7 +573,10 @@ int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
     write_file_atomic(c.out + "/noise_floor.csv", noise);
   const std::string gp = c.out + "/bench_error_vs_time.gp";
   write_file_atomic(gp, sweep_gnuplot(rows, png));
-  const std::string plot = "gnuplot '" + gp + "'";
+  std::string quoted = "'";
+  for (char ch : gp)
+    quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  const std::string plot = "gnuplot " + quoted + "'";
   if (std::system(plot.c_str()) != 0)
     std::fprintf(stderr, "rolldem: gnuplot failed or is missing: %s not drawn (the script is %s)\n",
                  png.c_str(), gp.c_str());

@@ -171,9 +171,9 @@ int main(int argc, char** argv) {
   bb->add_option("--variant", bc.variant, "Variant of the push (default: the first)");
   bb->add_option("--out", bc.out, "Output folder (default out/bench_backends/)");
   bb->footer("The work: the scene's wall-pushing stage from its saved pack when it has both, "
-             "else the scene from its initial state. Host backends must agree with Serial bit "
-             "for bit, device backends to 1e-9 m. Exit status: 0 all agree; 1 one does not or "
-             "failed; 2 bad options.");
+             "else the scene from its initial state. Every backend must agree with Serial bit "
+             "for bit (Serial and OpenMP; no device backend is instantiated yet). Exit status: "
+             "0 all agree; 1 one does not or failed; 2 bad options.");
   auto* bw = bench->add_subcommand("backends-worker", "")->group(""); // one backend (internal)
   bw->add_option("scene", bc.scene)->required();
   bw->add_option("--backend", bc.backend)->required();

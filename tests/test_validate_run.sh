@@ -24,7 +24,7 @@ for c in ["rolling sphere cdt", "rolling sphere epsd", "hertz collision", "elast
           "sphere at rest cdt", "settled pack epsd"]:
     assert c in cases, (c, cases)
 PY
-grep -q "passed" "$tmp/ok.log"
+grep -Eq '^([0-9]+) of \1 passed$' "$tmp/ok.log" || { echo "not every record passed:"; tail -3 "$tmp/ok.log"; exit 1; }
 
 status=0
 "$rolldem" validate --dt-fraction 0.5 --out "$tmp/coarse" > "$tmp/coarse.log" || status=$?
@@ -52,7 +52,13 @@ assert cases == {"rolling sphere CDT", "rolling sphere EPSD", "hertz collision"}
 for c in cases:
     mine = [r for r in rows if r["case"] == c]
     assert sum(r["is_default"] == "1" for r in mine) == 1, c
-    assert any(r["on_front"] == "1" for r in mine), c
+    # on_front, recomputed from the documented rule with the case's own tolerance and floor.
+    tol, floor = float(mine[0]["time_tolerance"]), float(mine[0]["noise_floor"])
+    pts = [(float(r["run_seconds"]), max(float(r["error"]), floor)) for r in mine]
+    for k, (a, r) in enumerate(zip(pts, mine)):
+        dominated = any(b[0] <= a[0] * (1 + tol) and b[1] <= a[1] and (b[0] < a[0] * (1 - tol) or b[1] < a[1])
+                        for m, b in enumerate(pts) if m != k)
+        assert (r["on_front"] == "1") == (not dominated), (c, r)
     assert {float(r["dt_fraction"]) for r in mine} >= {0.05, 0.1, 0.2, 0.35, 0.5}, c
     # The collision's error grows with the step (what the front shows).
     if c == "hertz collision":

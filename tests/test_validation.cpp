@@ -87,6 +87,16 @@ TEST(ValidationRecord, ZeroReferenceNeedsAScaleAndNonFiniteValuesFail) {
   EXPECT_TRUE(all_pass({make_record("a", "q", 1, 1, 0)}));
 }
 
+TEST(ValidationRecord, WorstRelativeErrorNeverHidesAFailedMeasurement) {
+  EXPECT_NEAR(worst_relative_error({{1.01, 1.0}, {0.97, 1.0}}), 0.03, 1e-15);
+  EXPECT_EQ(worst_relative_error({}), 0.0);
+  // A sphere that never stopped (NaN distance), in any position: the worst, never skipped.
+  EXPECT_TRUE(std::isinf(worst_relative_error({{std::nan(""), 1.0}, {1.01, 1.0}})));
+  EXPECT_TRUE(std::isinf(worst_relative_error({{1.01, 1.0}, {std::nan(""), 1.0}})));
+  EXPECT_TRUE(std::isinf(worst_relative_error({{HUGE_VAL, 1.0}})));
+  EXPECT_TRUE(std::isinf(worst_relative_error({{1.0, 0.0}}))); // no reference to compare with
+}
+
 TEST(ValidationRecord, JsonHasTheDocumentedShape) {
   const std::string j = to_json({make_record("rolling \"x\"", "s [m]", 0.5, 0.25, 2),
                                  make_record("b", "t", std::nan(""), 1, 1)});

@@ -126,13 +126,13 @@ struct RestRun {
 //! start (particles in id order).
 template <class Space>
 RestRun watch_rest(Simulation<Space>& sim, long steps) {
-  const int n = sim.n();
-  std::vector<int> index = sim.index_of_ids();
+  std::vector<int> index = sim.index_of_ids(); // by id; -1 for a removed particle
+  const int n = static_cast<int>(index.size());
   std::vector<double> start(3 * n);
   {
     auto x = host_mirror(sim.particles().x);
     for (int k = 0; k < n; ++k)
-      for (int d = 0; d < 3; ++d)
+      for (int d = 0; d < 3 && index[k] >= 0; ++d)
         start[3 * k + d] = x(index[k], d);
   }
   long layout = sim.layout_version();
@@ -151,6 +151,8 @@ RestRun watch_rest(Simulation<Space>& sim, long steps) {
     auto v = host_mirror(sim.particles().v);
     for (int k = 0; k < n; ++k) {
       const int i = index[k];
+      if (i < 0)
+        continue; // removed (no case removes particles today)
       out.max_speed = std::max(out.max_speed, std::hypot(v(i, 0), v(i, 1), v(i, 2)));
       out.max_drift =
           std::max(out.max_drift, std::hypot(x(i, 0) - start[3 * k], x(i, 1) - start[3 * k + 1],
@@ -216,8 +218,9 @@ struct PackRun {
 
 //! The 200-sphere pack of pack_scene (E = 30 MPa, friction and psi 30 deg, `model`), with side
 //! walls made frictionless so that they carry no weight: deposited for `deposit` s, settled under
-//! background damping 50/s for `settle` s, then `steps` undamped steps. The floor load is the
-//! mean over those steps of the vertical force the particles exert on the floor.
+//! background damping 50/s for `settle` s, then `steps` undamped steps watched for creep, then
+//! `steps` more over which the floor load is taken: the mean, over every 10th step, of the
+//! vertical force the particles exert on the floor.
 template <class Space>
 PackRun settled_pack(scene::RollingModel model, double deposit, double settle, long steps,
                      const Numerics& numerics = {}) {

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <vector>
 
 namespace rolldem::validation {
 
@@ -87,18 +88,25 @@ inline scene::Scene collision_scene(double e, const Numerics& numerics) {
 }
 
 //! Steps until the contact has ended and 5 more steps have passed apart, sampling every step
-//! `sample(x, f)` -> {gap, normal force on the first body}. Fills the clock's fields of `out`.
+//! `sample(x, f, at)` -> {gap, normal force on the first body}, where at[id] is the particle's
+//! current index (spatial sorting may renumber). Fills the clock's fields of `out`.
 template <class Space, class Sample>
 void time_contact(Simulation<Space>& sim, bool damped, Measured& out, Sample sample) {
   out.dt = sim.dt();
   ContactClock clock{damped, sim.dt()};
   int after = 0;
+  std::vector<int> at = sim.index_of_ids();
+  long layout = sim.layout_version();
   Stopwatch stopwatch;
   stopwatch.start();
   for (int k = 0; k < 100000 && after < 5; ++k) {
     sim.step();
+    if (sim.layout_version() != layout) {
+      at = sim.index_of_ids();
+      layout = sim.layout_version();
+    }
     const auto [gap, force] =
-        sample(host_mirror(sim.particles().x), host_mirror(sim.particles().force));
+        sample(host_mirror(sim.particles().x), host_mirror(sim.particles().force), at);
     clock.sample(sim.time(), gap, force);
     if (clock.t_end >= 0 && force == 0 && gap > 0)
       ++after;
@@ -120,15 +128,17 @@ Measured pair_collision(double e, double r1, double r2, double v0, const Numeric
   const double m1 = mass_of(r1), m2 = mass_of(r2);
   Measured out;
   auto v = host_mirror(sim.particles().v);
-  out.momentum_before = m1 * v(0, 0) + m2 * v(1, 0);
-  out.momentum_scale = m1 * std::fabs(v(0, 0)) + m2 * std::fabs(v(1, 0));
-  const double approach = v(0, 0) - v(1, 0);
-  time_contact(sim, e < 1, out, [&](const auto& x, const auto& f) {
-    return std::pair{x(1, 0) - x(0, 0) - (r1 + r2), f(0, 0)};
+  auto at = sim.index_of_ids();
+  out.momentum_before = m1 * v(at[0], 0) + m2 * v(at[1], 0);
+  out.momentum_scale = m1 * std::fabs(v(at[0], 0)) + m2 * std::fabs(v(at[1], 0));
+  const double approach = v(at[0], 0) - v(at[1], 0);
+  time_contact(sim, e < 1, out, [&](const auto& x, const auto& f, const std::vector<int>& i) {
+    return std::pair{x(i[1], 0) - x(i[0], 0) - (r1 + r2), f(i[0], 0)};
   });
   v = host_mirror(sim.particles().v);
-  out.momentum_after = m1 * v(0, 0) + m2 * v(1, 0);
-  out.restitution = (v(1, 0) - v(0, 0)) / approach;
+  at = sim.index_of_ids();
+  out.momentum_after = m1 * v(at[0], 0) + m2 * v(at[1], 0);
+  out.restitution = (v(at[1], 0) - v(at[0], 0)) / approach;
   return out;
 }
 
@@ -140,8 +150,8 @@ Measured wall_collision(double e, double r, double v0, const Numerics& numerics 
   s.particles = {ball(r, {0, 0, r + 1e-5}, {0, 0, -v0}, "glass")};
   Simulation<Space> sim(simulation_config(s));
   Measured out;
-  time_contact(sim, e < 1, out, [&](const auto& x, const auto& f) {
-    return std::pair{x(0, 2) - r, f(0, 2)};
+  time_contact(sim, e < 1, out, [&](const auto& x, const auto& f, const std::vector<int>&) {
+    return std::pair{x(0, 2) - r, f(0, 2)}; // one particle: index 0
   });
   out.restitution = host_mirror(sim.particles().v)(0, 2) / v0;
   return out;

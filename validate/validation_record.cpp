@@ -1,5 +1,6 @@
 #include "validation_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -83,6 +84,17 @@ bool all_pass(const std::vector<Record>& records) {
     if (!r.pass)
       return false;
   return !records.empty();
+}
+
+double worst_relative_error(const std::vector<std::pair<double, double>>& value_reference) {
+  double worst = 0;
+  for (const auto& [value, reference] : value_reference) {
+    const double e = std::fabs(value / reference - 1);
+    if (!std::isfinite(e))
+      return HUGE_VAL;
+    worst = std::max(worst, e);
+  }
+  return worst;
 }
 
 } // namespace rolldem::validation

@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rolldem::validation {
@@ -34,5 +35,10 @@ std::string to_json(const std::vector<Record>& records);
 void print_table(std::FILE* out, const std::vector<Record>& records);
 
 bool all_pass(const std::vector<Record>& records);
+
+//! The largest |value / reference - 1| over the pairs; HUGE_VAL if any value is not finite or
+//! not positive-definite (a sphere that never stopped, a contact that never ended), so that a
+//! failed measurement can never look accurate.
+double worst_relative_error(const std::vector<std::pair<double, double>>& value_reference);
 
 } // namespace rolldem::validation
