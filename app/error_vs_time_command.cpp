@@ -129,29 +129,36 @@ void print_row(const SweepRow& r) {
 
 // --- the small cases --------------------------------------------------------------------------
 
-// Fig. 1: the largest relative stop-distance error of the three spheres (psi = 5, 15, 25).
-void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) {
-  const std::string name =
-      std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD");
-  const std::vector<double> psis = {5, 15, 25};
+// One small case over the grid of steps and skins: `measure(numerics)` -> {seconds, error},
+// timed as medians of repeats (at least `repeats`, and `min_seconds` in all).
+template <class Measure>
+void small_case(const std::string& name, int repeats, double min_seconds, Measure measure,
+                std::vector<SweepRow>& rows) {
   const size_t first = rows.size();
   TimingNoise noise;
   for (double skin : kSkins)
     for (double dt : kDts) {
       const Numerics n{dt, skin};
-      const auto [s, e] = timed(
-          [&] {
-            const RollingRun run = rolling_stops<Kokkos::Serial>(model, psis, n);
-            std::vector<std::pair<double, double>> measured;
-            for (size_t k = 0; k < psis.size(); ++k)
-              measured.emplace_back(run.spheres[k].distance, fig1::exact(psis[k]).s);
-            return std::pair{run.run_seconds, worst_relative_error(measured)};
-          },
-          repeats, 0, noise);
+      const auto [s, e] = timed([&] { return measure(n); }, repeats, min_seconds, noise);
       rows.push_back(row(name, n, s, e));
       print_row(rows.back());
     }
   set_tolerance(rows, first, noise);
+}
+
+// Fig. 1: the largest relative stop-distance error of the three spheres (psi = 5, 15, 25).
+void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) {
+  const std::vector<double> psis = {5, 15, 25};
+  small_case(
+      std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD"), repeats, 0,
+      [&](const Numerics& n) {
+        const RollingRun run = rolling_stops<Kokkos::Serial>(model, psis, n);
+        std::vector<std::pair<double, double>> measured;
+        for (size_t k = 0; k < psis.size(); ++k)
+          measured.emplace_back(run.spheres[k].distance, fig1::exact(psis[k]).s);
+        return std::pair{run.run_seconds, worst_relative_error(measured)};
+      },
+      rows);
 }
 
 // Hertz head-on collisions (e = 0.75; v = 0.2 and 3 m/s; r2/r1 = 1 and 2): the larger of the
@@ -159,34 +166,26 @@ void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) 
 // repeated until 0.2 s have passed.
 void collision_case(int repeats, std::vector<SweepRow>& rows) {
   const double e = 0.75, r1 = 1e-3;
-  const size_t first = rows.size();
-  TimingNoise noise;
-  for (double skin : kSkins)
-    for (double dt : kDts) {
-      const Numerics n{dt, skin};
-      const auto [s, err] = timed(
-          [&] {
-            double seconds = 0;
-            std::vector<std::pair<double, double>> measured;
-            for (double ratio : {1.0, 2.0})
-              for (double v0 : {0.2, 3.0}) {
-                const double r2 = ratio * r1;
-                const Measured m = pair_collision<Kokkos::Serial>(e, r1, r2, v0, n);
-                const double m1 = mass_of(r1), m2 = mass_of(r2);
-                const double t = hertz_duration(damping_for_restitution(e), m1 * m2 / (m1 + m2),
-                                                r1 * r2 / (r1 + r2), v0);
-                // A contact that never ended has duration -1 - t_start < 0: not finite below.
-                measured.emplace_back(m.duration > 0 ? m.duration : std::nan(""), t);
-                measured.emplace_back(m.restitution, e);
-                seconds += m.run_seconds;
-              }
-            return std::pair{seconds, worst_relative_error(measured)};
-          },
-          repeats, 0.2, noise);
-      rows.push_back(row("hertz collision", n, s, err));
-      print_row(rows.back());
-    }
-  set_tolerance(rows, first, noise);
+  small_case(
+      "hertz collision", repeats, 0.2,
+      [&](const Numerics& n) {
+        double seconds = 0;
+        std::vector<std::pair<double, double>> measured;
+        for (double ratio : {1.0, 2.0})
+          for (double v0 : {0.2, 3.0}) {
+            const double r2 = ratio * r1;
+            const Measured m = pair_collision<Kokkos::Serial>(e, r1, r2, v0, n);
+            const double m1 = mass_of(r1), m2 = mass_of(r2);
+            const double t = hertz_duration(damping_for_restitution(e), m1 * m2 / (m1 + m2),
+                                            r1 * r2 / (r1 + r2), v0);
+            // A contact that never ended has duration -1 - t_start < 0: not finite below.
+            measured.emplace_back(m.duration > 0 ? m.duration : std::nan(""), t);
+            measured.emplace_back(m.restitution, e);
+            seconds += m.run_seconds;
+          }
+        return std::pair{seconds, worst_relative_error(measured)};
+      },
+      rows);
 }
 
 // --- the retaining wall -----------------------------------------------------------------------
