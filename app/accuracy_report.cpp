@@ -23,6 +23,10 @@ std::string accuracy_line(const scene::Simulation& s) {
     std::snprintf(buf, sizeof buf, "skin_fraction = %g", s.skin_fraction);
     own += (own.empty() ? "" : ", ") + std::string(buf);
   }
+  if (s.precision_given && s.precision != precision_of(p->precision)) {
+    std::snprintf(buf, sizeof buf, "precision = \"%s\"", precision_name(s.precision));
+    own += (own.empty() ? "" : ", ") + std::string(buf);
+  }
   std::string line = "rolldem: accuracy \"" + s.accuracy + "\": ";
   if (!own.empty())
     return line + "the file's " + own +

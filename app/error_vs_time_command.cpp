@@ -47,6 +47,15 @@ const double kDefaultDt = scene::Simulation{}.dt_rayleigh_fraction;
 const double kDefaultSkin = scene::Simulation{}.skin_fraction;
 const std::vector<double> kDts = {0.05, 0.1, 0.2, 0.35, 0.5};
 const std::vector<double> kSkins = {0.1, 0.25, 0.5};
+const Precision kDefaultPrecision = scene::Simulation{}.precision;
+// The precisions this build has (ROLLDEM_PRECISIONS), the default's first.
+std::vector<Precision> other_precisions() {
+  std::vector<Precision> out;
+  for (Precision p : {Precision::Double, Precision::Mixed, Precision::Float})
+    if (p != kDefaultPrecision && precision_built(p))
+      out.push_back(p);
+  return out;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -111,16 +120,18 @@ SweepRow row(const std::string& name, const Numerics& n, double seconds, double 
   r.case_name = name;
   r.dt_fraction = n.dt_fraction;
   r.skin = n.skin_fraction;
+  r.precision = precision_name(n.precision);
   r.run_seconds = seconds;
   r.error = std::isfinite(error) ? error : HUGE_VAL;
-  r.is_default = n.dt_fraction == kDefaultDt && n.skin_fraction == kDefaultSkin;
+  r.is_default = n.dt_fraction == kDefaultDt && n.skin_fraction == kDefaultSkin &&
+                 n.precision == kDefaultPrecision;
   return r;
 }
 
 void print_row(const SweepRow& r) {
-  std::printf("[bench] %-30s dt %.2f t_R  skin %.2f  stiffness x%-5g %10.4g s  error %.3e",
-              r.case_name.c_str(), r.dt_fraction, r.skin, r.stiffness_scale, r.run_seconds,
-              r.error);
+  std::printf("[bench] %-30s dt %.2f t_R  skin %.2f  %-6s  stiffness x%-5g %10.4g s  error %.3e",
+              r.case_name.c_str(), r.dt_fraction, r.skin, r.precision.c_str(), r.stiffness_scale,
+              r.run_seconds, r.error);
   if (std::isfinite(r.peak_error))
     std::printf("  peak error %.3e", r.peak_error);
   std::printf("\n");
@@ -129,21 +140,32 @@ void print_row(const SweepRow& r) {
 
 // --- the small cases --------------------------------------------------------------------------
 
-// One small case over the grid of steps and skins: `measure(numerics)` -> {seconds, error},
-// timed as medians of repeats (at least `repeats`, and `min_seconds` in all).
+// One small case over the grid of steps and skins, then the other precisions at the default
+// step and skin: `measure(numerics)` -> {seconds, error}, timed as medians of repeats (at least
+// `repeats`, and `min_seconds` in all).
 template <class Measure>
 void small_case(const std::string& name, int repeats, double min_seconds, Measure measure,
                 std::vector<SweepRow>& rows) {
   const size_t first = rows.size();
   TimingNoise noise;
+  std::vector<Numerics> grid;
   for (double skin : kSkins)
-    for (double dt : kDts) {
-      const Numerics n{dt, skin};
-      const auto [s, e] = timed([&] { return measure(n); }, repeats, min_seconds, noise);
-      rows.push_back(row(name, n, s, e));
-      print_row(rows.back());
-    }
+    for (double dt : kDts)
+      grid.push_back(Numerics{dt, skin, kDefaultPrecision});
+  for (Precision p : other_precisions())
+    grid.push_back(Numerics{kDefaultDt, kDefaultSkin, p});
+  for (const Numerics& n : grid) {
+    const auto [s, e] = timed([&] { return measure(n); }, repeats, min_seconds, noise);
+    rows.push_back(row(name, n, s, e));
+    print_row(rows.back());
+  }
   set_tolerance(rows, first, noise);
+}
+
+// fn(policy): a case run in the numerics' precision (the policy picks the Simulation type).
+template <class Fn>
+auto in_precision(const Numerics& n, Fn&& fn) {
+  return with_precision(n.precision, [&](auto p) { return fn(p); });
 }
 
 // Fig. 1: the largest relative stop-distance error of the three spheres (psi = 5, 15, 25).
@@ -152,7 +174,8 @@ void rolling_case(RollingModel model, int repeats, std::vector<SweepRow>& rows) 
   small_case(
       std::string("rolling sphere ") + (model == RollingModel::Cdt ? "CDT" : "EPSD"), repeats, 0,
       [&](const Numerics& n) {
-        const RollingRun run = rolling_stops<Kokkos::Serial>(model, psis, n);
+        const RollingRun run = in_precision(
+            n, [&](auto p) { return rolling_stops<Kokkos::Serial, decltype(p)>(model, psis, n); });
         std::vector<std::pair<double, double>> measured;
         for (size_t k = 0; k < psis.size(); ++k)
           measured.emplace_back(run.spheres[k].distance, fig1::exact(psis[k]).s);
@@ -174,7 +197,9 @@ void collision_case(int repeats, std::vector<SweepRow>& rows) {
         for (double ratio : {1.0, 2.0})
           for (double v0 : {0.2, 3.0}) {
             const double r2 = ratio * r1;
-            const Measured m = pair_collision<Kokkos::Serial>(e, r1, r2, v0, n);
+            const Measured m = in_precision(n, [&](auto p) {
+              return pair_collision<Kokkos::Serial, decltype(p)>(e, r1, r2, v0, n);
+            });
             const double m1 = mass_of(r1), m2 = mass_of(r2);
             const double t = hertz_duration(damping_for_restitution(e), m1 * m2 / (m1 + m2),
                                             r1 * r2 / (r1 + r2), v0);
@@ -504,6 +529,10 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
   for (double skin : kSkins)
     if (skin != kDefaultSkin)
       add(1, Numerics{kDefaultDt, skin}, timed_push(1, Numerics{kDefaultDt, skin}));
+  for (Precision p : other_precisions()) {
+    const Numerics n{kDefaultDt, kDefaultSkin, p};
+    add(1, n, timed_push(1, n));
+  }
 }
 
 // Installed (cmake --install): P/share/rolldem/examples/... beside P/bin/rolldem; else the

@@ -15,10 +15,10 @@
 
 namespace rolldem {
 
-template <class ExecSpace>
+template <class ExecSpace, class P = DoublePrecision>
 class FrameWriter {
 public:
-  FrameWriter(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
+  FrameWriter(const Simulation<ExecSpace, P>& sim, const scene::RenderSection& section,
               const std::string& dir)
       : dir_(dir + "/frames") {
     if (!section.enabled)
@@ -36,7 +36,7 @@ public:
   // True when the step about to end at time t should produce a frame.
   bool due(double t) const { return renderer_ && t >= next_ - 1e-12; }
 
-  void write(const Simulation<ExecSpace>& sim) {
+  void write(const Simulation<ExecSpace, P>& sim) {
     const ProfilingRegion region("rolldem::render_frame");
     renderer_->set_walls(render::wall_planes(sim));
     const auto& image = renderer_->render_frame(sim.particles(), sim.time());
@@ -63,8 +63,8 @@ private:
 
 // One still image of the current state coloured by `field` with `colormap` (e.g. the paper's
 // Fig. 3: "layers"; Fig. 4: "uz" in gray), with the scene's camera settings.
-template <class ExecSpace>
-void write_still(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
+template <class ExecSpace, class P = DoublePrecision>
+void write_still(const Simulation<ExecSpace, P>& sim, const scene::RenderSection& section,
                  render::Field field, render::Colormap colormap, const std::string& path) {
   render::RenderSettings settings = section.settings;
   settings.field = field;
@@ -78,8 +78,8 @@ void write_still(const Simulation<ExecSpace>& sim, const scene::RenderSection& s
 
 // [[render.stills]] of the current state into `dir`, "{variant}" in their names replaced by
 // `variant` (the paper's Figs. 3 and 4 in examples/retaining_wall.toml).
-template <class ExecSpace>
-void write_stills(const Simulation<ExecSpace>& sim, const scene::RenderSection& section,
+template <class ExecSpace, class P = DoublePrecision>
+void write_stills(const Simulation<ExecSpace, P>& sim, const scene::RenderSection& section,
                   const std::string& dir, const std::string& variant) {
   for (const scene::Still& still : section.stills) {
     std::string file = still.file;

@@ -45,7 +45,7 @@ const char* until_name(scene::Stage::Until u) {
 //! One run (the shared stages, or one variant) in one output folder: its stages in order, each
 //! a loop of steps with its outputs (series rows, PNG frames), the watchdog, checkpoints and a
 //! progress line; then summary.json.
-template <class ExecSpace>
+template <class ExecSpace, class P>
 class StageRunner {
 public:
   StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
@@ -55,10 +55,10 @@ public:
         fingerprint_(run_fingerprint(options.scene_hash, scene)) {
     std::filesystem::create_directories(dir_);
     // Fitted to the initial state, also when resuming: a resumed run draws the same frames.
-    frames_ = std::make_unique<FrameWriter<ExecSpace>>(sim_, scene_.render, dir_);
+    frames_ = std::make_unique<FrameWriter<ExecSpace, P>>(sim_, scene_.render, dir_);
   }
 
-  const Simulation<ExecSpace>& simulation() const { return sim_; }
+  const Simulation<ExecSpace, P>& simulation() const { return sim_; }
   std::string checkpoint_path() const { return dir_ + "/checkpoint.bin"; }
 
   //! With --resume: true if this run's checkpoint says it finished (its outputs are complete).
@@ -380,10 +380,10 @@ private:
   const scene::Scene& scene_;
   std::string dir_;
   RunOptions options_;
-  Simulation<ExecSpace> sim_;
-  RunGuard<ExecSpace> guard_;
-  SeriesOutput<ExecSpace> series_;
-  std::unique_ptr<FrameWriter<ExecSpace>> frames_;
+  Simulation<ExecSpace, P> sim_;
+  RunGuard<ExecSpace, P> guard_;
+  SeriesOutput<ExecSpace, P> series_;
+  std::unique_ptr<FrameWriter<ExecSpace, P>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;
   std::map<std::string, std::string> summary_entries_; // extra summary.json entries
@@ -408,14 +408,14 @@ static std::string saved_pack_recipe(const std::string& path) {
   }
 }
 
-template <class ExecSpace>
-RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
+template <class ExecSpace, class P>
+RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
   const auto stages = effective_stages(scene);
   // One run of some stages in one folder; with --resume, a finished one is skipped and an
   // interrupted one continues from its checkpoint. `after` writes its extra outputs.
   auto run_in = [&](const scene::Scene& s, const std::string& dir,
                     const std::vector<scene::Stage>& list, auto after) {
-    StageRunner<ExecSpace> runner(s, dir, options);
+    StageRunner<ExecSpace, P> runner(s, dir, options);
     if (runner.already_finished()) {
       std::fprintf(stderr, "rolldem: %s is complete in %s (its checkpoint says finished)\n",
                    s.name.c_str(), dir.c_str());
@@ -426,9 +426,9 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     runner.mark_finished();
     return summary;
   };
-  const auto nothing = [](const StageRunner<ExecSpace>&) {};
+  const auto nothing = [](const StageRunner<ExecSpace, P>&) {};
   if (scene.variants.empty())
-    return run_in(scene, options.out_dir, stages, [&](const StageRunner<ExecSpace>& runner) {
+    return run_in(scene, options.out_dir, stages, [&](const StageRunner<ExecSpace, P>& runner) {
       write_stills(runner.simulation(), scene.render, options.out_dir, ""); // [[render.stills]]
     });
 
@@ -475,7 +475,7 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     sv.particles = pack.particles;
     sv.name = scene.name + "/" + v.name;
     const std::string dir = options.out_dir + "/" + v.name;
-    const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace>& runner) {
+    const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace, P>& runner) {
       // The final state, for `rolldem render` (e.g. with --reference the shared pack).
       runner.write_state(dir + "/final.csv");
       write_stills(runner.simulation(), scene.render, options.out_dir, v.name); // [[render.stills]]
@@ -487,6 +487,18 @@ RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
     throw scene::SceneError("--variant " + options.only_variant +
                             ": the scene has no such variant");
   return total;
+}
+
+// The scene's precision picks the Simulation instantiation, once, here.
+template <class ExecSpace>
+RunSummary run_scene(const scene::Scene& scene, const RunOptions& options) {
+  if (!precision_built(scene.simulation.precision))
+    throw scene::SceneError(scene.source + ": precision \"" +
+                            precision_name(scene.simulation.precision) +
+                            "\" is not built into this rolldem (CMake ROLLDEM_PRECISIONS)");
+  return with_precision(scene.simulation.precision, [&](auto precision) {
+    return run_scene_in<ExecSpace, decltype(precision)>(scene, options);
+  });
 }
 
 template RunSummary run_scene<Kokkos::Serial>(const scene::Scene&, const RunOptions&);

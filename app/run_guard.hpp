@@ -17,10 +17,10 @@
 
 namespace rolldem {
 
-template <class ExecSpace>
+template <class ExecSpace, class P = DoublePrecision>
 class RunGuard {
 public:
-  RunGuard(const Simulation<ExecSpace>& sim, const scene::Scene& scene, const std::string& dir,
+  RunGuard(const Simulation<ExecSpace, P>& sim, const scene::Scene& scene, const std::string& dir,
            bool enabled)
       : scene_(scene), dir_(dir), enabled_(enabled), watchdog_(sim) {}
 
@@ -37,7 +37,7 @@ public:
   //! WatchdogError. A `peek` (before a checkpoint, whose timing may depend on the wall clock)
   //! neither counts nor moves the energy baseline, so that the counters and the checks of a
   //! resumed run are those of an uninterrupted one.
-  void check(const Simulation<ExecSpace>& sim, bool peek = false) {
+  void check(const Simulation<ExecSpace, P>& sim, bool peek = false) {
     if (!enabled_)
       return;
     const auto t0 = std::chrono::steady_clock::now();
@@ -101,7 +101,7 @@ private:
   const scene::Scene& scene_;
   std::string dir_;
   bool enabled_;
-  Watchdog<ExecSpace> watchdog_;
+  Watchdog<ExecSpace, P> watchdog_;
   long checks_ = 0, stage_checks_ = 0;             // checks in the run, in the stage
   double seconds_ = 0;                             // wall time of this stage's checks
   double stage_max_overlap_ = 0, max_overlap_ = 0; // deepest overlap fraction seen by checks

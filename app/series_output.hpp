@@ -19,10 +19,10 @@
 
 namespace rolldem {
 
-template <class ExecSpace>
+template <class ExecSpace, class P = DoublePrecision>
 class SeriesOutput {
 public:
-  SeriesOutput(const Simulation<ExecSpace>& sim, const scene::Scene& scene)
+  SeriesOutput(const Simulation<ExecSpace, P>& sim, const scene::Scene& scene)
       : scene_(scene), every_(scene.output.every) {
     for (int w = 0; w < sim.walls().n; ++w)
       start_points_.push_back(sim.walls().w[w].point);
@@ -42,10 +42,10 @@ public:
 
   //! True when the step about to be taken ends at or after the next row's time (the first row
   //! is at the start of the first stage).
-  bool due_after_step(const Simulation<ExecSpace>& sim) const {
+  bool due_after_step(const Simulation<ExecSpace, P>& sim) const {
     return sim.time() + sim.dt() >= next_ - 1e-12;
   }
-  bool due_now(const Simulation<ExecSpace>& sim) {
+  bool due_now(const Simulation<ExecSpace, P>& sim) {
     if (next_ < 0)
       next_ = sim.time();
     return sim.time() >= next_ - 1e-12;
@@ -62,7 +62,7 @@ public:
 
   //! Writes the row of the current state (the last step recorded loads); returns its kinetic
   //! energy.
-  double write_row(const Simulation<ExecSpace>& sim, int stage) {
+  double write_row(const Simulation<ExecSpace, P>& sim, int stage) {
     const ProfilingRegion region("rolldem::output_row");
     const double ke = sim.kinetic_energy();
     std::vector<double> row = {sim.time(), static_cast<double>(stage), ke};
@@ -131,7 +131,7 @@ private:
   };
 
   // Current index of a named particle (indices change when particles are removed or sorted).
-  int index_of(const Simulation<ExecSpace>& sim, const std::string& name) {
+  int index_of(const Simulation<ExecSpace, P>& sim, const std::string& name) {
     if (sim.layout_version() != cached_layout_) {
       names_.clear();
       const auto index = sim.index_of_ids();

@@ -28,8 +28,8 @@ struct StagePlan {
   bool settles() const { return stage.until == scene::Stage::Until::Settled; }
 
   //! The moved wall's velocity for the coming step: the ramp at the step's midpoint.
-  template <class E>
-  void drive_wall(Simulation<E>& sim) const {
+  template <class E, class P>
+  void drive_wall(Simulation<E, P>& sim) const {
     if (wall >= 0)
       sim.set_wall_velocity(wall, ramp_factor(sim.time() - t0 + 0.5 * sim.dt(), stage.ramp_time) *
                                       velocity);
@@ -37,8 +37,8 @@ struct StagePlan {
 
   //! Decided before stepping, so that the last step records loads: the end time or, for
   //! until = "wall_displacement", the wall's travel is reached after the coming step.
-  template <class E>
-  bool last_step(const Simulation<E>& sim) const {
+  template <class E, class P>
+  bool last_step(const Simulation<E, P>& sim) const {
     bool last = sim.time() + sim.dt() >= end_time - 1e-12;
     if (stage.until == scene::Stage::Until::WallDisplacement && wall >= 0) {
       const auto& w = sim.walls().w[wall];
@@ -49,12 +49,12 @@ struct StagePlan {
 
   //! Steps left until the end time, and (-1 if the stage does not end on it) until the wall
   //! has travelled its distance at full speed: for the progress line.
-  template <class E>
-  double steps_left(const Simulation<E>& sim) const {
+  template <class E, class P>
+  double steps_left(const Simulation<E, P>& sim) const {
     return (end_time - sim.time()) / sim.dt();
   }
-  template <class E>
-  double wall_steps_left(const Simulation<E>& sim) const {
+  template <class E, class P>
+  double wall_steps_left(const Simulation<E, P>& sim) const {
     if (stage.until != scene::Stage::Until::WallDisplacement || !(speed > 0))
       return -1;
     const double displacement = wall >= 0 ? norm(sim.walls().w[wall].point - wall_start) : 0;

@@ -8,15 +8,17 @@
 
 namespace rolldem {
 
-// Geometry and kinematics of one contact seen from body i.
-struct ContactKinematics {
+// Geometry and kinematics of one contact seen from body i, in the law's scalar T.
+template <class T>
+struct ContactKinematicsT {
+  using Vec3 = Vec3T<T>;
   Vec3 n;            // unit normal from i's centre toward the other body
-  real delta;        // overlap, > 0
-  real lever;        // distance from i's centre to the contact point (its radius)
-  real r_eff;        // R* = r_i r_j / (r_i + r_j) (wall: r_i); also the rolling radius r_ij
-  real m_eff;        // m* (wall: m_i)
-  real inertia_eff;  // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT dashpot (relative spin)
-  real inertia_roll; // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
+  T delta;           // overlap, > 0
+  T lever;           // distance from i's centre to the contact point (its radius)
+  T r_eff;           // R* = r_i r_j / (r_i + r_j) (wall: r_i); also the rolling radius r_ij
+  T m_eff;           // m* (wall: m_i)
+  T inertia_eff;     // 1 / (1/I_i + 1/I_j) (wall: I_i): CDT dashpot (relative spin)
+  T inertia_roll;    // EPSD: 1/(1/(I_i+m_i r_i^2) + 1/(I_j+m_j r_j^2)) (wall: I_i + m_i r_i^2)
                      // = 3.5 inertia_eff for solid spheres (I = 2/5 m r^2)
   Vec3 dv;           // v_i - v_j at t + dt/2 (velocity Verlet's half step)
   Vec3 w_lever;      // r_i w_i + r_j w_j (wall: r_i w_i): contact-point velocity from spin
@@ -25,35 +27,43 @@ struct ContactKinematics {
   Vec3 w_rel;        // w_i - w_j (wall: w_i)
 };
 
-struct ContactResult {
+template <class T>
+struct ContactResultT {
+  using Vec3 = Vec3T<T>;
   Vec3 force;      // on i
   Vec3 n_cross_ft; // n x (tangential force on i): torque on i = lever n x f_t
   Vec3 rolling;    // rolling resistance moment on i (on j: its opposite)
-  real fn;         // magnitude of the normal force (>= 0)
+  T fn;            // magnitude of the normal force (>= 0)
   // Total torque on i about its centre.
-  KOKKOS_FORCEINLINE_FUNCTION Vec3 torque(real lever) const { return lever * n_cross_ft + rolling; }
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 torque(T lever) const { return lever * n_cross_ft + rolling; }
 };
+using ContactKinematics = ContactKinematicsT<real>;
+using ContactResult = ContactResultT<real>;
 
 // Removes the normal component of a stored tangential vector and restores its length, so
 // history follows the contact plane as the pair rotates. Branch-free (a zero vector, or one
 // along n, comes back zero).
-KOKKOS_FORCEINLINE_FUNCTION Vec3 rotate_into_plane(Vec3 h, Vec3 n) {
-  const real m0 = dot(h, h);
+template <class T>
+KOKKOS_FORCEINLINE_FUNCTION Vec3T<T> rotate_into_plane(Vec3T<T> h, Vec3T<T> n) {
+  const T m0 = dot(h, h);
   h = h - dot(h, n) * n;
-  const real m1 = dot(h, h);
-  return (m1 > 0 ? math::sqrt(m0 / m1) : real(0)) * h;
+  const T m1 = dot(h, h);
+  return (m1 > 0 ? math::sqrt(m0 / m1) : T(0)) * h;
 }
 
 // The plastic limit both rolling springs share: a spring beyond mu_r r_ij |F_n| is cut back to it
 // and is then the moment (perfectly plastic, dashpot off); below it the moment is spring +
 // dashpot, that total capped at the limit too. One square root: only one of the two is capped.
-KOKKOS_FORCEINLINE_FUNCTION Vec3 capped_rolling_moment(Vec3& spring, Vec3 dashpot, real m_plastic) {
-  const real limit2 = m_plastic * m_plastic;
-  const real h2 = dot(spring, spring);
+template <class T>
+KOKKOS_FORCEINLINE_FUNCTION Vec3T<T> capped_rolling_moment(Vec3T<T>& spring, Vec3T<T> dashpot,
+                                                           T m_plastic) {
+  using Vec3 = Vec3T<T>;
+  const T limit2 = m_plastic * m_plastic;
+  const T h2 = dot(spring, spring);
   const bool plastic = h2 > limit2;
   const Vec3 m = select(plastic, spring, spring + dashpot);
-  const real m2 = plastic ? h2 : dot(m, m);
-  const Vec3 capped = (m2 > limit2 ? m_plastic / math::sqrt(m2) : real(1)) * m;
+  const T m2 = plastic ? h2 : dot(m, m);
+  const Vec3 capped = (m2 > limit2 ? m_plastic / math::sqrt(m2) : T(1)) * m;
   spring = select(plastic, capped, spring);
   return capped;
 }
@@ -64,39 +74,46 @@ constexpr real kCdtStepsPerRadian2 = kCdtStepsPerRadian * kCdtStepsPerRadian;
 
 //! What the contact law needs of the step, computed once per launch on the host (no division
 //! by dt per contact).
-struct StepConstants {
-  real dt_hist;     //!< the time the histories advance by: dt in a step, 0 to re-evaluate
-  real cdt_k_per_i; //!< CDT k_r / I_eff = 1 / (kCdtStepsPerRadian stick_dt)^2
-  real cdt_c_per_i; //!< CDT dashpot / (eta_r I_eff) = 2 / (kCdtStepsPerRadian stick_dt)
-  KOKKOS_INLINE_FUNCTION static StepConstants of(real stick_dt, real dt_hist) {
-    return {dt_hist, 1 / (kCdtStepsPerRadian2 * stick_dt * stick_dt),
-            (2 / kCdtStepsPerRadian) / stick_dt};
+//! Computed in double and rounded once to the law's scalar T.
+template <class T>
+struct StepConstantsT {
+  T dt_hist;     //!< the time the histories advance by: dt in a step, 0 to re-evaluate
+  T cdt_k_per_i; //!< CDT k_r / I_eff = 1 / (kCdtStepsPerRadian stick_dt)^2
+  T cdt_c_per_i; //!< CDT dashpot / (eta_r I_eff) = 2 / (kCdtStepsPerRadian stick_dt)
+  KOKKOS_INLINE_FUNCTION static StepConstantsT of(real stick_dt, real dt_hist) {
+    return {static_cast<T>(dt_hist),
+            static_cast<T>(1 / (kCdtStepsPerRadian2 * stick_dt * stick_dt)),
+            static_cast<T>((2 / kCdtStepsPerRadian) / stick_dt)};
   }
 };
+using StepConstants = StepConstantsT<real>;
 
 //! CDT, paper eq. (5): M = -w_rel/|w_rel| mu_r r_ij |F_n| while the pair rolls, any sub-limit
 //! moment held without turning once it stops. An elastic-plastic spring on the whole w_rel:
 //! spring += -k_r dt_hist w_rel, k_r = I_eff / (5 dt)^2 (dt = Simulation::stick_dt), plus a
 //! dashpot 2 eta_r sqrt(I_eff k_r) below the cap mu_r r_ij |F_n|; kept in the lab frame.
 //! Derivation, stability bound (14 contacts at eta_r = 0.3) and history: docs/design.md.
-KOKKOS_FORCEINLINE_FUNCTION Vec3 cdt_moment(const PairParams& p, const ContactKinematics& c,
-                                            real fn, const StepConstants& k, Vec3& spring) {
+template <class T>
+KOKKOS_FORCEINLINE_FUNCTION Vec3T<T> cdt_moment(const PairParamsT<T>& p,
+                                                const ContactKinematicsT<T>& c, T fn,
+                                                const StepConstantsT<T>& k, Vec3T<T>& spring) {
   spring += (-k.cdt_k_per_i * c.inertia_eff * k.dt_hist) * c.w_rel;
-  const real c_r = p.rolling_damping * k.cdt_c_per_i * c.inertia_eff; // 2 eta sqrt(I k_r)
+  const T c_r = p.rolling_damping * k.cdt_c_per_i * c.inertia_eff; // 2 eta sqrt(I k_r)
   return capped_rolling_moment(spring, (-c_r) * c.w_rel, p.mu_r * c.r_eff * fn);
 }
 
 //! EPSD (Ai et al. 2011, model C): an incremental spring on the rolling part of w_rel (twist
 //! excluded), k_r = 2.25 S_n mu_r^2 r_ij^2 (Iwashita & Oda), plus a dashpot
 //! eta_r 2 sqrt(I_r k_r), the total capped at mu_r r_ij |F_n| (docs/design.md: why the total).
-KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactKinematics& c,
-                                             real fn, real s_n, const StepConstants& k,
-                                             Vec3& spring) {
-  const Vec3 w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
-  const real k_r = real(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
+template <class T>
+KOKKOS_FORCEINLINE_FUNCTION Vec3T<T> epsd_moment(const PairParamsT<T>& p,
+                                                 const ContactKinematicsT<T>& c, T fn, T s_n,
+                                                 const StepConstantsT<T>& k, Vec3T<T>& spring) {
+  const Vec3T<T> w_roll = c.w_rel - dot(c.w_rel, c.n) * c.n;
+  const T k_r = T(2.25) * s_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
   spring = rotate_into_plane(spring, c.n);
   spring += (-k_r * k.dt_hist) * w_roll;
-  const real c_r = p.rolling_damping * 2 * math::sqrt(c.inertia_roll * k_r);
+  const T c_r = p.rolling_damping * 2 * math::sqrt(c.inertia_roll * k_r);
   return capped_rolling_moment(spring, (-c_r) * w_roll, p.mu_r * c.r_eff * fn);
 }
 
@@ -104,28 +121,28 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 epsd_moment(const PairParams& p, const ContactK
 // shear: tangential spring displacement of this contact (history, updated in place);
 // spring: the rolling spring moment of CDT or EPSD (history, updated in place; unused otherwise).
 // The overlap must be >= 0 (a pair kernel passes 0 for pairs apart and discards the result).
-template <bool Friction, bool Damping, RollingModels Rolling>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
-                                                        const ContactKinematics& c,
-                                                        const StepConstants& k, Vec3& shear,
-                                                        Vec3& spring) {
-  ContactResult out;
-  const real sqrt_rd = math::sqrt(c.r_eff * c.delta);
-  const real s_n = 2 * p.e_star * sqrt_rd;   // normal tangent stiffness dF_n/d(delta)
-  real fn = real(2.0 / 3.0) * s_n * c.delta; // 4/3 E* sqrt(R*) delta^{3/2}
-  real damp_n = 0;                           // sqrt(m* S_n)
+template <bool Friction, bool Damping, RollingModels Rolling, class T>
+KOKKOS_FORCEINLINE_FUNCTION ContactResultT<T>
+contact_force(const PairParamsT<T>& p, const ContactKinematicsT<T>& c, const StepConstantsT<T>& k,
+              Vec3T<T>& shear, Vec3T<T>& spring) {
+  using Vec3 = Vec3T<T>;
+  ContactResultT<T> out;
+  const T sqrt_rd = math::sqrt(c.r_eff * c.delta);
+  const T s_n = 2 * p.e_star * sqrt_rd; // normal tangent stiffness dF_n/d(delta)
+  T fn = T(2.0 / 3.0) * s_n * c.delta;  // 4/3 E* sqrt(R*) delta^{3/2}
+  T damp_n = 0;                         // sqrt(m* S_n)
   if constexpr (Damping) {
     damp_n = math::sqrt(c.m_eff * s_n);
     fn += p.gamma_n * damp_n * dot(c.dv_pred, c.n);
   }
-  fn = math::max(fn, real(0)); // no attraction
+  fn = math::max(fn, T(0)); // no attraction
   out.fn = fn;
   out.force = (-fn) * c.n;
   out.n_cross_ft = {0, 0, 0};
   out.rolling = {0, 0, 0};
 
   if constexpr (Friction) {
-    const real s_t = 8 * p.g_star * sqrt_rd;
+    const T s_t = 8 * p.g_star * sqrt_rd;
     const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
     const Vec3 v_t = v_c - dot(v_c, c.n) * c.n;
     shear = rotate_into_plane(shear, c.n);
@@ -138,12 +155,12 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
       f_damp = (-p.gamma_n * damp_n * p.sqrt_st_over_sn) * u_t;
     }
     const Vec3 f_spring = (-s_t) * shear + f_damp;
-    const real f_max = p.mu * fn;
-    const real f_mag2 = dot(f_spring, f_spring);
+    const T f_max = p.mu * fn;
+    const T f_mag2 = dot(f_spring, f_spring);
     // Sliding: cap at Coulomb and reset the spring so it holds the capped force.
     const bool slide = f_mag2 > f_max * f_max;
-    const Vec3 f_t = (slide ? f_max / math::sqrt(f_mag2) : real(1)) * f_spring;
-    shear = select(slide, (real(-1) / s_t) * (f_t - f_damp), shear);
+    const Vec3 f_t = (slide ? f_max / math::sqrt(f_mag2) : T(1)) * f_spring;
+    shear = select(slide, (T(-1) / s_t) * (f_t - f_damp), shear);
     out.force += f_t;
     out.n_cross_ft = cross(c.n, f_t);
   } else {
@@ -170,19 +187,19 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
 // dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the
 // histories advance by, dt in a step and 0 when the forces of the current state are re-evaluated
 // (set-up, stage changes).
-template <bool Friction, bool Damping, RollingModels Rolling>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
-                                                        const ContactKinematics& c, real dt,
-                                                        real dt_hist, Vec3& shear, Vec3& spring) {
-  return contact_force<Friction, Damping, Rolling>(p, c, StepConstants::of(dt, dt_hist), shear,
+template <bool Friction, bool Damping, RollingModels Rolling, class T>
+KOKKOS_FORCEINLINE_FUNCTION ContactResultT<T>
+contact_force(const PairParamsT<T>& p, const ContactKinematicsT<T>& c, real dt, real dt_hist,
+              Vec3T<T>& shear, Vec3T<T>& spring) {
+  return contact_force<Friction, Damping, Rolling>(p, c, StepConstantsT<T>::of(dt, dt_hist), shear,
                                                    spring);
 }
 
 // A step's evaluation: the histories advance by dt.
-template <bool Friction, bool Damping, RollingModels Rolling>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult contact_force(const PairParams& p,
-                                                        const ContactKinematics& c, real dt,
-                                                        Vec3& shear, Vec3& spring) {
+template <bool Friction, bool Damping, RollingModels Rolling, class T>
+KOKKOS_FORCEINLINE_FUNCTION ContactResultT<T> contact_force(const PairParamsT<T>& p,
+                                                            const ContactKinematicsT<T>& c, real dt,
+                                                            Vec3T<T>& shear, Vec3T<T>& spring) {
   return contact_force<Friction, Damping, Rolling>(p, c, dt, dt, shear, spring);
 }
 

@@ -22,11 +22,11 @@ namespace rolldem {
 // slots of lower rows only, so it is complete once its chunk is done, unless a slot comes from
 // the previous stripe (another thread): those few particles are summed in a second, short
 // launch. The sums themselves are the same, in the same order, as the two-launch form.
-template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec>
+template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec>
 struct BlockedForceKernel {
   static constexpr int kChunk = 256; // particles per chunk: ~1000 slots, their results in L2
-  using Pairs = PairForceKernel<ExecSpace, F, D, R>;
-  using Particles = ParticleForceKernel<ExecSpace, F, D, R, M, Rec>;
+  using Pairs = PairForceKernel<ExecSpace, P, F, D, R>;
+  using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec>;
   Pairs pairs;
   Particles particles;
   int n, stripes;
@@ -62,12 +62,12 @@ struct BlockedForceKernel {
   }
 };
 
-template <class ExecSpace, bool F, bool D, RollingModels R, bool M, bool Rec>
-void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
-  using Pairs = PairForceKernel<ExecSpace, F, D, R>;
-  using Particles = ParticleForceKernel<ExecSpace, F, D, R, M, Rec>;
+template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec>
+void run_force_kernel(const ForceViews<ExecSpace, P>& v, ExecSpace space) {
+  using Pairs = PairForceKernel<ExecSpace, P, F, D, R>;
+  using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec>;
   if constexpr (kHostLanes<ExecSpace>) {
-    using Blocked = BlockedForceKernel<ExecSpace, F, D, R, M, Rec>;
+    using Blocked = BlockedForceKernel<ExecSpace, P, F, D, R, M, Rec>;
     const int stripes = v.p.n > 0 ? std::min(space.concurrency(), v.p.n) : 0;
     const Blocked k{Pairs{v}, Particles{v}, v.p.n, stripes};
     Kokkos::parallel_for(
@@ -88,48 +88,50 @@ void run_force_kernel(const ForceViews<ExecSpace>& v, ExecSpace space) {
   }
 }
 
-template <class ExecSpace>
-using ForceFnPtr = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
+template <class ExecSpace, class P = DoublePrecision>
+using ForceFnPtr = void (*)(const ForceViews<ExecSpace, P>&, ExecSpace);
 
 namespace detail {
-template <class E, bool F, bool D, RollingModels R, bool M>
-ForceFnPtr<E> pick_record(bool rec) {
-  return rec ? &run_force_kernel<E, F, D, R, M, true> : &run_force_kernel<E, F, D, R, M, false>;
+template <class E, class P, bool F, bool D, RollingModels R, bool M>
+ForceFnPtr<E, P> pick_record(bool rec) {
+  return rec ? &run_force_kernel<E, P, F, D, R, M, true>
+             : &run_force_kernel<E, P, F, D, R, M, false>;
 }
-template <class E, bool F, bool D, RollingModels R>
-ForceFnPtr<E> pick_moving(bool moving, bool rec) {
-  return moving ? pick_record<E, F, D, R, true>(rec) : pick_record<E, F, D, R, false>(rec);
+template <class E, class P, bool F, bool D, RollingModels R>
+ForceFnPtr<E, P> pick_moving(bool moving, bool rec) {
+  return moving ? pick_record<E, P, F, D, R, true>(rec) : pick_record<E, P, F, D, R, false>(rec);
 }
-template <class E, bool F, bool D>
-ForceFnPtr<E> pick_rolling(RollingModels models, bool moving, bool rec) {
+template <class E, class P, bool F, bool D>
+ForceFnPtr<E, P> pick_rolling(RollingModels models, bool moving, bool rec) {
   switch (models) {
   case kCdtBit:
-    return pick_moving<E, F, D, kCdtBit>(moving, rec);
+    return pick_moving<E, P, F, D, kCdtBit>(moving, rec);
   case kEpsdBit:
-    return pick_moving<E, F, D, kEpsdBit>(moving, rec);
+    return pick_moving<E, P, F, D, kEpsdBit>(moving, rec);
   case kCdtAndEpsd:
-    return pick_moving<E, F, D, kCdtAndEpsd>(moving, rec);
+    return pick_moving<E, P, F, D, kCdtAndEpsd>(moving, rec);
   default:
-    return pick_moving<E, F, D, kNoRolling>(moving, rec);
+    return pick_moving<E, P, F, D, kNoRolling>(moving, rec);
   }
 }
-template <class E, bool F>
-ForceFnPtr<E> pick_damping(bool damping, RollingModels policy, bool moving, bool rec) {
-  return damping ? pick_rolling<E, F, true>(policy, moving, rec)
-                 : pick_rolling<E, F, false>(policy, moving, rec);
+template <class E, class P, bool F>
+ForceFnPtr<E, P> pick_damping(bool damping, RollingModels policy, bool moving, bool rec) {
+  return damping ? pick_rolling<E, P, F, true>(policy, moving, rec)
+                 : pick_rolling<E, P, F, false>(policy, moving, rec);
 }
 } // namespace detail
 
-template <class ExecSpace>
-ForceFnPtr<ExecSpace> pick_force_kernel(const SceneFeatures& f, bool record) {
+template <class ExecSpace, class P = DoublePrecision>
+ForceFnPtr<ExecSpace, P> pick_force_kernel(const SceneFeatures& f, bool record) {
   const RollingModels policy = f.rolling();
   return f.friction
-             ? detail::pick_damping<ExecSpace, true>(f.damping, policy, f.moving_walls, record)
-             : detail::pick_damping<ExecSpace, false>(f.damping, policy, f.moving_walls, record);
+             ? detail::pick_damping<ExecSpace, P, true>(f.damping, policy, f.moving_walls, record)
+             : detail::pick_damping<ExecSpace, P, false>(f.damping, policy, f.moving_walls, record);
 }
 
 // Human-readable name of the instantiation, printed by runs and benchmarks.
-inline std::string force_kernel_name(const SceneFeatures& f) {
+inline std::string force_kernel_name(const SceneFeatures& f,
+                                     Precision precision = Precision::Double) {
   const RollingModels r = f.rolling();
   const char* rolling = r == kCdtAndEpsd ? "mixed"
                         : r == kCdtBit   ? "cdt"
@@ -137,7 +139,10 @@ inline std::string force_kernel_name(const SceneFeatures& f) {
                                          : "none";
   return std::string("contact<friction=") + (f.friction ? "on" : "off") +
          ",damping=" + (f.damping ? "on" : "off") + ",rolling=" + rolling +
-         ",walls=" + (f.moving_walls ? "moving" : "fixed") + ">";
+         ",walls=" + (f.moving_walls ? "moving" : "fixed") +
+         (precision == Precision::Double ? ""
+                                         : std::string(",precision=") + precision_name(precision)) +
+         ">";
 }
 
 } // namespace rolldem

@@ -19,10 +19,10 @@ constexpr real kNoContactZ = -1e300;
 //! Per-slot results of the pair launch, one row per slot of the neighbour list (SoA: each
 //! component contiguous, so a SIMD lane loop stores whole vectors). Seen from the row's
 //! particle i: the reaction on the neighbour j is -force, rj n_cross_ft - rolling.
-template <class ExecSpace>
+template <class ExecSpace, class F = real>
 struct SlotResults {
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
-  using view = Kokkos::View<real* [3], Kokkos::LayoutLeft, device_type>;
+  using view = Kokkos::View<F* [3], Kokkos::LayoutLeft, device_type>;
   view force;      // (capacity) contact force on i; 0 when the pair is apart
   view n_cross_ft; // (capacity, or empty without friction) n x tangential force on i
   view rolling;    // (capacity, or empty without rolling) rolling moment on i
@@ -38,31 +38,35 @@ struct SlotResults {
   }
 };
 
-template <class ExecSpace>
+//! P: the precision (kernels/precision.hpp); S its state scalar, F its force scalar.
+template <class ExecSpace, class P = DoublePrecision>
 struct ForceViews {
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
-  ParticleViews<device_type> p;
-  PairStateView<device_type> state; // the pair launch's packed particle rows (pair_state.hpp)
-  typename NeighborList<ExecSpace>::Buffers nb;
+  using precision = P;
+  using S = typename P::state;
+  using F = typename P::force;
+  ParticleViews<device_type, P> p;
+  PairStateView<device_type, S> state; // the pair launch's packed particle rows (pair_state.hpp)
+  typename NeighborList<ExecSpace, P>::Buffers nb;
   ContactIndex<ExecSpace> index;
-  SlotResults<ExecSpace> slot;
+  SlotResults<ExecSpace, F> slot;
   int n_slots;       // slots in use (NeighborList::pairs)
   bool vector_lanes; // pair launch: SIMD lanes over every slot, or a scalar loop skipping pairs
                      // apart
-  Kokkos::View<real* [3], device_type> v_dash;       // the dashpots' velocities: v_pred in a
-  Kokkos::View<real* [3], device_type> omega_dash;   // step, v and omega to re-evaluate
-  Kokkos::View<real** [3], device_type> wall_shear;  // (n, n_walls)
-  Kokkos::View<real** [3], device_type> wall_spring; // (n, n_walls) or empty
-  Kokkos::View<real** [4], device_type> wall_load;   // (n, n_walls): force on the wall, contact z
+  Kokkos::View<S* [3], device_type> v_dash;        // the dashpots' velocities: v_pred in a
+  Kokkos::View<S* [3], device_type> omega_dash;    // step, v and omega to re-evaluate
+  Kokkos::View<F** [3], device_type> wall_shear;   // (n, n_walls)
+  Kokkos::View<F** [3], device_type> wall_spring;  // (n, n_walls) or empty
+  Kokkos::View<real** [4], device_type> wall_load; // (n, n_walls): force on the wall, contact z
   Kokkos::View<unsigned*, device_type> wall_touch; // (n): bit w = history of wall w may be non-zero
   Kokkos::View<unsigned*, device_type> wall_near;  // (n): bit w = within r + skin at the build
   unsigned wall_tangential; // bit w: wall w has friction or rolling with some material
-  Kokkos::View<const PairParams*, device_type> pairs;
+  Kokkos::View<const PairParamsT<F>*, device_type> pairs;
   int n_materials;
   int one_pair; // pairs index when every particle has the same material (walls aside), else -1
   WallSet walls;
   Vec3 gravity;
-  StepConstants k;
+  StepConstantsT<F> k;
   bool kick;    // finish the step: v, omega += dt/2 a(t + dt) (false: re-evaluate only)
   real half_dt; // dt/2
   real decay;   // background damping factor of the kick (1 = none)

@@ -8,18 +8,22 @@
 #pragma once
 #include "cell_list.hpp"
 #include "contact_index.hpp"
+#include "precision.hpp"
 #include "types.hpp"
 
 namespace rolldem {
 
-template <class ExecSpace>
+//! P: the precision; positions in its state scalar, histories in its force scalar.
+template <class ExecSpace, class P = DoublePrecision>
 class NeighborList {
 public:
+  using S = typename P::state;
+  using H = typename P::force;
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   using int_view = Kokkos::View<int*, device_type>;
   // Histories per slot, each component contiguous: the pair launch's SIMD lanes load and
   // store whole vectors of consecutive slots.
-  using hist_view = Kokkos::View<real* [3], Kokkos::LayoutLeft, device_type>;
+  using hist_view = Kokkos::View<H* [3], Kokkos::LayoutLeft, device_type>;
 
   // Compressed rows (CSR): row i is neighbors(offset(i) .. offset(i) + count(i)); a slot's
   // history lives at the same position. No padding: the force kernel streams only used slots.
@@ -33,8 +37,8 @@ public:
   };
 
   Buffers cur, old;
-  ContactIndex<ExecSpace> index;                // slot owners and columns of cur (rebuilt with it)
-  Kokkos::View<real* [3], device_type> x_build; // positions at the last build
+  ContactIndex<ExecSpace> index;             // slot owners and columns of cur (rebuilt with it)
+  Kokkos::View<S* [3], device_type> x_build; // positions at the last build
   real skin = 0;
   int capacity = 0; // slots allocated in cur (>= pairs)
   int pairs = 0;    // slots in use
@@ -108,7 +112,7 @@ public:
         Kokkos::deep_copy(space, cur.spring, 0);
     }
     if (static_cast<int>(x_build.extent(0)) != n)
-      x_build = Kokkos::View<real* [3], device_type>("x_build", n);
+      x_build = Kokkos::View<S* [3], device_type>("x_build", n);
     Kokkos::deep_copy(space, x_build, Kokkos::subview(x, Kokkos::make_pair(0, n), Kokkos::ALL));
     build_index(n, space);
     ++builds;
@@ -138,7 +142,7 @@ public:
   // Forgets all history (e.g. after particles were removed or reordered).
   void invalidate() { builds = 0; }
   // Keeps the history but forces a rebuild at the next check (e.g. the skin changed).
-  void invalidate_positions() { Kokkos::deep_copy(x_build, real(1e300)); }
+  void invalidate_positions() { Kokkos::deep_copy(x_build, S(1e30)); } // within float range
 
 private:
   CellList<ExecSpace> cells_;
@@ -224,7 +228,7 @@ private:
           for (int s = c.offset(i); s < c.offset(i) + c.count(i); ++s) {
             const int oj = perm(c.neighbors(s));
             const int owner = oi < oj ? oi : oj, other = oi < oj ? oj : oi;
-            const real sign = oi < oj ? real(1) : real(-1);
+            const H sign = oi < oj ? H(1) : H(-1);
             const int end = o.offset(owner) + o.count(owner);
             int lo = o.offset(owner), hi = end; // binary search in the sorted old row
             while (lo < hi) {
@@ -236,9 +240,9 @@ private:
             }
             const bool found = lo < end && o.neighbors(lo) == other;
             for (int d = 0; d < 3; ++d) {
-              c.shear(s, d) = found ? sign * o.shear(lo, d) : real(0);
+              c.shear(s, d) = found ? sign * o.shear(lo, d) : H(0);
               if (roll)
-                c.spring(s, d) = found ? sign * o.spring(lo, d) : real(0);
+                c.spring(s, d) = found ? sign * o.spring(lo, d) : H(0);
             }
           }
         });
@@ -259,9 +263,9 @@ private:
               ++q;
             const bool found = q < oe && o.neighbors(q) == j;
             for (int d = 0; d < 3; ++d) {
-              c.shear(s, d) = found ? o.shear(q, d) : real(0);
+              c.shear(s, d) = found ? o.shear(q, d) : H(0);
               if (roll)
-                c.spring(s, d) = found ? o.spring(q, d) : real(0);
+                c.spring(s, d) = found ? o.spring(q, d) : H(0);
             }
           }
         });

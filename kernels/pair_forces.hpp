@@ -7,6 +7,7 @@
 #include "force_views.hpp"
 
 #include <cstddef>
+#include <type_traits>
 
 // The lane loop's vectorisation request (host compilers; -fopenmp-simd or -fopenmp).
 #if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
@@ -28,47 +29,57 @@ constexpr bool kHostLanes =
 // A slot-indexed (capacity, 3) LayoutLeft View as three component arrays: in a lane loop over
 // consecutive slots, plain pointers let the compiler see whole-vector loads and stores (through
 // the View it emitted gathers and scatters).
+template <class T>
 struct SlotColumns {
-  real *x, *y, *z;
+  T *x, *y, *z;
   template <class View>
   static SlotColumns of(const View& v) {
-    real* p = v.data();
+    T* p = v.data();
     const size_t s = v.extent(0);
     return {p, p + s, p + 2 * s};
   }
-  KOKKOS_FORCEINLINE_FUNCTION Vec3 load(int k) const { return {x[k], y[k], z[k]}; }
-  KOKKOS_FORCEINLINE_FUNCTION void store(int k, Vec3 a) const {
+  KOKKOS_FORCEINLINE_FUNCTION Vec3T<T> load(int k) const { return {x[k], y[k], z[k]}; }
+  KOKKOS_FORCEINLINE_FUNCTION void store(int k, Vec3T<T> a) const {
     x[k] = a.x;
     y[k] = a.y;
     z[k] = a.z;
   }
 };
 
-template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling>
+// P: the precision. The pair's geometry (separation, distance, overlap, normal) is computed in
+// its state scalar S, where the overlap's cancellation r_i + r_j - |d| keeps its digits; the
+// law and everything after it in the force scalar F.
+template <class ExecSpace, class P, bool Friction, bool Damping, RollingModels Rolling>
 struct PairForceKernel {
+  using S = typename P::state;
+  using F = typename P::force;
+  using Vec3 = Vec3T<F>;
   static constexpr bool kSpring = Rolling != 0; // CDT and EPSD keep a rolling spring
   // Slots per work item: a SIMD-friendly block on CPUs, one slot per thread on GPUs.
   static constexpr int kLanes = kHostLanes<ExecSpace> ? 64 : 1;
-  ForceViews<ExecSpace> s;
+  ForceViews<ExecSpace, P> s;
 
   static int work_items(int slots) { return (slots + kLanes - 1) / kLanes; }
 
   // The memory a lane touches, as plain pointers, taken once per block.
   struct Lanes {
     const int *owner, *neighbor;
-    const real* state; // PairStateView rows, pair_state::kWidth apart
-    SlotColumns force, n_cross_ft, rolling, shear, spring;
+    const S* state; // PairStateView rows, pair_state::kWidth apart
+    SlotColumns<F> force, n_cross_ft, rolling, shear, spring;
   };
 
   // One body's record as the law reads it: field f at a[f * Stride]. Stride 1 is a row of the
   // packed state itself; Stride kLanes is a lane of a staged block (below).
   template <int Stride>
   struct Record {
-    const real* a;
-    KOKKOS_FORCEINLINE_FUNCTION real get(int f) const { return a[f * Stride]; }
-    KOKKOS_FORCEINLINE_FUNCTION Vec3 get3(int f) const {
+    const S* a;
+    KOKKOS_FORCEINLINE_FUNCTION S get(int f) const { return a[f * Stride]; }
+    KOKKOS_FORCEINLINE_FUNCTION Vec3T<S> get3(int f) const {
       return {a[f * Stride], a[(f + 1) * Stride], a[(f + 2) * Stride]};
     }
+    // In the law's scalar.
+    KOKKOS_FORCEINLINE_FUNCTION F getf(int f) const { return static_cast<F>(get(f)); }
+    KOKKOS_FORCEINLINE_FUNCTION Vec3 get3f(int f) const { return vec_cast<F>(get3(f)); }
   };
 
   // A block's records transposed into lanes before the vector law runs: field f of lane q at
@@ -77,8 +88,8 @@ struct PairForceKernel {
   // the law then reads whole vectors. The values are the same, so are the results' bits.
   static constexpr int kStagedFields = pair_state::kOmegaDash + 3;
   struct Staged {
-    alignas(64) real i[kStagedFields * kLanes];
-    alignas(64) real j[kStagedFields * kLanes];
+    alignas(64) S i[kStagedFields * kLanes];
+    alignas(64) S j[kStagedFields * kLanes];
   };
 
   KOKKOS_INLINE_FUNCTION void operator()(const int block) const {
@@ -91,11 +102,11 @@ struct PairForceKernel {
     const Lanes l{s.index.owner.data(),
                   s.nb.neighbors.data(),
                   s.state.data(),
-                  SlotColumns::of(s.slot.force),
-                  SlotColumns::of(s.slot.n_cross_ft),
-                  SlotColumns::of(s.slot.rolling),
-                  SlotColumns::of(s.nb.shear),
-                  SlotColumns::of(s.nb.spring)};
+                  SlotColumns<F>::of(s.slot.force),
+                  SlotColumns<F>::of(s.slot.n_cross_ft),
+                  SlotColumns<F>::of(s.slot.rolling),
+                  SlotColumns<F>::of(s.nb.shear),
+                  SlotColumns<F>::of(s.nb.spring)};
     if (s.vector_lanes)
       lane_loop<true>(l, k0, k1);
     else
@@ -108,10 +119,10 @@ struct PairForceKernel {
   template <bool Vector>
   KOKKOS_FORCEINLINE_FUNCTION void lane_loop(const Lanes& l, const int k0, const int k1) const {
     if (s.one_pair >= 0) { // one pair type: its parameters stay in registers
-      const PairParams pp = s.pairs(s.one_pair);
-      lane_loop<Vector>(l, k0, k1, [&](int) -> const PairParams& { return pp; });
+      const PairParamsT<F> pp = s.pairs(s.one_pair);
+      lane_loop<Vector>(l, k0, k1, [&](int) -> const PairParamsT<F>& { return pp; });
     } else {
-      lane_loop<Vector>(l, k0, k1, [&](int k) -> const PairParams& {
+      lane_loop<Vector>(l, k0, k1, [&](int k) -> const PairParamsT<F>& {
         return s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k]));
       });
     }
@@ -135,7 +146,7 @@ struct PairForceKernel {
   }
 
   // Particle i's record (64-bit offsets: kWidth * i overflows int beyond 89 million particles).
-  KOKKOS_FORCEINLINE_FUNCTION static const real* row(const real* state, const int i) {
+  KOKKOS_FORCEINLINE_FUNCTION static const S* row(const S* state, const int i) {
     return state + static_cast<std::ptrdiff_t>(pair_state::kWidth) * i;
   }
 
@@ -145,15 +156,15 @@ struct PairForceKernel {
                                                 Staged& st) {
     int k = k0;
 #if defined(ROLLDEM_AVX512_STAGING)
-    if constexpr (kLanes % 8 == 0)
+    if constexpr (kLanes % 8 == 0 && std::is_same_v<S, double>) // the transposes are of doubles
       for (; k + 8 <= k1; k += 8) {
         transpose_records(l.state, l.owner + k, st.i + (k - k0));
         transpose_records(l.state, l.neighbor + k, st.j + (k - k0));
       }
 #endif
     for (; k < k1; ++k) {
-      const real* a = row(l.state, l.owner[k]);
-      const real* b = row(l.state, l.neighbor[k]);
+      const S* a = row(l.state, l.owner[k]);
+      const S* b = row(l.state, l.neighbor[k]);
       const int q = k - k0;
       for (int f = 0; f < kStagedFields; ++f) {
         st.i[f * kLanes + q] = a[f];
@@ -171,7 +182,7 @@ struct PairForceKernel {
 #pragma GCC diagnostic ignored "-Wuninitialized"
   // Records of particles id[0..7] (three cache lines each) to out[f * kLanes + q] = field f of
   // record q: per line, unpack pairs, then swap 128-bit lanes twice (24 shuffles per line).
-  static void transpose_records(const real* state, const int* id, real* out) {
+  static void transpose_records(const double* state, const int* id, double* out) {
     for (int line = 0; line * 8 < kStagedFields; ++line) {
       __m512d r[8];
       for (int q = 0; q < 8; ++q)
@@ -202,13 +213,13 @@ struct PairForceKernel {
 
   template <bool SkipApart, class Ri, class Rj>
   KOKKOS_FORCEINLINE_FUNCTION void slot(const Lanes& l, const int k, const Ri& bi, const Rj& bj,
-                                        const PairParams& pp) const {
+                                        const PairParamsT<F>& pp) const {
     using namespace pair_state;
-    const Vec3 d = bj.get3(kX) - bi.get3(kX);
-    const real ri = bi.get(kRadius), rj = bj.get(kRadius);
-    const real rsum = ri + rj;
-    const real d2 = dot(d, d);
-    const bool touch = d2 < rsum * rsum;
+    const Vec3T<S> d = bj.get3(kX) - bi.get3(kX);
+    const S ri_s = bi.get(kRadius), rj_s = bj.get(kRadius);
+    const S rsum_s = ri_s + rj_s;
+    const S d2 = dot(d, d);
+    const bool touch = d2 < rsum_s * rsum_s;
     const Vec3 zero{0, 0, 0};
     if constexpr (SkipApart) {
       if (!touch) {
@@ -224,33 +235,35 @@ struct PairForceKernel {
         return;
       }
     }
-    const real dist = math::sqrt(d2);
-    ContactKinematics c{};
-    c.n = (1 / dist) * d;
-    c.delta = touch ? rsum - dist : real(0);
+    const S dist = math::sqrt(d2);
+    ContactKinematicsT<F> c{};
+    c.n = vec_cast<F>((1 / dist) * d);
+    c.delta = static_cast<F>(touch ? rsum_s - dist : S(0));
+    const F ri = static_cast<F>(ri_s), rj = static_cast<F>(rj_s), rsum = ri + rj;
     c.lever = ri;
     // R* = ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij) from one division.
-    const real inv_mi = bi.get(kInvMass), inv_mj = bj.get(kInvMass);
-    const real inv_ii = bi.get(kInvInertia), inv_ij = bj.get(kInvInertia);
+    const F inv_mi = bi.getf(kInvMass), inv_mj = bj.getf(kInvMass);
+    const F inv_ii = bi.getf(kInvInertia), inv_ij = bj.getf(kInvInertia);
     {
-      const real sm = inv_mi + inv_mj, si = inv_ii + inv_ij;
-      const real q = 1 / (rsum * sm * si);
+      const F sm = inv_mi + inv_mj, si = inv_ii + inv_ij;
+      const F q = 1 / (rsum * sm * si);
       c.r_eff = ri * rj * sm * si * q;
       c.m_eff = rsum * si * q;
       c.inertia_eff = rsum * sm * q;
     }
-    c.inertia_roll = real(3.5) * c.inertia_eff; // I + m r^2 = 3.5 I for solid spheres
-    const Vec3 wi = bi.get3(kOmega), wj = bj.get3(kOmega);
-    c.dv = bi.get3(kV) - bj.get3(kV);
+    c.inertia_roll = F(3.5) * c.inertia_eff; // I + m r^2 = 3.5 I for solid spheres
+    const Vec3 wi = bi.get3f(kOmega), wj = bj.get3f(kOmega);
+    c.dv = vec_cast<F>(bi.get3(kV) - bj.get3(kV));
     c.w_lever = ri * wi + rj * wj;
     c.w_rel = wi - wj;
     if constexpr (Damping) {
-      c.dv_pred = bi.get3(kVDash) - bj.get3(kVDash);
-      c.w_lever_pred = ri * bi.get3(kOmegaDash) + rj * bj.get3(kOmegaDash);
+      c.dv_pred = vec_cast<F>(bi.get3(kVDash) - bj.get3(kVDash));
+      c.w_lever_pred = ri * bi.get3f(kOmegaDash) + rj * bj.get3f(kOmegaDash);
     }
     Vec3 shear = Friction ? l.shear.load(k) : zero;
     Vec3 spring = kSpring ? l.spring.load(k) : zero;
-    const ContactResult r = contact_force<Friction, Damping, Rolling>(pp, c, s.k, shear, spring);
+    const ContactResultT<F> r =
+        contact_force<Friction, Damping, Rolling>(pp, c, s.k, shear, spring);
     l.force.store(k, select(touch, r.force, zero));
     if constexpr (Friction) {
       l.shear.store(k, select(touch, shear, zero));

@@ -18,17 +18,33 @@ constexpr RollingModels kCdtBit = rolling_bit(RollingModel::Cdt);
 constexpr RollingModels kEpsdBit = rolling_bit(RollingModel::Epsd);
 constexpr RollingModels kCdtAndEpsd = kCdtBit | kEpsdBit;
 
-//! One material pair (index material_i * n_materials + material_j); symmetric.
-struct PairParams {
-  real e_star = 0;  //!< 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
-  real g_star = 0;  //!< 1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2
-  real gamma_n = 0; //!< dimensionless damping giving the pair's restitution (restitution.hpp)
-  real sqrt_st_over_sn = 0; //!< sqrt(S_t / S_n) = sqrt(4 G* / E*), for the tangential damping
-  real mu = 0;              //!< sliding friction coefficient tan(phi)
-  real mu_r = 0;            //!< rolling resistance coefficient tan(psi)
-  real rolling_damping = 0; //!< eta_r, fraction of critical rolling damping
+//! One material pair (index material_i * n_materials + material_j); symmetric. In T, the
+//! contact law's scalar (PairParams: double, as the contact table builds it; the force
+//! kernels read a PairParamsT<force> copy, so a float law never promotes to double).
+template <class T>
+struct PairParamsT {
+  T e_star = 0;          //!< 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
+  T g_star = 0;          //!< 1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2
+  T gamma_n = 0;         //!< dimensionless damping giving the pair's restitution (restitution.hpp)
+  T sqrt_st_over_sn = 0; //!< sqrt(S_t / S_n) = sqrt(4 G* / E*), for the tangential damping
+  T mu = 0;              //!< sliding friction coefficient tan(phi)
+  T mu_r = 0;            //!< rolling resistance coefficient tan(psi)
+  T rolling_damping = 0; //!< eta_r, fraction of critical rolling damping
   RollingModel rolling = RollingModel::None;
+
+  template <class U>
+  PairParamsT<U> as() const {
+    return {static_cast<U>(e_star),
+            static_cast<U>(g_star),
+            static_cast<U>(gamma_n),
+            static_cast<U>(sqrt_st_over_sn),
+            static_cast<U>(mu),
+            static_cast<U>(mu_r),
+            static_cast<U>(rolling_damping),
+            rolling};
+  }
 };
+using PairParams = PairParamsT<real>;
 
 //! Which code paths a scene needs; each picks a kernel instantiation (force_dispatch.hpp).
 struct SceneFeatures {

@@ -14,14 +14,17 @@ constexpr int kX = 0, kRadius = 3, kV = 4, kInvMass = 7, kOmega = 8, kInvInertia
 constexpr int kWidth = 24; // 18 used; padded to whole cache lines
 } // namespace pair_state
 
-template <class Device>
-using PairStateView = Kokkos::View<real * [pair_state::kWidth], Kokkos::LayoutRight, Device>;
+//! Rows in the precision's state scalar S (positions must keep it: the overlap is a small
+//! difference of two of them).
+template <class Device, class S = real>
+using PairStateView = Kokkos::View<S * [pair_state::kWidth], Kokkos::LayoutRight, Device>;
 
 //! Row i of the record from the particle fields; v_dash, omega_dash: the dashpots' velocities.
-template <class Device, class VecView>
-KOKKOS_FORCEINLINE_FUNCTION void
-write_pair_state(const PairStateView<Device>& s, const ParticleViews<Device>& p, int i,
-                 const VecView& v_dash, const VecView& omega_dash) {
+template <class Device, class P, class VecView>
+KOKKOS_FORCEINLINE_FUNCTION void write_pair_state(const PairStateView<Device, typename P::state>& s,
+                                                  const ParticleViews<Device, P>& p, int i,
+                                                  const VecView& v_dash,
+                                                  const VecView& omega_dash) {
   using namespace pair_state;
   for (int d = 0; d < 3; ++d) {
     s(i, kX + d) = p.x(i, d);
@@ -35,9 +38,10 @@ write_pair_state(const PairStateView<Device>& s, const ParticleViews<Device>& p,
   s(i, kInvInertia) = p.inv_inertia(i);
 }
 
-template <class ExecSpace, class Device, class VecView>
-void pack_pair_state(const PairStateView<Device>& s, const ParticleViews<Device>& p,
-                     const VecView& v_dash, const VecView& omega_dash, ExecSpace space) {
+template <class ExecSpace, class Device, class P, class VecView>
+void pack_pair_state(const PairStateView<Device, typename P::state>& s,
+                     const ParticleViews<Device, P>& p, const VecView& v_dash,
+                     const VecView& omega_dash, ExecSpace space) {
   Kokkos::parallel_for(
       "rolldem::pack_pair_state", Kokkos::RangePolicy<ExecSpace>(space, 0, p.n),
       KOKKOS_LAMBDA(const int i) { write_pair_state(s, p, i, v_dash, omega_dash); });

@@ -10,19 +10,23 @@
 
 namespace rolldem {
 
-template <class ExecSpace, bool Friction, bool Damping, RollingModels Rolling, bool MovingWalls,
-          bool Record>
+// P: the precision; sums and wall contacts in its force scalar F, the wall geometry in double
+// (walls are a few contacts; their planes are double on every precision).
+template <class ExecSpace, class P, bool Friction, bool Damping, RollingModels Rolling,
+          bool MovingWalls, bool Record>
 struct ParticleForceKernel {
+  using F = typename P::force;
+  using Vec3 = Vec3T<F>;
   static constexpr bool kSpring = Rolling != 0;
   static constexpr bool kWallHistory = Friction || kSpring;
-  ForceViews<ExecSpace> s;
+  ForceViews<ExecSpace, P> s;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const { particle(i); }
 
   KOKKOS_FORCEINLINE_FUNCTION void particle(const int i) const {
     const auto& p = s.p;
-    const real ri = p.radius(i);
-    Vec3 f = p.mass(i) * s.gravity;
+    const F ri = static_cast<F>(p.radius(i));
+    Vec3 f = vec_cast<F>(static_cast<real>(p.mass(i)) * s.gravity);
     Vec3 t{0, 0, 0};
     // The row: contacts with higher indices, as the pair launch saw them (from i).
     for (int k = s.nb.offset(i), end = k + s.nb.count(i); k < end; ++k) {
@@ -63,8 +67,9 @@ private:
     if (!Record && near == 0)
       return; // interior particles: the common case
     const auto& p = s.p;
-    const Vec3 xi = load3(p.x, i);
+    const rolldem::Vec3 xi = vec_cast<real>(load3(p.x, i));
     const real ri = p.radius(i);
+    const F ri_f = static_cast<F>(ri);
     const Vec3 none{0, 0, 0};
     // Wall histories are touched only for walls in contact now or at the last step (bit w of
     // wall_touch).
@@ -85,26 +90,27 @@ private:
           record(i, w, none, kNoContactZ);
         continue;
       }
-      const real mi = p.mass(i), ii = 1 / p.inv_inertia(i);
-      ContactKinematics c{};
-      c.n = -wall.normal;
-      c.delta = ri - dist;
-      c.lever = ri;
-      c.r_eff = ri;
+      const F mi = static_cast<F>(p.mass(i)), ii = static_cast<F>(1 / p.inv_inertia(i));
+      ContactKinematicsT<F> c{};
+      c.n = vec_cast<F>(-wall.normal);
+      c.delta = static_cast<F>(ri - dist);
+      c.lever = ri_f;
+      c.r_eff = ri_f;
       c.m_eff = mi;
       c.inertia_eff = ii;
-      c.inertia_roll = real(3.5) * ii; // I + m r^2 for a solid sphere
-      const Vec3 vi = load3(p.v, i), wi = load3(p.omega, i);
-      c.dv = MovingWalls ? vi - wall.velocity : vi;
-      c.w_lever = ri * wi;
+      c.inertia_roll = F(3.5) * ii; // I + m r^2 for a solid sphere
+      const rolldem::Vec3 vi = vec_cast<real>(load3(p.v, i));
+      const Vec3 wi = vec_cast<F>(load3(p.omega, i));
+      c.dv = vec_cast<F>(MovingWalls ? vi - wall.velocity : vi);
+      c.w_lever = ri_f * wi;
       c.w_rel = wi;
       if constexpr (Damping) {
-        const Vec3 vp = load3(s.v_dash, i);
-        c.dv_pred = MovingWalls ? vp - wall.velocity : vp;
-        c.w_lever_pred = ri * load3(s.omega_dash, i);
+        const rolldem::Vec3 vp = vec_cast<real>(load3(s.v_dash, i));
+        c.dv_pred = vec_cast<F>(MovingWalls ? vp - wall.velocity : vp);
+        c.w_lever_pred = ri_f * vec_cast<F>(load3(s.omega_dash, i));
       }
-      const PairParams& pp = s.pairs(p.material(i) * s.n_materials + wall.material);
-      ContactResult r;
+      const PairParamsT<F>& pp = s.pairs(p.material(i) * s.n_materials + wall.material);
+      ContactResultT<F> r;
       if (kWallHistory && (s.wall_tangential & bit)) {
         touching |= bit;
         const bool had = touched & bit;
@@ -120,9 +126,9 @@ private:
         r = contact_force<false, Damping, kNoRolling>(pp, c, s.k, shear, spring);
       }
       f += r.force;
-      t += ri * r.n_cross_ft + r.rolling;
+      t += ri_f * r.n_cross_ft + r.rolling;
       if constexpr (Record)
-        record(i, w, -r.force, xi.z + ri * c.n.z);
+        record(i, w, -r.force, xi.z - ri * wall.normal.z);
     }
     if (kWallHistory && touching != touched)
       s.wall_touch(i) = touching;
@@ -148,13 +154,13 @@ private:
 
 // Bit w of near(i): particle i is within r_i + skin of wall w. Valid until either has moved
 // half the skin (Simulation rebuilds the list then; walls are checked too).
-template <class ExecSpace, class Device>
-void mark_near_walls(const ParticleViews<Device>& p, const WallSet& walls, real skin,
+template <class ExecSpace, class Device, class P>
+void mark_near_walls(const ParticleViews<Device, P>& p, const WallSet& walls, real skin,
                      const Kokkos::View<unsigned*, Device>& near, ExecSpace space) {
   Kokkos::parallel_for(
       "rolldem::near_walls", Kokkos::RangePolicy<ExecSpace>(space, 0, p.n),
       KOKKOS_LAMBDA(const int i) {
-        const Vec3 xi = load3(p.x, i);
+        const Vec3 xi = vec_cast<real>(load3(p.x, i));
         const real reach = p.radius(i) + skin;
         unsigned bits = 0;
         for (int w = 0; w < walls.n; ++w)

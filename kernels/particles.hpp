@@ -4,6 +4,7 @@
 // N x 3 Views use the device type's default layout: LayoutRight (x,y,z of one particle
 // adjacent, one cache line) on host backends, LayoutLeft (coalesced) on GPUs.
 #pragma once
+#include "precision.hpp"
 #include "types.hpp"
 #include <string>
 #include <type_traits>
@@ -21,24 +22,26 @@ constexpr unsigned snapshot = 1; //!< read by particles_in_id_order (the watchdo
 //! Every field has one row per particle (extent 0 = n) and is permuted, trimmed, mirrored and
 //! checkpointed with its particle; any rank and value type a View and the archive support.
 #define ROLLDEM_PARTICLE_FIELDS(X)                                                                 \
-  X(real* [3], x, field::snapshot)      /* centre position [m] */                                  \
-  X(real* [3], v, field::snapshot)      /* velocity [m/s] */                                       \
-  X(real* [3], omega, field::snapshot)  /* angular velocity [rad/s] */                             \
-  X(real* [3], force, field::none)      /* total force of the current step [N] */                  \
-  X(real* [3], torque, field::none)     /* total torque of the current step [N m] */               \
-  X(real* [3], v_pred, field::none)     /* v, omega predicted at t + dt (kick_drift): */           \
-  X(real* [3], omega_pred, field::none) /* what the dashpots see (contact_law.hpp) */              \
-  X(real* [3], x_ref, field::none)      /* reference for displacements (stage/run start) */        \
-  X(real*, radius, field::snapshot)     /* [m] */                                                  \
-  X(real*, mass, field::none)           /* [kg] */                                                 \
-  X(real*, inv_mass, field::none)       /* [1/kg] */                                               \
-  X(real*, inv_inertia, field::none)    /* 1 / (2/5 m r^2) [1/(kg m^2)] */                         \
-  X(int*, material, field::snapshot)    /* index into the scene's material list */                 \
-  X(int*, id, field::snapshot)          /* stable id (input order); survives trim and sort */
+  X(S* [3], x, field::snapshot)      /* centre position [m] */                                     \
+  X(S* [3], v, field::snapshot)      /* velocity [m/s] */                                          \
+  X(S* [3], omega, field::snapshot)  /* angular velocity [rad/s] */                                \
+  X(F* [3], force, field::none)      /* total force of the current step [N] */                     \
+  X(F* [3], torque, field::none)     /* total torque of the current step [N m] */                  \
+  X(S* [3], v_pred, field::none)     /* v, omega predicted at t + dt (kick_drift): */              \
+  X(S* [3], omega_pred, field::none) /* what the dashpots see (contact_law.hpp) */                 \
+  X(S* [3], x_ref, field::none)      /* reference for displacements (stage/run start) */           \
+  X(S*, radius, field::snapshot)     /* [m] */                                                     \
+  X(S*, mass, field::none)           /* [kg] */                                                    \
+  X(S*, inv_mass, field::none)       /* [1/kg] */                                                  \
+  X(S*, inv_inertia, field::none)    /* 1 / (2/5 m r^2) [1/(kg m^2)] */                            \
+  X(int*, material, field::snapshot) /* index into the scene's material list */                    \
+  X(int*, id, field::snapshot)       /* stable id (input order); survives trim and sort */
 
 //! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.
-template <template <class> class Member>
+template <template <class> class Member, class Precision>
 struct ParticleFieldSet {
+  using S = typename Precision::state;
+  using F = typename Precision::force;
   int n = 0;
 #define ROLLDEM_FIELD_MEMBER(type, name, tags) Member<type> name;
   ROLLDEM_PARTICLE_FIELDS(ROLLDEM_FIELD_MEMBER)
@@ -66,15 +69,18 @@ struct ParticleMembers {
 };
 
 //! The particles' fields as Views in one memory space (the members: ROLLDEM_PARTICLE_FIELDS).
-template <class DeviceType>
-struct ParticleViews : ParticleFieldSet<ParticleMembers<DeviceType>::template view> {
-  using Fields = ParticleFieldSet<ParticleMembers<DeviceType>::template view>;
+template <class DeviceType, class Precision = DoublePrecision>
+struct ParticleViews : ParticleFieldSet<ParticleMembers<DeviceType>::template view, Precision> {
+  using Fields = ParticleFieldSet<ParticleMembers<DeviceType>::template view, Precision>;
+  using precision = Precision;
+  using state_type = typename Precision::state;
+  using force_type = typename Precision::force;
   using device_type = DeviceType;
   using memory_space = typename DeviceType::memory_space;
-  using vec_view = Kokkos::View<real* [3], DeviceType>;
-  using scalar_view = Kokkos::View<real*, DeviceType>;
+  using vec_view = Kokkos::View<state_type* [3], DeviceType>;
+  using scalar_view = Kokkos::View<state_type*, DeviceType>;
   using int_view = Kokkos::View<int*, DeviceType>;
-  using HostMirror = ParticleFieldSet<ParticleMembers<DeviceType>::template host_mirror>;
+  using HostMirror = ParticleFieldSet<ParticleMembers<DeviceType>::template host_mirror, Precision>;
 
   ParticleViews() = default;
   explicit ParticleViews(int count) { allocate(count); }

@@ -1,6 +1,7 @@
-// One DEM system on one Kokkos execution space: the particle Views, the neighbour list with
-// its contact history, the walls and the contact table, advanced by velocity Verlet.
-// Explicitly instantiated for every enabled backend (simulation_<backend>.cpp).
+// One DEM system on one Kokkos execution space, in one precision (kernels/precision.hpp): the
+// particle Views, the neighbour list with its contact history, the walls and the contact table,
+// advanced by velocity Verlet. Explicitly instantiated for every enabled backend and precision,
+// one translation unit each (simulation_<backend>_<precision>.cpp).
 #pragma once
 #include "contact_table.hpp"
 #include "force_views.hpp"
@@ -29,11 +30,13 @@ struct StepProfile {
   double total() const { return integrate + neighbor + forces; }
 };
 
-template <class ExecSpace>
+template <class ExecSpace, class Precision = DoublePrecision>
 class Simulation {
 public:
   using execution_space = ExecSpace;
+  using precision = Precision;
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
+  using Particles = ParticleViews<device_type, Precision>;
 
   //! Uploads the config's particles, walls and contact table (setup/simulation_config.hpp).
   explicit Simulation(const SimulationConfig& config, ExecSpace space = ExecSpace());
@@ -79,9 +82,9 @@ public:
   double kinetic_energy() const;            // translational + rotational [J]
   std::vector<WallLoad> wall_loads() const; // per wall, from the last recording step
 
-  ParticleViews<device_type>& particles() { return particles_; }
-  const ParticleViews<device_type>& particles() const { return particles_; }
-  const NeighborList<ExecSpace>& neighbors() const { return neighbors_; }
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const NeighborList<ExecSpace, Precision>& neighbors() const { return neighbors_; }
   const WallSet& walls() const { return walls_; }
   const ContactTable& contact_table() const { return table_; }
   // The contact table on the device (what the force kernel reads), for the watchdog's scan.
@@ -115,7 +118,7 @@ public:
   int n() const { return particles_.n; }
   double max_radius() const { return r_max_; }
 
-  using ForceFn = void (*)(const ForceViews<ExecSpace>&, ExecSpace);
+  using ForceFn = void (*)(const ForceViews<ExecSpace, Precision>&, ExecSpace);
 
   // Checkpoints (kernels/simulation_checkpoint.hpp): the complete dynamic state, so that a
   // simulation constructed from the same scene and loaded from a checkpoint continues bit for
@@ -143,20 +146,22 @@ private:
   int n_ids_ = 0;              // particles at construction: ids are 0 .. n_ids_ - 1
   int n_materials_ = 0;        // of the contact table at construction
   int particle_material_ = -1; // the material of every particle, or -1 if they differ
-  ParticleViews<device_type> particles_;
-  NeighborList<ExecSpace> neighbors_;
+  using F = typename Precision::force;
+  Particles particles_;
+  NeighborList<ExecSpace, Precision> neighbors_;
   ContactTable table_;
   SceneFeatures features_;
-  Kokkos::View<PairParams*, device_type> pairs_;
+  Kokkos::View<PairParams*, device_type> pairs_;       // as the table has them (the watchdog's)
+  Kokkos::View<PairParamsT<F>*, device_type> pairs_f_; // in the law's scalar (the kernels')
   WallSet walls_;
-  Kokkos::View<real**[3], device_type> wall_shear_, wall_spring_;
+  Kokkos::View<F**[3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
   Kokkos::View<unsigned*, device_type> wall_touch_;
   Kokkos::View<unsigned*, device_type> wall_near_; // bit w: within r + skin of wall w at the build
-  WallSet walls_at_build_;       // wall positions at the last list build (rebuild on half skin)
-  unsigned wall_tangential_ = 0; // bit w: wall w has friction or rolling with some material
-  SlotResults<ExecSpace> slot_;  // the pair launch's per-slot results (scratch of a step)
-  PairStateView<device_type> pair_state_;    // the pair launch's packed rows (pair_state.hpp)
+  WallSet walls_at_build_;         // wall positions at the last list build (rebuild on half skin)
+  unsigned wall_tangential_ = 0;   // bit w: wall w has friction or rolling with some material
+  SlotResults<ExecSpace, F> slot_; // the pair launch's per-slot results (scratch of a step)
+  PairStateView<device_type, typename Precision::state> pair_state_; // packed rows (pair_state.hpp)
   bool pair_state_fresh_ = false;            // kick_drift packed them for this step's launch
   ForceFn force_fn_[2] = {nullptr, nullptr}; // [record]
   std::string kernel_name_;

@@ -1,4 +1,4 @@
-// Simulation<ExecSpace>::write_checkpoint / read_checkpoint: the complete dynamic state as named
+// Simulation<ExecSpace, P>::write_checkpoint / read_checkpoint: the complete dynamic state as named
 // binary fields (kernels/checkpoint.hpp). Included by the per-backend instantiation files.
 //
 // What is *not* stored is rebuilt identically from the scene or from stored fields: the scene
@@ -23,13 +23,20 @@ constexpr const char* kSimulationMagic = "rolldem simulation state";
 // Bump when checkpoint_fields or the particle field list (particles.hpp) changes; older
 // checkpoints are then refused with a clear message.
 // 2: CSR neighbour list, spatial sort; 3: predicted velocities instead of the previous force,
-// near-wall mask and the walls at the last build.
-constexpr std::uint32_t kSimulationVersion = 3;
+// near-wall mask and the walls at the last build; 4: the precision.
+constexpr std::uint32_t kSimulationVersion = 4;
 } // namespace detail
 
-template <class ExecSpace>
+template <class ExecSpace, class P>
 template <class Self, class Archive>
-void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
+void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
+  // A state is read back only by a simulation of the same precision (the fields' scalars).
+  int precision = static_cast<int>(P::tag);
+  ar("precision", precision);
+  if (precision != static_cast<int>(P::tag))
+    throw checkpoint::Error(std::string("checkpoint: written in precision ") +
+                            precision_name(static_cast<Precision>(precision)) +
+                            ", this run is in " + precision_name(P::tag));
   auto& p = s.particles_;
   ar("n", p.n);
   for_each_particle_field(ar, p); // ar("x", p.x), ... in the list's order
@@ -75,8 +82,8 @@ void Simulation<ExecSpace>::checkpoint_fields(Self& s, Archive& ar) {
   ar("loads_valid", s.loads_valid_);
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::write_checkpoint(std::ostream& out) const {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::write_checkpoint(std::ostream& out) const {
   Kokkos::fence();
   checkpoint::Writer w(out);
   w.put_string(detail::kSimulationMagic);
@@ -91,8 +98,8 @@ void Simulation<ExecSpace>::write_checkpoint(std::ostream& out) const {
     throw checkpoint::Error("checkpoint: error writing the simulation state");
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::read_checkpoint(std::istream& in) {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::read_checkpoint(std::istream& in) {
   checkpoint::Reader r(in);
   if (r.get_string() != detail::kSimulationMagic)
     throw checkpoint::Error("checkpoint: no simulation state where one was expected");

@@ -1,5 +1,5 @@
-// Member definitions of Simulation<ExecSpace>; included only by the per-backend
-// instantiation files so each backend compiles in its own translation unit.
+// Member definitions of Simulation<ExecSpace, P>; included only by the instantiation files so
+// each backend and precision compiles in its own translation unit.
 #pragma once
 #include "force_dispatch.hpp"
 #include "integrator.hpp"
@@ -14,8 +14,8 @@
 
 namespace rolldem {
 
-template <class ExecSpace>
-Simulation<ExecSpace>::Simulation(const SimulationConfig& config, ExecSpace space)
+template <class ExecSpace, class P>
+Simulation<ExecSpace, P>::Simulation(const SimulationConfig& config, ExecSpace space)
     : space_(space), labels_(config.labels), watchdog_settings_(config.watchdog),
       n_ids_(config.particles.size()), n_materials_(config.table.n_materials) {
   if (config.walls.n > kMaxWalls)
@@ -30,9 +30,9 @@ Simulation<ExecSpace>::Simulation(const SimulationConfig& config, ExecSpace spac
   set_contact_table(config.table);
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::upload_particles(const ParticleArrays& list,
-                                             const std::vector<double>& density) {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::upload_particles(const ParticleArrays& list,
+                                                const std::vector<double>& density) {
   const int n = list.size();
   particles_.allocate(n);
   auto h = particles_.create_mirror_view(); // zeroed: force, torque, ... start at 0
@@ -64,8 +64,8 @@ void Simulation<ExecSpace>::upload_particles(const ParticleArrays& list,
                           particles_, h);
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::allocate_wall_history() {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::allocate_wall_history() {
   const int n = particles_.n, nw = walls_.n;
   if (wall_shear_.extent(0) != static_cast<size_t>(n) ||
       wall_shear_.extent(1) != static_cast<size_t>(nw)) {
@@ -81,8 +81,8 @@ void Simulation<ExecSpace>::allocate_wall_history() {
     wall_spring_ = decltype(wall_spring_)("wall_spring", rn, nw);
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::set_contact_table(const ContactTable& table) {
   table_ = table;
   features_ = features_of(table_);
   for (int w = 0; w < walls_.n; ++w) {
@@ -94,6 +94,11 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   for (size_t k = 0; k < table_.pairs.size(); ++k)
     host(k) = table_.pairs[k];
   Kokkos::deep_copy(pairs_, host);
+  pairs_f_ = Kokkos::View<PairParamsT<F>*, device_type>("pair_params_f", table_.pairs.size());
+  auto host_f = Kokkos::create_mirror_view(pairs_f_);
+  for (size_t k = 0; k < table_.pairs.size(); ++k)
+    host_f(k) = table_.pairs[k].template as<F>();
+  Kokkos::deep_copy(pairs_f_, host_f);
   const bool spring = features_.cdt || features_.epsd; // both rolling models keep a spring
   if (spring != neighbors_.rolling_history) {
     neighbors_.rolling_history = spring;
@@ -107,15 +112,15 @@ void Simulation<ExecSpace>::set_contact_table(const ContactTable& table) {
   compute_forces(true, false); // forces and wall loads of the current state; histories stay
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::pick_kernels() {
-  force_fn_[0] = pick_force_kernel<ExecSpace>(features_, false);
-  force_fn_[1] = pick_force_kernel<ExecSpace>(features_, true);
-  kernel_name_ = force_kernel_name(features_);
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::pick_kernels() {
+  force_fn_[0] = pick_force_kernel<ExecSpace, P>(features_, false);
+  force_fn_[1] = pick_force_kernel<ExecSpace, P>(features_, true);
+  kernel_name_ = force_kernel_name(features_, P::tag);
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::set_wall_velocity(int wall, const Vec3& velocity) {
   walls_.w[wall].velocity = velocity;
   const bool moving = velocity.x != 0 || velocity.y != 0 || velocity.z != 0;
   if (moving && !features_.moving_walls) {
@@ -124,20 +129,20 @@ void Simulation<ExecSpace>::set_wall_velocity(int wall, const Vec3& velocity) {
   }
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
   const bool friction = features_.friction, roll = neighbors_.rolling_history;
   slot_.allocate(neighbors_.capacity, friction, roll);
   const auto v_dash = advance ? particles_.v_pred : particles_.v;
   const auto omega_dash = advance ? particles_.omega_pred : particles_.omega;
   if (!advance || !pair_state_fresh_) {
     if (pair_state_.extent(0) != static_cast<size_t>(particles_.n))
-      pair_state_ = PairStateView<device_type>(
+      pair_state_ = decltype(pair_state_)(
           Kokkos::view_alloc(std::string("pair_state"), Kokkos::WithoutInitializing), particles_.n);
     pack_pair_state(pair_state_, particles_, v_dash, omega_dash, space_);
   }
   pair_state_fresh_ = false;
-  ForceViews<ExecSpace> v{
+  ForceViews<ExecSpace, P> v{
       particles_,
       pair_state_,
       neighbors_.cur,
@@ -153,12 +158,12 @@ void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
       wall_touch_,
       wall_near_,
       wall_tangential_,
-      pairs_,
+      pairs_f_,
       table_.n_materials,
       particle_material_ >= 0 ? particle_material_ * table_.n_materials + particle_material_ : -1,
       walls_,
       gravity_,
-      StepConstants::of(stick_dt(), advance ? dt_ : 0.0),
+      StepConstantsT<F>::of(stick_dt(), advance ? dt_ : 0.0),
       advance,
       0.5 * dt_,
       damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0};
@@ -166,8 +171,8 @@ void Simulation<ExecSpace>::compute_forces(bool record, bool advance) {
   loads_valid_ = record;
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::step(bool record_loads) {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::step(bool record_loads) {
   Kokkos::Timer timer;
   // Fenced phase times, only while profiling (benchmarks); otherwise nothing is timed.
   auto lap = [&](double& phase) {
@@ -196,8 +201,8 @@ void Simulation<ExecSpace>::step(bool record_loads) {
   ++steps_;
 }
 
-template <class ExecSpace>
-bool Simulation<ExecSpace>::walls_moved_half_skin() const {
+template <class ExecSpace, class P>
+bool Simulation<ExecSpace, P>::walls_moved_half_skin() const {
   for (int w = 0; w < walls_.n; ++w) {
     const Vec3 d = walls_.w[w].point - walls_at_build_.w[w].point;
     if (4 * dot(d, d) > neighbors_.skin * neighbors_.skin)
@@ -206,8 +211,8 @@ bool Simulation<ExecSpace>::walls_moved_half_skin() const {
   return false;
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::rebuild_neighbors() {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::rebuild_neighbors() {
   if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_)
     sort_particles();
   neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
@@ -215,8 +220,8 @@ void Simulation<ExecSpace>::rebuild_neighbors() {
   walls_at_build_ = walls_;
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::sort_particles() {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::sort_particles() {
   if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace,
                                             typename ExecSpace::memory_space>::accessible) {
     return; // device backends: not implemented (locality matters less there)
@@ -247,8 +252,8 @@ void Simulation<ExecSpace>::sort_particles() {
   }
 }
 
-template <class ExecSpace>
-std::vector<int> Simulation<ExecSpace>::index_of_ids() const {
+template <class ExecSpace, class P>
+std::vector<int> Simulation<ExecSpace, P>::index_of_ids() const {
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.id);
   std::vector<int> out(n_ids_, -1);
   for (int i = 0; i < particles_.n; ++i)
@@ -256,22 +261,22 @@ std::vector<int> Simulation<ExecSpace>::index_of_ids() const {
   return out;
 }
 
-template <class ExecSpace>
-double Simulation<ExecSpace>::kinetic_energy() const {
+template <class ExecSpace, class P>
+double Simulation<ExecSpace, P>::kinetic_energy() const {
   const auto p = particles_;
   double ke = 0;
   Kokkos::parallel_reduce(
       "rolldem::kinetic_energy", Kokkos::RangePolicy<ExecSpace>(space_, 0, p.n),
       KOKKOS_LAMBDA(const int i, double& sum) {
-        const Vec3 v = load3(p.v, i), w = load3(p.omega, i);
+        const Vec3 v = vec_cast<real>(load3(p.v, i)), w = vec_cast<real>(load3(p.omega, i));
         sum += 0.5 * p.mass(i) * dot(v, v) + 0.5 / p.inv_inertia(i) * dot(w, w);
       },
       ke);
   return ke;
 }
 
-template <class ExecSpace>
-std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
+template <class ExecSpace, class P>
+std::vector<WallLoad> Simulation<ExecSpace, P>::wall_loads() const {
   if (!loads_valid_)
     throw std::logic_error("wall_loads(): the last step did not record loads");
   std::vector<WallLoad> out(walls_.n);
@@ -300,13 +305,13 @@ std::vector<WallLoad> Simulation<ExecSpace>::wall_loads() const {
   return out;
 }
 
-template <class ExecSpace>
-std::vector<ParticleState> Simulation<ExecSpace>::snapshot() const {
+template <class ExecSpace, class P>
+std::vector<ParticleState> Simulation<ExecSpace, P>::snapshot() const {
   return particles_in_id_order(particles_);
 }
 
-template <class ExecSpace>
-double Simulation<ExecSpace>::total_mass() const {
+template <class ExecSpace, class P>
+double Simulation<ExecSpace, P>::total_mass() const {
   const auto m = particles_.mass;
   double sum = 0;
   Kokkos::parallel_reduce(
@@ -315,13 +320,13 @@ double Simulation<ExecSpace>::total_mass() const {
   return sum;
 }
 
-template <class ExecSpace>
-void Simulation<ExecSpace>::reset_reference() {
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::reset_reference() {
   Kokkos::deep_copy(space_, particles_.x_ref, particles_.x);
 }
 
-template <class ExecSpace>
-int Simulation<ExecSpace>::remove_above(real z_max) {
+template <class ExecSpace, class P>
+int Simulation<ExecSpace, P>::remove_above(real z_max) {
   // Kept rows chosen on the host, then one gather per field: done once per stage, not per step.
   const int n = particles_.n;
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), particles_.x);

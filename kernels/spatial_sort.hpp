@@ -20,8 +20,8 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
   real lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (int i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], x(i, d));
-      hi[d] = std::max(hi[d], x(i, d));
+      lo[d] = std::min(lo[d], static_cast<real>(x(i, d)));
+      hi[d] = std::max(hi[d], static_cast<real>(x(i, d)));
     }
   int a = 0;
   for (int d = 1; d < 3; ++d)
@@ -98,10 +98,10 @@ void permute_rows(View& v, const PermView& perm, ExecSpace space) {
 
 //! Every field of the list gathered by `rows` (gather_rows, one kernel per field): a
 //! permutation for the spatial sort, the kept indices for a trim. Fields follow their particle.
-template <class Device, class RowView, class ExecSpace>
-ParticleViews<Device> gather_particles(const ParticleViews<Device>& p, const RowView& rows,
-                                       ExecSpace space, const char* kernel) {
-  ParticleViews<Device> out;
+template <class Device, class P, class RowView, class ExecSpace>
+ParticleViews<Device, P> gather_particles(const ParticleViews<Device, P>& p, const RowView& rows,
+                                          ExecSpace space, const char* kernel) {
+  ParticleViews<Device, P> out;
   out.n = static_cast<int>(rows.extent(0));
   for_each_particle_field(
       [&](const char*, auto& to, const auto& from) { to = gather_rows(from, rows, space, kernel); },

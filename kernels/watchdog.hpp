@@ -16,17 +16,17 @@
 
 namespace rolldem {
 
-template <class ExecSpace>
+template <class ExecSpace, class P = DoublePrecision>
 class Watchdog {
 public:
-  using device_type = typename Simulation<ExecSpace>::device_type;
+  using device_type = typename Simulation<ExecSpace, P>::device_type;
 
-  Watchdog(const Simulation<ExecSpace>& sim, const WatchdogSettings& settings)
+  Watchdog(const Simulation<ExecSpace, P>& sim, const WatchdogSettings& settings)
       : settings_(settings), wall_names_(sim.labels().walls) {
     rebase(sim.rayleigh_dt());
   }
   //! With the limits the simulation's config gave.
-  explicit Watchdog(const Simulation<ExecSpace>& sim) : Watchdog(sim, sim.watchdog_settings()) {}
+  explicit Watchdog(const Simulation<ExecSpace, P>& sim) : Watchdog(sim, sim.watchdog_settings()) {}
 
   // Starts a new energy baseline: the next check only records. Call when the physics changes
   // between two checks (a stage's contact table, moduli, dt or particles).
@@ -38,7 +38,7 @@ public:
 
   // Checks the current state; on a pass (if `remember`) counts the check, makes it the energy
   // baseline and keeps it as the last good state.
-  std::optional<WatchdogFailure> check(const Simulation<ExecSpace>& sim, bool remember = true) {
+  std::optional<WatchdogFailure> check(const Simulation<ExecSpace, P>& sim, bool remember = true) {
     last_ = scan(sim);
     WatchContext ctx;
     ctx.step = sim.steps();
@@ -84,9 +84,9 @@ public:
   }
 
 private:
-  WatchScan scan(const Simulation<ExecSpace>& sim) const {
+  WatchScan scan(const Simulation<ExecSpace, P>& sim) const {
     const auto& p = sim.particles();
-    WatchdogScanFunctor<ExecSpace> f{
+    WatchdogScanFunctor<ExecSpace, P> f{
         p,           sim.neighbors().cur, sim.pair_params(),   sim.contact_table().n_materials,
         sim.walls(), sim.gravity(),       settings_.domain_lo, settings_.domain_hi};
     WatchScan out;
@@ -94,7 +94,7 @@ private:
     return out;
   }
 
-  WatchOffender offender(const Simulation<ExecSpace>& sim, int i) const {
+  WatchOffender offender(const Simulation<ExecSpace, P>& sim, int i) const {
     WatchOffender o;
     if (i < 0 || i >= sim.n())
       return o;
@@ -108,7 +108,7 @@ private:
     return o;
   }
 
-  void keep_good_state(const Simulation<ExecSpace>& sim) {
+  void keep_good_state(const Simulation<ExecSpace, P>& sim) {
     const auto& p = sim.particles();
     if (good_.n != p.n)
       good_.template allocate<field::snapshot>(p.n, "good_");
@@ -126,7 +126,7 @@ private:
   std::optional<WatchBaseline> baseline_;
   WatchScan last_;
   long checks_ = 0;
-  ParticleViews<device_type> good_; //!< the field::snapshot fields only (the others empty)
+  ParticleViews<device_type, P> good_; //!< the field::snapshot fields only (the others empty)
   WallSet good_walls_;
   double good_time_ = -1;
   long good_step_ = -1;

@@ -46,13 +46,13 @@ struct WatchScan {
   real wall_force[kMaxWalls] = {};
 };
 
-template <class ExecSpace>
+template <class ExecSpace, class P = DoublePrecision>
 struct WatchdogScanFunctor {
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   using value_type = WatchScan;
 
-  ParticleViews<device_type> p;
-  typename NeighborList<ExecSpace>::Buffers nb;
+  ParticleViews<device_type, P> p; // read in double whatever the precision
+  typename NeighborList<ExecSpace, P>::Buffers nb;
   Kokkos::View<const PairParams*, device_type> pairs;
   int n_materials;
   WallSet walls;
@@ -83,7 +83,8 @@ struct WatchdogScanFunctor {
                                                          : p.torque(i, d);
       }
     }
-    const Vec3 xi = load3(p.x, i), vi = load3(p.v, i), wi = load3(p.omega, i);
+    const Vec3 xi = vec_cast<real>(load3(p.x, i)), vi = vec_cast<real>(load3(p.v, i)),
+               wi = vec_cast<real>(load3(p.omega, i));
     const real ri = p.radius(i), mi = p.mass(i);
     const real speed2 = dot(vi, vi);
     const real speed = math::sqrt(speed2);
@@ -113,7 +114,7 @@ struct WatchdogScanFunctor {
     const int first = listed ? nb.offset(i) : 0, end = listed ? first + nb.count(i) : 0;
     for (int k = first; k < end; ++k) {
       const int j = nb.neighbors(k);
-      const Vec3 d = load3(p.x, j) - xi;
+      const Vec3 d = vec_cast<real>(load3(p.x, j)) - xi;
       const real rj = p.radius(j), rsum = ri + rj;
       const real d2 = dot(d, d);
       if (!(d2 < rsum * rsum))
@@ -125,7 +126,7 @@ struct WatchdogScanFunctor {
       // Hertz energy 2/5 F delta.
       s.elastic += real(0.4) * hertz(pp.e_star, r_eff, delta) * delta;
       const real frac = delta / math::min(ri, rj);
-      const real approach = dist > 0 ? dot(vi - load3(p.v, j), d) / dist : real(0);
+      const real approach = dist > 0 ? dot(vi - vec_cast<real>(load3(p.v, j)), d) / dist : real(0);
       note_overlap(s, frac, delta, approach, i, j);
     }
     for (int w = 0; w < walls.n; ++w) {

@@ -13,9 +13,9 @@ template <class DeviceType>
 using FieldView = Kokkos::View<float*, DeviceType>;
 
 // min/max of x_ref(:, 2) over the first n particles (n > 0).
-template <class DeviceType>
-Kokkos::MinMaxScalar<real> reference_height_range(const ParticleViews<DeviceType>& p) {
-  using exec = typename ParticleViews<DeviceType>::vec_view::execution_space;
+template <class DeviceType, class P>
+Kokkos::MinMaxScalar<real> reference_height_range(const ParticleViews<DeviceType, P>& p) {
+  using exec = typename ParticleViews<DeviceType, P>::vec_view::execution_space;
   auto x_ref = p.x_ref;
   Kokkos::MinMaxScalar<real> r;
   Kokkos::parallel_reduce(
@@ -32,10 +32,10 @@ Kokkos::MinMaxScalar<real> reference_height_range(const ParticleViews<DeviceType
 }
 
 // value(i) for i < p.n; value must hold at least p.n entries. layers > 0 for Field::Layers.
-template <class DeviceType>
-void compute_field(const ParticleViews<DeviceType>& p, Field field, int layers,
+template <class DeviceType, class P>
+void compute_field(const ParticleViews<DeviceType, P>& p, Field field, int layers,
                    const FieldView<DeviceType>& value) {
-  using exec = typename ParticleViews<DeviceType>::vec_view::execution_space;
+  using exec = typename ParticleViews<DeviceType, P>::vec_view::execution_space;
   if (p.n <= 0)
     return;
   real zmin = 0, zscale = 0;

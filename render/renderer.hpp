@@ -75,8 +75,8 @@ public:
 
   // Draws particles 0 .. p.n-1 at simulated time `time` [s]. The image is the renderer's own,
   // valid until its next frame (copy it to keep it).
-  template <class DeviceType>
-  const Image& render_frame(const ParticleViews<DeviceType>& p, double time);
+  template <class DeviceType, class P>
+  const Image& render_frame(const ParticleViews<DeviceType, P>& p, double time);
 
   // The same from arrays already in host memory (strides as in SphereArrays, values in SI).
   const Image& render_host_arrays(const SphereArrays& spheres, double time);
@@ -103,8 +103,8 @@ private:
   std::unique_ptr<detail::ScratchBase> scratch_; // the reused device View<float*> of values
 };
 
-template <class DeviceType>
-const Image& Renderer::render_frame(const ParticleViews<DeviceType>& p, double time) {
+template <class DeviceType, class P>
+const Image& Renderer::render_frame(const ParticleViews<DeviceType, P>& p, double time) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = p.n;
   if (n < 0 ||
@@ -140,12 +140,27 @@ const Image& Renderer::render_frame(const ParticleViews<DeviceType>& p, double t
                 "render_frame: positions must be a LayoutRight or LayoutLeft N x 3 View");
   SphereArrays s;
   s.n = n;
-  s.x = hx.data();
-  // LayoutRight: xyz of a particle adjacent (strides 3, 1); LayoutLeft: one column per component.
-  s.x_stride_i = static_cast<std::ptrdiff_t>(hx.stride(0));
-  s.x_stride_k = static_cast<std::ptrdiff_t>(hx.stride(1));
-  s.radius = hr.data();
   s.value = hv.data();
+  std::vector<double> x_double, r_double; // float precision only: the drawer reads doubles
+  if constexpr (std::is_same_v<typename P::state, double>) {
+    s.x = hx.data();
+    // LayoutRight: xyz of a particle adjacent (strides 3, 1); LayoutLeft: one column each.
+    s.x_stride_i = static_cast<std::ptrdiff_t>(hx.stride(0));
+    s.x_stride_k = static_cast<std::ptrdiff_t>(hx.stride(1));
+    s.radius = hr.data();
+  } else {
+    x_double.resize(3 * static_cast<size_t>(n));
+    r_double.resize(n);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k)
+        x_double[3 * i + k] = hx(i, k);
+      r_double[i] = hr(i);
+    }
+    s.x = x_double.data();
+    s.x_stride_i = 3;
+    s.x_stride_k = 1;
+    s.radius = r_double.data();
+  }
   const double field_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return draw(s, vmin, vmax, time, field_ms);

@@ -12,8 +12,8 @@ namespace rolldem::render {
 
 //! The particles' extent now, with head room above (0.3 of the height) for material that
 //! heaves up during a run.
-template <class ExecSpace>
-void frame_box(const Simulation<ExecSpace>& sim, std::array<double, 3>& lo,
+template <class ExecSpace, class P = DoublePrecision>
+void frame_box(const Simulation<ExecSpace, P>& sim, std::array<double, 3>& lo,
                std::array<double, 3>& hi) {
   lo = {1e300, 1e300, 1e300};
   hi = {-1e300, -1e300, -1e300};
@@ -26,8 +26,8 @@ void frame_box(const Simulation<ExecSpace>& sim, std::array<double, 3>& lo,
 }
 
 //! The simulation's walls (planes) at their current points.
-template <class ExecSpace>
-std::vector<WallPlane> wall_planes(const Simulation<ExecSpace>& sim) {
+template <class ExecSpace, class P = DoublePrecision>
+std::vector<WallPlane> wall_planes(const Simulation<ExecSpace, P>& sim) {
   std::vector<WallPlane> planes;
   for (int w = 0; w < sim.walls().n; ++w) {
     const Vec3 p = sim.walls().w[w].point, n = sim.walls().w[w].normal;

@@ -58,7 +58,7 @@ private:
   void simulation(const Fields& top) {
     const Fields f(rep_, section(top, "simulation"), "simulation",
                    {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
-                    "max_overlap_fraction", "domain_min", "domain_max", "accuracy"});
+                    "max_overlap_fraction", "domain_min", "domain_max", "accuracy", "precision"});
     Simulation& s = scene_.simulation;
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
@@ -93,6 +93,11 @@ private:
     const AccuracyPreset& preset = *accuracy_preset(s.accuracy);
     s.dt_rayleigh_fraction = preset.dt_fraction;
     s.skin_fraction = preset.skin_fraction;
+    s.precision = precision_of(preset.precision);
+    if (auto v = f.maybe("precision")) {
+      s.precision = precision_of(Choice{{"double", "mixed", "float"}}(*v));
+      s.precision_given = true;
+    }
     s.dt_fraction_given = f.has("dt_fraction");
     s.skin_fraction_given = f.has("skin_fraction");
     f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});

@@ -1,6 +1,7 @@
 // A parsed and validated scene: plain host data, independent of Kokkos.
 // The TOML format is documented in docs/scene-file.md (a public contract).
 #pragma once
+#include "kernels/precision.hpp"
 #include "kernels/rolling_model.hpp"
 #include "render/render_settings.hpp"
 
@@ -71,6 +72,9 @@ struct Simulation {
   // whether the file gave either key itself (which then overrides the preset's).
   std::string accuracy = "balanced";
   bool dt_fraction_given = false, skin_fraction_given = false;
+  // Floating-point precision of the kernels (kernels/precision.hpp): the preset's, or the key's.
+  Precision precision = Precision::Double;
+  bool precision_given = false;
   // Run-time watchdog (kernels/watchdog_rules.hpp): deepest overlap allowed, as a fraction of the
   // smaller radius, and the domain box (empty = automatic).
   double max_overlap_fraction = 0.1;

@@ -63,15 +63,15 @@ inline void slice_push(PushScene& ps, double x_max) {
 }
 
 // Switches a simulation built from ps.scene to the push: table, dt, moving wall.
-template <class Exec>
-void start_push(Simulation<Exec>& sim, const PushScene& ps, const ContactTable& table) {
+template <class Exec, class P>
+void start_push(Simulation<Exec, P>& sim, const PushScene& ps, const ContactTable& table) {
   sim.set_contact_table(table);
   sim.set_dt(ps.dt);
   if (ps.wall >= 0)
     sim.set_wall_velocity(ps.wall, ps.wall_velocity);
 }
-template <class Exec>
-void start_push(Simulation<Exec>& sim, const PushScene& ps) {
+template <class Exec, class P>
+void start_push(Simulation<Exec, P>& sim, const PushScene& ps) {
   start_push(sim, ps, ps.table);
 }
 

@@ -84,3 +84,5 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh $
 # `rolldem bench backends` on the Fig. 1 scene (seconds).
 add_test(NAME bench_backends COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_backends.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_backends PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+rolldem_add_kernel_test(test_precision test_precision.cpp)
+target_link_libraries(test_precision PRIVATE rolldem_validate)

@@ -422,9 +422,9 @@ TYPED_TEST(ContactLaw, HistoryRotatesIntoTheNewTangentPlane) {
     // Entirely normal (exactly representable case): nothing survives. (For a generic n the
     // projection of h || n leaves rounding noise, which is then rescaled to |h|: a 90-degree
     // turn within one step has no defined tangential direction, as in LIGGGHTS.)
-    const Vec3 z = rotate_into_plane({0, 0, 2.5e-7}, {0, 0, 1});
+    const Vec3 z = rotate_into_plane(Vec3{0, 0, 2.5e-7}, Vec3{0, 0, 1});
     EXPECT_EQ(norm(z), 0.0);
-    const Vec3 o = rotate_into_plane({0, 0, 0}, n);
+    const Vec3 o = rotate_into_plane(Vec3{0, 0, 0}, n);
     EXPECT_EQ(norm(o), 0.0);
   }
   // Through the contact law: the pair turns rigidly about y in 90 steps of 0.5 deg (45 deg in

@@ -263,6 +263,28 @@ TEST(SceneParse, AccuracyPresetsPickTheStepAndSkin) {
   EXPECT_EQ(accuracy_preset("exact"), nullptr);
 }
 
+TEST(SceneParse, PrecisionIsAKeyAndAPresetSetting) {
+  auto with = [](const std::string& keys) {
+    std::string t = kMinimal;
+    t.replace(t.find("duration = 2.0"), 14, "duration = 2.0\n" + keys);
+    return parse_scene_string(t, "a.toml").simulation;
+  };
+  EXPECT_EQ(with("").precision, rolldem::Precision::Double);
+  EXPECT_FALSE(with("").precision_given);
+  for (const char* name : {"double", "mixed", "float"}) {
+    const auto s = with(std::string("precision = \"") + name + "\"");
+    EXPECT_STREQ(rolldem::precision_name(s.precision), name);
+    EXPECT_TRUE(s.precision_given);
+  }
+  for (const auto& p : kAccuracyPresets)
+    EXPECT_EQ(with(std::string("accuracy = \"") + p.name + "\"").precision,
+              rolldem::precision_of(p.precision))
+        << p.name;
+  // An explicit key overrides the preset's.
+  EXPECT_EQ(with("accuracy = \"reference\"\nprecision = \"mixed\"").precision,
+            rolldem::Precision::Mixed);
+}
+
 TEST(SceneParse, ExplicitAutoValues) {
   const std::string text =
       std::string(kMinimal) + "[render]\nevery = 0.5\nrange = \"auto\"\nheight = 0\n";

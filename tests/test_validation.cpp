@@ -212,6 +212,12 @@ TEST(AccuracyReport, NamesTheChoiceAndItsErrorsOrWhatOverridesIt) {
   s.skin_fraction = 0.4;
   EXPECT_NE(rolldem::accuracy_line(s).find("dt = 1e-06 s, skin_fraction = 0.4 overrides"),
             std::string::npos);
+  rolldem::scene::Simulation f; // a precision key other than the preset's overrides it too
+  f.precision = rolldem::Precision::Float;
+  f.precision_given = true;
+  EXPECT_NE(rolldem::accuracy_line(f).find("precision = \"float\" overrides the preset"),
+            std::string::npos)
+      << rolldem::accuracy_line(f);
 }
 
 } // namespace

@@ -33,12 +33,12 @@ struct RollingRun {
 //! The Fig. 1 spheres (one per psi, launched at v0 without spin). The stop is the first step,
 //! after the sphere has started rolling (|v - w r| < 1e-4 m/s), with v_x <= 1e-6 m/s. Runs until
 //! every sphere stopped or 1.5 times the latest exact stop has passed (NaN: never stopped).
-template <class Space>
+template <class Space, class P = DoublePrecision>
 RollingRun rolling_stops(scene::RollingModel model, const std::vector<double>& psis,
                          const Numerics& numerics = {}) {
   scene::Scene s = fig1::fig1_scene(psis, model);
   apply(numerics, s);
-  Simulation<Space> sim(simulation_config(s));
+  Simulation<Space, P> sim(simulation_config(s));
   const int n = static_cast<int>(psis.size());
   double t_max = 0;
   for (double p : psis)
@@ -88,12 +88,12 @@ struct SlopeRun {
 //! The Fig. 1 sphere at rest on a floor inclined by slope_deg, rolling resistance psi: `settle`
 //! steps, then a window of `measure` steps over which the mean acceleration and the drift are
 //! taken (the window excludes the first elastic transient).
-template <class Space>
+template <class Space, class P = DoublePrecision>
 SlopeRun sphere_on_slope(scene::RollingModel model, double psi, double slope_deg, long settle,
                          long measure, const Numerics& numerics = {}) {
   scene::Scene s = fig1::sphere_on_plane(model, psi, slope_deg);
   apply(numerics, s);
-  Simulation<Space> sim(simulation_config(s));
+  Simulation<Space, P> sim(simulation_config(s));
   Stopwatch clock;
   clock.start();
   for (long k = 0; k < settle; ++k)
@@ -124,8 +124,8 @@ struct RestRun {
 
 //! Steps `steps` times, sampling every 10th step: the largest speed and displacement since the
 //! start (particles in id order).
-template <class Space>
-RestRun watch_rest(Simulation<Space>& sim, long steps) {
+template <class Space, class P = DoublePrecision>
+RestRun watch_rest(Simulation<Space, P>& sim, long steps) {
   std::vector<int> index = sim.index_of_ids(); // by id; -1 for a removed particle
   const int n = static_cast<int>(index.size());
   std::vector<double> start(3 * n);
@@ -165,12 +165,12 @@ RestRun watch_rest(Simulation<Space>& sim, long steps) {
 }
 
 //! The Fig. 1 sphere placed at its Hertz equilibrium on a level floor, left for `steps` steps.
-template <class Space>
+template <class Space, class P = DoublePrecision>
 RestRun sphere_at_rest(scene::RollingModel model, double psi, long steps,
                        const Numerics& numerics = {}) {
   scene::Scene s = fig1::sphere_on_plane(model, psi, 0);
   apply(numerics, s);
-  Simulation<Space> sim(simulation_config(s));
+  Simulation<Space, P> sim(simulation_config(s));
   return watch_rest(sim, steps);
 }
 
@@ -182,12 +182,12 @@ struct EnergyRun {
 
 //! The elastic frictionless gas of gas_box (e = 1): kinetic + Hertz elastic energy, from the
 //! watchdog's scan every kWatchdogEvery steps, against its start.
-template <class Space>
+template <class Space, class P = DoublePrecision>
 EnergyRun elastic_gas(long steps, const Numerics& numerics = {}) {
   scene::Scene s = gas_box(1.0, 0, 0, scene::RollingModel::None);
   apply(numerics, s);
-  Simulation<Space> sim(simulation_config(s));
-  Watchdog<Space> dog(sim);
+  Simulation<Space, P> sim(simulation_config(s));
+  Watchdog<Space, P> dog(sim);
   auto energy = [&] {
     dog.check(sim);
     const auto& scan = dog.last_scan();
@@ -221,7 +221,7 @@ struct PackRun {
 //! background damping 50/s for `settle` s, then `steps` undamped steps watched for creep, then
 //! `steps` more over which the floor load is taken: the mean, over every 10th step, of the
 //! vertical force the particles exert on the floor.
-template <class Space>
+template <class Space, class P = DoublePrecision>
 PackRun settled_pack(scene::RollingModel model, double deposit, double settle, long steps,
                      const Numerics& numerics = {}) {
   scene::Scene s = pack_scene(model, numerics.dt_fraction);
@@ -241,7 +241,7 @@ PackRun settled_pack(scene::RollingModel model, double deposit, double settle, l
   for (auto& w : s.walls)
     if (w.name != "floor")
       w.material = "smooth";
-  Simulation<Space> sim(simulation_config(s));
+  Simulation<Space, P> sim(simulation_config(s));
   Stopwatch clock;
   clock.start();
   const long deposit_steps = static_cast<long>(deposit / sim.dt());

@@ -90,8 +90,8 @@ inline scene::Scene collision_scene(double e, const Numerics& numerics) {
 //! Steps until the contact has ended and 5 more steps have passed apart, sampling every step
 //! `sample(x, f, at)` -> {gap, normal force on the first body}, where at[id] is the particle's
 //! current index (spatial sorting may renumber). Fills the clock's fields of `out`.
-template <class Space, class Sample>
-void time_contact(Simulation<Space>& sim, bool damped, Measured& out, Sample sample) {
+template <class Space, class P, class Sample>
+void time_contact(Simulation<Space, P>& sim, bool damped, Measured& out, Sample sample) {
   out.dt = sim.dt();
   ContactClock clock{damped, sim.dt()};
   int after = 0;
@@ -118,13 +118,13 @@ void time_contact(Simulation<Space>& sim, bool damped, Measured& out, Sample sam
 }
 
 //! Two spheres head on at relative speed v0, along x.
-template <class Space>
+template <class Space, class P = DoublePrecision>
 Measured pair_collision(double e, double r1, double r2, double v0, const Numerics& numerics = {}) {
   scene::Scene s = collision_scene(e, numerics);
   const double gap = 1e-5; // ~10 steps of free flight before the contact
   s.particles = {ball(r1, {-r1 - gap / 2, 0, 0}, {v0 / 2, 0, 0}, "glass"),
                  ball(r2, {r2 + gap / 2, 0, 0}, {-v0 / 2, 0, 0}, "glass")};
-  Simulation<Space> sim(simulation_config(s));
+  Simulation<Space, P> sim(simulation_config(s));
   const double m1 = mass_of(r1), m2 = mass_of(r2);
   Measured out;
   auto v = host_mirror(sim.particles().v);
@@ -143,12 +143,12 @@ Measured pair_collision(double e, double r1, double r2, double v0, const Numeric
 }
 
 //! One sphere onto a plane wall at speed v0.
-template <class Space>
+template <class Space, class P = DoublePrecision>
 Measured wall_collision(double e, double r, double v0, const Numerics& numerics = {}) {
   scene::Scene s = collision_scene(e, numerics);
   s.walls = {plane_wall("floor", {0, 0, 0}, {0, 0, 1}, "glass")};
   s.particles = {ball(r, {0, 0, r + 1e-5}, {0, 0, -v0}, "glass")};
-  Simulation<Space> sim(simulation_config(s));
+  Simulation<Space, P> sim(simulation_config(s));
   Measured out;
   time_contact(sim, e < 1, out, [&](const auto& x, const auto& f, const std::vector<int>&) {
     return std::pair{x(0, 2) - r, f(0, 2)}; // one particle: index 0

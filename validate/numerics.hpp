@@ -11,6 +11,7 @@ namespace rolldem::validation {
 struct Numerics {
   double dt_fraction = scene::Simulation{}.dt_rayleigh_fraction; //!< dt / Rayleigh time
   double skin_fraction = scene::Simulation{}.skin_fraction;      //!< skin / min radius
+  Precision precision = scene::Simulation{}.precision;           //!< kernels/precision.hpp
 };
 
 //! Applies the numerics to a scene built by a case.
@@ -18,6 +19,7 @@ inline void apply(const Numerics& n, scene::Scene& s) {
   s.simulation.dt_rayleigh_fraction = n.dt_fraction;
   s.simulation.dt.reset();
   s.simulation.skin_fraction = n.skin_fraction;
+  s.simulation.precision = n.precision;
 }
 
 //! Wall-clock seconds of what a case times: its steps, not its set-up or its checks' output.
