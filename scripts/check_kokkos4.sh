@@ -32,6 +32,9 @@ if [ ! -f "$prefix/.complete" ]; then
   touch "$prefix/.complete"
 fi
 echo "[kokkos4] building rolldem against $name"
-ROLLDEM_BUILD_DIR="$here/build-kokkos4" bash "$here/scripts/build.sh" -DKokkos_ROOT="$prefix"
+# Double and mixed only: the Kokkos API in use is the same in every precision, and mixed has both
+# scalar types in its kernels; float's two more translation units would add ~4 min to CI.
+ROLLDEM_BUILD_DIR="$here/build-kokkos4" bash "$here/scripts/build.sh" -DKokkos_ROOT="$prefix" \
+  -DROLLDEM_PRECISIONS="double;mixed"
 (cd "$here/build-kokkos4" && ctest --output-on-failure -j1 -LE slow)
 echo "[kokkos4] rolldem builds and passes its tests against $name"
