@@ -7,9 +7,11 @@
 
 #include "atomic_file.hpp"
 #include "kernels/restitution.hpp"
+#include "pressure_series.hpp"
 #include "run_driver.hpp"
 #include "scene/accuracy_presets.hpp"
 #include "scene/pack_io.hpp"
+#include "scene/pack_jitter.hpp"
 #include "validate/cases.hpp"
 #include "validate/pareto_front.hpp"
 #include "validate/sweep_table.hpp"
@@ -27,7 +29,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -243,76 +244,6 @@ private:
   int saved_ = -1;
 };
 
-struct Push {
-  std::vector<double> disp, pressure; // the moved wall's displacement [m] and P of eq. (6)
-  double seconds = 0;
-  bool failed = false;
-  double peak() const {
-    return pressure.empty() ? std::nan("") : *std::max_element(pressure.begin(), pressure.end());
-  }
-};
-
-// The moved wall's displacement and P columns of a series.csv.
-Push read_push(const std::string& path, const std::string& wall) {
-  std::ifstream in(path);
-  if (!in)
-    throw std::runtime_error("no series " + path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ','))
-      head.push_back(c);
-  }
-  const auto col = [&](const std::string& name) {
-    const auto it = std::find(head.begin(), head.end(), name);
-    if (it == head.end())
-      throw std::runtime_error(path + ": no column " + name);
-    return static_cast<size_t>(it - head.begin());
-  };
-  const size_t cd = col(wall + ".disp"), cp = col(wall + ".P");
-  Push p;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ','))
-      cells.push_back(c);
-    if (cells.size() <= std::max(cd, cp))
-      continue;
-    p.disp.push_back(std::stod(cells[cd]));
-    p.pressure.push_back(std::stod(cells[cp]));
-  }
-  return p;
-}
-
-// Linear interpolation of the reference's P at displacement d (clamped at its ends).
-double reference_at(const Push& ref, double d) {
-  const auto it = std::lower_bound(ref.disp.begin(), ref.disp.end(), d);
-  if (it == ref.disp.begin())
-    return ref.pressure.front();
-  if (it == ref.disp.end())
-    return ref.pressure.back();
-  const size_t k = it - ref.disp.begin();
-  const double f = (d - ref.disp[k - 1]) / (ref.disp[k] - ref.disp[k - 1]);
-  return ref.pressure[k - 1] + f * (ref.pressure[k] - ref.pressure[k - 1]);
-}
-
-// RMS over the push of P - P_ref (at the same wall displacement), over the RMS of P_ref.
-double pressure_error(const Push& run, const Push& ref) {
-  if (run.failed || run.pressure.empty())
-    return HUGE_VAL;
-  double d2 = 0, r2 = 0;
-  for (size_t k = 0; k < run.disp.size(); ++k) {
-    const double pr = reference_at(ref, run.disp[k]);
-    d2 += (run.pressure[k] - pr) * (run.pressure[k] - pr);
-    r2 += pr * pr;
-  }
-  return r2 > 0 ? std::sqrt(d2 / r2) : HUGE_VAL;
-}
-
 template <class Space>
 class WallCase {
 public:
@@ -342,20 +273,21 @@ public:
   }
 
   // One push from `pack_path` at stiffness s with these numerics.
-  Push push(const std::string& pack_path, double s, const Numerics& n, const std::string& name) {
+  PressureSeries push(const std::string& pack_path, double s, const Numerics& n,
+                      const std::string& name) {
     const std::string d = dir_ + "/" + name;
     fs::remove_all(d);
     fs::create_directories(d);
     fs::copy_file(pack_path, d + "/" + pack_name_);
     scene::Scene sc = scaled(s);
     apply(n, sc);
-    Push p;
+    PressureSeries p;
     const auto t0 = std::chrono::steady_clock::now();
     try {
       StderrTo quiet(log_);
       RunOptions o = options(d, true);
       const RunSummary summary = run_scene<Space>(sc, o);
-      p = read_push(d + "/" + base_.variants[0].name + "/series.csv", wall_);
+      p = read_pressure_series(d + "/" + base_.variants[0].name + "/series.csv", wall_);
       p.seconds = summary.wall_seconds; // the stage loop: steps, watchdog, series rows
     } catch (const WatchdogError&) {
       p.failed = true; // unstable at this setting: no error to give
@@ -373,11 +305,8 @@ public:
   // The pack with every centre moved by a uniform random amount in [-a, a] per coordinate.
   std::string jittered(const std::string& pack_path, double a, unsigned seed) {
     scene::Pack pack = scene::read_pack(pack_path);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(-a, a);
-    for (auto& p : pack.particles)
-      for (double& c : p.position)
-        c += u(rng);
+    pack.particles =
+        scene::jittered(pack.particles, a, seed, base_.simulation.max_overlap_fraction);
     const std::string path = dir_ + "/pack_jitter_" + std::to_string(seed) + ".csv";
     scene::write_pack(path, pack);
     return path;
@@ -446,7 +375,7 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
   for (double s : stiffness)
     packs[s] = wall.pack(s);
   const Numerics ref_n{ref_dt, kDefaultSkin};
-  const Push ref = wall.push(packs[1], 1, ref_n, "reference");
+  const PressureSeries ref = wall.push(packs[1], 1, ref_n, "reference");
   if (ref.failed || ref.pressure.size() < 2)
     throw std::runtime_error("the retaining wall's reference run failed or wrote no P(t)");
 
@@ -456,7 +385,7 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
   nc << "reference,0,0,0," << ref.peak() << ",0\n";
   std::vector<double> errs, peaks = {ref.peak()}, ensemble_seconds = {ref.seconds};
   for (int k = 1; k <= members; ++k) {
-    const Push p = wall.push(wall.jittered(packs[1], jitter, k), 1, ref_n, "noise");
+    const PressureSeries p = wall.push(wall.jittered(packs[1], jitter, k), 1, ref_n, "noise");
     if (p.failed) // the floor is what equally good runs spread by: a failed one has no place
       throw std::runtime_error("a run of the retaining wall's noise ensemble failed (member " +
                                std::to_string(k) + ")");
@@ -494,7 +423,7 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
               100 * time_tolerance);
   noise_csv = nc.str();
 
-  auto add = [&](double s, const Numerics& n, const Push& p) {
+  auto add = [&](double s, const Numerics& n, const PressureSeries& p) {
     SweepRow r = row(name, n, p.seconds, pressure_error(p, ref));
     r.stiffness_scale = s;
     r.is_default = r.is_default && s == 1;
@@ -508,7 +437,7 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
   // one backend and thread count): the median time. The reference's time is the median of the
   // ensemble's, which ran at its settings.
   auto timed_push = [&](double s, const Numerics& n) {
-    Push p = wall.push(packs[s], s, n, "run");
+    PressureSeries p = wall.push(packs[s], s, n, "run");
     std::vector<double> t = {p.seconds};
     for (int k = 1; k < repeats && !p.failed; ++k)
       t.push_back(wall.push(packs[s], s, n, "run").seconds);
@@ -519,7 +448,7 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
     for (double dt : dts) {
       const Numerics n{dt, kDefaultSkin};
       if (s == 1 && dt == ref_dt) {
-        Push r = ref;
+        PressureSeries r = ref;
         r.seconds = median(ensemble_seconds);
         add(s, n, r); // the reference itself
         continue;

@@ -10,6 +10,7 @@
 #include "render_command.hpp"
 #include "run_checkpoint.hpp"
 #include "run_driver.hpp"
+#include "scene/pack_jitter.hpp"
 #include "scene/scene.hpp"
 #include "validate_command.hpp"
 #include "version_info.hpp"
@@ -89,6 +90,17 @@ int main(int argc, char** argv) {
   run->add_flag("--repack", repack,
                 "With [[variants]]: run the packing stages even when the output folder holds a "
                 "pack made from the same ones (by default that pack is reused)");
+  int ensemble = 1;
+  double jitter = rolldem::scene::kDefaultJitter;
+  run->add_option("--ensemble", ensemble,
+                  "With [[variants]]: push each variant from N packs, the saved one and N-1 "
+                  "copies jittered by --jitter (seeds 1..N-1), and write each variant's "
+                  "ensemble.csv (peak P mean and sd) and ensemble_series.csv (mean P curve)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--jitter", jitter,
+                  "Ensemble members' jitter: each centre coordinate moves by a uniform amount "
+                  "in [-A, A] m (default 1e-9)")
+      ->check(CLI::NonNegativeNumber);
   run->add_flag("--quick", quick,
                 "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
   std::string resume_dir;
@@ -252,6 +264,8 @@ int main(int argc, char** argv) {
   options.watchdog = !no_watchdog;
   options.resume = !resume_dir.empty();
   options.repack = repack;
+  options.ensemble = ensemble;
+  options.jitter = jitter;
   rolldem::install_interrupt_handlers();
   try {
     options.scene_hash = rolldem::scene_file_hash(scene_path, quick);
@@ -270,6 +284,11 @@ int main(int argc, char** argv) {
       again += " --variant " + only_variant;
     if (shared_only)
       again += " --shared-only";
+    if (ensemble > 1) {
+      char j[64];
+      std::snprintf(j, sizeof j, " --ensemble %d --jitter %.17g", ensemble, jitter);
+      again += j;
+    }
     // The same backend and thread count continue bit for bit (docs/scene-file.md).
     again += " --backend " + backend;
     if (backend != "serial")

@@ -3,6 +3,7 @@
 #include "app/accuracy_report.hpp"
 #include "app/atomic_file.hpp"
 #include "app/checkpoint_policy.hpp"
+#include "app/ensemble_output.hpp"
 #include "app/frame_writer.hpp"
 #include "app/interrupt.hpp"
 #include "app/profiling_region.hpp"
@@ -15,6 +16,7 @@
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
+#include "scene/pack_jitter.hpp"
 #include "setup/simulation_config.hpp"
 #include "setup/stage_physics.hpp"
 #include "setup/state_pack.hpp"
@@ -482,6 +484,20 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
     });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;
+    // The ensemble's other members: the same push from jittered copies of the pack.
+    std::vector<std::string> member_dirs = {dir};
+    for (int k = 1; k < options.ensemble; ++k) {
+      scene::Scene sk = sv;
+      sk.particles = scene::jittered(pack.particles, options.jitter, static_cast<std::uint64_t>(k),
+                                     sv.simulation.max_overlap_fraction);
+      sk.name = sv.name + "/member_" + std::to_string(k);
+      member_dirs.push_back(dir + "/member_" + std::to_string(k));
+      const RunSummary m = run_in(sk, member_dirs.back(), rest, nothing);
+      total.steps += m.steps;
+      total.wall_seconds += m.wall_seconds;
+    }
+    if (options.ensemble > 1)
+      write_ensemble_outputs(sv, rest, v.name, member_dirs, options.jitter, dir);
   }
   if (!found)
     throw scene::SceneError("--variant " + options.only_variant +

@@ -36,6 +36,12 @@ struct RunOptions {
   bool repack = false;
   // scene_file_hash of the scene file: checkpoints record it, resuming checks it.
   std::uint64_t scene_hash = 0;
+  // With [[variants]]: each variant's push from this many packs (`--ensemble N`): the saved
+  // pack, and N - 1 copies with every centre jittered by up to `jitter` m (seed = member
+  // number), in <variant>/member_<k>/; <variant>/ensemble.csv and ensemble_series.csv hold
+  // the members' peak statistics and mean P curve (app/ensemble_output.hpp).
+  int ensemble = 1;
+  double jitter = 1e-9;
 };
 
 struct RunSummary {

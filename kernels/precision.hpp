@@ -29,7 +29,9 @@ inline Precision precision_of(const char* name) {
   };
   return is("float") ? Precision::Float : is("mixed") ? Precision::Mixed : Precision::Double;
 }
-inline Precision precision_of(const std::string& name) { return precision_of(name.c_str()); }
+inline Precision precision_of(const std::string& name) {
+  return precision_of(name.c_str());
+}
 
 //! A kernel instantiation's scalar types: `state` for positions, velocities and the particle
 //! constants, `force` for forces, torques, the contact law and its histories.

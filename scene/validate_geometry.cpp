@@ -92,7 +92,8 @@ std::int64_t cell_coord(double x, double origin, double size) {
 
 } // namespace
 
-std::optional<PairOverlap> find_pair_overlap(const std::vector<Particle>& particles) {
+std::optional<PairOverlap> find_pair_overlap(const std::vector<Particle>& particles,
+                                             double fraction) {
   const std::size_t n = particles.size();
   if (n < 2)
     return std::nullopt;
@@ -151,7 +152,7 @@ std::optional<PairOverlap> find_pair_overlap(const std::vector<Particle>& partic
               const double ex = a.position[0] - b.position[0], ey = a.position[1] - b.position[1],
                            ez = a.position[2] - b.position[2];
               const double overlap = a.radius + b.radius - std::sqrt(ex * ex + ey * ey + ez * ez);
-              if (!(overlap > kPairOverlap * std::min(a.radius, b.radius)))
+              if (!(overlap > fraction * std::min(a.radius, b.radius)))
                 continue;
               const std::size_t first = std::min<std::size_t>(i, j);
               const std::size_t second = std::max<std::size_t>(i, j);

@@ -28,8 +28,10 @@ inline constexpr double kPairOverlap = 0.01;   // pairs may overlap by at most 1
 // The first particle (in file order) too deep in some wall, checking walls in file order.
 std::optional<WallOverlap> find_wall_overlap(const Scene& scene);
 
-// The lexicographically smallest (first, second) overlapping pair. Uses a uniform grid hash, so it
-// costs O(N log N) for scenes whose radii are within a factor of ~8 of each other.
-std::optional<PairOverlap> find_pair_overlap(const std::vector<Particle>& particles);
+// The lexicographically smallest (first, second) pair overlapping by more than `fraction` of the
+// smaller radius. Uses a uniform grid hash, so it costs O(N log N) for scenes whose radii are
+// within a factor of ~8 of each other.
+std::optional<PairOverlap> find_pair_overlap(const std::vector<Particle>& particles,
+                                             double fraction = kPairOverlap);
 
 } // namespace rolldem::scene::detail

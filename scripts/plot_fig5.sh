@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Paper Fig. 5: lateral pressure P of eq. (6) on the retaining wall against its displacement,
 # for every variant of a retaining-wall run, with the Rankine passive value of eq. (2) (in
-# eq. (6) units for this box, see docs/results.md) marked.
+# eq. (6) units for this box, see docs/results.md) marked. A variant run with `--ensemble N`
+# (its folder holds ensemble_series.csv) is drawn as its members' mean curve with a translucent
+# +- 1 sd band, and its ensemble.csv row joins OUT_DIR/fig5_ensemble.csv.
 # Usage: scripts/plot_fig5.sh OUT_DIR [WALL]   (OUT_DIR holds summary.json and one folder per variant)
 set -euo pipefail
 dir=${1:-out/retaining_wall}
@@ -12,9 +14,22 @@ phi=$(json rankine_friction_angle_deg)
 plots=()
 i=0
 colors=("#1f77b4" "#d62728" "#2ca02c" "#9467bd")
+rm -f "$dir/fig5_ensemble.csv"
 for v in "$dir"/*/series.csv; do
-  name=$(basename "$(dirname "$v")")
-  plots+=("\"$v\" using \"$wall.disp\":\"$wall.P\" with lines lw 2 lc rgb \"${colors[$((i % 4))]}\" title \"$name\"")
+  vdir=$(dirname "$v")
+  name=$(basename "$vdir")
+  c=${colors[$((i % 4))]}
+  if [ -f "$vdir/ensemble_series.csv" ] && [ -f "$vdir/ensemble.csv" ]; then
+    # variant,model,psi_deg,wall_speed,packs,...: the legend says it in words.
+    words=$(awk -F, 'NR == 2 { m = $2 == "cdt" ? "CDT" : ($2 == "epsd" ? "EPSD" : "no");
+      printf "psi = %g deg, %s rolling resistance: mean +- sd of %d packs", $3, m, $5 }' "$vdir/ensemble.csv")
+    plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":(column(\"P_mean\")-column(\"P_sd\")):(column(\"P_mean\")+column(\"P_sd\")) with filledcurves fs transparent solid 0.25 noborder lc rgb \"$c\" notitle")
+    plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":\"P_mean\" with lines lw 2 lc rgb \"$c\" title \"$words ($name)\"")
+    [ -f "$dir/fig5_ensemble.csv" ] || head -n 1 "$vdir/ensemble.csv" > "$dir/fig5_ensemble.csv"
+    tail -n +2 "$vdir/ensemble.csv" >> "$dir/fig5_ensemble.csv"
+  else
+    plots+=("\"$v\" using \"$wall.disp\":\"$wall.P\" with lines lw 2 lc rgb \"$c\" title \"$name\"")
+  fi
   i=$((i + 1))
 done
 [ ${#plots[@]} -gt 0 ] || { echo "no variant series under $dir" >&2; exit 1; }
@@ -33,3 +48,4 @@ set label sprintf("Rankine passive, phi = %g deg: %.2f N/m", $phi, $rankine) at 
 plot $plot_cmd
 GP
 echo "wrote $dir/fig5_pressure.png"
+[ ! -f "$dir/fig5_ensemble.csv" ] || echo "wrote $dir/fig5_ensemble.csv"

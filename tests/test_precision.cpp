@@ -103,8 +103,8 @@ void expect_float_law_matches(RollingModel model) {
     Vec3T<float> shear_f{0, 0, 0}, spring_f{0, 0, 0};
     for (int step = 0; step < 20; ++step) {
       const ContactResult rd = contact_force<true, true, Rolling>(p, c, kd, shear, spring);
-      const ContactResultT<float> rf = contact_force<true, true, Rolling>(pf, cf, kf, shear_f,
-                                                                        spring_f);
+      const ContactResultT<float> rf =
+          contact_force<true, true, Rolling>(pf, cf, kf, shear_f, spring_f);
       const double f_scale = std::max(rd.fn, 1e-30);
       const double m_scale = std::max(p.mu_r * c.r_eff * rd.fn, 1e-30);
       worst = std::max(worst, relative_difference(rd.force, rf.force, f_scale));
@@ -146,8 +146,8 @@ void expect_collision_physics(double e_tol, double t_tol) {
   n.precision = P::tag;
   const Measured m = pair_collision<Space, P>(e, r, r, v0, n);
   const double t_hertz = hertz_duration(damping_for_restitution(e), mass_of(r) / 2, r / 2, v0);
-  printf("[ measured ] %s: e %.6f (rel err %.2e), duration rel err %.2e\n",
-         precision_name(P::tag), m.restitution, m.restitution / e - 1, m.duration / t_hertz - 1);
+  printf("[ measured ] %s: e %.6f (rel err %.2e), duration rel err %.2e\n", precision_name(P::tag),
+         m.restitution, m.restitution / e - 1, m.duration / t_hertz - 1);
   EXPECT_NEAR(m.restitution / e, 1, e_tol);
   EXPECT_NEAR(m.duration / t_hertz, 1, t_tol);
 }
@@ -159,9 +159,9 @@ void expect_fig1_stop(double tol) {
   for (auto model : {RollingModel::Cdt, RollingModel::Epsd}) {
     const RollingRun run = rolling_stops<Space, P>(model, {15}, n);
     const double exact = fig1::exact(15).s;
-    printf("[ measured ] %s %s: stop %.6f m, exact %.6f m (rel err %.2e)\n",
-           precision_name(P::tag), model == RollingModel::Cdt ? "CDT" : "EPSD",
-           run.spheres[0].distance, exact, run.spheres[0].distance / exact - 1);
+    printf("[ measured ] %s %s: stop %.6f m, exact %.6f m (rel err %.2e)\n", precision_name(P::tag),
+           model == RollingModel::Cdt ? "CDT" : "EPSD", run.spheres[0].distance, exact,
+           run.spheres[0].distance / exact - 1);
     EXPECT_NEAR(run.spheres[0].distance / exact, 1, tol);
   }
 }
@@ -211,11 +211,12 @@ TYPED_TEST(PrecisionRuns, MixedStoresForcesAndHistoriesInFloat) {
   using Sim = Simulation<TypeParam, MixedPrecision>;
   static_assert(std::is_same_v<typename Sim::Particles::state_type, double>);
   static_assert(std::is_same_v<typename Sim::Particles::force_type, float>);
-  static_assert(std::is_same_v<
-                typename std::decay_t<decltype(sim.particles().force)>::non_const_value_type, float>);
-  static_assert(std::is_same_v<typename std::decay_t<
-                                   decltype(sim.neighbors().cur.shear)>::non_const_value_type,
-                               float>);
+  static_assert(
+      std::is_same_v<typename std::decay_t<decltype(sim.particles().force)>::non_const_value_type,
+                     float>);
+  static_assert(
+      std::is_same_v<
+          typename std::decay_t<decltype(sim.neighbors().cur.shear)>::non_const_value_type, float>);
   EXPECT_NE(sim.kernel_name().find("precision=mixed"), std::string::npos) << sim.kernel_name();
   advance(sim, 200);
   for (double x : positions(sim))

@@ -36,6 +36,25 @@ for v in psi0 psi30; do
           if (!(pmax > 2 * p0)) { print "FAIL: P did not rise (start " p0 ", max " pmax ")"; exit 1 }
           printf "%s: P from %.3g to peak %.3g N/m over %.4f m\n", v, p0, pmax, d }' "$out/$v/series.csv"
 done
+# An ensemble of the psi = 30 push (the saved pack and 2 jittered copies): the members' runs,
+# one ensemble.csv row with 3 packs and a non-zero spread (the push is chaotic), the mean curve,
+# and fig5_ensemble.csv from the plot script.
+"$rolldem" run "$src/examples/retaining_wall.toml" --quick --out "$out" --backend serial --quiet \
+  --variant psi30 --ensemble 3
+for f in psi30/member_1/series.csv psi30/member_2/series.csv psi30/ensemble.csv \
+         psi30/ensemble_series.csv; do
+  [ -s "$out/$f" ] || fail "missing ensemble output $f"
+done
+cmp -s "$out/psi30/series.csv" "$out/psi30/member_1/series.csv" && fail "member 1 equals member 0"
+head -n 1 "$out/psi30/ensemble.csv" |
+  grep -qx "variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_displacement_mean,jitter_m" ||
+  fail "ensemble.csv header: $(head -n 1 "$out/psi30/ensemble.csv")"
+awk -F, 'NR == 2 { if ($1 != "psi30" || $2 != "cdt" || $3 != 30 || $5 != 3 || !($7 > 0) || !($6 > $7))
+                     { print "FAIL: ensemble row " $0; exit 1 }
+                   printf "psi30 ensemble: peak %.1f +- %.1f N/m over %d packs\n", $6, $7, $5 }' \
+  "$out/psi30/ensemble.csv"
+bash "$src/scripts/plot_fig5.sh" "$out" >/dev/null
+[ "$(wc -l < "$out/fig5_ensemble.csv")" = 2 ] || fail "fig5_ensemble.csv should hold the header and psi30"
 # A saved state renders without running; a broken one is a clear error (exit 2).
 "$rolldem" render "$out/psi30/final.csv" --scene "$src/examples/retaining_wall.toml" \
   --reference "$out/pack.csv" --field uz --colormap gray --out "$out/final_uz.png" 2>/dev/null

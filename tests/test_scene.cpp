@@ -4,6 +4,7 @@
 #include "scene/accuracy_presets.hpp"
 #include "scene/generate_particles.hpp"
 #include "scene/pack_io.hpp"
+#include "scene/pack_jitter.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_characters.hpp"
 #include "scene/validate_geometry.hpp"
@@ -1124,4 +1125,39 @@ TEST(ScenePack, SubnormalValuesRoundTrip) {
   const Pack back = read_pack(path);
   ASSERT_EQ(back.particles.size(), pack.particles.size());
   EXPECT_TRUE(bitwise_equal(back.particles[0].velocity[2], 5e-324));
+}
+
+TEST(PackJitter, ReproducibleFromTheSeedBoundedAndValid) {
+  std::vector<Particle> pack;
+  for (int i = 0; i < 50; ++i) {
+    Particle p;
+    p.radius = 1e-3;
+    p.position = {2.1e-3 * (i % 5), 2.1e-3 * ((i / 5) % 5), 2.1e-3 * (i / 25)};
+    p.material = "glass";
+    pack.push_back(p);
+  }
+  const double a = 1e-9;
+  const auto one = rolldem::scene::jittered(pack, a, 3, 0.1);
+  const auto again = rolldem::scene::jittered(pack, a, 3, 0.1);
+  const auto other = rolldem::scene::jittered(pack, a, 4, 0.1);
+  ASSERT_EQ(one.size(), pack.size());
+  bool differs = false, moved = false;
+  for (size_t i = 0; i < pack.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(one[i].position[k], again[i].position[k]); // the same seed: the same bits
+      differs |= one[i].position[k] != other[i].position[k];
+      const double d = one[i].position[k] - pack[i].position[k];
+      moved |= d != 0;
+      EXPECT_LE(std::fabs(d), a * (1 + 1e-6)); // within the amplitude (and rounding of x)
+      EXPECT_EQ(one[i].radius, pack[i].radius);
+    }
+  EXPECT_TRUE(moved);
+  EXPECT_TRUE(differs);
+  // Two spheres already overlapping by 5 % of r: beyond a 1 % limit, refused; within 10 %, kept.
+  std::vector<Particle> two(2, pack[0]);
+  two[1].position = {1.95e-3, 0, 0};
+  EXPECT_THROW(rolldem::scene::jittered(two, a, 1, 0.01), SceneError);
+  EXPECT_NO_THROW(rolldem::scene::jittered(two, a, 1, 0.1));
+  EXPECT_THROW(rolldem::scene::jittered(pack, -1e-9, 1, 0.1), SceneError);
+  EXPECT_THROW(rolldem::scene::jittered(pack, std::nan(""), 1, 0.1), SceneError);
 }

@@ -3,12 +3,15 @@
 // CSV, markdown and plot script. The cases' physics is tested through Simulation elsewhere
 // (test_rolling_sphere, test_collision, test_stability) and end to end by validate_run.
 #include "app/accuracy_report.hpp"
+#include "app/ensemble_output.hpp"
+#include "app/pressure_series.hpp"
 #include "validate/pareto_front.hpp"
 #include "validate/sweep_table.hpp"
 #include "validate/validation_record.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -53,6 +56,19 @@ TEST(ParetoFront, TimesWithinTheToleranceCountAsEqual) {
   EXPECT_EQ(front(better, 0, 0.05), (std::vector<bool>{false, true}));
   EXPECT_EQ(front(better, 0, 0), (std::vector<bool>{true, true}));
   EXPECT_EQ(kTimeTolerance, 0.05);
+}
+
+TEST(ParetoFront, ErrorsWithinOnePerCentCountAsEqual) {
+  // Equal times, errors 0.01 % apart (float rounding): neither dominates; 5 % apart: the more
+  // accurate one does.
+  const std::vector<FrontPoint> rounding = {{1.0, 6.878e-3}, {1.0, 6.877e-3}};
+  EXPECT_EQ(front(rounding, 0, 0.05), (std::vector<bool>{true, true}));
+  const std::vector<FrontPoint> apart = {{1.0, 1.05e-3}, {1.0, 1.0e-3}};
+  EXPECT_EQ(front(apart, 0, 0.05), (std::vector<bool>{false, true}));
+  // A faster point with an error within 1 % above dominates the slower one.
+  const std::vector<FrontPoint> faster = {{1.0, 1.005e-3}, {2.0, 1.0e-3}};
+  EXPECT_EQ(front(faster, 0, 0.05), (std::vector<bool>{true, false}));
+  EXPECT_EQ(kErrorTolerance, 0.01);
 }
 
 TEST(ParetoFront, ErrorsBelowTheNoiseFloorCannotBeToldApart) {
@@ -218,6 +234,84 @@ TEST(AccuracyReport, NamesTheChoiceAndItsErrorsOrWhatOverridesIt) {
   EXPECT_NE(rolldem::accuracy_line(f).find("precision = \"float\" overrides the preset"),
             std::string::npos)
       << rolldem::accuracy_line(f);
+}
+
+// --- ensembles (app/pressure_series.hpp, app/ensemble_output.hpp) ---------------------------
+
+rolldem::PressureSeries series(std::vector<double> disp, std::vector<double> p) {
+  rolldem::PressureSeries s;
+  s.disp = std::move(disp);
+  s.pressure = std::move(p);
+  return s;
+}
+
+TEST(Ensemble, PeakStatisticsOfHandMadeSeries) {
+  // Peaks 1, 2, 3 at displacements 1, 2, 2 mm: mean 2, sample sd 1, mean peak place 5/3 mm.
+  const std::vector<rolldem::PressureSeries> m = {series({0, 1e-3, 2e-3}, {0, 1, 0.5}),
+                                                  series({0, 1e-3, 2e-3}, {0, 1, 2}),
+                                                  series({0, 1e-3, 2e-3, 3e-3}, {0, 2, 3, 1})};
+  const rolldem::EnsembleStats s = rolldem::ensemble_stats(m);
+  EXPECT_EQ(s.packs, 3);
+  EXPECT_DOUBLE_EQ(s.peak_mean, 2);
+  EXPECT_DOUBLE_EQ(s.peak_sd, 1);
+  EXPECT_NEAR(s.peak_displacement_mean, 5e-3 / 3, 1e-15);
+  // A failed member does not count.
+  std::vector<rolldem::PressureSeries> with_failed = m;
+  with_failed.push_back(series({0, 1e-3}, {0, 100}));
+  with_failed.back().failed = true;
+  EXPECT_EQ(rolldem::ensemble_stats(with_failed).packs, 3);
+  EXPECT_DOUBLE_EQ(rolldem::ensemble_stats(with_failed).peak_mean, 2);
+}
+
+TEST(Ensemble, MeanCurveOnTheFirstMembersGridUpToTheShortestMember) {
+  // Member 1 is sampled elsewhere: interpolated at member 0's displacements; member 2 ends at
+  // 1.5 mm, so the curve does too.
+  const std::vector<rolldem::PressureSeries> m = {series({0, 1e-3, 2e-3}, {0, 10, 20}),
+                                                  series({0, 2e-3}, {0, 40}),
+                                                  series({0, 1.5e-3}, {0, 22.5})};
+  const rolldem::EnsembleCurve c = rolldem::ensemble_curve(m);
+  ASSERT_EQ(c.disp.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.disp[1], 1e-3);
+  EXPECT_DOUBLE_EQ(c.mean[1], 15); // 10, 20, 15
+  EXPECT_DOUBLE_EQ(c.sd[1], 5);
+  EXPECT_DOUBLE_EQ(c.sd[0], 0);
+  const std::string csv = rolldem::ensemble_curve_csv(c, 3);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "disp,P_mean,P_sd,members");
+  EXPECT_NE(csv.find("0.001,15,5,3\n"), std::string::npos) << csv;
+}
+
+TEST(Ensemble, RowHasTheColumnsOfTheHeader) {
+  rolldem::scene::Scene s;
+  rolldem::scene::Material m;
+  m.name = "glass";
+  m.rolling_angle_deg = 30;
+  m.rolling_model = rolldem::scene::RollingModel::Epsd;
+  s.materials = {m};
+  rolldem::scene::Particle p;
+  p.material = "glass";
+  s.particles = {p};
+  rolldem::scene::Stage push;
+  push.move_wall = "gamma";
+  push.wall_velocity = {-0.03, 0, 0.04};
+  rolldem::EnsembleStats st;
+  st.packs = 5;
+  st.peak_mean = 700;
+  st.peak_sd = 11;
+  st.peak_displacement_mean = 2.5e-3;
+  const std::string row = rolldem::ensemble_row(s, {push}, "psi30", st, 1e-9);
+  EXPECT_EQ(row, "psi30,epsd,30,0.05,5,700,11,0.0025,1e-09");
+  const std::string head = rolldem::kEnsembleColumns;
+  EXPECT_EQ(std::count(head.begin(), head.end(), ','), std::count(row.begin(), row.end(), ','));
+}
+
+TEST(Ensemble, PressureErrorAgainstAReference) {
+  const rolldem::PressureSeries ref = series({0, 1e-3, 2e-3}, {0, 10, 20});
+  EXPECT_DOUBLE_EQ(rolldem::pressure_error(ref, ref), 0);
+  // 10 % high everywhere: RMS error 0.1.
+  EXPECT_NEAR(rolldem::pressure_error(series({0, 1e-3, 2e-3}, {0, 11, 22}), ref), 0.1, 1e-12);
+  rolldem::PressureSeries failed = ref;
+  failed.failed = true;
+  EXPECT_EQ(rolldem::pressure_error(failed, ref), HUGE_VAL);
 }
 
 } // namespace

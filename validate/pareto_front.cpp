@@ -18,8 +18,8 @@ std::vector<bool> pareto_front(const std::vector<FrontPoint>& points, double noi
       const double tb = points[b].seconds, eb = judged(points[b].error);
       if (b == a || !std::isfinite(eb) || !std::isfinite(tb))
         continue;
-      dominated = tb <= ta * (1 + time_tolerance) && eb <= ea &&
-                  (tb < ta * (1 - time_tolerance) || eb < ea);
+      dominated = tb <= ta * (1 + time_tolerance) && eb <= ea * (1 + kErrorTolerance) &&
+                  (tb < ta * (1 - time_tolerance) || eb < ea * (1 - kErrorTolerance));
     }
     on[a] = !dominated;
   }
