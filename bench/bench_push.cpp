@@ -2,7 +2,7 @@
 // stage's physics (friction, rolling variant, moving wall at full speed) and times a fixed
 // number of steps with the per-phase profile of Simulation::step().
 //   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp]
-//              [--series FILE --every N]
+//              [--precision double|mixed|float] [--series FILE --every N]
 // Prints ns per particle-step in total (wall and process CPU time) and per phase, and the kernel
 // instantiation. --sort-interval N: steps between spatial sorts (0 = never).
 // --series: instead of timing, records the moving wall's load every N steps from the pack on
@@ -17,19 +17,21 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <stdexcept>
 
 namespace {
 
 struct Options {
   std::string scene, pack, variant = "psi30", backend = "serial", series;
+  std::string precision; // empty: the scene's
   long steps = 2000, warmup = 200, every = 100, sort_interval = 1000;
   int threads = 1;
 };
 
 // P(t) of the moving wall from the pack on: step, wall position, force of the spheres on the
 // wall along x, highest contact z, contacts, P (eq. 6).
-template <class Exec>
-int write_series(rolldem::Simulation<Exec>& sim, int wall, const Options& o) {
+template <class Exec, class P>
+int write_series(rolldem::Simulation<Exec, P>& sim, int wall, const Options& o) {
   using namespace rolldem;
   std::ofstream out(o.series);
   out << "# bench_push --series: " << o.backend << " variant " << o.variant << " dt " << sim.dt()
@@ -60,11 +62,10 @@ int write_series(rolldem::Simulation<Exec>& sim, int wall, const Options& o) {
   return 0;
 }
 
-template <class Exec>
-int run(const Options& o) {
+template <class Exec, class P>
+int run_in(const Options& o, const rolldem::PushScene& ps) {
   using namespace rolldem;
-  const PushScene ps = load_push(o.scene, o.pack, o.variant);
-  Simulation<Exec> sim(simulation_config(ps.scene));
+  Simulation<Exec, P> sim(simulation_config(ps.scene));
   sim.set_sort_interval(o.sort_interval);
   start_push(sim, ps);
   if (!o.series.empty())
@@ -99,6 +100,17 @@ int run(const Options& o) {
   return 0;
 }
 
+template <class Exec>
+int run(const Options& o) {
+  using namespace rolldem;
+  const PushScene ps = load_push(o.scene, o.pack, o.variant);
+  const Precision p =
+      o.precision.empty() ? ps.scene.simulation.precision : precision_of(o.precision);
+  if (!precision_built(p))
+    throw std::runtime_error(std::string("precision ") + precision_name(p) + " is not built in");
+  return with_precision(p, [&](auto policy) { return run_in<Exec, decltype(policy)>(o, ps); });
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -112,6 +124,8 @@ int main(int argc, char** argv) {
   app.add_option("--backend", o.backend);
   app.add_option("--sort-interval", o.sort_interval, "steps between spatial sorts (0 = never)");
   app.add_option("--threads", o.threads);
+  app.add_option("--precision", o.precision, "kernel precision (default: the scene's)")
+      ->check(CLI::IsMember({"double", "mixed", "float"}));
   app.add_option("--series", o.series, "write P(t) to this file instead of timing");
   app.add_option("--every", o.every, "steps between P(t) rows")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
