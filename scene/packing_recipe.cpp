@@ -53,7 +53,7 @@ std::string packing_recipe(const toml::table& root) {
     t.erase(key);
   // [output] every stays: "settled" is tested on the series rows it spaces.
   if (toml::table* out = t["output"].as_table())
-    for (const char* key : {"checkpoint_every", "checkpoint_wall_seconds"})
+    for (const char* key : {"checkpoint_every", "checkpoint_wall_seconds", "vtk_every"})
       out->erase(key);
   if (toml::array* stages = t["stages"].as_array()) {
     std::size_t keep = 0; // stages up to and including the last with save_pack

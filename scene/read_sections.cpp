@@ -122,10 +122,11 @@ private:
     if (!top.has("output"))
       return;
     const Fields f(rep_, section(top, "output"), "output",
-                   {"every", "checkpoint_every", "checkpoint_wall_seconds"});
+                   {"every", "checkpoint_every", "checkpoint_wall_seconds", "vtk_every"});
     scene_.output.every = f.req("every", Number{kPositive});
     f.opt("checkpoint_every", scene_.output.checkpoint_every, Number{kNonNegative});
     f.opt("checkpoint_wall_seconds", scene_.output.checkpoint_wall_seconds, Number{kNonNegative});
+    f.opt("vtk_every", scene_.output.vtk_every, Number{kNonNegative});
   }
 
   void materials(const Fields& top) {

@@ -83,6 +83,8 @@ struct Output {
   // many s of wall-clock time; also on SIGINT/SIGTERM.
   double checkpoint_every = 0;
   double checkpoint_wall_seconds = 600;
+  // VTK files for ParaView (app/vtk_output.hpp) every this many s of simulated time (0 = off).
+  double vtk_every = 0;
 };
 
 // [[render.stills]]: one PNG of the final state, written at the end of each [[variants]] run

@@ -79,6 +79,7 @@ TEST(SceneParse, GoodSceneHasExactlyTheWrittenValues) {
   EXPECT_DOUBLE_EQ(s.output.every, 0.001);
   EXPECT_DOUBLE_EQ(s.output.checkpoint_every, 0.25);
   EXPECT_DOUBLE_EQ(s.output.checkpoint_wall_seconds, 30);
+  EXPECT_DOUBLE_EQ(s.output.vtk_every, 0.01);
 
   ASSERT_EQ(s.materials.size(), 2u);
   const Material& glass = s.materials[0];
@@ -189,6 +190,7 @@ TEST(SceneParse, DefaultsAreApplied) {
   EXPECT_DOUBLE_EQ(s.output.every, 2.0 / 1000);   // duration / 1000 without [output]
   EXPECT_DOUBLE_EQ(s.output.checkpoint_every, 0); // off
   EXPECT_DOUBLE_EQ(s.output.checkpoint_wall_seconds, 600);
+  EXPECT_DOUBLE_EQ(s.output.vtk_every, 0); // off
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_DOUBLE_EQ(s.materials[0].rolling_angle_deg, 0);
   EXPECT_EQ(s.materials[0].rolling_model, RollingModel::None);
@@ -1010,6 +1012,7 @@ TEST(SceneStages, PackingRecipeCoversExactlyWhatMakesThePack) {
   const std::string with_output = base + "[output]\nevery = 0.01\n";
   EXPECT_NE(recipe(with_output), r);
   EXPECT_EQ(recipe(with_output + "checkpoint_every = 0.1\n"), recipe(with_output));
+  EXPECT_EQ(recipe(with_output + "vtk_every = 0.1\n"), recipe(with_output));
   EXPECT_NE(recipe(edit("remove_above = 0.1", "remove_above = 0.09")), r);
   EXPECT_NE(recipe(edit("count = 300", "count = 301")), r);
   EXPECT_NE(recipe(edit("youngs_modulus = 5.0e6", "youngs_modulus = 6.0e6")), r);
