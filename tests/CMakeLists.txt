@@ -84,3 +84,7 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh $
 # `rolldem bench backends` on the Fig. 1 scene (seconds).
 add_test(NAME bench_backends COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_backends.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_backends PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# The VTK writer: byte layout, .pvd, a running simulation's frame against its state and a
+# brute-force contact count (seconds).
+rolldem_add_kernel_test(test_vtk_output test_vtk_output.cpp)
+target_link_libraries(test_vtk_output PRIVATE rolldem_app)

@@ -1,0 +1,133 @@
+// What one VTK frame of a running simulation holds: the particles as points with their fields,
+// and the walls as polygons. The fields are read where the renderer reads them: the
+// simulation's Views through create_mirror_view_and_copy (on host backends the Views themselves,
+// no copy; on devices one copy of what is written, on output steps only). Contact counts and
+// layers are computed on the device first (kernels/contact_count.hpp, and the renderer's own
+// layer kernel, render/field_kernel.hpp, so a "layers" PNG and initial_layer agree). Templated
+// on the simulation type, whatever its template parameters.
+#pragma once
+#include "app/vtk_polydata.hpp"
+#include "kernels/contact_count.hpp"
+#include "render/field_kernel.hpp"
+#include "render/walls.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <numeric>
+#include <vector>
+
+namespace rolldem {
+
+template <class Sim>
+class VtkFrame {
+public:
+  //! `layers`: bands of the reference height for initial_layer ([render] layers).
+  explicit VtkFrame(int layers) : layers_(layers) {}
+
+  //! Points in id (input) order, whatever the memory order, so point k is the same particle in
+  //! every frame; point data: id, radius, velocity, angular_velocity, displacement (x - x_ref),
+  //! material, initial_layer, contact_count.
+  vtk::PolyData particles(const Sim& sim) {
+    const auto& p = sim.particles();
+    const int n = p.n;
+    if (static_cast<int>(contacts_.extent(0)) < n) {
+      contacts_ = decltype(contacts_)(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "rolldem::vtk::contacts"), n);
+      layer_ = decltype(layer_)(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "rolldem::vtk::layer"), n);
+    }
+    const auto& nb = sim.neighbors();
+    contact_count(p.x, p.radius, nb.cur.offset, nb.cur.count, nb.cur.neighbors, nb.index.col_offset,
+                  nb.index.col_slot, nb.index.owner, sim.walls(), n, contacts_);
+    render::compute_field(p, render::Field::Layers, layers_, layer_);
+    Kokkos::fence();
+
+    const Kokkos::HostSpace host;
+    const auto x = Kokkos::create_mirror_view_and_copy(host, p.x);
+    const auto x_ref = Kokkos::create_mirror_view_and_copy(host, p.x_ref);
+    const auto v = Kokkos::create_mirror_view_and_copy(host, p.v);
+    const auto w = Kokkos::create_mirror_view_and_copy(host, p.omega);
+    const auto r = Kokkos::create_mirror_view_and_copy(host, p.radius);
+    const auto mat = Kokkos::create_mirror_view_and_copy(host, p.material);
+    const auto id = Kokkos::create_mirror_view_and_copy(host, p.id);
+    const auto contacts = Kokkos::create_mirror_view_and_copy(host, contacts_);
+    const auto layer = Kokkos::create_mirror_view_and_copy(host, layer_);
+
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return id(a) < id(b); });
+    vtk::PolyData d;
+    d.time = sim.time();
+    d.points.resize(3 * n);
+    std::vector<double> radius(n), vel(3 * n), omega(3 * n), disp(3 * n);
+    std::vector<std::int32_t> ids(n), material(n), layers(n), count(n);
+    for (int k = 0; k < n; ++k) {
+      const int i = order[k];
+      for (int c = 0; c < 3; ++c) {
+        d.points[3 * k + c] = x(i, c);
+        vel[3 * k + c] = v(i, c);
+        omega[3 * k + c] = w(i, c);
+        disp[3 * k + c] = x(i, c) - x_ref(i, c);
+      }
+      radius[k] = r(i);
+      ids[k] = id(i);
+      material[k] = mat(i);
+      layers[k] = static_cast<std::int32_t>(layer(i));
+      count[k] = contacts(i);
+    }
+    d.vertex_per_point();
+    d.point_data.push_back(vtk::make_array("id", ids));
+    d.point_data.push_back(vtk::make_array("radius", radius));
+    d.point_data.push_back(vtk::make_array("velocity", vel, 3));
+    d.point_data.push_back(vtk::make_array("angular_velocity", omega, 3));
+    d.point_data.push_back(vtk::make_array("displacement", disp, 3));
+    d.point_data.push_back(vtk::make_array("material", material));
+    d.point_data.push_back(vtk::make_array("initial_layer", layers));
+    d.point_data.push_back(vtk::make_array("contact_count", count));
+    d.active_scalars = "radius"; // what a Glyph filter scales by
+    d.active_vectors = "velocity";
+    return d;
+  }
+
+  //! One polygon per wall: its plane clipped to the box [lo, hi] (a wall that misses the box
+  //! has none); cell data: wall (its index in [[walls]]), normal, velocity.
+  static vtk::PolyData walls(const Sim& sim, const std::array<double, 3>& lo,
+                             const std::array<double, 3>& hi) {
+    vtk::PolyData d;
+    d.time = sim.time();
+    d.polygons = true;
+    std::vector<std::int32_t> index;
+    std::vector<double> normal, velocity;
+    for (int k = 0; k < sim.walls().n; ++k) {
+      const auto& wall = sim.walls().w[k];
+      const auto polygon =
+          render::clip_plane_to_box({wall.point.x, wall.point.y, wall.point.z},
+                                    {wall.normal.x, wall.normal.y, wall.normal.z}, lo, hi);
+      if (polygon.size() < 3)
+        continue;
+      for (const auto& q : polygon) {
+        d.connectivity.push_back(static_cast<std::int64_t>(d.n_points()));
+        d.points.insert(d.points.end(), {q.x(), q.y(), q.z()});
+      }
+      d.offsets.push_back(static_cast<std::int64_t>(d.connectivity.size()));
+      index.push_back(k);
+      normal.insert(normal.end(), {wall.normal.x, wall.normal.y, wall.normal.z});
+      velocity.insert(velocity.end(), {wall.velocity.x, wall.velocity.y, wall.velocity.z});
+    }
+    d.cell_data.push_back(vtk::make_array("wall", index));
+    d.cell_data.push_back(vtk::make_array("normal", normal, 3));
+    d.cell_data.push_back(vtk::make_array("velocity", velocity, 3));
+    return d;
+  }
+
+private:
+  using device_type = typename Sim::device_type;
+  int layers_;
+  Kokkos::View<int*, device_type> contacts_;
+  render::FieldView<device_type> layer_;
+};
+
+} // namespace rolldem
