@@ -11,7 +11,7 @@ namespace rolldem {
 namespace {
 
 constexpr const char* kMagic = "rolldem checkpoint";
-constexpr std::uint32_t kVersion = 2;            // 2: watchdog counters
+constexpr std::uint32_t kVersion = 3;            // 2: watchdog counters; 3: VTK frames
 constexpr std::uint32_t kByteOrder = 0x01020304; // reads back differently on another byte order
 
 struct Fnv1a {
@@ -99,6 +99,8 @@ void RunState::fields(Self& s, Archive& ar) {
   ar("stage_watchdog_checks", s.stage_watchdog_checks);
   ar("max_overlap", s.max_overlap);
   ar("stage_max_overlap", s.stage_max_overlap);
+  ar("next_vtk", s.next_vtk);
+  ar("vtk_times", s.vtk_times);
 }
 
 std::uint64_t scene_file_hash(const std::string& path, bool quick) {

@@ -48,6 +48,10 @@ struct RunState {
   // fraction seen in the run and in the current stage, and checks done in the current stage.
   long watchdog_checks = 0, stage_watchdog_checks = 0;
   double max_overlap = 0, stage_max_overlap = 0;
+  // VTK frames: the next one's time, and the times of those written (their count numbers the
+  // next file).
+  double next_vtk = 0;
+  std::vector<double> vtk_times;
 
   template <class Self, class Archive>
   static void fields(Self& s, Archive& ar);

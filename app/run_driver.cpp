@@ -12,6 +12,7 @@
 #include "app/run_report.hpp"
 #include "app/series_output.hpp"
 #include "app/stage_plan.hpp"
+#include "app/vtk_output.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
 #include "scene/pack_io.hpp"
@@ -50,7 +51,7 @@ class StageRunner {
 public:
   StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
       : scene_(scene), dir_(dir), options_(options), sim_(simulation_config(scene)),
-        guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene),
+        guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene), vtk_(sim_, scene, dir),
         checkpoints_(scene.output.checkpoint_every, scene.output.checkpoint_wall_seconds),
         fingerprint_(run_fingerprint(options.scene_hash, scene)) {
     std::filesystem::create_directories(dir_);
@@ -132,11 +133,14 @@ private:
       sim_.step(row); // a row needs the step's wall loads
       particle_steps_ += sim_.n();
       const bool frame = frames_->due(sim_.time()) || (done && frames_->enabled());
+      const bool vtk = vtk_.due(sim_.time()) || (done && vtk_.enabled());
       // Always before anything is written, and every kWatchdogEvery steps.
-      if (row || frame || sim_.steps() % kWatchdogEvery == 0)
+      if (row || frame || vtk || sim_.steps() % kWatchdogEvery == 0)
         guard_.check(sim_);
       if (frame)
         frames_->write(sim_);
+      if (vtk)
+        vtk_.write(sim_);
       if (row) {
         const double ke = series_.write_row(sim_, run.index);
         if (plan.settles() && ke < run.settle_energy)
@@ -193,6 +197,8 @@ private:
       series_.write_row(sim_, index); // row at the stage's start
     if (frames_->due(sim_.time()))
       frames_->write(sim_);
+    if (vtk_.due(sim_.time()))
+      vtk_.write(sim_);
     return {index, sim_.time(), wall_start, settle_energy};
   }
 
@@ -281,6 +287,8 @@ private:
     s.next_checkpoint = checkpoints_.next_time();
     s.next_frame = frames_->next_time();
     s.frame_index = frames_->frames();
+    s.next_vtk = vtk_.next_time();
+    s.vtk_times = vtk_.times();
     for (const auto& [k, v] : summary_entries_) {
       s.extra_keys.push_back(k);
       s.extra_values.push_back(v);
@@ -312,6 +320,7 @@ private:
       throw checkpoint::Error(path + ": stage " + std::to_string(s.stage) + " does not exist");
     checkpoints_.restore(s.next_checkpoint);
     frames_->restore(s.next_frame, s.frame_index);
+    vtk_.restore(sim_, s.next_vtk, s.vtk_times);
     summary_entries_.clear();
     for (size_t k = 0; k < s.extra_keys.size() && k < s.extra_values.size(); ++k)
       summary_entries_[s.extra_keys[k]] = s.extra_values[k];
@@ -383,6 +392,7 @@ private:
   Simulation<ExecSpace> sim_;
   RunGuard<ExecSpace> guard_;
   SeriesOutput<ExecSpace> series_;
+  VtkOutput<Simulation<ExecSpace>> vtk_;
   std::unique_ptr<FrameWriter<ExecSpace>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;

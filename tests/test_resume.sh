@@ -6,9 +6,10 @@
 #   B. killed by SIGKILL during a push (only the last periodic checkpoint exists; a partly
 #      written row is appended to series.csv as a kill in mid-write would leave it), resumed;
 #   C. a `--variant psi30` run stopped by SIGINT (exit 130), resumed with --variant psi30;
-# and every output (series.csv, packs, final states, PNG frames and stills, summary.json apart
-# from its wall times) must be byte-identical to the uninterrupted run. Then: resuming a
-# finished run changes nothing, and resuming with a changed scene file is refused (exit 2).
+# and every output (series.csv, packs, final states, PNG frames and stills, VTK frames and .pvd
+# files, summary.json apart from its wall times) must be byte-identical to the uninterrupted run.
+# Then: resuming a finished run changes nothing, and resuming with a changed scene file is
+# refused (exit 2).
 # Interruptions are placed by watching series.csv grow, not by timing, so a slow or busy machine
 # changes only where a run is stopped.
 set -euo pipefail
@@ -61,6 +62,7 @@ same_as_ref() {
 run --out "$out/ref" 2>/dev/null
 [ -s "$out/ref/psi30/final.csv" ] || fail "the reference run wrote no final state"
 [ "$(ls "$out/ref/psi0/frames" | wc -l)" -ge 5 ] || fail "the reference run wrote too few frames"
+[ "$(grep -c DataSet "$out/ref/psi0/particles.pvd")" -ge 5 ] || fail "the reference run wrote too few VTK frames"
 
 # A. SIGTERM during the deposit: a checkpoint at the end of the current step, exit 143.
 start "$out/a.log" --out "$out/a"

@@ -90,6 +90,8 @@ TEST_F(RunCheckpoint, HeaderAndStateRoundTrip) {
   s.next_checkpoint = 0.14;
   s.next_frame = 0.135;
   s.frame_index = 27;
+  s.next_vtk = 0.125;
+  s.vtk_times = {0, 0.05, 0.1};
   s.moved_wall = 2;
   s.peak_pressure = 160.5;
   s.summary_peak_pressure = 160.5;
@@ -131,6 +133,8 @@ TEST_F(RunCheckpoint, HeaderAndStateRoundTrip) {
   EXPECT_EQ(r.next_checkpoint, 0.14);
   EXPECT_EQ(r.next_frame, 0.135);
   EXPECT_EQ(r.frame_index, 27);
+  EXPECT_EQ(r.next_vtk, 0.125);
+  EXPECT_EQ(r.vtk_times, (std::vector<double>{0, 0.05, 0.1}));
   EXPECT_EQ(r.moved_wall, 2);
   EXPECT_EQ(r.peak_pressure, 160.5);
   EXPECT_EQ(r.summary_peak_displacement, 1.35e-3);
