@@ -16,6 +16,13 @@ if command -v clang-format-14 >/dev/null || command -v clang-format >/dev/null; 
 else
   echo "[test] no clang-format and not root: format check skipped (apt-get install clang-format)"
 fi
+# The VTK round-trip test reads rolldem's files with VTK's Python module: Debian's python3-vtk9,
+# unless a Python has it already (ParaView's python3-paraview ships the same module and conflicts
+# with python3-vtk9, so it is not replaced). Without it and not root, that test is skipped.
+if ! /usr/bin/python3 -c 'import vtkmodules.vtkIOXML, numpy' 2>/dev/null && [ "$(id -u)" = 0 ]; then
+  echo "[test] installing python3-vtk9 for the VTK round-trip test"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-vtk9 python3-numpy >/dev/null
+fi
 (cd "$here/build" && ctest --output-on-failure -j1)
 # The same code against a current Kokkos 4.x (when its source is beside the repository).
 bash "$here/scripts/check_kokkos4.sh"

@@ -85,6 +85,9 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh $
 add_test(NAME bench_backends COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_backends.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_backends PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The VTK writer: byte layout, .pvd, a running simulation's frame against its state and a
-# brute-force contact count (seconds).
+# brute-force contact count (seconds); reading the files back with VTK's Python module (skipped,
+# exit 77, where no Python has it: scripts/test.sh installs python3-vtk9 when root).
 rolldem_add_kernel_test(test_vtk_output test_vtk_output.cpp)
 target_link_libraries(test_vtk_output PRIVATE rolldem_app)
+add_test(NAME vtk_roundtrip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_roundtrip.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(vtk_roundtrip PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT OMP_WAIT_POLICY=passive)
