@@ -85,9 +85,19 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh $
 add_test(NAME bench_backends COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_backends.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_backends PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The VTK writer: byte layout, .pvd, a running simulation's frame against its state and a
-# brute-force contact count (seconds); reading the files back with VTK's Python module (skipped,
-# exit 77, where no Python has it: scripts/test.sh installs python3-vtk9 when root).
+# brute-force contact count (seconds).
 rolldem_add_kernel_test(test_vtk_output test_vtk_output.cpp)
 target_link_libraries(test_vtk_output PRIVATE rolldem_app)
+# Its files read back with VTK's Python module (skipped, exit 77, where no Python has it:
+# scripts/test.sh installs python3-vtk9 when root). Six seconds in Release, two runs of a
+# 151-sphere scene; minutes under the sanitizers (which see the writer in test_vtk_output), so
+# labelled slow.
 add_test(NAME vtk_roundtrip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_roundtrip.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
-set_tests_properties(vtk_roundtrip PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT OMP_WAIT_POLICY=passive)
+set_tests_properties(vtk_roundtrip PROPERTIES LABELS slow TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT OMP_WAIT_POLICY=passive)
+# Time per VTK frame: `vtk_write_time 30 5` is the 27,000-sphere measurement of docs/results.md;
+# here a 1,000-sphere smoke run.
+add_executable(vtk_write_time vtk_write_time.cpp)
+target_link_libraries(vtk_write_time PRIVATE rolldem_app rolldem_warnings)
+add_test(NAME vtk_write_time COMMAND vtk_write_time 10 2)
+set_tests_properties(vtk_write_time PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
