@@ -392,7 +392,7 @@ private:
   Simulation<ExecSpace> sim_;
   RunGuard<ExecSpace> guard_;
   SeriesOutput<ExecSpace> series_;
-  VtkOutput<Simulation<ExecSpace>> vtk_;
+  VtkOutput<decltype(sim_)> vtk_; // templated on the simulation type, whatever its parameters
   std::unique_ptr<FrameWriter<ExecSpace>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;

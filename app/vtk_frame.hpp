@@ -13,10 +13,8 @@
 
 #include <Kokkos_Core.hpp>
 
-#include <algorithm>
 #include <array>
 #include <cstdint>
-#include <numeric>
 #include <vector>
 
 namespace rolldem {
@@ -56,9 +54,14 @@ public:
     const auto contacts = Kokkos::create_mirror_view_and_copy(host, contacts_);
     const auto layer = Kokkos::create_mirror_view_and_copy(host, layer_);
 
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return id(a) < id(b); });
+    // Memory rows in id order: ids are unique and below initial_particles() (no sort needed).
+    std::vector<int> row_of(sim.initial_particles(), -1), order;
+    for (int i = 0; i < n; ++i)
+      row_of[id(i)] = i;
+    order.reserve(n);
+    for (const int i : row_of)
+      if (i >= 0)
+        order.push_back(i);
     vtk::PolyData d;
     d.time = sim.time();
     d.points.resize(3 * n);

@@ -5,8 +5,9 @@
 //   vtk_write_time [n = 30] [files = 5] [backend threads: as Kokkos' --kokkos-num-threads]
 //
 // Prints ms per frame in all (the contact and layer kernels, the host mirrors, both .vtp files
-// and both .pvd files, each written to a temporary, fsync'ed and renamed), the part spent
-// building and encoding the particles' file in memory, and the files' sizes. ctest runs it on
+// and both .pvd files, each written to a temporary, fsync'ed and renamed), the time of building
+// and encoding the particles' file in memory alone (timed apart, so without file I/O), and the
+// files' sizes. ctest runs it on
 // 1,000 spheres as a smoke test.
 #include "app/vtk_output.hpp"
 #include "kernels/simulation.hpp"
@@ -73,11 +74,12 @@ int run(int n, int files) {
   }
   const auto walls = std::filesystem::file_size(dir + "/vtk/walls_00000.vtp");
   std::filesystem::remove_all(dir);
-  std::printf("vtk_write_time: %d spheres on %s: %.1f ms per frame over %d frames (of it %.1f "
-              "ms building and encoding the particles' file in memory); particles file %.2f MB "
-              "(%.0f bytes per sphere), walls file %.1f kB\n",
-              sim.n(), Kokkos::DefaultExecutionSpace::name(), total / files, files, build / files,
-              bytes / 1e6, static_cast<double>(bytes) / sim.n(), walls / 1e3);
+  std::printf(
+      "vtk_write_time: %d spheres on %s: %.1f ms per frame over %d frames ; the "
+      "particles' file built and encoded in memory, timed apart: %.1f ms; particles file %.2f MB "
+      "(%.0f bytes per sphere), walls file %.1f kB\n",
+      sim.n(), Kokkos::DefaultExecutionSpace::name(), total / files, files, build / files,
+      bytes / 1e6, static_cast<double>(bytes) / sim.n(), walls / 1e3);
   return 0;
 }
 
