@@ -8,8 +8,11 @@
 // and both .pvd files, each written to a temporary, fsync'ed and renamed), the time of building
 // and encoding the particles' file in memory alone (timed apart, so without file I/O), and the
 // files' sizes. ctest runs it on
-// 1,000 spheres as a smoke test.
+// 1,000 spheres as a smoke test. OpenMP threads wait passively unless OMP_WAIT_POLICY is set, as
+// in `rolldem run` (spinning waits on a busy machine made one 1,000-sphere frame take 25 ms
+// instead of 1.3 ms).
 #include "app/vtk_output.hpp"
+#include "app/wait_policy.hpp"
 #include "kernels/simulation.hpp"
 #include "setup/simulation_config.hpp"
 #include "validate/scene_builders.hpp"
@@ -75,7 +78,7 @@ int run(int n, int files) {
   const auto walls = std::filesystem::file_size(dir + "/vtk/walls_00000.vtp");
   std::filesystem::remove_all(dir);
   std::printf(
-      "vtk_write_time: %d spheres on %s: %.1f ms per frame over %d frames ; the "
+      "vtk_write_time: %d spheres on %s: %.1f ms per frame over %d frames; the "
       "particles' file built and encoded in memory, timed apart: %.1f ms; particles file %.2f MB "
       "(%.0f bytes per sphere), walls file %.1f kB\n",
       sim.n(), Kokkos::DefaultExecutionSpace::name(), total / files, files, build / files,
@@ -86,6 +89,7 @@ int run(int n, int files) {
 } // namespace
 
 int main(int argc, char** argv) {
+  rolldem::default_to_passive_waits(argv); // as `rolldem run` does (app/wait_policy.hpp)
   Kokkos::initialize(argc, argv);
   int rc = 0;
   {
