@@ -73,7 +73,7 @@ public:
         d.points[3 * k + c] = x(i, c);
         vel[3 * k + c] = v(i, c);
         omega[3 * k + c] = w(i, c);
-        disp[3 * k + c] = x(i, c) - x_ref(i, c);
+        disp[3 * k + c] = static_cast<double>(x(i, c)) - x_ref(i, c); // in double in any precision
       }
       radius[k] = r(i);
       ids[k] = id(i);

@@ -167,13 +167,11 @@ TEST(VtkCollection, ListsEachFileWithItsExactTime) {
 }
 
 // A frame of a running simulation: a jittered, slightly squeezed lattice of spheres on a floor
-// between two walls, stepped under gravity with frequent spatial sorts (memory order != id order).
-template <class Space>
-class VtkFrameTest : public ::testing::Test {};
-TYPED_TEST_SUITE(VtkFrameTest, rolldem::test::Backends, BackendNames);
-
-TYPED_TEST(VtkFrameTest, FieldsAreTheSimulationsAndContactsAreCounted) {
-  using Sim = Simulation<TypeParam>;
+// between two walls, stepped under gravity with frequent spatial sorts (memory order != id order),
+// in any precision (Float64 in the file whatever the simulation's scalars).
+template <class Sim>
+void check_frame() {
+  using State = typename Sim::Particles::state_type;
   const double r = 0.001;
   scene::Scene s = validation::empty_scene({validation::glass_material("glass", 0.5, 20, 0),
                                             validation::glass_material("b", 0.5, 20, 0)},
@@ -212,10 +210,14 @@ TYPED_TEST(VtkFrameTest, FieldsAreTheSimulationsAndContactsAreCounted) {
   const auto material = values<std::int32_t>(a.at("material"));
   const auto layer = values<std::int32_t>(a.at("initial_layer"));
   const auto contacts = values<std::int32_t>(a.at("contact_count"));
+  // The reference (the initial positions) as the simulation holds it.
+  const auto ref = [&](int id, int c) {
+    return static_cast<double>(static_cast<State>(s.particles[id].position[c]));
+  };
   double zmin = 1e300, zmax = -1e300;
-  for (const auto& p : s.particles) {
-    zmin = std::min(zmin, p.position[2]);
-    zmax = std::max(zmax, p.position[2]);
+  for (int id = 0; id < n; ++id) {
+    zmin = std::min(zmin, ref(id, 2));
+    zmax = std::max(zmax, ref(id, 2));
   }
   long total = 0;
   for (int k = 0; k < n; ++k) {
@@ -227,10 +229,10 @@ TYPED_TEST(VtkFrameTest, FieldsAreTheSimulationsAndContactsAreCounted) {
       EXPECT_EQ(points[3 * k + c], q.position[c]);
       EXPECT_EQ(velocity[3 * k + c], q.velocity[c]);
       EXPECT_EQ(omega[3 * k + c], q.angular_velocity[c]);
-      EXPECT_EQ(disp[3 * k + c], q.position[c] - s.particles[q.id].position[c]);
+      EXPECT_EQ(disp[3 * k + c], q.position[c] - ref(q.id, c));
     }
     // The renderer's bands of the reference height (x_ref = the initial positions here).
-    const int band = static_cast<int>((s.particles[q.id].position[2] - zmin) * (4 / (zmax - zmin)));
+    const int band = static_cast<int>((ref(q.id, 2) - zmin) * (4 / (zmax - zmin)));
     EXPECT_EQ(layer[k], std::min(band, 3));
     int expected = 0;
     for (int m = 0; m < n; ++m) {
@@ -268,3 +270,23 @@ TYPED_TEST(VtkFrameTest, FieldsAreTheSimulationsAndContactsAreCounted) {
   ASSERT_EQ(right.n_cells(), 1u);
   EXPECT_EQ(right.cell_data[0].bytes, vtk::make_array("wall", std::vector<std::int32_t>{2}).bytes);
 }
+
+template <class Space>
+class VtkFrameTest : public ::testing::Test {};
+TYPED_TEST_SUITE(VtkFrameTest, rolldem::test::Backends, BackendNames);
+
+TYPED_TEST(VtkFrameTest, FieldsAreTheSimulationsAndContactsAreCounted) {
+  check_frame<Simulation<TypeParam>>();
+}
+
+#ifdef ROLLDEM_WITH_MIXED
+TYPED_TEST(VtkFrameTest, MixedPrecision) {
+  check_frame<Simulation<TypeParam, MixedPrecision>>();
+}
+#endif
+
+#ifdef ROLLDEM_WITH_FLOAT
+TYPED_TEST(VtkFrameTest, FloatPrecision) {
+  check_frame<Simulation<TypeParam, FloatPrecision>>();
+}
+#endif
