@@ -38,9 +38,10 @@ std::string ensemble_row(const scene::Scene& sv, const std::vector<scene::Stage>
   std::ostringstream o;
   o.precision(10);
   o << variant << ',' << (mat ? model_name(mat->rolling_model) : "none") << ','
-    << (mat ? mat->rolling_angle_deg : 0.0) << ',' << std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    << ',' << stats.packs << ',' << stats.peak_mean << ',' << stats.peak_sd << ','
-    << stats.peak_displacement_mean << ',' << jitter;
+    << (mat ? mat->rolling_angle_deg : 0.0) << ','
+    << std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) << ',' << stats.packs << ','
+    << stats.peak_mean << ',' << stats.peak_sd << ',' << stats.peak_displacement_mean << ','
+    << jitter;
   return o.str();
 }
 
@@ -49,8 +50,9 @@ void write_ensemble_outputs(const scene::Scene& sv, const std::vector<scene::Sta
                             double jitter, const std::string& dir) {
   const scene::Stage* push = push_stage(stages);
   if (!push) {
-    std::fprintf(stderr, "rolldem: %s: no stage moves a wall, so the ensemble has no P(t) to "
-                         "average\n",
+    std::fprintf(stderr,
+                 "rolldem: %s: no stage moves a wall, so the ensemble has no P(t) to "
+                 "average\n",
                  variant.c_str());
     return;
   }

@@ -17,8 +17,7 @@ inline constexpr const char* kEnsembleColumns =
 //! speed and the peak statistics.
 struct EnsembleStats;
 std::string ensemble_row(const scene::Scene& variant_scene, const std::vector<scene::Stage>& stages,
-                         const std::string& variant, const EnsembleStats& stats,
-                         double jitter);
+                         const std::string& variant, const EnsembleStats& stats, double jitter);
 
 //! Reads the members' series.csv (member_dirs[0] is the saved pack's run) and writes
 //! dir/ensemble_series.csv and dir/ensemble.csv; prints the peak's mean and sd.

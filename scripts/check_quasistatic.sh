@@ -7,6 +7,8 @@
 #   bash scripts/check_quasistatic.sh [OUT=out/quasistatic] [DIST=0.003] [SPEEDS="0.05 0.025 0.0125"]
 # Needs out/retaining_wall/pack.csv (the main job's saved pack) and a built rolldem
 # (ROLLDEM_BIN=path to use another build than build/app/rolldem).
+# ENSEMBLE=N: every speed's push from N packs (the saved one and N-1 jittered copies, rolldem run
+# --ensemble), and the peaks as mean +- sd over them.
 # QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
 # from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
@@ -29,6 +31,8 @@ else
   pack=$here/out/retaining_wall/pack.csv
 fi
 [ -f "$pack" ] || { echo "no $pack: run the main job first" >&2; exit 2; }
+ens=()
+[ "${ENSEMBLE:-1}" -le 1 ] || ens=(--ensemble "$ENSEMBLE")
 mkdir -p "$out"
 pids=()
 for v in $speeds; do
@@ -44,7 +48,7 @@ for v in $speeds; do
       "$here/examples/retaining_wall.toml" > "$dir/scene.toml"
   grep -q "wall_velocity = \[-$v," "$dir/scene.toml" || { echo "could not set V in the scene" >&2; exit 1; }
   "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
-    > "$dir/run.log" 2>&1 &
+    "${ens[@]}" > "$dir/run.log" 2>&1 &
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p"; done
@@ -62,4 +66,15 @@ for v in $speeds; do
     printf "\n" }'
   prev=$p
 done | tee "$out/result.txt"
+if [ "${ENSEMBLE:-1}" -gt 1 ]; then
+  prev=""
+  for v in $speeds; do
+    read -r m sd n x <<< "$(awk -F, 'NR == 2 { print $6, $7, $5, $8 }' "$out/v$v/$variant/ensemble.csv")"
+    awk -v v="$v" -v m="$m" -v sd="$sd" -v n="$n" -v x="$x" -v prev="$prev" 'BEGIN {
+      printf "V = %s m/s: peak P = %.2f +- %.2f N/m over %d packs, at %.3f mm on average", v, m, sd, n, 1e3 * x
+      if (prev != "") printf "; change of the mean from the previous speed %+.1f %%", 100 * (m / prev - 1)
+      printf "\n" }'
+    prev=$m
+  done | tee -a "$out/result.txt"
+fi
 grep -h "ns per particle-step" "$out"/v*/run.log || true

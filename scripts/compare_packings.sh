@@ -2,17 +2,20 @@
 # Two packing recipes against each other, on the --quick settings: runs scene A and scene B
 # (whole scenes: pack, then every push) side by side on Serial, and prints for each its pack
 # (particles, mass, pack time) and, per variant, both peaks of P (eq. 6) and the RMS difference
-# of P over the push on a common displacement grid of 0.01 mm. One pack each: a deposit is
-# chaotic, so read the differences against the pack-to-pack spread (docs/results.md).
-#   bash scripts/compare_packings.sh A.toml B.toml OUT [LABEL_A LABEL_B]
+# of P over the push on a common displacement grid of 0.01 mm. A push is chaotic, so read the
+# differences against the spread: ENSEMBLE=N runs every push from N jittered copies of each pack
+# (rolldem run --ensemble) and prints each variant's peak mean +- sd for both recipes.
+#   [ENSEMBLE=5] bash scripts/compare_packings.sh A.toml B.toml OUT [LABEL_A LABEL_B]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 a=$1 b=$2 out=$3 la=${4:-a} lb=${5:-b}
 bin=$here/build/app/rolldem
+ens=()
+[ "${ENSEMBLE:-1}" -le 1 ] || ens=(--ensemble "$ENSEMBLE")
 mkdir -p "$out"
-"$bin" run "$a" --quick --out "$out/$la" --backend serial --quiet --repack > "$out/$la.log" 2>&1 &
+"$bin" run "$a" --quick --out "$out/$la" --backend serial --quiet --repack "${ens[@]}" > "$out/$la.log" 2>&1 &
 pa=$!
-"$bin" run "$b" --quick --out "$out/$lb" --backend serial --quiet --repack > "$out/$lb.log" 2>&1 &
+"$bin" run "$b" --quick --out "$out/$lb" --backend serial --quiet --repack "${ens[@]}" > "$out/$lb.log" 2>&1 &
 pb=$!
 ra=0 rb=0
 wait $pa || ra=$?
@@ -36,4 +39,13 @@ for d in "$out/$la"/*/; do
           printf "%s: peak P %s %.3f N/m, %s %.3f N/m (%+.1f %%); RMS difference of P over the push %.3f N/m (%.1f %% of RMS P, %d points of 0.01 mm)\n",
                  v, la, pk[1], lb, pk[2], 100 * (pk[2] / pk[1] - 1), sqrt(se / m), 100 * sqrt(se / sr), m }' \
     "$out/$la/$v/series.csv" "$out/$lb/$v/series.csv"
+done | tee -a "$out/result.txt"
+# With ENSEMBLE: each variant's peak over the members (ensemble.csv: peak_mean is column 6, sd 7).
+for d in "$out/$la"/*/; do
+  v=$(basename "$d")
+  [ -f "$out/$la/$v/ensemble.csv" ] && [ -f "$out/$lb/$v/ensemble.csv" ] || continue
+  awk -F, -v v="$v" -v la="$la" -v lb="$lb" 'FNR == 2 { m[++f] = $6; s[f] = $7; n[f] = $5 }
+    END { printf "%s ensemble: peak P %s %.2f +- %.2f N/m, %s %.2f +- %.2f N/m (%d packs each; difference %+.1f %%, %.1f combined sd)\n",
+                 v, la, m[1], s[1], lb, m[2], s[2], n[1], 100 * (m[2] / m[1] - 1), (m[2] - m[1]) / sqrt(s[1]^2 + s[2]^2) }' \
+    "$out/$la/$v/ensemble.csv" "$out/$lb/$v/ensemble.csv"
 done | tee -a "$out/result.txt"
