@@ -15,7 +15,8 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${1:-$here/out/quasistatic}
 dist=${2:-0.003}
-# VARIANT=psi0 pushes the other variant; MODEL=epsd swaps the scene's CDT rolling model for EPSD.
+# VARIANT=psi0 pushes the other variant; MODEL=epsd swaps the scene's CDT rolling model for EPSD;
+# DT_FRACTION=0.1 sets [simulation] dt_fraction (the scene's is 0.2).
 variant=${VARIANT:-psi30}
 model=${MODEL:-cdt}
 bin=${ROLLDEM_BIN:-$here/build/app/rolldem}
@@ -45,6 +46,7 @@ for v in $speeds; do
       -e "s/^ramp_time = $ramp0$/ramp_time = $ramp/" \
       -e "s/^distance = $dist0$/distance = $dist/" \
       -e "s/^rolling_model = \"cdt\"/rolling_model = \"$model\"/" \
+      -e "s/^dt_fraction = 0.2$/dt_fraction = ${DT_FRACTION:-0.2}/" \
       "$here/examples/retaining_wall.toml" > "$dir/scene.toml"
   grep -q "wall_velocity = \[-$v," "$dir/scene.toml" || { echo "could not set V in the scene" >&2; exit 1; }
   "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
