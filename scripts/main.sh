@@ -4,13 +4,18 @@
 #      and every exact-answer case (rolldem validate, ~15 s) -> out/validate/validate.json
 #   2. retaining wall (Figs. 3-5): pack once, then the psi = 0 and psi = 30 deg pushes from that
 #      same pack side by side, each on half the cores  -> out/retaining_wall/
-# Pass --quick to run the retaining wall on its coarse smoke-test settings.
+# Pass --quick to run the retaining wall on its coarse smoke-test settings; it pushes each variant
+# from 3 packs (the saved one and 2 jittered copies: rolldem run --ensemble) and draws Fig. 5 as
+# mean curves with +- sd bands. ENSEMBLE=N sets the number of packs (the full job: 1 by default,
+# since one full push takes ~40 min here; docs/results.md).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
 quick=()
 out=out/retaining_wall
-if [ "${1:-}" = "--quick" ]; then quick=(--quick); out=out/retaining_wall_quick; fi
+packs=1
+if [ "${1:-}" = "--quick" ]; then quick=(--quick); out=out/retaining_wall_quick; packs=3; fi
+packs=${ENSEMBLE:-$packs}
 bash scripts/build.sh
 rolldem=./build/app/rolldem
 
@@ -24,7 +29,7 @@ half=$(( $(nproc) / 2 )); [ "$half" -ge 1 ] || half=1
 pids=()
 for v in psi0 psi30; do
   $rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --variant "$v" \
-    --backend openmp --threads "$half" > "$out/$v.log" 2>&1 &
+    --backend openmp --threads "$half" --ensemble "$packs" > "$out/$v.log" 2>&1 &
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p"; done

@@ -132,8 +132,9 @@ std::string sweep_gnuplot(const std::vector<SweepRow>& rows, const std::string& 
       }
     char label[160] = "default";
     if (def)
-      std::snprintf(label, sizeof label, "default: dt %.2f t_{R}, skin %.2f r_{min}, stiffness x%g",
-                    def->dt_fraction, def->skin, def->stiffness_scale);
+      std::snprintf(label, sizeof label,
+                    "default: dt %.2f t_{R}, skin %.2f r_{min}, stiffness x%g, %s",
+                    def->dt_fraction, def->skin, def->stiffness_scale, def->precision.c_str());
     g << "set title \"" << names[c] << "\"\n"
       << "plot $all" << c << " with points pt 7 ps 0.8 lc rgb \"#7f7f7f\" title \"settings\", \\\n"
       << "  $front" << c
