@@ -249,7 +249,7 @@ TEST(SceneParse, AccuracyPresetsPickTheStepAndSkin) {
     EXPECT_EQ(s.accuracy, p.name);
     EXPECT_DOUBLE_EQ(s.dt_rayleigh_fraction, p.dt_fraction) << p.name;
     EXPECT_DOUBLE_EQ(s.skin_fraction, p.skin_fraction) << p.name;
-    EXPECT_STREQ(p.precision, "double") << p.name; // the only precision there is (issue 10)
+    EXPECT_STREQ(p.precision, "double") << p.name; // all keep double (results.md, "Precision")
   }
   // Finer to coarser: reference < balanced < fast in dt, and the errors they showed follow.
   EXPECT_LT(accuracy_preset("reference")->dt_fraction, accuracy_preset("balanced")->dt_fraction);
