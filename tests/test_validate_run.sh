@@ -52,11 +52,13 @@ assert cases == {"rolling sphere CDT", "rolling sphere EPSD", "hertz collision"}
 for c in cases:
     mine = [r for r in rows if r["case"] == c]
     assert sum(r["is_default"] == "1" for r in mine) == 1, c
-    # on_front, recomputed from the documented rule with the case's own tolerance and floor.
-    tol, floor = float(mine[0]["time_tolerance"]), float(mine[0]["noise_floor"])
+    # on_front, recomputed from the documented rule with the case's own tolerance and floor
+    # (errors within 1 % count as equal: validate/pareto_front.hpp kErrorTolerance).
+    tol, floor, etol = float(mine[0]["time_tolerance"]), float(mine[0]["noise_floor"]), 0.01
     pts = [(float(r["run_seconds"]), max(float(r["error"]), floor)) for r in mine]
     for k, (a, r) in enumerate(zip(pts, mine)):
-        dominated = any(b[0] <= a[0] * (1 + tol) and b[1] <= a[1] and (b[0] < a[0] * (1 - tol) or b[1] < a[1])
+        dominated = any(b[0] <= a[0] * (1 + tol) and b[1] <= a[1] * (1 + etol) and
+                        (b[0] < a[0] * (1 - tol) or b[1] < a[1] * (1 - etol))
                         for m, b in enumerate(pts) if m != k)
         assert (r["on_front"] == "1") == (not dominated), (c, r)
     assert {float(r["dt_fraction"]) for r in mine} >= {0.05, 0.1, 0.2, 0.35, 0.5}, c
