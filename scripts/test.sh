@@ -28,8 +28,10 @@ fi
 bash "$here/scripts/check_kokkos4.sh"
 if [ "${ROLLDEM_SKIP_SANITIZE:-0}" != 1 ]; then
   echo "[test] Debug build with sanitizers"
+  # Double and mixed only (as check_kokkos4.sh): float runs the same templates as mixed's law,
+  # and each precision is two of the slowest translation units (the Release build keeps all).
   ROLLDEM_BUILD_DIR="$here/build-sanitize" ROLLDEM_BUILD_TYPE=Debug \
-    bash "$here/scripts/build.sh" -DROLLDEM_SANITIZE=ON
+    bash "$here/scripts/build.sh" -DROLLDEM_SANITIZE=ON -DROLLDEM_PRECISIONS="double;mixed"
   (cd "$here/build-sanitize" && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j1 -LE slow)
 fi
 # The fuzzer needs clang and libFuzzer (Debian: clang-14, libclang-rt-14-dev); CI runs as root.
