@@ -302,12 +302,13 @@ public:
     return p;
   }
 
-  // The pack with every centre moved by a uniform random amount in [-a, a] per coordinate.
-  std::string jittered(const std::string& pack_path, double a, unsigned seed) {
+  // The pack (of stiffness scale s) with every centre moved by a uniform amount in [-a, a] per
+  // coordinate.
+  std::string jittered(const std::string& pack_path, double s, double a, unsigned seed) {
     scene::Pack pack = scene::read_pack(pack_path);
     pack.particles =
         scene::jittered(pack.particles, a, seed, base_.simulation.max_overlap_fraction);
-    const std::string path = dir_ + "/pack_jitter_" + std::to_string(seed) + ".csv";
+    const std::string path = dir_ + "/pack_E" + tag(s) + "_jitter_" + std::to_string(seed) + ".csv";
     scene::write_pack(path, pack);
     return path;
   }
@@ -356,8 +357,22 @@ private:
   int threads_;
 };
 
+// One setting's ensemble: the push from each member pack, scored by its mean curve.
+struct WallEnsemble {
+  std::vector<PressureSeries> members;
+  std::vector<double> seconds; //!< each member's stage-loop time
+  bool failed = false;         //!< a member failed: no mean curve, no error
+  EnsembleCurve curve;
+  EnsembleStats stats;
+  double median_seconds() const { return median(seconds); }
+};
+
+// A chaotic push is scored by its ensemble: the same N packs (the saved one and N-1 copies
+// jittered by 1e-9 m, seeds 1..N-1) at every setting, the error being that of the mean P curve
+// against the reference's mean curve. A single run's error is mostly the chaos (docs/validation.md,
+// "The retaining wall: ensembles"); the mean curve is what a setting shifts.
 template <class Space>
-void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vector<SweepRow>& rows,
+void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>& rows,
                std::string& noise_csv) {
   const std::string name = "retaining wall";
   WallCase<Space> wall(cmd.wall_scene, cmd.out + "/wall", threads);
@@ -366,102 +381,80 @@ void wall_case(const ErrorVsTimeCommand& cmd, int threads, int repeats, std::vec
   const std::vector<double> stiffness = {1, 0.1, 0.01};
   const std::vector<double> dts = cmd.quick ? std::vector<double>{0.1, 0.2, 0.5}
                                             : std::vector<double>{0.05, 0.1, 0.2, 0.35, 0.5};
-  const int members = 5;
+  const int packs = cmd.quick ? 3 : 6;
   const double jitter = 1e-9; // m per coordinate: far below any physical scale of the pack
 
-  std::printf("[bench] retaining wall: packs (reused when unchanged) ...\n");
+  std::printf("[bench] retaining wall: packs (reused when unchanged), %d per setting ...\n", packs);
   std::fflush(stdout);
-  std::map<double, std::string> packs;
-  for (double s : stiffness)
-    packs[s] = wall.pack(s);
-  const Numerics ref_n{ref_dt, kDefaultSkin};
-  const PressureSeries ref = wall.push(packs[1], 1, ref_n, "reference");
-  if (ref.failed || ref.pressure.size() < 2)
-    throw std::runtime_error("the retaining wall's reference run failed or wrote no P(t)");
-
-  // The noise floor: the same reference settings from jittered packs.
-  std::ostringstream nc;
-  nc << "member,seed,jitter_m,error,peak_P,peak_error\n";
-  nc << "reference,0,0,0," << ref.peak() << ",0\n";
-  std::vector<double> errs, peaks = {ref.peak()}, ensemble_seconds = {ref.seconds};
-  for (int k = 1; k <= members; ++k) {
-    const PressureSeries p = wall.push(wall.jittered(packs[1], jitter, k), 1, ref_n, "noise");
-    if (p.failed) // the floor is what equally good runs spread by: a failed one has no place
-      throw std::runtime_error("a run of the retaining wall's noise ensemble failed (member " +
-                               std::to_string(k) + ")");
-    const double e = pressure_error(p, ref);
-    errs.push_back(e);
-    peaks.push_back(p.peak());
-    ensemble_seconds.push_back(p.seconds);
-    nc << k << ',' << k << ',' << jitter << ',' << e << ',' << p.peak() << ','
-       << std::fabs(p.peak() / ref.peak() - 1) << '\n';
-    std::printf("[bench] retaining wall noise member %d: error %.3e, peak P %.2f N/m (%.1f s)\n", k,
-                e, p.peak(), p.seconds);
-    std::fflush(stdout);
+  std::map<double, std::vector<std::string>> member_packs;
+  for (double s : stiffness) {
+    const std::string saved = wall.pack(s);
+    member_packs[s] = {saved};
+    for (int k = 1; k < packs; ++k)
+      member_packs[s].push_back(wall.jittered(saved, s, jitter, static_cast<unsigned>(k)));
   }
-  double floor2 = 0, mean = 0, var = 0;
-  for (double e : errs)
-    floor2 += e * e / errs.size();
-  for (double p : peaks)
-    mean += p / peaks.size();
-  for (double p : peaks)
-    var += (p - mean) * (p - mean) / (peaks.size() - 1);
-  const double floor = std::sqrt(floor2);
-  // Timing noise: the ensemble's runs do the same work at the same settings, so the spread of
-  // their times is what a rerun of any setting varies by. Times within 2 standard deviations
-  // (at least 5 %) count as equal on this case's front.
-  double t_mean = 0, t_var = 0;
-  for (double t : ensemble_seconds)
-    t_mean += t / ensemble_seconds.size();
-  for (double t : ensemble_seconds)
-    t_var += (t - t_mean) * (t - t_mean) / (ensemble_seconds.size() - 1);
-  const double time_tolerance = std::max(kTimeTolerance, 2 * std::sqrt(t_var) / t_mean);
-  std::printf("[bench] retaining wall noise floor (RMS of %d jittered packs' errors): %.3e; peak P "
-              "%.2f +- %.2f N/m over %zu packs; run time %.2f +- %.2f s (times within %.1f %% "
-              "count as equal)\n",
-              members, floor, mean, std::sqrt(var), peaks.size(), t_mean, std::sqrt(t_var),
-              100 * time_tolerance);
-  noise_csv = nc.str();
+  TimingNoise timing;
+  auto ensemble = [&](double s, const Numerics& n, const std::string& label) {
+    WallEnsemble e;
+    for (int k = 0; k < packs && !e.failed; ++k) {
+      PressureSeries p = wall.push(member_packs[s][k], s, n, label + "_" + std::to_string(k));
+      e.seconds.push_back(p.seconds);
+      e.failed = p.failed;
+      e.members.push_back(std::move(p));
+    }
+    if (!e.failed) {
+      e.curve = ensemble_curve(e.members);
+      e.stats = ensemble_stats(e.members);
+      timing.add(e.seconds); // the members do the same work: their spread is the timing noise
+    }
+    return e;
+  };
 
-  auto add = [&](double s, const Numerics& n, const PressureSeries& p) {
-    SweepRow r = row(name, n, p.seconds, pressure_error(p, ref));
+  const Numerics ref_n{ref_dt, kDefaultSkin};
+  const WallEnsemble ref = ensemble(1, ref_n, "reference");
+  if (ref.failed || ref.curve.disp.size() < 2)
+    throw std::runtime_error("the retaining wall's reference ensemble failed or wrote no P(t)");
+  const PressureSeries ref_mean = mean_series(ref.curve);
+  const double floor = mean_curve_floor(ref.curve, packs);
+  const double peak_floor = std::sqrt(2.0 / packs) * ref.stats.peak_sd / ref.stats.peak_mean;
+
+  std::ostringstream nc;
+  nc << "member,seed,jitter_m,peak_P,error_vs_mean\n";
+  for (int k = 0; k < packs; ++k)
+    nc << k << ',' << k << ',' << (k ? jitter : 0.0) << ',' << ref.members[k].peak() << ','
+       << pressure_error(ref.members[k], ref_mean) << '\n';
+  nc << "mean_curve_floor,,,," << floor << '\n';
+  noise_csv = nc.str();
+  std::printf("[bench] retaining wall reference: %d packs, peak P %.2f +- %.2f N/m; noise floor of "
+              "a %d-pack mean curve %.3e (peak %.3e)\n",
+              packs, ref.stats.peak_mean, ref.stats.peak_sd, packs, floor, peak_floor);
+  std::fflush(stdout);
+
+  const size_t first = rows.size();
+  auto add = [&](double s, const Numerics& n, const WallEnsemble& e) {
+    SweepRow r = row(name, n, e.median_seconds(),
+                     e.failed ? HUGE_VAL : pressure_error(mean_series(e.curve), ref_mean));
     r.stiffness_scale = s;
     r.is_default = r.is_default && s == 1;
-    r.peak_error = p.failed ? HUGE_VAL : std::fabs(p.peak() / ref.peak() - 1);
+    r.peak_error = e.failed ? HUGE_VAL : std::fabs(e.stats.peak_mean / ref.stats.peak_mean - 1);
     r.noise_floor = floor;
-    r.time_tolerance = time_tolerance;
+    r.packs = packs;
     rows.push_back(r);
     print_row(r);
-  };
-  // Each setting runs `repeats` times (the same result each time: a run is deterministic on
-  // one backend and thread count): the median time. The reference's time is the median of the
-  // ensemble's, which ran at its settings.
-  auto timed_push = [&](double s, const Numerics& n) {
-    PressureSeries p = wall.push(packs[s], s, n, "run");
-    std::vector<double> t = {p.seconds};
-    for (int k = 1; k < repeats && !p.failed; ++k)
-      t.push_back(wall.push(packs[s], s, n, "run").seconds);
-    p.seconds = median(t);
-    return p;
   };
   for (double s : stiffness)
     for (double dt : dts) {
       const Numerics n{dt, kDefaultSkin};
-      if (s == 1 && dt == ref_dt) {
-        PressureSeries r = ref;
-        r.seconds = median(ensemble_seconds);
-        add(s, n, r); // the reference itself
-        continue;
-      }
-      add(s, n, timed_push(s, n));
+      add(s, n, s == 1 && dt == ref_dt ? ref : ensemble(s, n, "run"));
     }
   for (double skin : kSkins)
     if (skin != kDefaultSkin)
-      add(1, Numerics{kDefaultDt, skin}, timed_push(1, Numerics{kDefaultDt, skin}));
+      add(1, Numerics{kDefaultDt, skin}, ensemble(1, Numerics{kDefaultDt, skin}, "run"));
   for (Precision p : other_precisions()) {
     const Numerics n{kDefaultDt, kDefaultSkin, p};
-    add(1, n, timed_push(1, n));
+    add(1, n, ensemble(1, n, "run"));
   }
+  set_tolerance(rows, first, timing);
 }
 
 // Installed (cmake --install): P/share/rolldem/examples/... beside P/bin/rolldem; else the
@@ -517,9 +510,9 @@ int run_error_vs_time_command(const ErrorVsTimeCommand& cmd) {
   if (c.wall) {
 #ifdef KOKKOS_ENABLE_OPENMP
     threads = Kokkos::OpenMP().concurrency();
-    wall_case<Kokkos::OpenMP>(c, threads, 3, rows, noise);
+    wall_case<Kokkos::OpenMP>(c, threads, rows, noise);
 #else
-    wall_case<Kokkos::Serial>(c, threads, 3, rows, noise);
+    wall_case<Kokkos::Serial>(c, threads, rows, noise);
 #endif
   }
   mark_fronts(rows);

@@ -116,6 +116,24 @@ EnsembleCurve ensemble_curve(const std::vector<PressureSeries>& members) {
   return c;
 }
 
+PressureSeries mean_series(const EnsembleCurve& c) {
+  PressureSeries p;
+  p.disp = c.disp;
+  p.pressure = c.mean;
+  return p;
+}
+
+double mean_curve_floor(const EnsembleCurve& c, int members) {
+  double s2 = 0, m2 = 0;
+  for (size_t k = 0; k < c.mean.size(); ++k) {
+    s2 += c.sd[k] * c.sd[k];
+    m2 += c.mean[k] * c.mean[k];
+  }
+  if (members < 2 || m2 <= 0)
+    return HUGE_VAL; // one pack, or no curve: no spread to judge by
+  return std::sqrt(2.0 / members) * std::sqrt(s2 / m2);
+}
+
 EnsembleStats ensemble_stats(const std::vector<PressureSeries>& members) {
   std::vector<double> peaks, at;
   for (const auto& m : members)

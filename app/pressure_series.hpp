@@ -32,6 +32,15 @@ struct EnsembleCurve {
 };
 EnsembleCurve ensemble_curve(const std::vector<PressureSeries>& members);
 
+//! The mean curve as a series (to score it with pressure_error).
+PressureSeries mean_series(const EnsembleCurve& c);
+
+//! The noise floor of a mean curve: the RMS difference expected between the mean curves of two
+//! independent `members`-pack ensembles of equally good runs, over the mean's RMS,
+//! sqrt(2 / members) RMS(sd) / RMS(mean), from one such ensemble's curve. A chaotic push's mean
+//! curve is what a setting changes; its single runs differ by the chaos (sd) whatever the setting.
+double mean_curve_floor(const EnsembleCurve& c, int members);
+
 //! The members' peaks: mean and sample sd (0 for one member), and the mean displacement at
 //! the peak.
 struct EnsembleStats {

@@ -180,6 +180,7 @@ TEST(SweepTable, CsvColumnsAndValues) {
   std::vector<SweepRow> rows = {make_row("hertz collision", 0.2, 0.5, 6.5e-3, true),
                                 make_row("hertz collision", 5.0, 0.1, HUGE_VAL)};
   rows[0].stiffness_scale = 0.1;
+  rows[0].packs = 6;
   mark_fronts(rows);
   std::istringstream in(sweep_csv(rows));
   std::string head, a, b, extra;
@@ -188,9 +189,9 @@ TEST(SweepTable, CsvColumnsAndValues) {
   std::getline(in, b);
   EXPECT_FALSE(std::getline(in, extra));
   EXPECT_EQ(head, "case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,"
-                  "noise_floor,within_noise,time_tolerance,is_default,on_front");
-  EXPECT_EQ(a, "\"hertz collision\",0.2,double,0.25,0.1,0.5,0.0065,,0,0,0.05,1,1");
-  EXPECT_EQ(b, "\"hertz collision\",5,double,0.25,1,0.1,inf,,0,0,0.05,0,0");
+                  "noise_floor,within_noise,time_tolerance,is_default,on_front,packs");
+  EXPECT_EQ(a, "\"hertz collision\",0.2,double,0.25,0.1,0.5,0.0065,,0,0,0.05,1,1,6");
+  EXPECT_EQ(b, "\"hertz collision\",5,double,0.25,1,0.1,inf,,0,0,0.05,0,0,1");
 }
 
 TEST(SweepTable, MarkdownAndPlotNameEveryCase) {
@@ -312,6 +313,61 @@ TEST(Ensemble, PressureErrorAgainstAReference) {
   rolldem::PressureSeries failed = ref;
   failed.failed = true;
   EXPECT_EQ(rolldem::pressure_error(failed, ref), HUGE_VAL);
+}
+
+TEST(Ensemble, MeanSeriesIsTheMeanCurve) {
+  const rolldem::EnsembleCurve c = rolldem::ensemble_curve(
+      {series({0, 1e-3, 2e-3}, {0, 10, 20}), series({0, 1e-3, 2e-3}, {0, 20, 30})});
+  const rolldem::PressureSeries m = rolldem::mean_series(c);
+  EXPECT_EQ(m.disp, c.disp);
+  EXPECT_EQ(m.pressure, (std::vector<double>{0, 15, 25}));
+  EXPECT_FALSE(m.failed);
+}
+
+TEST(Ensemble, MeanCurveFloorOfHandMadeMembers) {
+  // Offsets -1, 0, +1 on a mean of 10: sd 1 everywhere, so sqrt(2/3) * 1 / 10.
+  const rolldem::EnsembleCurve c =
+      rolldem::ensemble_curve({series({1e-3, 2e-3}, {9, 9}), series({1e-3, 2e-3}, {10, 10}),
+                               series({1e-3, 2e-3}, {11, 11})});
+  EXPECT_NEAR(rolldem::mean_curve_floor(c, 3), std::sqrt(2.0 / 3) / 10, 1e-15);
+  // One pack has no spread to judge by.
+  EXPECT_EQ(rolldem::mean_curve_floor(rolldem::ensemble_curve({series({1e-3}, {9})}), 1), HUGE_VAL);
+}
+
+// What the floor means: two independent N-member ensembles of equally good runs (a curve plus
+// independent noise) have mean curves whose pressure_error is, in RMS over many draws, the floor
+// computed from one of them. A floor off by sqrt(N) or sqrt(2) fails this.
+TEST(Ensemble, MeanCurveFloorIsTheSpreadOfTwoEnsemblesMeans) {
+  unsigned long long state = 12345;
+  auto uniform = [&] { // a 64-bit LCG: the same draws with every standard library
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return ((state >> 11) + 0.5) / 9007199254740992.0;
+  };
+  auto normal = [&] {
+    return std::sqrt(-2 * std::log(uniform())) * std::cos(6.283185307179586 * uniform());
+  };
+  const int n = 6, points = 200, trials = 400;
+  std::vector<double> disp(points);
+  for (int k = 0; k < points; ++k)
+    disp[k] = 1e-5 * (k + 1);
+  auto draw = [&] {
+    std::vector<rolldem::PressureSeries> m;
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> p(points);
+      for (int k = 0; k < points; ++k)
+        p[k] = 100 + 50 * std::sin(k * 0.03) + 8 * normal();
+      m.push_back(series(disp, p));
+    }
+    return rolldem::ensemble_curve(m);
+  };
+  double e2 = 0, floor = 0;
+  for (int t = 0; t < trials; ++t) {
+    const rolldem::EnsembleCurve a = draw(), b = draw();
+    const double e = rolldem::pressure_error(rolldem::mean_series(a), rolldem::mean_series(b));
+    e2 += e * e / trials;
+    floor += rolldem::mean_curve_floor(b, n) / trials;
+  }
+  EXPECT_NEAR(std::sqrt(e2), floor, 0.05 * floor) << "floor " << floor;
 }
 
 } // namespace

@@ -51,13 +51,13 @@ std::string num(double v, const char* f = "%.6g") {
 std::string sweep_csv(const std::vector<SweepRow>& rows) {
   std::ostringstream o;
   o << "case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,"
-       "noise_floor,within_noise,time_tolerance,is_default,on_front\n";
+       "noise_floor,within_noise,time_tolerance,is_default,on_front,packs\n";
   for (const auto& r : rows)
     o << '"' << r.case_name << "\"," << num(r.dt_fraction) << ',' << r.precision << ','
       << num(r.skin) << ',' << num(r.stiffness_scale) << ',' << num(r.run_seconds) << ','
       << num(std::isfinite(r.error) ? r.error : HUGE_VAL) << ',' << num(r.peak_error) << ','
       << num(r.noise_floor) << ',' << (r.within_noise() ? 1 : 0) << ',' << num(r.time_tolerance)
-      << ',' << (r.is_default ? 1 : 0) << ',' << (r.on_front ? 1 : 0) << '\n';
+      << ',' << (r.is_default ? 1 : 0) << ',' << (r.on_front ? 1 : 0) << ',' << r.packs << '\n';
   return o.str();
 }
 

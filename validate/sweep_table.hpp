@@ -20,6 +20,7 @@ struct SweepRow {
   double peak_error = std::nan(""); //!< retaining wall only: |peak P - reference| / reference
   double noise_floor = 0;           //!< the case's spread between equally good runs (0: exact)
   double time_tolerance = 0.05;     //!< run times this close (relative) count as equal
+  int packs = 1; //!< retaining wall: the ensemble each setting ran (error of its mean curve)
   bool is_default = false;
   bool on_front = false;
   bool within_noise() const { return noise_floor > 0 && error <= noise_floor; }
@@ -30,7 +31,7 @@ struct SweepRow {
 void mark_fronts(std::vector<SweepRow>& rows);
 
 //! case,dt_fraction,precision,skin,stiffness_scale,run_seconds,error,peak_error,noise_floor,
-//! within_noise,time_tolerance,is_default,on_front (a failed run's error as "inf").
+//! within_noise,time_tolerance,is_default,on_front,packs (a failed run's error as "inf").
 std::string sweep_csv(const std::vector<SweepRow>& rows);
 
 //! One markdown table: every row, the default in bold, the front marked.
