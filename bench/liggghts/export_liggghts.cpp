@@ -1,7 +1,11 @@
 // export_liggghts: writes a rolldem scene's push stage, started from a pack file, as LIGGGHTS 3.8
 // input, so both codes run the same particles, materials, walls and dt (bench/compare_liggghts.sh).
 //
-//   export_liggghts SCENE PACK --variant psi30 --out DIR
+//   export_liggghts SCENE PACK --variant psi30 --out DIR [--quick] [--jitter A --seed K] [--ramp]
+//
+// --quick applies the scene's [quick] overlay; --jitter/--seed move every centre as member K of
+// `rolldem run --ensemble` does (scene/pack_jitter.hpp), so both codes push the same packs;
+// --ramp follows the stage's velocity ramp (V (1 - cos(pi t / T)) / 2) instead of starting at V.
 //
 // DIR/pack.data   LIGGGHTS data file (atom_style granular): id type diameter density x y z,
 //                 plus the pack's velocities and angular velocities
@@ -15,6 +19,7 @@
 #include "kernels/contact_table.hpp"
 #include "kernels/time_step.hpp"
 #include "scene/pack_io.hpp"
+#include "scene/pack_jitter.hpp"
 #include "scene/scene.hpp"
 #include "setup/stage_physics.hpp"
 
@@ -73,14 +78,22 @@ int axis_of(const rolldem::scene::Vec3d& n) {
 int main(int argc, char** argv) {
   CLI::App app{"export a rolldem push stage and pack to LIGGGHTS input"};
   std::string scene_path, pack_path, variant = "psi30", out_dir;
+  bool quick = false, ramp = false;
+  double jitter = 0;
+  unsigned seed = 0;
   app.add_option("scene", scene_path)->required()->check(CLI::ExistingFile);
   app.add_option("pack", pack_path)->required()->check(CLI::ExistingFile);
   app.add_option("--variant", variant);
   app.add_option("--out", out_dir)->required();
+  app.add_flag("--quick", quick, "Apply the scene's [quick] overlay");
+  app.add_option("--jitter", jitter, "Move every centre by a uniform amount in [-A, A] m")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "The jitter's seed (member K of rolldem run --ensemble)");
+  app.add_flag("--ramp", ramp, "Follow the stage's velocity ramp (default: V from the start)");
   CLI11_PARSE(app, argc, argv);
   try {
     using namespace rolldem;
-    const Scene base = scene::parse_scene_file(scene_path, false);
+    const Scene base = scene::parse_scene_file(scene_path, quick);
     const Stage* push = nullptr;
     for (const auto& st : base.stages)
       if (!st.move_wall.empty())
@@ -98,16 +111,27 @@ int main(int argc, char** argv) {
       throw std::runtime_error("no variant " + variant);
     Scene sc = with_overrides(base, overrides);
     sc.particles = scene::read_pack(pack_path).particles;
+    if (jitter > 0)
+      sc.particles =
+          scene::jittered(sc.particles, jitter, seed, sc.simulation.max_overlap_fraction);
     const ContactTable table = stage_contact_table(sc, *push);
     const Scene mat_scene = with_overrides(sc, push->materials); // restitution overrides too
     const int nm = table.n_materials;
 
+    // LIGGGHTS has one rolling model per pair style: every pair with resistance must share it.
     bool rolling = false;
+    RollingModel model = RollingModel::Cdt;
     for (const auto& p : table.pairs) {
-      if (p.mu_r > 0 && p.rolling != RollingModel::Cdt)
-        throw std::runtime_error("only CDT rolling resistance has a LIGGGHTS counterpart here");
-      rolling |= p.mu_r > 0;
+      if (p.mu_r <= 0)
+        continue;
+      if (p.rolling != RollingModel::Cdt && p.rolling != RollingModel::Epsd)
+        throw std::runtime_error("only CDT and EPSD rolling resistance have LIGGGHTS counterparts");
+      if (rolling && p.rolling != model)
+        throw std::runtime_error("pairs with different rolling models cannot be exported");
+      model = p.rolling;
+      rolling = true;
     }
+    const char* rolling_name = model == RollingModel::Epsd ? "epsd" : "cdt";
 
     // Box: the pack's extent (spheres included) plus 3 r_max on each side and a quarter of
     // its height on top (boundary f: nothing may leave it during the push).
@@ -166,8 +190,11 @@ int main(int argc, char** argv) {
     write_file(dir / "pack.data", data.str());
 
     // Materials and pair style.
-    const std::string models =
-        std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
+    // LIGGGHTS's cdt is a sign-function torque without rolldem's stick spring; its epsd is
+    // rolldem's EPSD (k_r = 2.25 k_n mu_r^2 R*^2, dashpot eta_r 2 sqrt(I k_r)) except that it
+    // drops the dashpot at full mobilisation where rolldem caps the total (docs/bench.md).
+    const std::string models = std::string("model hertz tangential history") +
+                               (rolling ? std::string(" rolling_friction ") + rolling_name : "");
     std::ostringstream in;
     in << "# Written by export_liggghts: scene " << scene_path << ", pack " << pack_path
        << ", variant " << variant << ", stage " << push->name << "\n"
@@ -200,6 +227,9 @@ int main(int argc, char** argv) {
     per_pair("coefficientFriction", [&](int a, int b) { return table.at(a, b).mu; });
     if (rolling)
       per_pair("coefficientRollingFriction", [&](int a, int b) { return table.at(a, b).mu_r; });
+    if (rolling && model == RollingModel::Epsd)
+      per_pair("coefficientRollingViscousDamping",
+               [&](int a, int b) { return table.at(a, b).rolling_damping; });
     // limitForce on: no attractive normal force from the dashpot, as in rolldem.
     in << "\npair_style gran " << models << " limitForce on\npair_coeff * *\n\n";
     const auto& g = sc.simulation.gravity;
@@ -251,8 +281,29 @@ int main(int argc, char** argv) {
       in << "fix mesh_" << w.name << " all mesh/surface/planar file ${dir}/" << w.name
          << ".stl type " << type << "\n";
       const auto& vel = push->wall_velocity;
-      in << "fix move_" << w.name << " all move/mesh mesh mesh_" << w.name << " linear "
-         << num(vel[0]) << " " << num(vel[1]) << " " << num(vel[2]) << "\n";
+      const double t_ramp = ramp ? push->ramp_time : 0;
+      // LIGGGHTS 3.8's formulas have no binary min/max: min(t, T) written with comparisons.
+      const std::string now = "(step*" + num(stage_dt(sc, *push)) + ")";
+      const std::string t = "(" + now + "*(" + now + "<" + num(t_ramp) + ")+" + num(t_ramp) + "*(" +
+                            now + ">=" + num(t_ramp) + "))";
+      const std::string pi = num(3.14159265358979323846);
+      if (t_ramp > 0) { // V (1 - cos(pi t / T)) / 2 up to T, then V; the position its integral
+        const char* c[3] = {"x", "y", "z"};
+        for (int d = 0; d < 3; ++d)
+          in << "variable wall_v" << c[d] << "_now equal " << num(vel[d]) << "*0.5*(1-cos(" << pi
+             << "*" << t << "/" << num(t_ramp) << "))\n";
+        in << "fix move_" << w.name << " all move/mesh mesh mesh_" << w.name
+           << " linear/variable v_wall_vx_now v_wall_vy_now v_wall_vz_now\n";
+        in << "variable wall_x equal " << num(w.point[k]) << "+" << num(vel[k]) << "*(0.5*" << t
+           << "-" << num(t_ramp / (2 * 3.14159265358979323846)) << "*sin(" << pi << "*" << t << "/"
+           << num(t_ramp) << ")+(" << now << "-" << num(t_ramp) << ")*(" << now << ">"
+           << num(t_ramp) << "))\n";
+      } else {
+        in << "fix move_" << w.name << " all move/mesh mesh mesh_" << w.name << " linear "
+           << num(vel[0]) << " " << num(vel[1]) << " " << num(vel[2]) << "\n";
+        in << "variable wall_x equal " << num(w.point[k]) << "+" << num(vel[k]) << "*step*"
+           << num(stage_dt(sc, *push)) << "\n";
+      }
       // store_force only where P(t) is recorded (a per-atom store costs a little every step).
       in << "fix wall_" << w.name << " all wall/gran " << models << " mesh n_meshes 1 meshes mesh_"
          << w.name << " store_force ${store_force} limitForce on\n";
@@ -266,6 +317,15 @@ int main(int argc, char** argv) {
     // Run parameters: the same dt and skin rolldem uses for this stage (overridable with -var).
     const double dt = stage_dt(sc, *push);
     const double skin = push->skin_fraction.value_or(sc.simulation.skin_fraction) * r_min;
+    // Steps of the whole push (a wall_displacement stage): its distance at V, plus the half
+    // ramp the cosine start loses.
+    const auto& v = push->wall_velocity;
+    const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const long push_steps =
+        speed > 0 && push->distance > 0
+            ? static_cast<long>(
+                  std::ceil((push->distance / speed + (ramp ? 0.5 * push->ramp_time : 0)) / dt))
+            : 0;
     std::ostringstream params;
     params << "# Written by export_liggghts\n"
            << "variable dt index " << num(dt) << "\n"
@@ -273,12 +333,13 @@ int main(int argc, char** argv) {
            << "variable wall_x0 index " << num(moving_x) << "\n"
            << "variable wall_vx index " << num(push->wall_velocity[0]) << "\n"
            << "variable moving_wall index " << moving_name << "\n"
+           << "variable push_steps index " << push_steps << "\n"
            << "variable store_force index no\n";
     write_file(dir / "params.in", params.str());
     std::printf("export_liggghts: %zu particles, %d materials, variant %s, rolling %s, dt %.4g s, "
-                "skin %.4g m, moving wall %s\n",
-                sc.particles.size(), nm, variant.c_str(), rolling ? "cdt" : "off", dt, skin,
-                moving_name.c_str());
+                "skin %.4g m, moving wall %s, %ld push steps%s\n",
+                sc.particles.size(), nm, variant.c_str(), rolling ? rolling_name : "off", dt, skin,
+                moving_name.c_str(), push_steps, ramp ? " (velocity ramp)" : "");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "export_liggghts: %s\n", e.what());
     return 1;
