@@ -8,11 +8,12 @@
 # (code,model,psi_deg,wall_speed,packs,peak_mean,peak_sd).
 #
 #   bash bench/liggghts_ensemble.sh [--pack FILE] [--full] [--packs 5] [--jitter 1e-9]
-#                                   [--every 100] [--threads 1] [--out DIR]
+#                                   [--every 100] [--threads 1] [--no-ramp] [--out DIR]
 #
 # Default: the --quick scene (about 2,200 spheres, a few seconds a push in either code) from
 # out/retaining_wall_quick/pack.csv (bash scripts/main.sh --quick makes it). --full pushes the
 # full scene from out/retaining_wall/pack.csv: hours per LIGGGHTS push on this machine.
+# --no-ramp: both codes start the wall at V (every ramp_time of the scene set to 0).
 # The models differ where docs/bench.md says: LIGGGHTS's cdt is a sign-function torque, rolldem's
 # CDT has a stick spring; LIGGGHTS's epsd drops the dashpot at full mobilisation, rolldem's caps
 # the total. LIGGGHTS is installed on demand (Debian package liggghts).
@@ -20,7 +21,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ROLLDEM_BUILD_DIR:-$here/build}
 scene=$here/examples/retaining_wall.toml
-pack= full=0 packs=5 jitter=1e-9 every=100 threads=1 work=
+pack= full=0 packs=5 jitter=1e-9 every=100 threads=1 work= ramp=--ramp
 while [ $# -gt 0 ]; do
   case $1 in
   --pack) pack=$2; shift ;;
@@ -30,6 +31,7 @@ while [ $# -gt 0 ]; do
   --every) every=$2; shift ;;
   --threads) threads=$2; shift ;;
   --out) work=$2; shift ;;
+  --no-ramp) ramp= ;;
   *) echo "unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -49,8 +51,12 @@ mkdir -p "$work"
 work=$(cd "$work" && pwd)  # LIGGGHTS runs inside it and is given paths in it
 pack=$(cd "$(dirname "$pack")" && pwd)/$(basename "$pack")
 
-# The EPSD scene: the same file with the glass's rolling model swapped (the psi30 variant's
-# rolling angle applies to it unchanged).
+# The scenes: the file itself (without the ramp: a copy with every ramp_time 0), and a copy with
+# the glass's rolling model swapped for EPSD (the psi30 variant's rolling angle applies to it).
+if [ -z "$ramp" ]; then
+  sed 's/^ramp_time = .*/ramp_time = 0.0/' "$scene" >"$work/scene.toml"
+  scene=$work/scene.toml
+fi
 sed 's/^rolling_model = "cdt"/rolling_model = "epsd"/' "$scene" >"$work/scene_epsd.toml"
 grep -q '^rolling_model = "epsd"' "$work/scene_epsd.toml" || { echo "no rolling_model to swap in $scene" >&2; exit 1; }
 
@@ -59,7 +65,7 @@ stats() { awk '{ x[NR] = $1; s += $1 } END { m = s / NR; for (i = 1; i <= NR; ++
 
 csv=$work/peers_ensemble.csv
 echo "code,model,psi_deg,wall_speed,packs,peak_mean,peak_sd" >"$csv"
-echo "[peers] pack $pack, $packs packs (jitter $jitter m), load $(uptime | sed 's/.*load average: //')"
+echo "[peers] pack $pack, $packs packs (jitter $jitter m), $([ -n "$ramp" ] && echo "velocity ramp" || echo "no ramp"), load $(uptime | sed 's/.*load average: //')"
 for model in psi0 cdt epsd; do
   case $model in
   psi0) variant=psi0; file=$scene; psi=0 ;;
@@ -73,7 +79,7 @@ for model in psi0 cdt epsd; do
     mkdir -p "$d"
     jit=()
     [ "$k" -gt 0 ] && jit=(--jitter "$jitter" --seed "$k")
-    "$build/bench/export_liggghts" "$file" "$pack" --variant "$variant" "${quick[@]}" --ramp \
+    "$build/bench/export_liggghts" "$file" "$pack" --variant "$variant" "${quick[@]}" $ramp \
       "${jit[@]}" --out "$d" >"$d/export.txt"
     steps=$(sed -n 's/^variable push_steps index //p' "$d/params.in")
     speed=$(sed -n 's/^variable wall_vx index //p' "$d/params.in")
