@@ -2,20 +2,25 @@
 # The main job: install, build, and run the paper's experiments with their figures.
 #   1. rolling sphere (Fig. 1)           -> out/rolling_sphere/
 #      and every exact-answer case (rolldem validate, ~15 s) -> out/validate/validate.json
-#   2. retaining wall (Figs. 3-5): pack once, then the psi = 0 and psi = 30 deg pushes from that
-#      same pack side by side, each on half the cores  -> out/retaining_wall/
-# Pass --quick to run the retaining wall on its coarse smoke-test settings; it pushes each variant
-# from 3 packs (the saved one and 2 jittered copies: rolldem run --ensemble) and draws Fig. 5 as
-# mean curves with +- sd bands. ENSEMBLE=N sets the number of packs (the full job: 1 by default,
-# since one full push takes ~40 min here; docs/results.md).
+#   2. retaining wall (Figs. 3-5): pack once, then the psi = 0 and psi = 30 deg (CDT) pushes from
+#      that same pack side by side, each on half the cores  -> out/retaining_wall/
+# Pass --quick to run the retaining wall on its coarse smoke-test settings; it pushes each variant,
+# psi = 30 deg with EPSD too, from 3 packs (the saved one and 2 jittered copies: rolldem run
+# --ensemble) and draws Fig. 5 as mean curves with +- sd bands. ENSEMBLE=N sets the number of
+# packs (the full job: 1 by default, since one full push takes ~40 min here; docs/results.md);
+# VARIANTS="psi0 psi30 psi30_epsd" the variants (the full job: psi0 psi30 by default, for time).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
 quick=()
 out=out/retaining_wall
 packs=1
-if [ "${1:-}" = "--quick" ]; then quick=(--quick); out=out/retaining_wall_quick; packs=3; fi
+variants="psi0 psi30"
+if [ "${1:-}" = "--quick" ]; then
+  quick=(--quick); out=out/retaining_wall_quick; packs=3; variants="psi0 psi30 psi30_epsd"
+fi
 packs=${ENSEMBLE:-$packs}
+variants=${VARIANTS:-$variants}
 bash scripts/build.sh
 rolldem=./build/app/rolldem
 
@@ -27,7 +32,7 @@ start=$(date +%s)
 $rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --shared-only
 half=$(( $(nproc) / 2 )); [ "$half" -ge 1 ] || half=1
 pids=()
-for v in psi0 psi30; do
+for v in $variants; do
   $rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --variant "$v" \
     --backend openmp --threads "$half" --ensemble "$packs" > "$out/$v.log" 2>&1 &
   pids+=($!)
