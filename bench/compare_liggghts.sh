@@ -44,14 +44,8 @@ while [ $# -gt 0 ]; do
 done
 [ -f "$pack" ] || { echo "no pack $pack: run the retaining wall first (scripts/main.sh) or pass --pack" >&2; exit 1; }
 
-if ! command -v liggghts >/dev/null; then
-  echo "[compare] installing LIGGGHTS (Debian package liggghts)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq liggghts >/dev/null
-fi
-cmake --build "$build" --target bench_push export_liggghts >/dev/null
-
-mkdir -p "$work"
-work=$(cd "$work" && pwd)  # LIGGGHTS runs inside it and is given paths in it
+. "$here/bench/liggghts/prepare.sh"
+prepare_liggghts compare "$work" bench_push export_liggghts
 report=$work/compare.txt
 : >"$report"
 say() { echo "$*" | tee -a "$report"; }

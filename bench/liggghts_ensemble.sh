@@ -42,13 +42,8 @@ quick=(--quick)
 [ -n "$work" ] || work=$here/out/peers_ensemble${quick:+_quick}
 [ -f "$pack" ] || { echo "no pack $pack: run bash scripts/main.sh ${quick[*]} first, or pass --pack" >&2; exit 1; }
 [ "$packs" -ge 2 ] || { echo "--packs must be at least 2 (a spread needs two)" >&2; exit 2; }
-if ! command -v liggghts >/dev/null; then
-  echo "[peers] installing LIGGGHTS (Debian package liggghts)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq liggghts >/dev/null
-fi
-cmake --build "$build" --target rolldem export_liggghts >/dev/null
-mkdir -p "$work"
-work=$(cd "$work" && pwd)  # LIGGGHTS runs inside it and is given paths in it
+. "$here/bench/liggghts/prepare.sh"
+prepare_liggghts peers "$work" rolldem export_liggghts
 pack=$(cd "$(dirname "$pack")" && pwd)/$(basename "$pack")
 
 # The scenes: the file itself (without the ramp: a copy with every ramp_time 0), and a copy with
