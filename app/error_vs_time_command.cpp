@@ -90,22 +90,17 @@ private:
   std::vector<double> sds_;
 };
 
-// Runs `once` (returning {seconds, error}) until `min_seconds` have passed (at least `min_runs`,
-// at most 50 times): the median time; the error of the first run (the runs are deterministic).
+// One timing of `once` (returning {seconds, error}): it runs until `min_seconds` have passed (at
+// least once, at most 50 times) and gives the mean time of one run.
 template <class Once>
-std::pair<double, double> timed(Once once, int min_runs, double min_seconds, TimingNoise& noise) {
-  std::vector<double> seconds;
-  double error = 0, total = 0;
-  while ((static_cast<int>(seconds.size()) < min_runs || total < min_seconds) &&
-         seconds.size() < 50) {
-    const auto [s, e] = once();
-    if (seconds.empty())
-      error = e;
-    seconds.push_back(s);
-    total += s;
+double timed_once(Once once, double min_seconds) {
+  double total = 0;
+  int runs = 0;
+  while ((runs == 0 || total < min_seconds) && runs < 50) {
+    total += once().first;
+    ++runs;
   }
-  noise.add(seconds);
-  return {median(seconds), error};
+  return total / runs;
 }
 
 // Sets the case's time tolerance on its rows from `first` on.
@@ -142,8 +137,12 @@ void print_row(const SweepRow& r) {
 // --- the small cases --------------------------------------------------------------------------
 
 // One small case over the grid of steps and skins, then the other precisions at the default
-// step and skin: `measure(numerics)` -> {seconds, error}, timed as medians of repeats (at least
-// `repeats`, and `min_seconds` in all).
+// step and skin: `measure(numerics)` -> {seconds, error}. The error is that of a first, untimed
+// run (the runs are deterministic). The time is the median of `repeats` rounds, each of which
+// times every setting once, in turn: a drift of the machine's speed during the case then
+// reaches every setting alike, and it shows in the rounds' spread, which sets the case's time
+// tolerance. (Timing each setting's repeats back to back left a drift of ~10 % between rows
+// that the tolerance, made from those repeats, did not cover.)
 template <class Measure>
 void small_case(const std::string& name, int repeats, double min_seconds, Measure measure,
                 std::vector<SweepRow>& rows) {
@@ -155,9 +154,16 @@ void small_case(const std::string& name, int repeats, double min_seconds, Measur
       grid.push_back(Numerics{dt, skin, kDefaultPrecision});
   for (Precision p : other_precisions())
     grid.push_back(Numerics{kDefaultDt, kDefaultSkin, p});
-  for (const Numerics& n : grid) {
-    const auto [s, e] = timed([&] { return measure(n); }, repeats, min_seconds, noise);
-    rows.push_back(row(name, n, s, e));
+  std::vector<double> errors;
+  for (const Numerics& n : grid)
+    errors.push_back(measure(n).second);
+  std::vector<std::vector<double>> seconds(grid.size());
+  for (int round = 0; round < repeats; ++round)
+    for (size_t k = 0; k < grid.size(); ++k)
+      seconds[k].push_back(timed_once([&] { return measure(grid[k]); }, min_seconds));
+  for (size_t k = 0; k < grid.size(); ++k) {
+    noise.add(seconds[k]);
+    rows.push_back(row(name, grid[k], median(seconds[k]), errors[k]));
     print_row(rows.back());
   }
   set_tolerance(rows, first, noise);
