@@ -21,14 +21,15 @@ for v in "$dir"/*/series.csv; do
   c=${colors[$((i % 4))]}
   if [ -f "$vdir/ensemble_series.csv" ] && [ -f "$vdir/ensemble.csv" ]; then
     # variant,model,psi_deg,wall_speed,packs,...: the legend says it in words.
-    words=$(awk -F, 'NR == 2 { m = $2 == "cdt" ? "CDT" : ($2 == "epsd" ? "EPSD" : "no");
+    # (psi = 0 has no rolling resistance whatever model the material names.)
+    words=$(awk -F, 'NR == 2 { m = $3 == 0 ? "no" : ($2 == "cdt" ? "CDT" : ($2 == "epsd" ? "EPSD" : "no"));
       printf "psi = %g deg, %s rolling resistance: mean +- sd of %d packs", $3, m, $5 }' "$vdir/ensemble.csv")
     plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":(column(\"P_mean\")-column(\"P_sd\")):(column(\"P_mean\")+column(\"P_sd\")) with filledcurves fs transparent solid 0.25 noborder lc rgb \"$c\" notitle")
-    plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":\"P_mean\" with lines lw 2 lc rgb \"$c\" title \"$words ($name)\"")
+    plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":\"P_mean\" with lines lw 2 lc rgb \"$c\" title \"$words ($name)\" noenhanced")
     [ -f "$dir/fig5_ensemble.csv" ] || head -n 1 "$vdir/ensemble.csv" > "$dir/fig5_ensemble.csv"
     tail -n +2 "$vdir/ensemble.csv" >> "$dir/fig5_ensemble.csv"
   else
-    plots+=("\"$v\" using \"$wall.disp\":\"$wall.P\" with lines lw 2 lc rgb \"$c\" title \"$name\"")
+    plots+=("\"$v\" using \"$wall.disp\":\"$wall.P\" with lines lw 2 lc rgb \"$c\" title \"$name\" noenhanced")
   fi
   i=$((i + 1))
 done
