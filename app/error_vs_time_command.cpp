@@ -376,7 +376,7 @@ struct WallEnsemble {
 // A chaotic push is scored by its ensemble: the same N packs (the saved one and N-1 copies
 // jittered by 1e-9 m, seeds 1..N-1) at every setting, the error being that of the mean P curve
 // against the reference's mean curve. A single run's error is mostly the chaos (docs/validation.md,
-// "The retaining wall: ensembles"); the mean curve is what a setting shifts.
+// "The noise floor"); the mean curve is what a setting shifts.
 template <class Space>
 void wall_case(const ErrorVsTimeCommand& cmd, int threads, std::vector<SweepRow>& rows,
                std::string& noise_csv) {

@@ -238,6 +238,8 @@ int main(int argc, char** argv) {
       in << "fix gravity all gravity " << num(g_mag) << " vector " << num(g[0] / g_mag) << " "
          << num(g[1] / g_mag) << " " << num(g[2] / g_mag) << "\n";
 
+    const double dt = stage_dt(sc, *push); // rolldem's step for this stage (params.in too)
+
     // Walls.
     const char* axis_name[3] = {"x", "y", "z"};
     std::string moving_name;
@@ -283,7 +285,7 @@ int main(int argc, char** argv) {
       const auto& vel = push->wall_velocity;
       const double t_ramp = ramp ? push->ramp_time : 0;
       // LIGGGHTS 3.8's formulas have no binary min/max: min(t, T) written with comparisons.
-      const std::string now = "(step*" + num(stage_dt(sc, *push)) + ")";
+      const std::string now = "(step*" + num(dt) + ")";
       const std::string t = "(" + now + "*(" + now + "<" + num(t_ramp) + ")+" + num(t_ramp) + "*(" +
                             now + ">=" + num(t_ramp) + "))";
       const std::string pi = num(3.14159265358979323846);
@@ -302,7 +304,7 @@ int main(int argc, char** argv) {
         in << "fix move_" << w.name << " all move/mesh mesh mesh_" << w.name << " linear "
            << num(vel[0]) << " " << num(vel[1]) << " " << num(vel[2]) << "\n";
         in << "variable wall_x equal " << num(w.point[k]) << "+" << num(vel[k]) << "*step*"
-           << num(stage_dt(sc, *push)) << "\n";
+           << num(dt) << "\n";
       }
       // store_force only where P(t) is recorded (a per-atom store costs a little every step).
       in << "fix wall_" << w.name << " all wall/gran " << models << " mesh n_meshes 1 meshes mesh_"
@@ -315,7 +317,6 @@ int main(int argc, char** argv) {
     write_file(dir / "setup.in", in.str());
 
     // Run parameters: the same dt and skin rolldem uses for this stage (overridable with -var).
-    const double dt = stage_dt(sc, *push);
     const double skin = push->skin_fraction.value_or(sc.simulation.skin_fraction) * r_min;
     // Steps of the whole push (a wall_displacement stage): its distance at V, plus the half
     // ramp the cosine start loses.
