@@ -27,7 +27,8 @@ const char* model_name(scene::RollingModel m) {
 } // namespace
 
 std::string ensemble_row(const scene::Scene& sv, const std::vector<scene::Stage>& stages,
-                         const std::string& variant, const EnsembleStats& stats, double jitter) {
+                         const std::string& variant, const EnsembleStats& stats, double jitter,
+                         bool independent) {
   const scene::Material* mat = nullptr;
   if (!sv.particles.empty())
     for (const auto& m : sv.materials)
@@ -41,13 +42,13 @@ std::string ensemble_row(const scene::Scene& sv, const std::vector<scene::Stage>
     << (mat ? mat->rolling_angle_deg : 0.0) << ','
     << std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) << ',' << stats.packs << ','
     << stats.peak_mean << ',' << stats.peak_sd << ',' << stats.peak_displacement_mean << ','
-    << jitter;
+    << (independent ? 0.0 : jitter) << ',' << (independent ? "independent" : "jittered");
   return o.str();
 }
 
 void write_ensemble_outputs(const scene::Scene& sv, const std::vector<scene::Stage>& stages,
                             const std::string& variant, const std::vector<std::string>& member_dirs,
-                            double jitter, const std::string& dir) {
+                            double jitter, bool independent, const std::string& dir) {
   const scene::Stage* push = push_stage(stages);
   if (!push) {
     std::fprintf(stderr,
@@ -62,13 +63,18 @@ void write_ensemble_outputs(const scene::Scene& sv, const std::vector<scene::Sta
   const EnsembleStats stats = ensemble_stats(members);
   write_file_atomic(dir + "/ensemble_series.csv",
                     ensemble_curve_csv(ensemble_curve(members), static_cast<int>(members.size())));
-  write_file_atomic(dir + "/ensemble.csv", std::string(kEnsembleColumns) + "\n" +
-                                               ensemble_row(sv, stages, variant, stats, jitter) +
-                                               "\n");
+  write_file_atomic(dir + "/ensemble.csv",
+                    std::string(kEnsembleColumns) + "\n" +
+                        ensemble_row(sv, stages, variant, stats, jitter, independent) + "\n");
+  char how[64];
+  if (independent)
+    std::snprintf(how, sizeof how, "independently deposited packs");
+  else
+    std::snprintf(how, sizeof how, "packs jittered by %g m", jitter);
   std::fprintf(stderr,
-               "rolldem: %s: peak P %.2f +- %.2f N/m (mean +- sd over %d packs jittered by %g m), "
-               "at %.3f mm of wall travel on average; %s/ensemble.csv\n",
-               variant.c_str(), stats.peak_mean, stats.peak_sd, stats.packs, jitter,
+               "rolldem: %s: peak P %.2f +- %.2f N/m (mean +- sd over %d %s), at %.3f mm of wall "
+               "travel on average; %s/ensemble.csv\n",
+               variant.c_str(), stats.peak_mean, stats.peak_sd, stats.packs, how,
                1e3 * stats.peak_displacement_mean, dir.c_str());
 }
 

@@ -11,19 +11,22 @@ namespace rolldem {
 
 //! The header of ensemble.csv (one row per variant; scripts/main.sh joins the variants' rows).
 inline constexpr const char* kEnsembleColumns =
-    "variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_displacement_mean,jitter_m";
+    "variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_displacement_mean,jitter_m,"
+    "members";
 
 //! One ensemble.csv row: the variant, its particles' rolling model and angle, the pushed wall's
-//! speed and the peak statistics.
+//! speed, the peak statistics, and where the members' packs came from: "jittered" copies of
+//! the saved pack (by up to `jitter` m) or "independent" deposits (jitter 0).
 struct EnsembleStats;
 std::string ensemble_row(const scene::Scene& variant_scene, const std::vector<scene::Stage>& stages,
-                         const std::string& variant, const EnsembleStats& stats, double jitter);
+                         const std::string& variant, const EnsembleStats& stats, double jitter,
+                         bool independent);
 
 //! Reads the members' series.csv (member_dirs[0] is the saved pack's run) and writes
 //! dir/ensemble_series.csv and dir/ensemble.csv; prints the peak's mean and sd.
 void write_ensemble_outputs(const scene::Scene& variant_scene,
                             const std::vector<scene::Stage>& stages, const std::string& variant,
                             const std::vector<std::string>& member_dirs, double jitter,
-                            const std::string& dir);
+                            bool independent, const std::string& dir);
 
 } // namespace rolldem

@@ -101,6 +101,13 @@ int main(int argc, char** argv) {
                   "Ensemble members' jitter: each centre coordinate moves by a uniform amount "
                   "in [-A, A] m (default 1e-9)")
       ->check(CLI::NonNegativeNumber);
+  std::string ensemble_packs = "jittered";
+  run->add_option("--ensemble-packs", ensemble_packs,
+                  "Ensemble members' packs: 'jittered' copies of the saved pack (the push's chaos "
+                  "from one pack), or 'independent' deposits from [generate] seed + k, made by "
+                  "the packing stages in OUT/pack_<k>/ (the spread between packs as well; "
+                  "docs/results.md)")
+      ->check(CLI::IsMember({"jittered", "independent"}));
   run->add_flag("--quick", quick,
                 "Apply the scene's [quick] overlay (coarser documented settings, same outputs)");
   std::string resume_dir;
@@ -266,6 +273,7 @@ int main(int argc, char** argv) {
   options.repack = repack;
   options.ensemble = ensemble;
   options.jitter = jitter;
+  options.independent_packs = ensemble_packs == "independent";
   rolldem::install_interrupt_handlers();
   try {
     options.scene_hash = rolldem::scene_file_hash(scene_path, quick);
@@ -288,6 +296,7 @@ int main(int argc, char** argv) {
       char j[64];
       std::snprintf(j, sizeof j, " --ensemble %d --jitter %.17g", ensemble, jitter);
       again += j;
+      again += " --ensemble-packs " + ensemble_packs;
     }
     // The same backend and thread count continue bit for bit (docs/scene-file.md).
     again += " --backend " + backend;

@@ -16,6 +16,7 @@
 #include "app/vtk_output.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
+#include "scene/generate_particles.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/pack_jitter.hpp"
 #include "setup/simulation_config.hpp"
@@ -420,6 +421,27 @@ static std::string saved_pack_recipe(const std::string& path) {
   }
 }
 
+// Ensemble member k's own deposit (--ensemble-packs independent): the scene with its [generate]
+// seed raised by k, so the packing stages deposit a different cloud. Only for scenes whose
+// particles all come from [generate] (a file's particles would be the same in every member).
+static scene::Scene member_deposit(const scene::Scene& scene, int k) {
+  if (!scene.generate.enabled ||
+      scene.particles.size() != static_cast<std::size_t>(scene.generate.count))
+    throw scene::SceneError(scene.source +
+                            ": --ensemble-packs independent needs a scene whose particles all "
+                            "come from [generate] (member k deposits from its seed + k)");
+  scene::Scene s = scene;
+  s.generate.seed += static_cast<unsigned long long>(k);
+  s.particles = scene::generate_particles(s.generate);
+  s.name = scene.name + "/pack_" + std::to_string(k);
+  return s;
+}
+
+// Where member k's own pack is made and saved: <out>/pack_<k>/.
+static std::string member_pack_dir(const RunOptions& options, int k) {
+  return options.out_dir + "/pack_" + std::to_string(k);
+}
+
 template <class ExecSpace, class P>
 RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
   const auto stages = effective_stages(scene);
@@ -475,6 +497,35 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
     throw scene::SceneError("--variant " + options.only_variant + ": no saved pack " + pack_path +
                             " (run the scene once, e.g. with --shared-only, to make it)");
   }
+  // Independent ensemble members: each its own deposit, made by the packing stages once (and
+  // reused while its recipe matches), before any variant; --variant runs only read them, so
+  // that variants run side by side share them.
+  const bool independent = options.independent_packs && options.ensemble > 1;
+  std::vector<std::string> member_packs(options.ensemble > 1 ? options.ensemble : 1, pack_path);
+  for (int m = 1; independent && m < options.ensemble; ++m) {
+    const scene::Scene sm = member_deposit(scene, m);
+    const std::string dir = member_pack_dir(options, m);
+    member_packs[m] = dir + "/" + stages[k].save_pack;
+    const bool matches = saved_pack_recipe(member_packs[m]) == pack_fingerprint(sm);
+    if (!options.only_variant.empty()) {
+      if (!matches)
+        throw scene::SceneError(
+            "--variant " + options.only_variant + ": no pack of ensemble member " +
+            std::to_string(m) + " in " + dir + " (make them first: --shared-only --ensemble " +
+            std::to_string(options.ensemble) + " --ensemble-packs independent)");
+      continue;
+    }
+    if (matches && !options.repack) {
+      std::fprintf(stderr, "rolldem: reusing ensemble member %d's pack %s\n", m,
+                   member_packs[m].c_str());
+      continue;
+    }
+    if (!options.resume)
+      std::filesystem::remove(dir + "/checkpoint.bin");
+    const RunSummary s = run_in(sm, dir, shared, nothing);
+    total.steps += s.steps;
+    total.wall_seconds += s.wall_seconds;
+  }
   if (options.shared_only)
     return total;
   const scene::Pack pack = scene::read_pack(pack_path);
@@ -494,12 +545,15 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
     });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;
-    // The ensemble's other members: the same push from jittered copies of the pack.
+    // The ensemble's other members: the same push from jittered copies of the pack, or from
+    // the members' own deposits.
     std::vector<std::string> member_dirs = {dir};
     for (int k = 1; k < options.ensemble; ++k) {
       scene::Scene sk = sv;
-      sk.particles = scene::jittered(pack.particles, options.jitter, static_cast<std::uint64_t>(k),
-                                     sv.simulation.max_overlap_fraction);
+      sk.particles = independent ? scene::read_pack(member_packs[k]).particles
+                                 : scene::jittered(pack.particles, options.jitter,
+                                                   static_cast<std::uint64_t>(k),
+                                                   sv.simulation.max_overlap_fraction);
       sk.name = sv.name + "/member_" + std::to_string(k);
       member_dirs.push_back(dir + "/member_" + std::to_string(k));
       const RunSummary m = run_in(sk, member_dirs.back(), rest, nothing);
@@ -507,7 +561,7 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
       total.wall_seconds += m.wall_seconds;
     }
     if (options.ensemble > 1)
-      write_ensemble_outputs(sv, rest, v.name, member_dirs, options.jitter, dir);
+      write_ensemble_outputs(sv, rest, v.name, member_dirs, options.jitter, independent, dir);
   }
   if (!found)
     throw scene::SceneError("--variant " + options.only_variant +

@@ -42,6 +42,9 @@ struct RunOptions {
   // the members' peak statistics and mean P curve (app/ensemble_output.hpp).
   int ensemble = 1;
   double jitter = 1e-9;
+  // `--ensemble-packs independent`: members 1..N-1 push from their own deposits instead (the
+  // packing stages with [generate] seed + k, saved in out_dir/pack_<k>/).
+  bool independent_packs = false;
 };
 
 struct RunSummary {

@@ -5,10 +5,12 @@
 #   2. retaining wall (Figs. 3-5): pack once, then the psi = 0 and psi = 30 deg (CDT) pushes from
 #      that same pack side by side, each on half the cores  -> out/retaining_wall/
 # Pass --quick to run the retaining wall on its coarse smoke-test settings; it pushes each variant,
-# psi = 30 deg with EPSD too, from 3 packs (the saved one and 2 jittered copies: rolldem run
-# --ensemble) and draws Fig. 5 as mean curves with +- sd bands. ENSEMBLE=N sets the number of
-# packs (the full job: 1 by default, since one full push takes ~40 min here; docs/results.md);
-# VARIANTS="psi0 psi30 psi30_epsd" the variants (the full job: psi0 psi30 by default, for time).
+# psi = 30 deg with EPSD too, from 3 packs, each deposited on its own (the saved one and two from
+# [generate] seeds + 1, + 2: rolldem run --ensemble 3 --ensemble-packs independent; jittered
+# copies of one pack spread 2.2-2.6x less, docs/results.md) and draws Fig. 5 as mean curves with
+# +- sd bands. ENSEMBLE=N sets the number of packs (the full job: 1 by default, since one full
+# push takes ~40 min here; each further pack ~3 min); VARIANTS="psi0 psi30 psi30_epsd" the
+# variants (the full job: psi0 psi30 by default, for time).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -29,12 +31,13 @@ bash scripts/plot_fig1.sh out/rolling_sphere
 $rolldem validate --out out/validate
 
 start=$(date +%s)
-$rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --shared-only
+members=(--ensemble "$packs" --ensemble-packs independent)
+$rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --shared-only "${members[@]}"
 half=$(( $(nproc) / 2 )); [ "$half" -ge 1 ] || half=1
 pids=()
 for v in $variants; do
   $rolldem run examples/retaining_wall.toml "${quick[@]}" --out "$out" --variant "$v" \
-    --backend openmp --threads "$half" --ensemble "$packs" > "$out/$v.log" 2>&1 &
+    --backend openmp --threads "$half" "${members[@]}" > "$out/$v.log" 2>&1 &
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p"; done

@@ -18,12 +18,14 @@ rm -f "$dir/fig5_ensemble.csv"
 for v in "$dir"/*/series.csv; do
   vdir=$(dirname "$v")
   name=$(basename "$vdir")
+  case $name in pack_[0-9]*) continue ;; esac # ensemble members' own deposits, not pushes
   c=${colors[$((i % 4))]}
   if [ -f "$vdir/ensemble_series.csv" ] && [ -f "$vdir/ensemble.csv" ]; then
     # variant,model,psi_deg,wall_speed,packs,...: the legend says it in words.
     # (psi = 0 has no rolling resistance whatever model the material names.)
     words=$(awk -F, 'NR == 2 { m = $3 == 0 ? "no" : ($2 == "cdt" ? "CDT" : ($2 == "epsd" ? "EPSD" : "no"));
-      printf "psi = %g deg, %s rolling resistance: mean +- sd of %d packs", $3, m, $5 }' "$vdir/ensemble.csv")
+      printf "psi = %g deg, %s rolling resistance: mean +- sd of %d %s", $3, m, $5,
+             $10 == "independent" ? "deposits" : "jittered packs" }' "$vdir/ensemble.csv")
     plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":(column(\"P_mean\")-column(\"P_sd\")):(column(\"P_mean\")+column(\"P_sd\")) with filledcurves fs transparent solid 0.25 noborder lc rgb \"$c\" notitle")
     plots+=("\"$vdir/ensemble_series.csv\" using \"disp\":\"P_mean\" with lines lw 2 lc rgb \"$c\" title \"$words ($name)\" noenhanced")
     [ -f "$dir/fig5_ensemble.csv" ] || head -n 1 "$vdir/ensemble.csv" > "$dir/fig5_ensemble.csv"

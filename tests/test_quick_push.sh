@@ -47,7 +47,7 @@ for f in psi30/member_1/series.csv psi30/member_2/series.csv psi30/ensemble.csv 
 done
 cmp -s "$out/psi30/series.csv" "$out/psi30/member_1/series.csv" && fail "member 1 equals member 0"
 head -n 1 "$out/psi30/ensemble.csv" |
-  grep -qx "variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_displacement_mean,jitter_m" ||
+  grep -qx "variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_displacement_mean,jitter_m,members" ||
   fail "ensemble.csv header: $(head -n 1 "$out/psi30/ensemble.csv")"
 awk -F, 'NR == 2 { if ($1 != "psi30" || $2 != "cdt" || $3 != 30 || $5 != 3 || !($7 > 0) || !($6 > $7))
                      { print "FAIL: ensemble row " $0; exit 1 }
@@ -55,6 +55,28 @@ awk -F, 'NR == 2 { if ($1 != "psi30" || $2 != "cdt" || $3 != 30 || $5 != 3 || !(
   "$out/psi30/ensemble.csv"
 bash "$src/scripts/plot_fig5.sh" "$out" >/dev/null
 [ "$(wc -l < "$out/fig5_ensemble.csv")" = 2 ] || fail "fig5_ensemble.csv should hold the header and psi30"
+# Independent members (--ensemble-packs independent): a --variant run needs their packs first
+# (in $out there are none: exit 2, saying how to make them); --shared-only makes them, each its own deposit from
+# [generate] seed + k, and the push reads them.
+ind=(--quick --out "$out/ind" --backend serial --quiet --ensemble 3 --ensemble-packs independent)
+"$rolldem" run "$src/examples/retaining_wall.toml" "${ind[@]}" --shared-only
+set +e
+"$rolldem" run "$src/examples/retaining_wall.toml" --quick --out "$out" --backend serial --quiet \
+  --variant psi0 --ensemble 3 --ensemble-packs independent 2> "$out/ind.err"
+rc=$?
+set -e
+[ "$rc" = 2 ] && grep -q -- "--shared-only" "$out/ind.err" ||
+  fail "--variant without the members' packs: exit $rc, $(cat "$out/ind.err")"
+for k in 1 2; do
+  [ -s "$out/ind/pack_$k/pack.csv" ] || fail "no pack of member $k"
+  cmp -s "$out/ind/pack.csv" "$out/ind/pack_$k/pack.csv" && fail "member $k's pack equals the saved one"
+done
+cmp -s "$out/ind/pack_1/pack.csv" "$out/ind/pack_2/pack.csv" && fail "members 1 and 2 share a pack"
+"$rolldem" run "$src/examples/retaining_wall.toml" "${ind[@]}" --variant psi0
+awk -F, 'NR == 2 { if ($1 != "psi0" || $5 != 3 || $9 != 0 || $10 != "independent" || !($7 > 0))
+                     { print "FAIL: independent ensemble row " $0; exit 1 }
+                   printf "psi0, independent packs: peak %.2f +- %.2f N/m over %d packs\n", $6, $7, $5 }' \
+  "$out/ind/psi0/ensemble.csv"
 # A saved state renders without running; a broken one is a clear error (exit 2).
 "$rolldem" render "$out/psi30/final.csv" --scene "$src/examples/retaining_wall.toml" \
   --reference "$out/pack.csv" --field uz --colormap gray --out "$out/final_uz.png" 2>/dev/null

@@ -299,8 +299,11 @@ TEST(Ensemble, RowHasTheColumnsOfTheHeader) {
   st.peak_mean = 700;
   st.peak_sd = 11;
   st.peak_displacement_mean = 2.5e-3;
-  const std::string row = rolldem::ensemble_row(s, {push}, "psi30", st, 1e-9);
-  EXPECT_EQ(row, "psi30,epsd,30,0.05,5,700,11,0.0025,1e-09");
+  const std::string row = rolldem::ensemble_row(s, {push}, "psi30", st, 1e-9, false);
+  EXPECT_EQ(row, "psi30,epsd,30,0.05,5,700,11,0.0025,1e-09,jittered");
+  // Independent deposits: no jitter.
+  EXPECT_EQ(rolldem::ensemble_row(s, {push}, "psi30", st, 1e-9, true),
+            "psi30,epsd,30,0.05,5,700,11,0.0025,0,independent");
   const std::string head = rolldem::kEnsembleColumns;
   EXPECT_EQ(std::count(head.begin(), head.end(), ','), std::count(row.begin(), row.end(), ','));
 }
