@@ -8,7 +8,11 @@
 # Needs out/retaining_wall/pack.csv (the main job's saved pack) and a built rolldem
 # (ROLLDEM_BIN=path to use another build than build/app/rolldem).
 # ENSEMBLE=N: every speed's push from N packs (the saved one and N-1 jittered copies, rolldem run
-# --ensemble), and the peaks as mean +- sd over them.
+# --ensemble), and the peaks as mean +- sd over them. PACKS=independent: the N packs are the
+# saved one and N-1 deposits of their own (rolldem run --ensemble N --ensemble-packs independent;
+# the member packs pack_<k>/ of the main job's folder, made there first if missing). The speeds'
+# scenes then keep the scene's name and materials (the packs' recipe), so choose the rolling
+# model by VARIANT (psi30_epsd), not MODEL.
 # QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
 # from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
@@ -35,13 +39,32 @@ fi
 ens=()
 [ "${ENSEMBLE:-1}" -le 1 ] || ens=(--ensemble "$ENSEMBLE")
 mkdir -p "$out"
+independent=0
+if [ "${PACKS:-jittered}" = independent ] && [ "${ENSEMBLE:-1}" -gt 1 ]; then
+  independent=1
+  [ "$model" = cdt ] || { echo "PACKS=independent: set the model by VARIANT=psi30_epsd, not MODEL" >&2; exit 2; }
+  [ "${DT_FRACTION:-0.2}" = 0.2 ] || { echo "PACKS=independent: DT_FRACTION would change the packs' recipe" >&2; exit 2; }
+  ens+=(--ensemble-packs independent)
+  # Made once in the main job's folder (reused there by their recipe), then copied per speed.
+  "$bin" run "$here/examples/retaining_wall.toml" $quick --shared-only --out "$(dirname "$pack")" \
+    --quiet "${ens[@]}" > "$out/packs.log" 2>&1 || { echo "making the member packs failed: $out/packs.log" >&2; exit 1; }
+fi
 pids=()
 for v in $speeds; do
   dir=$out/v$v
   mkdir -p "$dir"
   cp "$pack" "$dir/pack.csv"
+  name_edit="s/^name = \"retaining_wall\(_quick\)\{0,1\}\"/name = \"quasistatic_v$v\"/"
+  if [ "$independent" = 1 ]; then
+    # Only the push's lines change, so the member packs' recipe still matches the scene.
+    name_edit="s/^//"
+    for ((k = 1; k < ENSEMBLE; k++)); do
+      mkdir -p "$dir/pack_$k"
+      cp "$(dirname "$pack")/pack_$k/pack.csv" "$dir/pack_$k/pack.csv"
+    done
+  fi
   ramp=$(awk -v v="$v" -v v0="$v0" -v r0="$ramp0" 'BEGIN { printf "%.6g", r0 * v0 / v }')
-  sed -e "s/^name = \"retaining_wall\(_quick\)\{0,1\}\"/name = \"quasistatic_v$v\"/" \
+  sed -e "$name_edit" \
       -e "s/^wall_velocity = \[-$v0, 0.0, 0.0\]/wall_velocity = [-$v, 0.0, 0.0]/" \
       -e "s/^ramp_time = $ramp0$/ramp_time = $ramp/" \
       -e "s/^distance = $dist0$/distance = $dist/" \
