@@ -12,7 +12,11 @@
 # saved one and N-1 deposits of their own (rolldem run --ensemble N --ensemble-packs independent;
 # the member packs pack_<k>/ of the main job's folder, made there first if missing). The speeds'
 # scenes then keep the scene's name and materials (the packs' recipe), so choose the rolling
-# model by VARIANT (psi30_epsd), not MODEL.
+# model by VARIANT (psi30_epsd), not MODEL. With ENSEMBLE=N the means also go to OUT/wall_speed.csv
+# (scene,variant,model,wall_speed,packs,members,distance,peak_mean,peak_sd,peak_displacement_mean,
+# study): the rows docs/wall_speed.csv collects for scripts/wall_speed_bias.sh.
+# RESUME=1: runs finished in OUT are skipped and interrupted ones continue from their checkpoints
+# (rolldem run --resume), so a long study survives being stopped; the same settings are needed.
 # QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
 # from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
@@ -72,8 +76,11 @@ for v in $speeds; do
       -e "s/^dt_fraction = 0.2$/dt_fraction = ${DT_FRACTION:-0.2}/" \
       "$here/examples/retaining_wall.toml" > "$dir/scene.toml"
   grep -q "wall_velocity = \[-$v," "$dir/scene.toml" || { echo "could not set V in the scene" >&2; exit 1; }
+  resume=()
+  # Resumed runs append to run.log, so its first inertial number stays the run's own.
+  [ "${RESUME:-0}" = 1 ] && resume=(--resume "$dir") || : > "$dir/run.log"
   "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
-    "${ens[@]}" > "$dir/run.log" 2>&1 &
+    "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1 &
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p"; done
@@ -101,5 +108,16 @@ if [ "${ENSEMBLE:-1}" -gt 1 ]; then
       printf "\n" }'
     prev=$m
   done | tee -a "$out/result.txt"
+  scene_name=retaining_wall${quick:+_quick}
+  {
+    echo "scene,variant,model,wall_speed,packs,members,distance,peak_mean,peak_sd,peak_displacement_mean,study"
+    for v in $speeds; do
+      # ensemble.csv: variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_disp,jitter_m,members
+      awk -F, -v s="$scene_name" -v d="$dist" -v st="$(basename "$out")" 'NR == 2 {
+        print s "," $1 "," $2 "," $4 "," $5 "," $10 "," d "," $6 "," $7 "," $8 "," st }' \
+        "$out/v$v/$variant/ensemble.csv"
+    done
+  } > "$out/wall_speed.csv"
+  echo "wrote $out/wall_speed.csv"
 fi
 grep -h "ns per particle-step" "$out"/v*/run.log || true

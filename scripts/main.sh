@@ -43,4 +43,6 @@ done
 for p in "${pids[@]}"; do wait "$p"; done
 tail -n 3 "$out"/psi*.log
 bash scripts/plot_fig5.sh "$out"
+# What the wall speed costs the figure, from the measured study of this scene (docs/wall_speed.csv).
+bash scripts/wall_speed_bias.sh "$out" | tee "$out/wall_speed_bias.txt"
 echo "retaining wall: $(( $(date +%s) - start )) s wall time; figures in $out/"

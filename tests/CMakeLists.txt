@@ -67,6 +67,8 @@ add_test(NAME watchdog_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdo
 # sanitizers in test_scene, so this one is labelled slow.
 add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_input PROPERTIES LABELS slow TIMEOUT 600)
+# The wall-speed bias the main job prints, from hand-made study tables (a script, no binary).
+add_test(NAME wall_speed_bias COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_wall_speed_bias.sh ${PROJECT_SOURCE_DIR})
 # A saved pack is reused when the packing stages are unchanged, made again when they changed or
 # with --repack (six small packs: ~7 s in Release; slow under the sanitizers, so labelled slow).
 add_test(NAME pack_reuse COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_pack_reuse.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# What the wall speed costs the headline figure: for every ensemble row of OUT_DIR/fig5_ensemble.csv
+# (the main job's), the measured wall-speed study of the same scene and variant (TABLE, written by
+# scripts/check_quasistatic.sh with ENSEMBLE=N as its OUT/wall_speed.csv and collected in
+# docs/wall_speed.csv): the mean peak at each measured speed, each halving's change against the
+# ensembles' sd, the speed below which every halving changes the mean peak by less than its sd
+# (the larger of the two speeds' sd), and the bias of the run's speed against the slowest one.
+# Prints what was measured, or says that nothing was: it computes no new pushes.
+#   bash scripts/wall_speed_bias.sh OUT_DIR [TABLE=docs/wall_speed.csv]
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+dir=$1
+table=${2:-$here/docs/wall_speed.csv}
+[ -f "$dir/fig5_ensemble.csv" ] || { echo "wall speed: no $dir/fig5_ensemble.csv (no ensemble run)"; exit 0; }
+scene=$(sed -n 's/.*"scene": "\([^"]*\)".*/\1/p' "$dir/summary.json")
+[ -f "$table" ] || { echo "wall speed: no measured table $table"; exit 0; }
+# fig5_ensemble.csv: variant,model,psi_deg,wall_speed,packs,peak_mean,...
+# table: scene,variant,model,wall_speed,packs,members,distance,peak_mean,peak_sd,peak_displacement_mean,study
+awk -F, -v scene="$scene" '
+  FNR == 1 { next }
+  FILENAME == ARGV[1] { if ($1 == scene) { key = $2 SUBSEP $3; n[key]++; V[key, n[key]] = $4 + 0
+                        M[key, n[key]] = $8; S[key, n[key]] = $9; P[key] = $5; K[key] = $6; st[key] = $11 }
+                        next }
+  {
+    variant = $1; model = $3 == 0 ? "none" : $2; key = variant SUBSEP $2; v = $4 + 0
+    printf "wall speed, %s (%s) at V = %g m/s: ", variant, model == "none" ? "no rolling resistance" : toupper(model), v
+    if (!(key in n)) { printf "not measured on %s (scripts/check_quasistatic.sh, docs/results.md)\n", scene; next }
+    # The rows in falling speed.
+    m = n[key]
+    for (i = 1; i <= m; i++) o[i] = i
+    for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (V[key, o[j]] > V[key, o[i]]) { t = o[i]; o[i] = o[j]; o[j] = t }
+    printf "measured on %d %s packs per speed (study %s):", P[key], K[key], st[key]
+    at = 0
+    for (i = 1; i <= m; i++) { r = o[i]; printf " %g m/s %.1f +- %.1f;", V[key, r], M[key, r], S[key, r]; if (V[key, r] == v) at = r }
+    printf "\n"
+    # Converged below the largest speed from which every halving stays within the sd.
+    conv = ""; ok = 1
+    for (i = m - 1; i >= 1; i--) {
+      a = o[i]; b = o[i + 1]; sd = S[key, a] > S[key, b] ? S[key, a] : S[key, b]
+      d = M[key, b] - M[key, a]; within = d < sd && -d < sd
+      if (ok && within) conv = i; else ok = 0
+    }
+    for (i = 1; i < m; i++) {
+      a = o[i]; b = o[i + 1]; sd = S[key, a] > S[key, b] ? S[key, a] : S[key, b]
+      d = M[key, b] - M[key, a]
+      printf "  %g -> %g m/s: %+.1f %% (%+.1f sd)\n", V[key, a], V[key, b], 100 * d / M[key, a], d / sd
+    }
+    slow = o[m]
+    if (conv == "") printf "  not converged down to %g m/s: the last halving changes the mean peak by more than its sd\n", V[key, slow]
+    else printf "  converged below %g m/s (every halving from there changes the mean peak by less than its sd)\n", V[key, o[conv]]
+    if (at == 0) printf "  the run'"'"'s speed was not measured: its bias is unknown\n"
+    else if (at != slow) {
+      d = M[key, at] - M[key, slow]; sd = sqrt(S[key, at] ^ 2 + S[key, slow] ^ 2)
+      printf "  bias of V = %g m/s against %g m/s: %+.1f %% of the mean peak (%+.1f sd of the difference)\n",
+             v, V[key, slow], 100 * d / M[key, slow], d / sd
+    }
+  }' "$table" "$dir/fig5_ensemble.csv"
