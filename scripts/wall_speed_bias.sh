@@ -19,7 +19,7 @@ scene=$(sed -n 's/.*"scene": "\([^"]*\)".*/\1/p' "$dir/summary.json")
 awk -F, -v scene="$scene" '
   FNR == 1 { next }
   FILENAME == ARGV[1] { if ($1 == scene) { key = $2 SUBSEP $3; n[key]++; V[key, n[key]] = $4 + 0
-                        M[key, n[key]] = $8; S[key, n[key]] = $9; P[key] = $5; K[key] = $6; st[key] = $11 }
+                        M[key, n[key]] = $8; S[key, n[key]] = $9; X[key, n[key]] = $10; D[key, n[key]] = $7; P[key] = $5; K[key] = $6; st[key] = $11 }
                         next }
   {
     variant = $1; model = $3 == 0 ? "none" : $2; key = variant SUBSEP $2; v = $4 + 0
@@ -47,7 +47,10 @@ awk -F, -v scene="$scene" '
     }
     slow = o[m]
     if (conv == "") printf "  not converged down to %g m/s: the last halving changes the mean peak by more than its sd\n", V[key, slow]
-    else printf "  converged below %g m/s (every halving from there changes the mean peak by less than its sd)\n", V[key, o[conv]]
+    else printf "  converged at and below %g m/s (every halving from there on changes the mean peak by less than its sd)\n", V[key, o[conv]]
+    if (at != 0 && X[key, at] >= 0.95 * D[key, at])
+      printf "  (at %g m/s the members peak at %.2f mm on average of a %.2f mm push: most still rise at its end, so that mean is of P there)\n",
+             v, 1e3 * X[key, at], 1e3 * D[key, at]
     if (at == 0) printf "  the run'"'"'s speed was not measured: its bias is unknown\n"
     else if (at != slow) {
       d = M[key, at] - M[key, slow]; sd = sqrt(S[key, at] ^ 2 + S[key, slow] ^ 2)

@@ -18,14 +18,14 @@ d,cdt,30,0.3,3,100,1,0.001,0,independent
 EOF
 # a: 0.1 -> 0.05 moves by 3 sd, then within 1 sd twice: converged below 0.05, bias +10 %.
 # b: the last halving moves by 2 sd: not converged. c: another scene's rows only.
-# d: its speed is not in the table.
+# d: its speed is not in the table. b's members peak at the push's end at the run's speed.
 cat > "$tmp/table.csv" <<'EOF'
 scene,variant,model,wall_speed,packs,members,distance,peak_mean,peak_sd,peak_displacement_mean,study
 box,a,cdt,0.05,5,independent,0.004,94,2,0.001,t
 box,a,cdt,0.1,5,independent,0.004,100,1,0.001,t
 box,a,cdt,0.025,5,independent,0.004,92.5,2,0.001,t
 box,a,cdt,0.0125,5,independent,0.004,90.9,1.5,0.001,t
-box,b,epsd,0.1,5,independent,0.004,100,4,0.001,t
+box,b,epsd,0.1,5,independent,0.004,100,4,0.0039,t
 box,b,epsd,0.05,5,independent,0.004,102,4,0.001,t
 box,b,epsd,0.025,5,independent,0.004,110,4,0.001,t
 other,c,cdt,0.1,5,independent,0.004,10,1,0.001,t
@@ -36,10 +36,12 @@ outp=$(bash "$src/scripts/wall_speed_bias.sh" "$tmp" "$tmp/table.csv")
 echo "$outp"
 section() { echo "$outp" | awk -v v="$1" '/^wall speed, / { on = index($0, "wall speed, " v " ") == 1 } on'; }
 section a | grep -q "0.1 -> 0.05 m/s: -6.0 % (-3.0 sd)" || fail "a: first halving"
-section a | grep -q "converged below 0.05 m/s" || fail "a: converged speed"
+section a | grep -q "converged at and below 0.05 m/s" || fail "a: converged speed"
 section a | grep -q "bias of V = 0.1 m/s against 0.0125 m/s: +10.0 %" || fail "a: bias"
 section b | grep -q "not converged down to 0.025 m/s" || fail "b: not converged"
 section b | grep -q "bias of V = 0.1 m/s against 0.025 m/s: -9.1 %" || fail "b: bias"
+section b | grep -q "peak at 3.90 mm on average of a 4.00 mm push" || fail "b: the peak at the push's end"
+section a | grep -q "push:" && fail "a: its peaks are not at the push's end"
 section c | grep -q "not measured on box" || fail "c: another scene's rows were used"
 section d | grep -q "speed was not measured" || fail "d: an unmeasured speed got a bias"
 section d | grep -q "bias of" && fail "d: an unmeasured speed got a bias"
