@@ -5,6 +5,8 @@
 # docs/wall_speed.csv): the mean peak at each measured speed, each halving's change against the
 # ensembles' sd, the speed below which every halving changes the mean peak by less than its sd
 # (the larger of the two speeds' sd), and the bias of the run's speed against the slowest one.
+# A speed whose members peak at the study's push end on average (>= 95 % of its distance) is
+# marked: its "peak" is P where the study stopped, not a maximum.
 # Prints what was measured, or says that nothing was: it computes no new pushes.
 #   bash scripts/wall_speed_bias.sh OUT_DIR [TABLE=docs/wall_speed.csv]
 set -euo pipefail
@@ -31,7 +33,11 @@ awk -F, -v scene="$scene" '
     for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (V[key, o[j]] > V[key, o[i]]) { t = o[i]; o[i] = o[j]; o[j] = t }
     printf "measured on %d %s packs per speed (study %s):", P[key], K[key], st[key]
     at = 0
-    for (i = 1; i <= m; i++) { r = o[i]; printf " %g m/s %.1f +- %.1f;", V[key, r], M[key, r], S[key, r]; if (V[key, r] == v) at = r }
+    for (i = 1; i <= m; i++) {
+      r = o[i]; printf " %g m/s %.1f +- %.1f%s;", V[key, r], M[key, r], S[key, r],
+                       (X[key, r] >= 0.95 * D[key, r] ? " (at the push'"'"'s end)" : "")
+      if (V[key, r] == v) at = r
+    }
     printf "\n"
     # Converged below the largest speed from which every halving stays within the sd.
     conv = ""; ok = 1

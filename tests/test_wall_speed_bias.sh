@@ -41,6 +41,7 @@ section a | grep -q "bias of V = 0.1 m/s against 0.0125 m/s: +10.0 %" || fail "a
 section b | grep -q "not converged down to 0.025 m/s" || fail "b: not converged"
 section b | grep -q "bias of V = 0.1 m/s against 0.025 m/s: -9.1 %" || fail "b: bias"
 section b | grep -q "peak at 3.90 mm on average of a 4.00 mm push" || fail "b: the peak at the push's end"
+section b | grep -q "0.1 m/s 100.0 +- 4.0 (at the push's end); 0.05 m/s 102.0 +- 4.0;" || fail "b: the end marker"
 section a | grep -q "push:" && fail "a: its peaks are not at the push's end"
 section c | grep -q "not measured on box" || fail "c: another scene's rows were used"
 section d | grep -q "speed was not measured" || fail "d: an unmeasured speed got a bias"
