@@ -39,18 +39,15 @@ awk -F, -v scene="$scene" '
       if (V[key, r] == v) at = r
     }
     printf "\n"
-    # Converged below the largest speed from which every halving stays within the sd.
-    conv = ""; ok = 1
-    for (i = m - 1; i >= 1; i--) {
-      a = o[i]; b = o[i + 1]; sd = S[key, a] > S[key, b] ? S[key, a] : S[key, b]
-      d = M[key, b] - M[key, a]; within = d < sd && -d < sd
-      if (ok && within) conv = i; else ok = 0
-    }
+    # Halving i: from speed o[i] to o[i + 1], its change in units of the larger of their sd.
     for (i = 1; i < m; i++) {
       a = o[i]; b = o[i + 1]; sd = S[key, a] > S[key, b] ? S[key, a] : S[key, b]
-      d = M[key, b] - M[key, a]
-      printf "  %g -> %g m/s: %+.1f %% (%+.1f sd)\n", V[key, a], V[key, b], 100 * d / M[key, a], d / sd
+      d = M[key, b] - M[key, a]; z[i] = d / sd
+      printf "  %g -> %g m/s: %+.1f %% (%+.1f sd)\n", V[key, a], V[key, b], 100 * d / M[key, a], z[i]
     }
+    # Converged at the largest speed from which every halving stays within the sd.
+    conv = ""
+    for (i = m - 1; i >= 1 && z[i] < 1 && z[i] > -1; i--) conv = i
     slow = o[m]
     if (conv == "") printf "  not converged down to %g m/s: the last halving changes the mean peak by more than its sd\n", V[key, slow]
     else printf "  converged at and below %g m/s (every halving from there on changes the mean peak by less than its sd)\n", V[key, o[conv]]

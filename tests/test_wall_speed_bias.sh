@@ -16,7 +16,7 @@ b,epsd,30,0.1,3,100,1,0.001,0,independent
 c,cdt,0,0.1,3,10,1,0.001,0,independent
 d,cdt,30,0.3,3,100,1,0.001,0,independent
 EOF
-# a: 0.1 -> 0.05 moves by 3 sd, then within 1 sd twice: converged below 0.05, bias +10 %.
+# a: 0.1 -> 0.05 moves by 3 sd, then within 1 sd twice: converged at and below 0.05, bias +10 %.
 # b: the last halving moves by 2 sd: not converged. c: another scene's rows only.
 # d: its speed is not in the table. b's members peak at the push's end at the run's speed.
 cat > "$tmp/table.csv" <<'EOF'
