@@ -17,6 +17,8 @@
 # study): the rows docs/wall_speed.csv collects for scripts/wall_speed_bias.sh.
 # RESUME=1: runs finished in OUT are skipped and interrupted ones continue from their checkpoints
 # (rolldem run --resume), so a long study survives being stopped; the same settings are needed.
+# BACKEND=openmp: the speeds one after another, each on every core, instead of side by side on
+# Serial (two one-core pushes side by side move ~1.4x less per second on this memory-bound step).
 # QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
 # from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
@@ -79,9 +81,14 @@ for v in $speeds; do
   resume=()
   # Resumed runs append to run.log, so its first inertial number stays the run's own.
   [ "${RESUME:-0}" = 1 ] && resume=(--resume "$dir") || : > "$dir/run.log"
-  "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
-    "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1 &
-  pids+=($!)
+  if [ "${BACKEND:-serial}" = openmp ]; then
+    "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend openmp --quiet \
+      "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1
+  else
+    "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
+      "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1 &
+    pids+=($!)
+  fi
 done
 for p in "${pids[@]}"; do wait "$p"; done
 peak() {  # peak of gamma.P and the wall displacement there
@@ -98,10 +105,18 @@ for v in $speeds; do
     printf "\n" }'
   prev=$p
 done | tee "$out/result.txt"
+# The named columns of an ensemble.csv's row (rolldem run --ensemble writes a header and one row).
+ensemble_columns() {
+  awk -F, -v want="$2" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    NR == 2 { n = split(want, w, " "); for (k = 1; k <= n; k++) {
+      if (!(w[k] in c)) { print "no column " w[k] " in " FILENAME > "/dev/stderr"; exit 1 }
+      printf "%s%s", $c[w[k]], k < n ? " " : "\n" } }' "$1"
+}
 if [ "${ENSEMBLE:-1}" -gt 1 ]; then
   prev=""
   for v in $speeds; do
-    read -r m sd n x <<< "$(awk -F, 'NR == 2 { print $6, $7, $5, $8 }' "$out/v$v/$variant/ensemble.csv")"
+    row=$(ensemble_columns "$out/v$v/$variant/ensemble.csv" "peak_mean peak_sd packs peak_displacement_mean")
+    read -r m sd n x <<< "$row"
     awk -v v="$v" -v m="$m" -v sd="$sd" -v n="$n" -v x="$x" -v prev="$prev" 'BEGIN {
       printf "V = %s m/s: peak P = %.2f +- %.2f N/m over %d packs, at %.3f mm on average", v, m, sd, n, 1e3 * x
       if (prev != "") printf "; change of the mean from the previous speed %+.1f %%", 100 * (m / prev - 1)
@@ -112,10 +127,10 @@ if [ "${ENSEMBLE:-1}" -gt 1 ]; then
   {
     echo "scene,variant,model,wall_speed,packs,members,distance,peak_mean,peak_sd,peak_displacement_mean,study"
     for v in $speeds; do
-      # ensemble.csv: variant,model,psi_deg,wall_speed,packs,peak_mean,peak_sd,peak_disp,jitter_m,members
-      awk -F, -v s="$scene_name" -v d="$dist" -v st="$(basename "$out")" 'NR == 2 {
-        print s "," $1 "," $2 "," $4 "," $5 "," $10 "," d "," $6 "," $7 "," $8 "," st }' \
-        "$out/v$v/$variant/ensemble.csv"
+      row=$(ensemble_columns "$out/v$v/$variant/ensemble.csv" \
+        "variant model wall_speed packs members peak_mean peak_sd peak_displacement_mean")
+      read -r a b c e f g h i <<< "$row"
+      echo "$scene_name,$a,$b,$c,$e,$f,$dist,$g,$h,$i,$(basename "$out")"
     done
   } > "$out/wall_speed.csv"
   echo "wrote $out/wall_speed.csv"
