@@ -46,8 +46,32 @@ section a | grep -q "push:" && fail "a: its peaks are not at the push's end"
 section c | grep -q "not measured on box" || fail "c: another scene's rows were used"
 section d | grep -q "speed was not measured" || fail "d: an unmeasured speed got a bias"
 section d | grep -q "bias of" && fail "d: an unmeasured speed got a bias"
-# No ensemble run: says so, exit 0.
+# No ensemble run: the single pushes' folders instead, their speed off the moved wall's last two
+# series rows (w moves, f does not), their model off the kernel's name; members' own deposits
+# (pack_1) are not pushes. e has no rolling resistance: the table's psi = 0 rows name a model.
 rm "$tmp/fig5_ensemble.csv"
+push() { # push DIR ROLLING PEAK: a single push at 0.1 m/s after a slower start
+  mkdir -p "$tmp/$1"
+  printf '{\n  "scene": "box/%s",\n  "kernel": "contact<friction=on,damping=on,rolling=%s,walls=moving>",\n  "peak_pressure": %s,\n  "peak_displacement": 0.001,\n  "steps": 3\n}\n' \
+    "$1" "$2" "$3" > "$tmp/$1/summary.json"
+  printf 't,f.disp,w.disp,w.P\n0,0,0,1\n0.01,0,0.0005,2\n0.02,0,0.0015,3\n' > "$tmp/$1/series.csv"
+}
+push a cdt 100
+push e none 10
+push pack_1 cdt 100
+echo "box,e,cdt,0.1,5,independent,0.004,10,1,0.001,t" >> "$tmp/table.csv"
+echo "box,e,cdt,0.05,5,independent,0.004,8,1,0.001,t" >> "$tmp/table.csv"
+outp=$(bash "$src/scripts/wall_speed_bias.sh" "$tmp" "$tmp/table.csv")
+echo "$outp"
+echo "$outp" | grep -q "no ensemble run; the single pushes" || fail "single pushes: not said"
+section a | grep -q "wall speed, a (CDT) at V = 0.1 m/s: measured" || fail "single a: its speed or model"
+section a | grep -q "bias of V = 0.1 m/s against 0.0125 m/s: +10.0 %" || fail "single a: bias"
+section e | grep -q "wall speed, e (no rolling resistance) at V = 0.1 m/s: measured" ||
+  fail "single e: the psi = 0 rows not found"
+section e | grep -q "bias of V = 0.1 m/s against 0.05 m/s: +25.0 %" || fail "single e: bias"
+echo "$outp" | grep -q "pack_1" && fail "a member's deposit was taken for a push"
+# Neither: says so, exit 0.
+rm -r "$tmp/a" "$tmp/e"
 bash "$src/scripts/wall_speed_bias.sh" "$tmp" "$tmp/table.csv" | grep -q "no ensemble run" ||
   fail "no fig5_ensemble.csv"
 echo "wall_speed_bias: ok"
