@@ -56,14 +56,16 @@ quick=(--quick)
 [ -f "$pack" ] || { echo "no pack $pack: run bash scripts/main.sh ${quick[*]} first, or pass --pack" >&2; exit 1; }
 [ "$packs" -ge 2 ] || { echo "--packs must be at least 2 (a spread needs two)" >&2; exit 2; }
 case $members in jittered | independent) ;; *) echo "--members: jittered or independent" >&2; exit 2 ;; esac
+[ -n "${models// /}" ] || { echo "--models: at least one of psi0, cdt, epsd" >&2; exit 2; }
 for m in $models; do
   case $m in psi0 | cdt | epsd) ;; *) echo "--models: psi0, cdt, epsd" >&2; exit 2 ;; esac
 done
+case $ranks in '' | *[!0-9]* | 0) echo "--ranks: a whole number from 1" >&2; exit 2 ;; esac
 if [ "$members" = independent ]; then
   for k in $(seq 1 $((packs - 1))); do
     [ -f "$(dirname "$pack")/pack_$k/pack.csv" ] || {
       echo "no $(dirname "$pack")/pack_$k/pack.csv: make the deposits first, e.g. rolldem run" \
-        "examples/retaining_wall.toml ${quick[*]} --shared-only --ensemble $packs --ensemble-packs independent" >&2
+        "examples/retaining_wall.toml ${quick[*]} --out $(dirname "$pack") --shared-only --ensemble $packs --ensemble-packs independent" >&2
       exit 1
     }
   done
@@ -97,14 +99,18 @@ stats() { awk '{ x[NR] = $1; s += $1 } END { m = s / NR; for (i = 1; i <= NR; ++
 csv=$work/peers_ensemble.csv
 echo "code,model,psi_deg,wall_speed,packs,peak_mean,peak_sd" >"$csv"
 lig=(liggghts)
-[ "$ranks" -gt 1 ] && lig=(mpirun --allow-run-as-root --bind-to none --mca mpi_yield_when_idle 1 -np "$ranks" liggghts)
+over=()
+[ "$ranks" -le "$(nproc)" ] || over=(--oversubscribe)
+[ "$ranks" -gt 1 ] && lig=(mpirun --allow-run-as-root --bind-to none "${over[@]}" --mca mpi_yield_when_idle 1 -np "$ranks" liggghts)
 what="jitter $jitter m"
 [ "$members" = independent ] && what="the pack and pack_1 .. pack_$((packs - 1)) beside it"
 echo "[peers] pack $pack, $packs packs ($what), $([ -n "$ramp" ] && echo "velocity ramp" || echo "no ramp")${distance:+, push $distance m}, load $(uptime | sed 's/.*load average: //')"
-# The named columns of an ensemble.csv's row.
+# The named columns of an ensemble.csv's row (fails on a missing one).
 ensemble_columns() {
   awk -F, -v want="$2" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-    NR == 2 { n = split(want, w, " "); for (k = 1; k <= n; k++) printf "%s%s", $c[w[k]], k < n ? " " : "\n" }' "$1"
+    NR == 2 { n = split(want, w, " "); for (k = 1; k <= n; k++) {
+      if (!(w[k] in c)) { print "no column " w[k] " in " FILENAME > "/dev/stderr"; exit 1 }
+      printf "%s%s", $c[w[k]], k < n ? " " : "\n" } }' "$1"
 }
 for model in $models; do
   case $model in
@@ -113,6 +119,26 @@ for model in $models; do
   epsd) variant=psi30; file=$work/scene_epsd.toml; psi=30 ;;
   esac
   [ "$model" = epsd ] && [ "$members" = independent ] && { variant=psi30_epsd; file=$scene; }
+  # rolldem first (it checks the member packs before pushing): the same packs through rolldem
+  # run --ensemble.
+  r=$work/rolldem_$model
+  mkdir -p "$r"
+  cp "$pack" "$r/pack.csv"
+  members_opt=(--jitter "$jitter")
+  if [ "$members" = independent ]; then
+    members_opt=(--ensemble-packs independent)
+    for k in $(seq 1 $((packs - 1))); do
+      mkdir -p "$r/pack_$k"
+      cp "$(dirname "$pack")/pack_$k/pack.csv" "$r/pack_$k/pack.csv"
+    done
+  fi
+  # With --variant, rolldem pushes these member files or, if their recipe does not match the
+  # scene, stops (it deposits nothing): both codes push the same packs.
+  "$build/app/rolldem" run "$file" "${quick[@]}" --out "$r" --variant "$variant" --ensemble "$packs" \
+    "${members_opt[@]}" --backend openmp --threads "$threads" --quiet >"$r/run.log" 2>&1 ||
+    { echo "rolldem failed: $r/run.log" >&2; tail -n 5 "$r/run.log" >&2; exit 1; }
+  row=$(ensemble_columns "$r/$variant/ensemble.csv" "peak_mean peak_sd packs")
+  read -r r_mean r_sd r_n <<< "$row"
   # LIGGGHTS: one export and one push per member.
   peaks=()
   for k in $(seq 0 $((packs - 1))); do
@@ -132,24 +158,6 @@ for model in $models; do
     peaks+=("$(awk '$1 ~ /^[0-9]+$/ && $6 > m { m = $6 } END { print m + 0 }' "$d/series.txt")")
   done
   read -r l_mean l_sd l_n < <(printf '%s\n' "${peaks[@]}" | stats)
-  # rolldem: the same packs through rolldem run --ensemble.
-  r=$work/rolldem_$model
-  mkdir -p "$r"
-  cp "$pack" "$r/pack.csv"
-  members_opt=(--jitter "$jitter")
-  if [ "$members" = independent ]; then
-    members_opt=(--ensemble-packs independent)
-    for k in $(seq 1 $((packs - 1))); do
-      mkdir -p "$r/pack_$k"
-      cp "$(dirname "$pack")/pack_$k/pack.csv" "$r/pack_$k/pack.csv"
-    done
-  fi
-  # With --variant, rolldem pushes these member files or, if their recipe does not match the
-  # scene, stops (it deposits nothing): both codes push the same packs.
-  "$build/app/rolldem" run "$file" "${quick[@]}" --out "$r" --variant "$variant" --ensemble "$packs" \
-    "${members_opt[@]}" --backend openmp --threads "$threads" --quiet >"$r/run.log" 2>&1 ||
-    { echo "rolldem failed: $r/run.log" >&2; tail -n 5 "$r/run.log" >&2; exit 1; }
-  read -r r_mean r_sd r_n < <(ensemble_columns "$r/$variant/ensemble.csv" "peak_mean peak_sd packs")
   v=$(awk -v s="$speed" 'BEGIN { print (s < 0 ? -s : s) }')
   echo "liggghts,$model,$psi,$v,$l_n,$l_mean,$l_sd" >>"$csv"
   echo "rolldem,$model,$psi,$v,$r_n,$r_mean,$r_sd" >>"$csv"

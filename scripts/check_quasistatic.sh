@@ -81,6 +81,7 @@ for v in $speeds; do
   resume=()
   # Resumed runs append to run.log, so its first inertial number stays the run's own.
   [ "${RESUME:-0}" = 1 ] && resume=(--resume "$dir") || : > "$dir/run.log"
+  case ${BACKEND:-serial} in serial | openmp) ;; *) echo "BACKEND: serial or openmp" >&2; exit 2 ;; esac
   if [ "${BACKEND:-serial}" = openmp ]; then
     "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend openmp --quiet \
       "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1

@@ -9,13 +9,14 @@
 # marked: its "peak" is P where the study stopped, not a maximum.
 # Without fig5_ensemble.csv (the full job's default of one pack), the same for each single push
 # of OUT_DIR (a variant folder with summary.json and series.csv): its speed read off its series
-# (the moved wall's last two rows, after the ramp), its model off its kernel's name.
+# (the moved wall's last two rows, past the ramp in a whole push), its model off its kernel's name.
 # Prints what was measured, or says that nothing was: it computes no new pushes.
 #   bash scripts/wall_speed_bias.sh OUT_DIR [TABLE=docs/wall_speed.csv]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 dir=$1
 table=${2:-$here/docs/wall_speed.csv}
+[ -f "$dir/summary.json" ] || { echo "wall speed: no $dir/summary.json (no run there)"; exit 0; }
 scene=$(sed -n 's/.*"scene": "\([^"]*\)".*/\1/p' "$dir/summary.json")
 [ -f "$table" ] || { echo "wall speed: no measured table $table"; exit 0; }
 runs=$dir/fig5_ensemble.csv
@@ -31,7 +32,7 @@ if [ ! -f "$runs" ]; then
     rolling=$(sed -n 's/.*"kernel": "[^"]*rolling=\([a-z]*\).*/\1/p' "$vdir/summary.json")
     peak=$(sed -n 's/.*"peak_pressure": \([^,]*\),*/\1/p' "$vdir/summary.json")
     at=$(sed -n 's/.*"peak_displacement": \([^,]*\),*/\1/p' "$vdir/summary.json")
-    # The moved wall: the *.disp column that ends farthest from 0.
+    # The moved wall: the *.disp column that ends largest (displacements count along the push).
     v=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "t") t = i; if ($i ~ /\.disp$/) c[++n] = i } next }
       { t0 = t1; t1 = $t; for (k = 1; k <= n; k++) { d0[k] = d1[k]; d1[k] = $c[k] } }
       END { for (k = 1; k <= n; k++) if (d1[k] > best) { best = d1[k]; m = k }
@@ -56,7 +57,7 @@ awk -F, -v scene="$scene" '
   {
     # psi = 0: no rolling resistance, whatever model the row names (the table names that of the scene).
     variant = $1; model = $3 == 0 ? "none" : $2; key = variant SUBSEP $2; v = $4 + 0
-    if (model == "none" && variant in first) key = first[variant]
+    if (model == "none" && !(key in n) && variant in first) key = first[variant]
     printf "wall speed, %s (%s) at V = %g m/s: ", variant, model == "none" ? "no rolling resistance" : toupper(model), v
     if (!(key in n)) { printf "not measured on %s (scripts/check_quasistatic.sh, docs/results.md)\n", scene; next }
     # The rows in falling speed.
@@ -81,7 +82,8 @@ awk -F, -v scene="$scene" '
     conv = ""
     for (i = m - 1; i >= 1 && z[i] < 1 && z[i] > -1; i--) conv = i
     slow = o[m]
-    if (conv == "") printf "  not converged down to %g m/s: the last halving changes the mean peak by more than its sd\n", V[key, slow]
+    if (m < 2) printf "  only %g m/s measured: no halving to judge convergence by\n", V[key, slow]
+    else if (conv == "") printf "  not converged down to %g m/s: the last halving changes the mean peak by more than its sd\n", V[key, slow]
     else printf "  converged at and below %g m/s (every halving from there on changes the mean peak by less than its sd)\n", V[key, o[conv]]
     if (at != 0 && X[key, at] >= 0.95 * D[key, at])
       printf "  (at %g m/s the members peak at %.2f mm on average of a %.2f mm push: most still rise at its end, so that mean is of P there)\n",

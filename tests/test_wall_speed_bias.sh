@@ -15,10 +15,12 @@ a,cdt,30,0.1,3,100,1,0.001,0,independent
 b,epsd,30,0.1,3,100,1,0.001,0,independent
 c,cdt,0,0.1,3,10,1,0.001,0,independent
 d,cdt,30,0.3,3,100,1,0.001,0,independent
+f,cdt,0,0.1,3,10,1,0.001,0,independent
 EOF
 # a: 0.1 -> 0.05 moves by 3 sd, then within 1 sd twice: converged at and below 0.05, bias +10 %.
 # b: the last halving moves by 2 sd: not converged. c: another scene's rows only.
 # d: its speed is not in the table. b's members peak at the push's end at the run's speed.
+# f (psi = 0): the table holds a study of its own model and, first, one of another: its own.
 cat > "$tmp/table.csv" <<'EOF'
 scene,variant,model,wall_speed,packs,members,distance,peak_mean,peak_sd,peak_displacement_mean,study
 box,a,cdt,0.05,5,independent,0.004,94,2,0.001,t
@@ -31,6 +33,8 @@ box,b,epsd,0.025,5,independent,0.004,110,4,0.001,t
 other,c,cdt,0.1,5,independent,0.004,10,1,0.001,t
 box,d,cdt,0.1,5,independent,0.004,100,1,0.001,t
 box,d,cdt,0.05,5,independent,0.004,100,1,0.001,t
+box,f,epsd,0.1,5,independent,0.004,50,1,0.001,other_model
+box,f,cdt,0.1,5,independent,0.004,10,1,0.001,own_model
 EOF
 outp=$(bash "$src/scripts/wall_speed_bias.sh" "$tmp" "$tmp/table.csv")
 echo "$outp"
@@ -46,6 +50,8 @@ section a | grep -q "push:" && fail "a: its peaks are not at the push's end"
 section c | grep -q "not measured on box" || fail "c: another scene's rows were used"
 section d | grep -q "speed was not measured" || fail "d: an unmeasured speed got a bias"
 section d | grep -q "bias of" && fail "d: an unmeasured speed got a bias"
+section f | grep -q "study own_model" || fail "f: another model's psi = 0 study was taken"
+section f | grep -q "only 0.1 m/s measured: no halving" || fail "f: one speed judged as not converged"
 # No ensemble run: the single pushes' folders instead, their speed off the moved wall's last two
 # series rows (w moves, f does not), their model off the kernel's name; members' own deposits
 # (pack_1) are not pushes. e has no rolling resistance: the table's psi = 0 rows name a model.
