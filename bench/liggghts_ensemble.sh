@@ -105,13 +105,7 @@ over=()
 what="jitter $jitter m"
 [ "$members" = independent ] && what="the pack and pack_1 .. pack_$((packs - 1)) beside it"
 echo "[peers] pack $pack, $packs packs ($what), $([ -n "$ramp" ] && echo "velocity ramp" || echo "no ramp")${distance:+, push $distance m}, load $(uptime | sed 's/.*load average: //')"
-# The named columns of an ensemble.csv's row (fails on a missing one).
-ensemble_columns() {
-  awk -F, -v want="$2" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-    NR == 2 { n = split(want, w, " "); for (k = 1; k <= n; k++) {
-      if (!(w[k] in c)) { print "no column " w[k] " in " FILENAME > "/dev/stderr"; exit 1 }
-      printf "%s%s", $c[w[k]], k < n ? " " : "\n" } }' "$1"
-}
+. "$here/scripts/ensemble_columns.sh"
 for model in $models; do
   case $model in
   psi0) variant=psi0; file=$scene; psi=0 ;;

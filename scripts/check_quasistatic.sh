@@ -18,7 +18,8 @@
 # RESUME=1: runs finished in OUT are skipped and interrupted ones continue from their checkpoints
 # (rolldem run --resume), so a long study survives being stopped; the same settings are needed.
 # BACKEND=openmp: the speeds one after another, each on every core, instead of side by side on
-# Serial (two one-core pushes side by side move ~1.4x less per second on this memory-bound step).
+# Serial (side by side on one core each, the main job's pushes ran at 132 and 173 ns per
+# particle-step, together ~1.4x slower than one 2-thread push: docs/results.md, not paired).
 # QUICK=1: the same on the --quick scene (about 2,200 spheres; V = 0.1 m/s, ramp 0.005 s; pack
 # from out/retaining_wall_quick/pack.csv, made if missing), cheap enough to halve V four times.
 set -euo pipefail
@@ -30,6 +31,8 @@ dist=${2:-0.003}
 variant=${VARIANT:-psi30}
 model=${MODEL:-cdt}
 bin=${ROLLDEM_BIN:-$here/build/app/rolldem}
+backend=${BACKEND:-serial}
+case $backend in serial | openmp) ;; *) echo "BACKEND: serial or openmp" >&2; exit 2 ;; esac
 if [ "${QUICK:-0}" = 1 ]; then
   speeds=${3:-0.1 0.05 0.025 0.0125 0.00625}
   v0=0.1 ramp0=0.005 dist0=0.004 quick=--quick
@@ -81,13 +84,12 @@ for v in $speeds; do
   resume=()
   # Resumed runs append to run.log, so its first inertial number stays the run's own.
   [ "${RESUME:-0}" = 1 ] && resume=(--resume "$dir") || : > "$dir/run.log"
-  case ${BACKEND:-serial} in serial | openmp) ;; *) echo "BACKEND: serial or openmp" >&2; exit 2 ;; esac
-  if [ "${BACKEND:-serial}" = openmp ]; then
-    "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend openmp --quiet \
-      "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1
+  push=("$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend "$backend"
+        --quiet "${ens[@]}" "${resume[@]}")
+  if [ "$backend" = openmp ]; then
+    "${push[@]}" >> "$dir/run.log" 2>&1
   else
-    "$bin" run "$dir/scene.toml" $quick --variant "$variant" --out "$dir" --backend serial --quiet \
-      "${ens[@]}" "${resume[@]}" >> "$dir/run.log" 2>&1 &
+    "${push[@]}" >> "$dir/run.log" 2>&1 &
     pids+=($!)
   fi
 done
@@ -106,13 +108,7 @@ for v in $speeds; do
     printf "\n" }'
   prev=$p
 done | tee "$out/result.txt"
-# The named columns of an ensemble.csv's row (rolldem run --ensemble writes a header and one row).
-ensemble_columns() {
-  awk -F, -v want="$2" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-    NR == 2 { n = split(want, w, " "); for (k = 1; k <= n; k++) {
-      if (!(w[k] in c)) { print "no column " w[k] " in " FILENAME > "/dev/stderr"; exit 1 }
-      printf "%s%s", $c[w[k]], k < n ? " " : "\n" } }' "$1"
-}
+. "$here/scripts/ensemble_columns.sh"
 if [ "${ENSEMBLE:-1}" -gt 1 ]; then
   prev=""
   for v in $speeds; do
