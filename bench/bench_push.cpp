@@ -4,9 +4,12 @@
 //   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp]
 //              [--precision double|mixed|float] [--series FILE --every N]
 // Prints ns per particle-step in total (wall and process CPU time) and per phase, and the kernel
-// instantiation. --sort-interval N: steps between spatial sorts (0 = never).
+// instantiation, then an estimate of the bytes a step moves per particle (bench/memory_floor.hpp)
+// against a triad's bandwidth measured in the same process (--no-triad skips it).
+// --sort-interval N: steps between spatial sorts (0 = never).
 // --series: instead of timing, records the moving wall's load every N steps from the pack on
 // (no warm-up) and writes P(t) of eq. (6) to FILE (bench/compare_liggghts.sh compares it).
+#include "bench/memory_floor.hpp"
 #include "kernels/kokkos_session.hpp"
 #include "setup/push_scene.hpp"
 #include "setup/simulation_config.hpp"
@@ -26,6 +29,7 @@ struct Options {
   std::string precision; // empty: the scene's
   long steps = 2000, warmup = 200, every = 100, sort_interval = 1000;
   int threads = 1;
+  bool triad = true;
 };
 
 // P(t) of the moving wall from the pack on: step, wall position, force of the spheres on the
@@ -97,6 +101,18 @@ int run_in(const Options& o, const rolldem::PushScene& ps) {
               p.forces * per, p.neighbor * per, p.builds, p.integrate * per);
   std::printf("  neighbours per particle %.2f (half list, capacity %d), spatial sorts %ld\n",
               sim.neighbors().mean_count(), sim.neighbors().capacity, sim.sorts());
+  const auto traffic = bench::step_traffic(sizeof(typename P::state), sizeof(typename P::force),
+                                           sim.features().friction, sim.neighbors().rolling_history,
+                                           sim.neighbors().mean_count());
+  const double bytes_per_second = traffic.total() / (seconds * per * 1e-9);
+  std::printf("  memory     %8.0f B/particle-step (estimate, every access a miss: %.0f per "
+              "particle + %.0f per slot) = %.1f GB/s at this speed\n",
+              traffic.total(), traffic.per_particle, traffic.per_slot, bytes_per_second * 1e-9);
+  if (o.triad) {
+    const double triad = bench::triad_bandwidth<Exec>();
+    std::printf("  triad      %8.1f GB/s in this process: the step's estimate is %.0f %% of it\n",
+                triad * 1e-9, 100 * bytes_per_second / triad);
+  }
   return 0;
 }
 
@@ -126,6 +142,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads);
   app.add_option("--precision", o.precision, "kernel precision (default: the scene's)")
       ->check(CLI::IsMember({"double", "mixed", "float"}));
+  app.add_flag("!--no-triad", o.triad, "skip the triad bandwidth measurement");
   app.add_option("--series", o.series, "write P(t) to this file instead of timing");
   app.add_option("--every", o.every, "steps between P(t) rows")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);

@@ -22,6 +22,10 @@ namespace rolldem {
 // slots of lower rows only, so it is complete once its chunk is done, unless a slot comes from
 // the previous stripe (another thread): those few particles are summed in a second, short
 // launch. The sums themselves are the same, in the same order, as the two-launch form.
+// The same schedule makes the particle launch's in-place prediction safe: particle i's row is
+// read only by the slots of rows up to i that reach it (half list: a row holds higher indices
+// only), and those have all run when i is summed, in its own stripe or, for a deferred particle,
+// in the first launch.
 template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec>
 struct BlockedForceKernel {
   static constexpr int kChunk = 256; // particles per chunk: ~1000 slots, their results in L2
@@ -36,60 +40,78 @@ struct BlockedForceKernel {
   KOKKOS_INLINE_FUNCTION int stripe_begin(int t) const {
     return static_cast<int>(static_cast<long>(n) * t / stripes);
   }
-  KOKKOS_INLINE_FUNCTION void operator()(Stripes, const int t) const {
+  // moved2: the largest |x(t+2dt) - x_build|^2 of the particles summed (Max reduction).
+  KOKKOS_INLINE_FUNCTION void operator()(Stripes, const int t, real& moved2) const {
     const int a = stripe_begin(t), b = stripe_begin(t + 1);
     const auto& offset = pairs.s.nb.offset;
     for (int c0 = a; c0 < b; c0 += kChunk) {
       const int c1 = c0 + kChunk < b ? c0 + kChunk : b;
       for (int k = offset(c0), end = offset(c1); k < end; k += Pairs::kLanes)
         pairs.slots(k, k + Pairs::kLanes < end ? k + Pairs::kLanes : end);
-      sum_chunk(c0, c1, a);
+      const real m = sum_chunk(c0, c1, a);
+      moved2 = m > moved2 ? m : moved2;
     }
   }
   // A function of its own: inlined into the stripe loop beside the pair lanes, gcc spilled
   // even the sums' registers to the stack (no measurable time, but clean loops).
-  KOKKOS_FUNCTION ROLLDEM_NOINLINE void sum_chunk(const int c0, const int c1, const int a) const {
+  KOKKOS_FUNCTION ROLLDEM_NOINLINE real sum_chunk(const int c0, const int c1, const int a) const {
+    real moved2 = 0;
     for (int i = c0; i < c1; ++i)
-      if (particles.first_row_reaching(i) >= a)
-        particles.particle(i);
+      if (particles.first_row_reaching(i) >= a) {
+        const real d2 = particles.particle(i);
+        moved2 = d2 > moved2 ? d2 : moved2;
+      }
+    return moved2;
   }
-  KOKKOS_INLINE_FUNCTION void operator()(Deferred, const int i) const {
+  KOKKOS_INLINE_FUNCTION void operator()(Deferred, const int i, real& moved2) const {
     int t = static_cast<int>(static_cast<long>(i) * stripes / n);
     while (stripe_begin(t + 1) <= i)
       ++t;
-    if (particles.first_row_reaching(i) < stripe_begin(t))
-      particles.particle(i);
+    if (particles.first_row_reaching(i) < stripe_begin(t)) {
+      const real d2 = particles.particle(i);
+      moved2 = d2 > moved2 ? d2 : moved2;
+    }
   }
 };
 
+// Returns the largest |x(t+2dt) - x_build|^2 of the next step's opening (v.predict), else 0.
 template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec>
-void run_force_kernel(const ForceViews<ExecSpace, P>& v, ExecSpace space) {
+real run_force_kernel(const ForceViews<ExecSpace, P>& v, ExecSpace space) {
   using Pairs = PairForceKernel<ExecSpace, P, F, D, R>;
   using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec>;
+  real moved2 = 0, deferred2 = 0;
   if constexpr (kHostLanes<ExecSpace>) {
     using Blocked = BlockedForceKernel<ExecSpace, P, F, D, R, M, Rec>;
     const int stripes = v.p.n > 0 ? std::min(space.concurrency(), v.p.n) : 0;
     const Blocked k{Pairs{v}, Particles{v}, v.p.n, stripes};
-    Kokkos::parallel_for(
+    Kokkos::parallel_reduce(
         "rolldem::contact_forces",
         Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Static>, typename Blocked::Stripes>(
             space, 0, stripes),
-        k);
+        k, Kokkos::Max<real>(moved2));
     if (stripes > 1)
-      Kokkos::parallel_for(
+      Kokkos::parallel_reduce(
           "rolldem::contact_forces_deferred",
-          Kokkos::RangePolicy<ExecSpace, typename Blocked::Deferred>(space, 0, v.p.n), k);
+          Kokkos::RangePolicy<ExecSpace, typename Blocked::Deferred>(space, 0, v.p.n), k,
+          Kokkos::Max<real>(deferred2));
   } else {
     Kokkos::parallel_for("rolldem::pair_forces",
                          Kokkos::RangePolicy<ExecSpace>(space, 0, Pairs::work_items(v.n_slots)),
                          Pairs{v});
-    Kokkos::parallel_for("rolldem::particle_forces",
-                         Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n), Particles{v});
+    const Particles k{v};
+    Kokkos::parallel_reduce(
+        "rolldem::particle_forces", Kokkos::RangePolicy<ExecSpace>(space, 0, v.p.n),
+        KOKKOS_LAMBDA(const int i, real& m) {
+          const real d2 = k.particle(i);
+          m = d2 > m ? d2 : m;
+        },
+        Kokkos::Max<real>(moved2));
   }
+  return moved2 > deferred2 ? moved2 : deferred2;
 }
 
 template <class ExecSpace, class P = DoublePrecision>
-using ForceFnPtr = void (*)(const ForceViews<ExecSpace, P>&, ExecSpace);
+using ForceFnPtr = real (*)(const ForceViews<ExecSpace, P>&, ExecSpace);
 
 namespace detail {
 template <class E, class P, bool F, bool D, RollingModels R, bool M>

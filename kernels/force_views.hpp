@@ -1,6 +1,7 @@
 // Everything the two force launches of a step read and write (force_dispatch.hpp): the pair
 // launch evaluates every slot of the half list into per-slot results, the particle launch sums
-// each particle's slots, adds gravity and its wall contacts, and finishes the step's kick.
+// each particle's slots, adds gravity and its wall contacts, finishes the step's kick and opens
+// the next step into the particle's pair_state row.
 #pragma once
 #include "contact_index.hpp"
 #include "contact_law.hpp"
@@ -46,15 +47,14 @@ struct ForceViews {
   using S = typename P::state;
   using F = typename P::force;
   ParticleViews<device_type, P> p;
-  PairStateView<device_type, S> state; // the pair launch's packed particle rows (pair_state.hpp)
+  PairStateView<device_type, S> state; // packed particle rows (pair_state.hpp): the kinematics
+                                       // both launches read; the particle launch's prediction
   typename NeighborList<ExecSpace, P>::Buffers nb;
   ContactIndex<ExecSpace> index;
   SlotResults<ExecSpace, F> slot;
   int n_slots;       // slots in use (NeighborList::pairs)
   bool vector_lanes; // pair launch: SIMD lanes over every slot, or a scalar loop skipping pairs
                      // apart
-  Kokkos::View<S* [3], device_type> v_dash;        // the dashpots' velocities: v_pred in a
-  Kokkos::View<S* [3], device_type> omega_dash;    // step, v and omega to re-evaluate
   Kokkos::View<F** [3], device_type> wall_shear;   // (n, n_walls)
   Kokkos::View<F** [3], device_type> wall_spring;  // (n, n_walls) or empty
   Kokkos::View<real** [4], device_type> wall_load; // (n, n_walls): force on the wall, contact z
@@ -70,6 +70,9 @@ struct ForceViews {
   bool kick;    // finish the step: v, omega += dt/2 a(t + dt) (false: re-evaluate only)
   real half_dt; // dt/2
   real decay;   // background damping factor of the kick (1 = none)
+  bool predict; // with kick: open the next step into the rows (integrator.hpp, predict_row)
+  S dt;         // the next step's dt
+  Kokkos::View<S* [3], device_type> x_build; // the list's build positions: the skin check
 };
 
 } // namespace rolldem

@@ -1,8 +1,9 @@
-// What the pair launch reads of a particle, packed in one row of kPairStateWidth reals (three
+// What the force launches read of a particle, packed in one row of kPairStateWidth reals (three
 // cache lines): a lane's gathers for particle j then touch 3 lines instead of the 8 of the
-// separate field Views (x, v, omega, the dashpot velocities, radius, 1/m, 1/I). Derived data,
-// rewritten before every pair launch: by kick_drift in a step, by pack_pair_state otherwise
-// (re-evaluation, and after a spatial sort renumbered the particles).
+// separate field Views (x, v, omega, the dashpot velocities, radius, 1/m, 1/I). In a step the
+// row is the particle's working state: x(t+dt), v(t+dt/2), omega(t+dt/2) and the dashpots'
+// predicted velocities, written by the previous step's particle launch (or predict_rows:
+// integrator.hpp); to re-evaluate the current state, pack_pair_state writes it from the fields.
 #pragma once
 #include "particles.hpp"
 

@@ -1,7 +1,9 @@
 // The particle launch: each particle sums the pair launch's results of its slots in one fixed
 // order (its row, then its column: contact_index.hpp), adds gravity and its wall contacts,
-// stores force and torque, and in a step finishes velocity Verlet (kick_particle). No particle
-// writes another's memory: no colouring, no atomics, the same sums on every backend.
+// stores force and torque, and in a step finishes velocity Verlet (closing_kick) and opens the
+// next step into its pair_state row (predict_row, integrator.hpp): one pass over the particles
+// per step. The kinematics (x, v, omega, the dashpots' velocities) come from that row.
+// No particle writes another's memory: no colouring, no atomics, the same sums on every backend.
 // Walls: only those within r + skin at the last list build are tested (wall_near); walls with
 // neither friction nor rolling for any material run the normal force only and keep no history.
 #pragma once
@@ -23,7 +25,10 @@ struct ParticleForceKernel {
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const { particle(i); }
 
-  KOKKOS_FORCEINLINE_FUNCTION void particle(const int i) const {
+  // Returns |x_i(t+2dt) - x_build_i|^2 of the next step's opening when s.predict, else 0.
+  KOKKOS_FORCEINLINE_FUNCTION real particle(const int i) const {
+    using namespace pair_state;
+    using S = typename P::state;
     const auto& p = s.p;
     const F ri = static_cast<F>(p.radius(i));
     Vec3 f = vec_cast<F>(static_cast<real>(p.mass(i)) * s.gravity);
@@ -47,11 +52,23 @@ struct ParticleForceKernel {
       if constexpr (kSpring)
         t = t - load3(s.slot.rolling, k);
     }
-    wall_contacts(i, f, t);
+    const Vec3T<S> x = row3(i, kX), v = row3(i, kV), w = row3(i, kOmega);
+    wall_contacts(i, x, v, w, f, t);
     store3(p.force, i, f);
     store3(p.torque, i, t);
-    if (s.kick)
-      kick_particle(p, i, f, t, s.half_dt, s.decay);
+    if (!s.kick)
+      return 0;
+    // Every slot that reads row i has run (the blocked launch's schedule: force_dispatch.hpp),
+    // so the row can take the next step's opening.
+    const Vec3T<S> v1 = closing_kick(v, f, s.half_dt, p.inv_mass(i), s.decay);
+    const Vec3T<S> w1 = closing_kick(w, t, s.half_dt, p.inv_inertia(i), s.decay);
+    store3(p.x, i, x);
+    store3(p.v, i, v1);
+    store3(p.omega, i, w1);
+    if (!s.predict)
+      return 0;
+    return predict_row(s.state, i, x, v1, w1, f, t, p.inv_mass(i), p.inv_inertia(i), s.dt,
+                       S(0.5) * s.dt, s.x_build, true);
   }
 
   // The smallest row whose slots reach particle i (its column's first slot), or n if none: i's
@@ -62,12 +79,19 @@ struct ParticleForceKernel {
   }
 
 private:
-  KOKKOS_FORCEINLINE_FUNCTION void wall_contacts(const int i, Vec3& f, Vec3& t) const {
+  KOKKOS_FORCEINLINE_FUNCTION Vec3T<typename P::state> row3(const int i, const int field) const {
+    return {s.state(i, field), s.state(i, field + 1), s.state(i, field + 2)};
+  }
+
+  // x, v, spin: particle i's position, velocity and spin as the contacts see them (its row).
+  template <class S>
+  KOKKOS_FORCEINLINE_FUNCTION void wall_contacts(const int i, const Vec3T<S> x, const Vec3T<S> v,
+                                                 const Vec3T<S> spin, Vec3& f, Vec3& t) const {
     const unsigned near = s.wall_near(i);
     if (!Record && near == 0)
       return; // interior particles: the common case
     const auto& p = s.p;
-    const rolldem::Vec3 xi = vec_cast<real>(load3(p.x, i));
+    const rolldem::Vec3 xi = vec_cast<real>(x);
     const real ri = p.radius(i);
     const F ri_f = static_cast<F>(ri);
     const Vec3 none{0, 0, 0};
@@ -99,15 +123,15 @@ private:
       c.m_eff = mi;
       c.inertia_eff = ii;
       c.inertia_roll = F(3.5) * ii; // I + m r^2 for a solid sphere
-      const rolldem::Vec3 vi = vec_cast<real>(load3(p.v, i));
-      const Vec3 wi = vec_cast<F>(load3(p.omega, i));
+      const rolldem::Vec3 vi = vec_cast<real>(v);
+      const Vec3 wi = vec_cast<F>(spin);
       c.dv = vec_cast<F>(MovingWalls ? vi - wall.velocity : vi);
       c.w_lever = ri_f * wi;
       c.w_rel = wi;
       if constexpr (Damping) {
-        const rolldem::Vec3 vp = vec_cast<real>(load3(s.v_dash, i));
+        const rolldem::Vec3 vp = vec_cast<real>(row3(i, pair_state::kVDash));
         c.dv_pred = vec_cast<F>(MovingWalls ? vp - wall.velocity : vp);
-        c.w_lever_pred = ri_f * vec_cast<F>(load3(s.omega_dash, i));
+        c.w_lever_pred = ri_f * vec_cast<F>(row3(i, pair_state::kOmegaDash));
       }
       const PairParamsT<F>& pp = s.pairs(p.material(i) * s.n_materials + wall.material);
       ContactResultT<F> r;

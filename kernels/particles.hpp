@@ -27,8 +27,6 @@ constexpr unsigned snapshot = 1; //!< read by particles_in_id_order (the watchdo
   X(S* [3], omega, field::snapshot)  /* angular velocity [rad/s] */                                \
   X(F* [3], force, field::none)      /* total force of the current step [N] */                     \
   X(F* [3], torque, field::none)     /* total torque of the current step [N m] */                  \
-  X(S* [3], v_pred, field::none)     /* v, omega predicted at t + dt (kick_drift): */              \
-  X(S* [3], omega_pred, field::none) /* what the dashpots see (contact_law.hpp) */                 \
   X(S* [3], x_ref, field::none)      /* reference for displacements (stage/run start) */           \
   X(S*, radius, field::snapshot)     /* [m] */                                                     \
   X(S*, mass, field::none)           /* [kg] */                                                    \

@@ -22,9 +22,10 @@ namespace rolldem {
 // Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
 // fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
 struct StepProfile {
-  double integrate = 0; // kick_drift (the closing kick runs in the particle launch)
+  double integrate = 0; // predict_rows / commit_prediction, when they run (the closing kick and
+                        // the next opening run in the particle launch)
   double neighbor = 0;  // cell binning + list fill + history transfer (rebuild steps only)
-  double forces = 0;    // pair launch + particle launch (sums, walls, gravity, closing kick)
+  double forces = 0;    // pair launch + particle launch (sums, walls, gravity, kicks, drift)
   long steps = 0;
   long builds = 0;
   double total() const { return integrate + neighbor + forces; }
@@ -51,13 +52,17 @@ public:
   int remove_above(real z_max);
   // Sets the displacement reference x_ref = x.
   void reset_reference();
-  void set_dt(double dt) { dt_ = dt; }
+  void set_dt(double dt) {
+    pair_state_fresh_ &= dt == dt_; // the pending opening drifted by the old dt
+    dt_ = dt;
+  }
   // Background damping rate [1/s] (0 = off): v, w *= exp(-rate dt) every step.
   void set_damping_rate(double rate) { damping_rate_ = rate; }
   // Verlet skin as a fraction of the smallest radius; the list is rebuilt at the next step.
   void set_skin_fraction(double fraction) {
     neighbors_.skin = fraction * r_min_;
     neighbors_.invalidate_positions();
+    pair_state_fresh_ = false; // its skin check was against the old build positions
   }
 
   // Spatial sorting for cache locality (spatial_sort.hpp): at a list rebuild, when at least
@@ -82,7 +87,12 @@ public:
   double kinetic_energy() const;            // translational + rotational [J]
   std::vector<WallLoad> wall_loads() const; // per wall, from the last recording step
 
-  Particles& particles() { return particles_; }
+  // Writable particle Views: the next step then opens from them (a pending opening computed from
+  // the old values is dropped). Write through this accessor, not through a copy of a handle.
+  Particles& particles() {
+    pair_state_fresh_ = false;
+    return particles_;
+  }
   const Particles& particles() const { return particles_; }
   const NeighborList<ExecSpace, Precision>& neighbors() const { return neighbors_; }
   const WallSet& walls() const { return walls_; }
@@ -118,7 +128,7 @@ public:
   int n() const { return particles_.n; }
   double max_radius() const { return r_max_; }
 
-  using ForceFn = void (*)(const ForceViews<ExecSpace, Precision>&, ExecSpace);
+  using ForceFn = real (*)(const ForceViews<ExecSpace, Precision>&, ExecSpace);
 
   // Checkpoints (kernels/simulation_checkpoint.hpp): the complete dynamic state, so that a
   // simulation constructed from the same scene and loaded from a checkpoint continues bit for
@@ -138,7 +148,8 @@ private:
   void allocate_wall_history();
   bool walls_moved_half_skin() const;
   void sort_particles();
-  void rebuild_neighbors(); // spatial sort if due, then the list build
+  void rebuild_neighbors();   // spatial sort if due, then the list build
+  void allocate_pair_state(); // one row per particle (contents undefined)
 
   ExecSpace space_;
   SimulationLabels labels_;
@@ -162,7 +173,10 @@ private:
   unsigned wall_tangential_ = 0;   // bit w: wall w has friction or rolling with some material
   SlotResults<ExecSpace, F> slot_; // the pair launch's per-slot results (scratch of a step)
   PairStateView<device_type, typename Precision::state> pair_state_; // packed rows (pair_state.hpp)
-  bool pair_state_fresh_ = false;            // kick_drift packed them for this step's launch
+  // The rows hold the next step's opening (x(t+dt), v(t+dt/2), ...) from the particle Views'
+  // current state and dt_, written by the last step's particle launch; moved2_ is its skin check.
+  bool pair_state_fresh_ = false;
+  real moved2_ = 0;
   ForceFn force_fn_[2] = {nullptr, nullptr}; // [record]
   std::string kernel_name_;
   Vec3 gravity_{0, 0, 0};

@@ -23,8 +23,9 @@ constexpr const char* kSimulationMagic = "rolldem simulation state";
 // Bump when checkpoint_fields or the particle field list (particles.hpp) changes; older
 // checkpoints are then refused with a clear message.
 // 2: CSR neighbour list, spatial sort; 3: predicted velocities instead of the previous force,
-// near-wall mask and the walls at the last build; 4: the precision.
-constexpr std::uint32_t kSimulationVersion = 4;
+// near-wall mask and the walls at the last build; 4: the precision; 5: no predicted velocities
+// (the step's opening lives in the pair_state rows, rebuilt from the particle fields on resume).
+constexpr std::uint32_t kSimulationVersion = 5;
 } // namespace detail
 
 template <class ExecSpace, class P>
@@ -170,6 +171,7 @@ void Simulation<ExecSpace, P>::read_checkpoint(std::istream& in) {
   if (nb.builds > 0)
     nb.build_index(p.n, next.space_);
   ++next.layout_version_; // particle indices may differ from this simulation's: caches refresh
+  next.pair_state_fresh_ = false; // the next step opens from the restored particle fields
   *this = next;
 }
 

@@ -133,14 +133,10 @@ template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
   const bool friction = features_.friction, roll = neighbors_.rolling_history;
   slot_.allocate(neighbors_.capacity, friction, roll);
-  const auto v_dash = advance ? particles_.v_pred : particles_.v;
-  const auto omega_dash = advance ? particles_.omega_pred : particles_.omega;
-  if (!advance || !pair_state_fresh_) {
-    if (pair_state_.extent(0) != static_cast<size_t>(particles_.n))
-      pair_state_ = decltype(pair_state_)(
-          Kokkos::view_alloc(std::string("pair_state"), Kokkos::WithoutInitializing), particles_.n);
-    pack_pair_state(pair_state_, particles_, v_dash, omega_dash, space_);
-  }
+  if (!advance) { // the current state as it is (the dashpots see v, omega)
+    allocate_pair_state();
+    pack_pair_state(pair_state_, particles_, particles_.v, particles_.omega, space_);
+  } // a step: step() saw to it that the rows hold its opening
   pair_state_fresh_ = false;
   ForceViews<ExecSpace, P> v{
       particles_,
@@ -150,8 +146,6 @@ void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
       slot_,
       neighbors_.pairs,
       particles_.n >= kVectorLanesFrom,
-      v_dash,
-      omega_dash,
       wall_shear_,
       wall_spring_,
       wall_load_,
@@ -166,9 +160,20 @@ void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
       StepConstantsT<F>::of(stick_dt(), advance ? dt_ : 0.0),
       advance,
       0.5 * dt_,
-      damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0};
-  force_fn_[record ? 1 : 0](v, space_);
+      damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0,
+      advance && neighbors_.x_build.extent(0) == static_cast<size_t>(particles_.n),
+      static_cast<typename P::state>(dt_),
+      neighbors_.x_build};
+  moved2_ = force_fn_[record ? 1 : 0](v, space_);
+  pair_state_fresh_ = v.predict;
   loads_valid_ = record;
+}
+
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::allocate_pair_state() {
+  if (pair_state_.extent(0) != static_cast<size_t>(particles_.n))
+    pair_state_ = decltype(pair_state_)(
+        Kokkos::view_alloc(std::string("pair_state"), Kokkos::WithoutInitializing), particles_.n);
 }
 
 template <class ExecSpace, class P>
@@ -182,14 +187,21 @@ void Simulation<ExecSpace, P>::step(bool record_loads) {
     phase += timer.seconds();
     timer.reset();
   };
-  const real moved2 =
-      kick_drift<ExecSpace>(particles_, dt_, neighbors_.x_build, pair_state_, space_);
-  pair_state_fresh_ = pair_state_.extent(0) == static_cast<size_t>(particles_.n);
+  // The opening half (kick, drift): pending from the last step's particle launch, or now.
+  if (!pair_state_fresh_) {
+    allocate_pair_state();
+    moved2_ = predict_rows<ExecSpace>(particles_, dt_, neighbors_.x_build, pair_state_, space_);
+  }
+  pair_state_fresh_ = true;
   for (int w = 0; w < walls_.n; ++w)
     walls_.w[w].point += dt_ * walls_.w[w].velocity;
   lap(profile_.integrate);
-  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin ||
+  if (neighbors_.builds == 0 || 4 * moved2_ > neighbors_.skin * neighbors_.skin ||
       walls_moved_half_skin()) {
+    // The build bins, sorts and marks walls by the particle Views: give them x(t+dt) (and the
+    // half-step velocities, which the sort carries along) first.
+    commit_prediction(particles_, pair_state_, space_);
+    lap(profile_.integrate);
     rebuild_neighbors();
     ++profile_.builds;
     lap(profile_.neighbor);
@@ -242,7 +254,7 @@ void Simulation<ExecSpace, P>::sort_particles() {
       permute_rows(wall_spring_, perm, space_);
       permute_rows(wall_load_, perm, space_);
       permute_rows(wall_touch_, perm, space_);
-      pair_state_fresh_ = false; // packed under the old numbering
+      permute_rows(pair_state_, perm, space_); // a pending opening follows its particles
       if (neighbors_.builds > 0)
         neighbors_.set_permutation(perm);
       ++sorts_;

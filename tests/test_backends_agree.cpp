@@ -42,8 +42,10 @@ struct State {
 };
 
 // Final state in particle id order (spatial sorting renumbers the particles in memory).
+// reopen: after every step, drop the opening the particle launch left pending for the next
+// (Simulation::particles() does), so that every step opens from the particle Views.
 template <class Space>
-State run(const scene::Scene& s, int steps, long sort_interval = -1) {
+State run(const scene::Scene& s, int steps, long sort_interval = -1, bool reopen = false) {
   Simulation<Space> sim(simulation_config(s));
   if (sort_interval >= 0)
     sim.set_sort_interval(sort_interval);
@@ -55,6 +57,8 @@ State run(const scene::Scene& s, int steps, long sort_interval = -1) {
     if (record)
       for (const auto& l : sim.wall_loads())
         st.loads.push_back(l);
+    if (reopen)
+      (void)sim.particles();
   }
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
@@ -137,6 +141,59 @@ TEST(BackendsAgree, SerialAndOpenMPGiveTheSamePositions) {
 #else
   GTEST_SKIP() << "OpenMP is not enabled in this Kokkos";
 #endif
+}
+
+// The particle launch opens the next step in place (integrator.hpp, predict_row); opening it
+// from the particle Views instead (predict_rows) must give the same bits, through list
+// rebuilds and spatial sorts (every 100 steps here), recorded loads included.
+TYPED_TEST(Dispatch, PendingOpeningEqualsOpeningFromTheParticleViews) {
+  const scene::Scene s = validation::falling_box();
+  const int steps = 1500;
+  const State a = run<TypeParam>(s, steps, 100);
+  const State b = run<TypeParam>(s, steps, 100, true);
+  printf("[ measured ] %zu spheres, %d steps: %ld list builds, %ld sorts\n", s.particles.size(),
+         steps, a.builds, a.sorts);
+  EXPECT_GT(a.builds, 2);
+  EXPECT_GT(a.sorts, 0);
+  EXPECT_EQ(a.builds, b.builds);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.v, b.v);
+  EXPECT_EQ(a.w, b.w);
+  ASSERT_EQ(a.loads.size(), b.loads.size());
+  for (size_t k = 0; k < a.loads.size(); ++k) {
+    EXPECT_EQ(a.loads[k].force.x, b.loads[k].force.x) << "record " << k;
+    EXPECT_EQ(a.loads[k].force.z, b.loads[k].force.z) << "record " << k;
+    EXPECT_EQ(a.loads[k].contacts, b.loads[k].contacts) << "record " << k;
+  }
+}
+
+// A velocity written between steps through Simulation::particles() is the one the next step
+// drifts with: x(t+dt) = x + dt (v + dt/2 F/m), exactly as the integrator rounds it.
+TYPED_TEST(Dispatch, AVelocityWrittenBetweenStepsIsTheOneTheNextStepUses) {
+  Simulation<TypeParam> sim(simulation_config(validation::falling_box()));
+  sim.set_sort_interval(0); // indices stay put between the two reads
+  for (int k = 0; k < 200; ++k)
+    sim.step();
+  const auto& p = sim.particles();
+  // Copies (on host backends a mirror view would be the simulation's own memory).
+  const auto copy = [](const auto& view) {
+    auto c = Kokkos::create_mirror(Kokkos::HostSpace(), view);
+    Kokkos::deep_copy(c, view);
+    return c;
+  };
+  auto v = copy(p.v);
+  const auto x0 = copy(p.x), f = copy(p.force);
+  const auto im = copy(p.inv_mass);
+  for (int i = 0; i < sim.n(); ++i)
+    v(i, 0) += 0.01; // 1 cm/s along x
+  Kokkos::deep_copy(p.v, v);
+  sim.step();
+  auto x1 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
+  const double dt = sim.dt(), h = 0.5 * dt;
+  for (int i = 0; i < sim.n(); ++i)
+    for (int d = 0; d < 3; ++d)
+      ASSERT_EQ(x1(i, d), x0(i, d) + dt * (v(i, d) + h * im(i) * f(i, d)))
+          << "particle " << i << ", component " << d;
 }
 
 TYPED_TEST(Dispatch, ElasticFrictionlessSceneUsesThePlainKernel) {

@@ -182,8 +182,6 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
                        slot,
                        nl.pairs,
                        vector_lanes,
-                       p.v,
-                       p.omega,
                        Kokkos::View<real** [3], Dev>("ws", n, walls.n),
                        Kokkos::View<real** [3], Dev>("wsp", nl.rolling_history ? n : 0, walls.n),
                        Kokkos::View<real** [4], Dev>("wl", n, walls.n),
@@ -198,7 +196,10 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
                        StepConstants::of(dt, dt),
                        false,
                        0.5 * dt,
-                       1.0};
+                       1.0,
+                       false,
+                       dt,
+                       nl.x_build};
   // Histories start at zero; stale values in slots of pairs apart must be cleared.
   Kokkos::deep_copy(nl.cur.shear, 1.0);
   if (nl.rolling_history)

@@ -209,7 +209,7 @@ TYPED_TEST(Stages, EveryParticleFieldMovesWithItsParticle) {
       p, h);
   for_each_particle_field(
       [](const char*, const auto& v, const auto& m) { Kokkos::deep_copy(v, m); }, p, h);
-  EXPECT_GE(n_fields, 14);
+  EXPECT_GE(n_fields, 12);
 
   std::vector<int> perm(n), keep; // a shuffle (sort); every third particle removed (trim)
   std::iota(perm.begin(), perm.end(), 0);
