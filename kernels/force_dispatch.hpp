@@ -6,6 +6,7 @@
 #include "particle_forces.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #if defined(__GNUC__)
@@ -38,7 +39,10 @@ struct BlockedForceKernel {
   struct Stripes {};
   struct Deferred {};
   KOKKOS_INLINE_FUNCTION int stripe_begin(int t) const {
-    return static_cast<int>(static_cast<long>(n) * t / stripes);
+    return ContactIndex<ExecSpace>::stripe_begin(n, stripes, t);
+  }
+  KOKKOS_INLINE_FUNCTION int first_row_reaching(int i) const {
+    return pairs.s.index.first_row_reaching(i);
   }
   // moved2: the largest |x(t+2dt) - x_build|^2 of the particles summed (Max reduction).
   KOKKOS_INLINE_FUNCTION void operator()(Stripes, const int t, real& moved2) const {
@@ -57,20 +61,16 @@ struct BlockedForceKernel {
   KOKKOS_FUNCTION ROLLDEM_NOINLINE real sum_chunk(const int c0, const int c1, const int a) const {
     real moved2 = 0;
     for (int i = c0; i < c1; ++i)
-      if (particles.first_row_reaching(i) >= a) {
+      if (first_row_reaching(i) >= a) {
         const real d2 = particles.particle(i);
         moved2 = d2 > moved2 ? d2 : moved2;
       }
     return moved2;
   }
-  KOKKOS_INLINE_FUNCTION void operator()(Deferred, const int i, real& moved2) const {
-    int t = static_cast<int>(static_cast<long>(i) * stripes / n);
-    while (stripe_begin(t + 1) <= i)
-      ++t;
-    if (particles.first_row_reaching(i) < stripe_begin(t)) {
-      const real d2 = particles.particle(i);
-      moved2 = d2 > moved2 ? d2 : moved2;
-    }
+  // The k-th particle of the contact index's deferred list (made for these stripes).
+  KOKKOS_INLINE_FUNCTION void operator()(Deferred, const int k, real& moved2) const {
+    const real d2 = particles.particle(pairs.s.index.deferred(k));
+    moved2 = d2 > moved2 ? d2 : moved2;
   }
 };
 
@@ -82,18 +82,23 @@ real run_force_kernel(const ForceViews<ExecSpace, P>& v, ExecSpace space) {
   real moved2 = 0, deferred2 = 0;
   if constexpr (kHostLanes<ExecSpace>) {
     using Blocked = BlockedForceKernel<ExecSpace, P, F, D, R, M, Rec>;
-    const int stripes = v.p.n > 0 ? std::min(space.concurrency(), v.p.n) : 0;
+    const int stripes = ContactIndex<ExecSpace>::stripes_for(v.p.n, space);
     const Blocked k{Pairs{v}, Particles{v}, v.p.n, stripes};
     Kokkos::parallel_reduce(
         "rolldem::contact_forces",
         Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Static>, typename Blocked::Stripes>(
             space, 0, stripes),
         k, Kokkos::Max<real>(moved2));
-    if (stripes > 1)
+    if (stripes > 1) {
+      if (v.index.stripes != stripes) // the list was made for another thread count
+        throw std::logic_error("contact_forces: the contact index's deferred list is for " +
+                               std::to_string(v.index.stripes) + " stripes, not " +
+                               std::to_string(stripes));
       Kokkos::parallel_reduce(
           "rolldem::contact_forces_deferred",
-          Kokkos::RangePolicy<ExecSpace, typename Blocked::Deferred>(space, 0, v.p.n), k,
-          Kokkos::Max<real>(deferred2));
+          Kokkos::RangePolicy<ExecSpace, typename Blocked::Deferred>(space, 0, v.index.n_deferred),
+          k, Kokkos::Max<real>(deferred2));
+    }
   } else {
     Kokkos::parallel_for("rolldem::pair_forces",
                          Kokkos::RangePolicy<ExecSpace>(space, 0, Pairs::work_items(v.n_slots)),

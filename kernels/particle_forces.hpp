@@ -71,13 +71,6 @@ struct ParticleForceKernel {
                        S(0.5) * s.dt, s.x_build, true);
   }
 
-  // The smallest row whose slots reach particle i (its column's first slot), or n if none: i's
-  // sums are complete once the slots of rows from there to i have been evaluated.
-  KOKKOS_FORCEINLINE_FUNCTION int first_row_reaching(const int i) const {
-    const int c = s.index.col_offset(i);
-    return c < s.index.col_offset(i + 1) ? s.index.owner(s.index.col_slot(c)) : i;
-  }
-
 private:
   KOKKOS_FORCEINLINE_FUNCTION Vec3T<typename P::state> row3(const int i, const int field) const {
     return {s.state(i, field), s.state(i, field + 1), s.state(i, field + 2)};
