@@ -404,3 +404,43 @@ TYPED_TEST(NeighborListTest, CellListBinsEveryParticleOnceInItsCell) {
       ASSERT_EQ(seen[p], 1) << "particle " << p;
   }
 }
+
+// The blocked force launch's deferred list (ContactIndex::build_deferred): for any number of
+// stripes, exactly the particles whose column holds a slot of a row before their own stripe,
+// ascending (a missing one would keep a stale force, a duplicate be summed twice).
+TYPED_TEST(NeighborListTest, DeferredListHoldsExactlyTheParticlesReachedFromAnEarlierStripe) {
+  const Cloud c = make_cloud(2700, 300, 3);
+  DeviceCloud<TypeParam> d(c);
+  NeighborList<TypeParam> nl;
+  nl.skin = kSkin;
+  nl.build(d.x, d.r, c.n(), max_radius(c));
+  const int n = c.n();
+  const auto rows = rows_of(nl, n);
+  std::vector<int> first(n); // the lowest row holding i, or i
+  for (int i = 0; i < n; ++i)
+    first[i] = i;
+  for (int i = n - 1; i >= 0; --i)
+    for (int j : rows[i])
+      first[j] = std::min(first[j], i);
+  using Index = ContactIndex<TypeParam>;
+  for (int s : {2, 3, 7, 64}) {
+    nl.index.build_deferred(n, s, TypeParam());
+    std::vector<int> expect;
+    for (int i = 0; i < n; ++i) {
+      int t = 0; // the stripe holding i, by search
+      while (Index::stripe_begin(n, s, t + 1) <= i)
+        ++t;
+      ASSERT_LT(t, s);
+      ASSERT_EQ(Index::stripe_of(n, s, i), t);
+      if (first[i] < Index::stripe_begin(n, s, t))
+        expect.push_back(i);
+    }
+    auto list = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.index.deferred);
+    std::vector<int> got(list.data(), list.data() + nl.index.n_deferred);
+    EXPECT_EQ(nl.index.stripes, s);
+    EXPECT_EQ(got, expect) << "stripes " << s;
+    EXPECT_GT(expect.size(), 0u) << "stripes " << s << ": the cloud must have some";
+  }
+  nl.index.build_deferred(n, 1, TypeParam());
+  EXPECT_EQ(nl.index.n_deferred, 0);
+}
