@@ -25,7 +25,8 @@ void sync_file(const std::string& path) {
 
 } // namespace
 
-void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write,
+                       const std::function<void()>& before_rename) {
   const std::string tmp = path + ".tmp";
   try {
     {
@@ -38,6 +39,8 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
         throw std::runtime_error("error writing " + tmp);
     }
     sync_file(tmp);
+    if (before_rename)
+      before_rename();
   } catch (...) {
     std::remove(tmp.c_str());
     throw;

@@ -9,7 +9,10 @@
 namespace rolldem {
 
 void write_file_atomic(const std::string& path, const std::string& contents);
-// Streams the contents (e.g. a checkpoint) straight into the temporary file.
-void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write);
+// Streams the contents (e.g. a checkpoint) straight into the temporary file. `before_rename`, if
+// given, runs once the temporary file is complete and on disk, just before the rename (checkpoints
+// keep the previous file there; tests kill the process there).
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write,
+                       const std::function<void()>& before_rename = {});
 
 } // namespace rolldem

@@ -1,6 +1,7 @@
 // rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]
 // [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem backends`.
-// Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, checkpoint), 128 + signal
+// Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, a damaged or foreign
+// checkpoint, series.csv or .pvd file on --resume), 128 + signal
 // when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
 #include "backends_command.hpp"
 #include "error_vs_time_command.hpp"
@@ -115,6 +116,12 @@ int main(int argc, char** argv) {
                   "Continue the interrupted run whose output folder is DIR from its last "
                   "checkpoint (same scene file and flags; results as if uninterrupted)")
       ->check(CLI::ExistingDirectory);
+  bool from_previous = false;
+  run->add_flag("--from-previous", from_previous,
+                "With --resume: a run whose checkpoint.bin is damaged (its checksum fails) "
+                "continues from the previous checkpoint, checkpoint.bin.prev (the damaged one is "
+                "kept as checkpoint.bin.damaged)")
+      ->needs("--resume");
 
   run->add_flag(
       "--no-watchdog", no_watchdog,
@@ -270,6 +277,7 @@ int main(int argc, char** argv) {
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
   options.watchdog = !no_watchdog;
   options.resume = !resume_dir.empty();
+  options.from_previous = from_previous;
   options.repack = repack;
   options.ensemble = ensemble;
   options.jitter = jitter;

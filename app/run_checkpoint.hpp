@@ -1,9 +1,13 @@
 // The checkpoint file of a run (<output folder>/checkpoint.bin): a header naming the scene,
 // the state of the run driver between two steps, and the simulation's state
-// (Simulation::write_checkpoint). Written atomically, so the file is always the last complete
-// checkpoint. When the run has finished, the file holds only the header, marked finished, so
-// that `--resume` skips it.
+// (Simulation::write_checkpoint), then a trailer: the tag "RDHASH64" and the rolldem-hash64
+// (scene/checksum.hpp) of every byte before it. Written atomically, so the file is always the
+// last complete checkpoint; the one it replaces is kept as checkpoint.bin.prev. Reading checks
+// the checksum before anything else: a damaged file (a changed byte, a cut) is refused with
+// DamagedCheckpoint before any of it is used. When the run has finished, the file holds only
+// the header, marked finished, so that `--resume` skips it.
 #pragma once
+#include "kernels/checkpoint.hpp"
 #include "kernels/types.hpp"
 #include "scene/scene.hpp"
 
@@ -23,6 +27,15 @@ struct CheckpointHeader {
   bool finished = false;
   std::string backend; // that wrote it (informative: resuming on another one is allowed)
   int threads = 1;
+  double time = 0; // simulated time and step of the state (informative: messages)
+  long step = 0;
+};
+
+// A checkpoint file whose checksum does not match its contents, or that is cut short: what()
+// names the file and says it is damaged.
+class DamagedCheckpoint : public checkpoint::Error {
+public:
+  using checkpoint::Error::Error;
 };
 
 // Where the run driver was between two steps of a stage.
@@ -41,7 +54,8 @@ struct RunState {
   std::vector<std::string> extra_keys, extra_values; // summary.json entries so far
   std::string pack_path;
   std::uint64_t series_bytes = 0; // length of series.csv at the checkpoint ...
-  long series_rows = 0;           // ... and its rows (header excluded)
+  long series_rows = 0;           // ... its rows (header excluded) ...
+  std::uint64_t series_hash = 0;  // ... and the rolldem-hash64 of those bytes
   long particle_steps = 0;        // work and wall time of the run so far (for summary.json)
   double wall_seconds = 0;
   // The run-time watchdog's counters (summary.json, stage report): checks done, deepest overlap
@@ -68,15 +82,28 @@ std::uint64_t run_fingerprint(std::uint64_t file_hash, const scene::Scene& scene
 // whose "# recipe" header holds it can be reused instead of packing again.
 std::string pack_fingerprint(const scene::Scene& scene);
 
-// Writes header, state, then simulation(out), atomically.
+// The previous checkpoint, kept beside the current one.
+inline std::string previous_checkpoint_path(const std::string& path) { return path + ".prev"; }
+
+// Writes header, state, simulation(out), then the checksum, atomically; an existing file at
+// `path` becomes previous_checkpoint_path(path) (a hard link) just before the new one is
+// renamed over it, so that at every moment `path` is a complete checkpoint. `before_rename`
+// (a test's hook) runs after that, just before the rename.
 void write_run_checkpoint(const std::string& path, const CheckpointHeader& header,
                           const RunState* state,
-                          const std::function<void(std::ostream&)>& simulation);
-// The header alone; nullopt if there is no file. Throws checkpoint::Error if it is not a
-// readable checkpoint.
+                          const std::function<void(std::ostream&)>& simulation,
+                          const std::function<void()>& before_rename = {});
+// Throws DamagedCheckpoint unless the file's checksum matches its contents; checkpoint::Error
+// if it is a checkpoint of another format version or not a checkpoint at all.
+void verify_checkpoint(const std::string& path);
+// The header alone (the checksum verified first); nullopt if there is no file.
 std::optional<CheckpointHeader> read_checkpoint_header(const std::string& path);
-// Header, state, then simulation(in) for the rest.
+// Verifies the checksum, then reads header, state, and simulation(in) for the rest; the
+// simulation must read exactly up to the trailer.
 void read_run_checkpoint(const std::string& path, CheckpointHeader& header, RunState& state,
                          const std::function<void(std::istream&)>& simulation);
+// Removes the checkpoint at `path`, its previous one and a left-over temporary file (a new run
+// into the folder must not resume from them later).
+void remove_run_checkpoints(const std::string& path);
 
 } // namespace rolldem

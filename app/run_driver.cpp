@@ -66,16 +66,12 @@ public:
   std::string checkpoint_path() const { return dir_ + "/checkpoint.bin"; }
 
   //! With --resume: true if this run's checkpoint says it finished (its outputs are complete).
-  bool already_finished() const {
+  bool already_finished() {
     if (!options_.resume)
       return false;
-    const auto h = read_checkpoint_header(checkpoint_path());
-    if (!h)
-      return false;
-    check_header(*h);
-    return h->finished;
+    const auto h = resume_header();
+    return h && h->finished;
   }
-
   RunSummary run(const std::vector<scene::Stage>& stages) {
     if (const int sig = pending_interrupt())
       throw Interrupted(sig, "stopped by " + signal_name(sig) + " before " + dir_ +
@@ -84,7 +80,7 @@ public:
     if (options_.resume)
       resumed = resume(stages);
     if (!resumed) {
-      std::filesystem::remove(checkpoint_path()); // a stale one must not be resumed later
+      remove_run_checkpoints(checkpoint_path()); // a stale one must not be resumed later
       series_.create(dir_ + "/series.csv");
       checkpoints_.start(sim_.time());
     }
@@ -238,7 +234,8 @@ private:
   // --- checkpoints ------------------------------------------------------------------------
 
   CheckpointHeader header(bool finished) const {
-    return {scene_.name, fingerprint_, finished, options_.backend, options_.threads};
+    return {scene_.name,      fingerprint_, finished,   options_.backend,
+            options_.threads, sim_.time(),  sim_.steps()};
   }
 
   void check_header(const CheckpointHeader& h) const {
@@ -304,16 +301,59 @@ private:
                          [&](std::ostream& out) { sim_.write_checkpoint(out); });
   }
 
+  //! With --resume: the header of the checkpoint this run continues from (checked against the
+  //! scene), nullopt if there is none. That is checkpoint.bin; if it is damaged, with
+  //! --from-previous checkpoint.bin.prev, without an error offering it (or saying there is no
+  //! intact one). Nothing is changed in the folder.
+  std::optional<CheckpointHeader> resume_header() {
+    const std::string path = checkpoint_path(), prev = previous_checkpoint_path(path);
+    resume_path_ = path;
+    std::optional<CheckpointHeader> h;
+    try {
+      h = read_checkpoint_header(path);
+    } catch (const DamagedCheckpoint& damaged) {
+      std::optional<CheckpointHeader> ph;
+      std::string why = "there is no " + prev;
+      try {
+        ph = read_checkpoint_header(prev);
+        if (ph) {
+          check_header(*ph);
+          if (ph->finished)
+            throw checkpoint::Error(prev + " is of a finished run");
+        }
+      } catch (const std::exception& e) {
+        ph.reset();
+        why = e.what();
+      }
+      if (!ph)
+        throw DamagedCheckpoint(std::string(damaged.what()) + "; no intact previous checkpoint (" +
+                                why + "): run without --resume to start again");
+      if (!options_.from_previous) {
+        char t[64];
+        std::snprintf(t, sizeof t, "%.6g s (step %ld)", ph->time, ph->step);
+        throw DamagedCheckpoint(std::string(damaged.what()) +
+                                "; resume from the previous checkpoint at t = " + t +
+                                ": --resume " + options_.out_dir + " --from-previous");
+      }
+      resume_path_ = prev;
+      return ph;
+    }
+    if (h)
+      check_header(*h);
+    return h;
+  }
+
   //! Loads this run's checkpoint; nullopt if there is none (the run starts from the beginning).
+  //! Everything is read and checked (the checkpoint, series.csv, the .pvd files and their
+  //! frames) before the first file of the folder is changed.
   std::optional<StageRun> resume(const std::vector<scene::Stage>& stages) {
-    const std::string path = checkpoint_path();
-    const auto h = read_checkpoint_header(path);
+    const auto h = resume_header();
+    const std::string path = resume_path_;
     if (!h) {
       std::fprintf(stderr, "rolldem: no checkpoint %s: %s runs from the start\n", path.c_str(),
                    scene_.name.c_str());
       return std::nullopt;
     }
-    check_header(*h);
     if (h->finished)
       throw std::logic_error(path + ": resuming a finished run");
     CheckpointHeader stored;
@@ -321,6 +361,18 @@ private:
     read_run_checkpoint(path, stored, s, [&](std::istream& in) { sim_.read_checkpoint(in); });
     if (s.stage < 0 || static_cast<size_t>(s.stage) >= stages.size())
       throw checkpoint::Error(path + ": stage " + std::to_string(s.stage) + " does not exist");
+    vtk_.check_resumable(sim_, s.vtk_times);
+    series_.restore(s, dir_ + "/series.csv"); // checks, then cuts the rows after the checkpoint
+    if (path != checkpoint_path()) {
+      // The damaged checkpoint is kept aside; the previous one, copied, is the current one now.
+      const std::string cur = checkpoint_path();
+      std::filesystem::rename(cur, cur + ".damaged");
+      std::filesystem::copy_file(path, cur + ".tmp",
+                                 std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::rename(cur + ".tmp", cur);
+      std::fprintf(stderr, "rolldem: %s is damaged: kept as %s.damaged; resuming from %s\n",
+                   cur.c_str(), cur.c_str(), path.c_str());
+    }
     checkpoints_.restore(s.next_checkpoint);
     frames_->restore(s.next_frame, s.frame_index);
     vtk_.restore(sim_, s.next_vtk, s.vtk_times);
@@ -332,7 +384,6 @@ private:
     previous_wall_seconds_ = s.wall_seconds;
     guard_.restore(s, sim_.rayleigh_dt() / std::sqrt(stages[s.stage].modulus_scale),
                    stages[s.stage].name);
-    series_.restore(s, dir_ + "/series.csv");
     std::fprintf(stderr,
                  "rolldem: resumed %s from %s at t = %.6g s (step %ld, stage %s); series.csv "
                  "continues after its row %ld\n",
@@ -399,6 +450,7 @@ private:
   std::unique_ptr<FrameWriter<ExecSpace, P>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;
+  std::string resume_path_; // the checkpoint resume_header() chose
   std::map<std::string, std::string> summary_entries_; // extra summary.json entries
   std::string pack_path_;
   bool settled_ = false;             // the current stage ended settled
@@ -477,7 +529,7 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
     // A new run of the whole scene: no variant may later resume from an older run's state.
     if (!options.resume)
       for (const auto& v : scene.variants)
-        std::filesystem::remove(options.out_dir + "/" + v.name + "/checkpoint.bin");
+        remove_run_checkpoints(options.out_dir + "/" + v.name + "/checkpoint.bin");
     // A matching saved pack is reused. With --resume only if no checkpoint of the packing
     // stages is there to continue; without, the old one goes: it may be of another version of
     // the file, which a later --resume would refuse.
@@ -485,7 +537,7 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
     const std::string shared_checkpoint = options.out_dir + "/checkpoint.bin";
     if (!options.repack && saved_pack_recipe(pack_path) == recipe &&
         !(options.resume && std::filesystem::exists(shared_checkpoint))) {
-      std::filesystem::remove(shared_checkpoint);
+      remove_run_checkpoints(shared_checkpoint);
       std::fprintf(stderr,
                    "rolldem: reusing the pack %s: it was made from the same packing stages "
                    "(recipe %s); --repack makes it again\n",
@@ -521,7 +573,7 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
       continue;
     }
     if (!options.resume)
-      std::filesystem::remove(dir + "/checkpoint.bin");
+      remove_run_checkpoints(dir + "/checkpoint.bin");
     const RunSummary s = run_in(sm, dir, shared, nothing);
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;

@@ -32,6 +32,9 @@ struct RunOptions {
   // Continue from the checkpoints in out_dir (`--resume`): each run (the shared stages, each
   // variant) that finished is skipped, one that was interrupted continues from its checkpoint.
   bool resume = false;
+  // With resume (`--from-previous`): a run whose checkpoint.bin is damaged continues from its
+  // checkpoint.bin.prev instead (the damaged one is kept as checkpoint.bin.damaged).
+  bool from_previous = false;
   // Pack again even when the saved pack's recipe matches the scene (`--repack`).
   bool repack = false;
   // scene_file_hash of the scene file: checkpoints record it, resuming checks it.

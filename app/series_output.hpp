@@ -112,6 +112,7 @@ public:
     s.summary_peak_displacement = summary_peak_displacement_;
     s.series_bytes = writer_->bytes();
     s.series_rows = writer_->rows();
+    s.series_hash = writer_->hash();
   }
   //! Continues `path` after the rows the checkpoint recorded.
   void restore(const RunState& s, const std::string& path) {
@@ -120,7 +121,8 @@ public:
     peak_pressure_ = s.peak_pressure;
     summary_peak_ = s.summary_peak_pressure;
     summary_peak_displacement_ = s.summary_peak_displacement;
-    writer_ = std::make_unique<SeriesWriter>(path, columns_, s.series_bytes, s.series_rows);
+    writer_ = std::make_unique<SeriesWriter>(path, columns_, s.series_bytes, s.series_rows,
+                                             s.series_hash);
   }
 
 private:

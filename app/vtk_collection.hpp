@@ -16,5 +16,11 @@ struct CollectionEntry {
 std::string collection_xml(const std::vector<CollectionEntry>& entries);
 //! collection_xml(entries) into `path`, atomically (app/atomic_file.hpp).
 void write_collection(const std::string& path, const std::vector<CollectionEntry>& entries);
+//! Before a resumed run rewrites `path` with `entries` (the frames its checkpoint recorded):
+//! the file must be collection_xml of those entries followed by any number of later frames'
+//! DataSet lines (frames written after the checkpoint), and each entry's file (relative to the
+//! .pvd's folder) a complete VTK file. Throws checkpoint::Error "PATH:LINE:COLUMN: ..." (or
+//! naming the missing or cut file) otherwise; changes nothing.
+void check_collection(const std::string& path, const std::vector<CollectionEntry>& entries);
 
 } // namespace rolldem::vtk

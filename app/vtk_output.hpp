@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rolldem {
@@ -68,6 +69,16 @@ public:
   // again) and continues the numbering.
   double next_time() const { return next_; }
   const std::vector<double>& times() const { return times_; }
+  // Before restore(): the .pvd files and the frames they will list are as the checkpoint
+  // recorded them (vtk::check_collection); throws checkpoint::Error, changing nothing.
+  void check_resumable(const Sim& sim, const std::vector<double>& times) const {
+    if (!enabled())
+      return;
+    const auto [particles, wall_frames] = entries(times);
+    vtk::check_collection(dir_ + "/particles.pvd", particles);
+    if (sim.walls().n > 0)
+      vtk::check_collection(dir_ + "/walls.pvd", wall_frames);
+  }
   void restore(const Sim& sim, double next_time, const std::vector<double>& times) {
     next_ = next_time;
     times_ = times;
@@ -81,15 +92,22 @@ private:
                       [&](std::ostream& out) { vtk::write_polydata(out, data); });
   }
 
-  void write_collections(bool walls) const {
+  // The .pvd files' entries for frames at `times`: particles', walls'.
+  static std::pair<std::vector<vtk::CollectionEntry>, std::vector<vtk::CollectionEntry>>
+  entries(const std::vector<double>& times) {
     std::vector<vtk::CollectionEntry> particles, wall_frames;
     char name[64];
-    for (size_t k = 0; k < times_.size(); ++k) {
+    for (size_t k = 0; k < times.size(); ++k) {
       std::snprintf(name, sizeof name, "vtk/particles_%05d.vtp", static_cast<int>(k));
-      particles.push_back({times_[k], name});
+      particles.push_back({times[k], name});
       std::snprintf(name, sizeof name, "vtk/walls_%05d.vtp", static_cast<int>(k));
-      wall_frames.push_back({times_[k], name});
+      wall_frames.push_back({times[k], name});
     }
+    return {particles, wall_frames};
+  }
+
+  void write_collections(bool walls) const {
+    const auto [particles, wall_frames] = entries(times_);
     vtk::write_collection(dir_ + "/particles.pvd", particles);
     if (walls)
       vtk::write_collection(dir_ + "/walls.pvd", wall_frames);

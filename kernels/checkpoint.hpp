@@ -124,7 +124,20 @@ private:
 
 class Reader {
 public:
-  explicit Reader(std::istream& in) : in_(in) {}
+  // On a seekable stream (a file, a string) lengths are also checked against the bytes left in
+  // it, so a corrupt length is an error at once, never an allocation of what is not there.
+  explicit Reader(std::istream& in) : in_(in) {
+    const auto here = in.tellg();
+    if (here < 0)
+      return;
+    in.seekg(0, std::ios::end);
+    const auto end = in.tellg();
+    in.seekg(here);
+    if (end >= here && in)
+      left_ = static_cast<std::uint64_t>(end - here);
+    else
+      in.clear();
+  }
 
   template <class T>
   void operator()(const char* name, T& value) {
@@ -140,11 +153,13 @@ public:
       const auto n = get<std::uint64_t>();
       if constexpr (std::is_same_v<E, std::string>) {
         check_size(name, n);
+        check_size(name, n * sizeof(std::uint64_t)); // each string's length at least
         value.resize(n);
         for (auto& s : value)
           s = get_string();
       } else {
         expect_size(name, sizeof(E));
+        check_size(name, n);
         check_size(name, n * sizeof(E));
         value.resize(n);
         bytes(value.data(), n * sizeof(E));
@@ -158,9 +173,12 @@ public:
   }
 
   void bytes(void* p, std::size_t n) {
+    if (n > left_)
+      throw Error("checkpoint: the file ends early (truncated?)");
     in_.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
     if (!in_ || static_cast<std::size_t>(in_.gcount()) != n)
       throw Error("checkpoint: the file ends early (truncated?)");
+    left_ -= n;
   }
   template <class T>
   T get() {
@@ -186,9 +204,10 @@ private:
       fail(name,
            "element size " + std::to_string(stored) + " bytes, expected " + std::to_string(size));
   }
-  // A corrupt length must not become a huge allocation: nothing stored exceeds 1 TiB.
-  static void check_size(const char* name, std::uint64_t bytes) {
-    if (bytes > (std::uint64_t(1) << 40))
+  // A corrupt length must not become a huge allocation: nothing stored exceeds 1 TiB, or the
+  // bytes left in the stream (a count of strings: each takes at least its 8-byte length).
+  void check_size(const char* name, std::uint64_t bytes) const {
+    if (bytes > (std::uint64_t(1) << 40) || bytes > left_)
       fail(name, "implausible length (corrupt file?)");
   }
 
@@ -208,6 +227,8 @@ private:
         fail(name, "extent " + std::to_string(r) + " is " + std::to_string(e[r]) + ", expected " +
                        std::to_string(V::static_extent(r)));
       check_size(name, e[r]);
+      if (e[r] != 0 && count > (std::uint64_t(1) << 40) / e[r])
+        fail(name, "implausible extents (corrupt file?)");
       count *= e[r];
       check_size(name, count * sizeof(E));
     }
@@ -227,6 +248,7 @@ private:
   }
 
   std::istream& in_;
+  std::uint64_t left_ = ~std::uint64_t(0); // bytes left in the stream, if known
 };
 
 } // namespace rolldem::checkpoint

@@ -1,17 +1,24 @@
 #include "pack_io.hpp"
 
+#include "checksum.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <unordered_map>
 
 namespace rolldem::scene {
 namespace {
 
 constexpr const char* kMagic = "# rolldem pack v1";
 constexpr const char* kHeader = "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz";
+constexpr const char* kChecksum = "# checksum rolldem-hash64 ";
+constexpr const char* kColumns[13] = {"id", "name", "material", "radius", "x",  "y", "z",
+                                      "vx", "vy",   "vz",       "wx",     "wy", "wz"};
 
 std::string field(const std::string& s) {
   // Names are written as given; commas would break the CSV, so they are refused.
@@ -57,12 +64,14 @@ void write_pack(const std::string& path, const Pack& pack) {
       num(v);
     out << '\n';
   }
+  const std::string body = out.str();
+  const std::string text = body + kChecksum + Hash64::to_hex(hash64(body)) + "\n";
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f)
       throw SceneError("cannot write pack " + tmp);
-    f << out.str();
+    f << text;
     if (!f.flush())
       throw SceneError("error writing pack " + tmp);
   }
@@ -85,24 +94,55 @@ double header_number(const std::string& s, const Fail& fail) {
 
 } // namespace
 
+std::string pack_place(const Pack& pack, std::size_t k, int field) {
+  if (k >= pack.rows.size())
+    return pack.path;
+  return pack.path + ":" + std::to_string(pack.rows[k].line) + ":" +
+         std::to_string(pack.rows[k].column[field]);
+}
+
 Pack read_pack(const std::string& path) {
   // A directory, a FIFO or a device (/dev/zero) would never end or never parse.
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw SceneError(path + ": not a regular file");
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in)
     throw SceneError(path + ": cannot open pack file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Pack pack;
-  std::string line;
+  pack.path = path;
   int lineno = 0;
-  auto fail = [&](const std::string& what) {
-    throw SceneError(path + ":" + std::to_string(lineno) + ": " + what);
+  auto fail_at = [&](std::size_t column, const std::string& what) {
+    throw SceneError(path + ":" + std::to_string(lineno) + ":" + std::to_string(column) + ": " +
+                     what);
   };
+  auto fail = [&](const std::string& what) { fail_at(1, what); };
   size_t expected = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
+  bool header = false, checksum = false;
+  std::unordered_map<long long, int> id_line; // id -> line of its row
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t line_start = at;
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos)
+      end = text.size();
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
     ++lineno;
+    if (checksum)
+      fail("a line after the \"# checksum\" line (it must be the last)");
+    if (line.rfind(kChecksum, 0) == 0) {
+      const std::string stored = line.substr(std::string(kChecksum).size());
+      const std::string computed = Hash64::to_hex(hash64(text.data(), line_start));
+      if (stored != computed)
+        fail_at(std::string(kChecksum).size() + 1,
+                "checksum " + stored + " does not match the file's contents (" + computed +
+                    "): the pack was changed or damaged after it was written (a hand edit: "
+                    "delete this line to accept it)");
+      checksum = true;
+      continue;
+    }
     if (lineno == 1) {
       if (line != kMagic)
         fail("not a rolldem pack (first line must be \"" + std::string(kMagic) + "\")");
@@ -112,19 +152,23 @@ Pack read_pack(const std::string& path) {
       if (line.rfind("# scene ", 0) == 0)
         pack.scene_name = line.substr(8);
       else if (line.rfind("# time ", 0) == 0)
-        pack.time = header_number(line.substr(7), fail);
+        pack.time = header_number(line.substr(7), [&](const std::string& w) { fail_at(8, w); });
       else if (line.rfind("# recipe ", 0) == 0)
         pack.recipe = line.substr(9);
       else if (line.rfind("# particles ", 0) == 0) {
-        const double n = header_number(line.substr(12), fail);
+        const double n =
+            header_number(line.substr(12), [&](const std::string& w) { fail_at(13, w); });
         if (!(n >= 0 && n <= 1e15 && n == std::floor(n)))
-          fail("malformed particle count \"" + line + "\"");
+          fail_at(13, "malformed particle count \"" + line + "\"");
         expected = static_cast<size_t>(n);
       } else if (line.rfind("# wall ", 0) == 0) {
         std::istringstream ws(line.substr(7));
         std::pair<std::string, Vec3d> w;
         if (!(ws >> w.first >> w.second[0] >> w.second[1] >> w.second[2]))
           fail("malformed wall line \"" + line + "\"");
+        for (double v : w.second)
+          if (!std::isfinite(v))
+            fail("wall " + w.first + ": a coordinate that is not a finite number");
         pack.walls.push_back(w);
       } else if (line == kHeader)
         header = true;
@@ -132,44 +176,65 @@ Pack read_pack(const std::string& path) {
         fail("unexpected header line \"" + line + "\"");
       continue;
     }
+    // The 13 fields and where each starts.
     std::vector<std::string> cols;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ','))
-      cols.push_back(c);
-    if (!line.empty() && line.back() == ',')
-      cols.push_back("");
+    PackRow row;
+    row.line = lineno;
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line.find(',', start);
+      if (cols.size() < row.column.size())
+        row.column[cols.size()] = static_cast<int>(start + 1);
+      cols.push_back(line.substr(start, comma == std::string::npos ? std::string::npos
+                                                                   : comma - start));
+      if (comma == std::string::npos)
+        break;
+      start = comma + 1;
+    }
     if (cols.size() != 13)
-      fail("expected 13 columns, got " + std::to_string(cols.size()));
+      fail_at(cols.size() > 13 ? static_cast<std::size_t>(row.column[12]) + cols[12].size() + 1
+                               : line.size() + 1,
+              "expected 13 columns, got " + std::to_string(cols.size()));
     Particle p;
     p.name = cols[1];
     p.material = cols[2];
-    try {
-      // strtod, not stod: stod throws on subnormals, which write_pack may legitimately write.
-      auto num = [&](const std::string& s) {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (s.empty() || end != s.c_str() + s.size())
-          throw std::invalid_argument(s);
-        return v;
-      };
-      p.radius = num(cols[3]);
-      for (int d = 0; d < 3; ++d) {
-        p.position[d] = num(cols[4 + d]);
-        p.velocity[d] = num(cols[7 + d]);
-        p.angular_velocity[d] = num(cols[10 + d]);
-      }
-    } catch (const std::exception&) {
-      fail("malformed number");
+    // strtod, not stod: stod throws on subnormals, which write_pack may legitimately write.
+    auto num = [&](int c) {
+      const std::string& s = cols[c];
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (s.empty() || end != s.c_str() + s.size())
+        fail_at(row.column[c], std::string(kColumns[c]) + ": malformed number \"" + s + "\"");
+      if (!std::isfinite(v))
+        fail_at(row.column[c], std::string(kColumns[c]) + ": " + s + " is not a finite number");
+      return v;
+    };
+    {
+      const std::string& s = cols[0];
+      char* end = nullptr;
+      const long long id = std::strtoll(s.c_str(), &end, 10);
+      if (s.empty() || end != s.c_str() + s.size() || id < 0)
+        fail_at(row.column[0], "id: \"" + s + "\" is not a whole number >= 0");
+      const auto [it, fresh] = id_line.emplace(id, lineno);
+      if (!fresh)
+        fail_at(row.column[0], "id: " + s + " repeats the id of line " +
+                                   std::to_string(it->second) + " (ids must be unique)");
+    }
+    p.radius = num(3);
+    for (int d = 0; d < 3; ++d) {
+      p.position[d] = num(4 + d);
+      p.velocity[d] = num(7 + d);
+      p.angular_velocity[d] = num(10 + d);
     }
     if (!(p.radius > 0))
-      fail("radius must be > 0");
+      fail_at(row.column[3], "radius: must be > 0 (got " + cols[3] + ")");
     pack.particles.push_back(std::move(p));
+    pack.rows.push_back(row);
   }
   if (!header)
     fail("missing column header \"" + std::string(kHeader) + "\"");
   if (pack.particles.size() != expected)
-    throw SceneError(path + ": header says " + std::to_string(expected) + " particles, file has " +
+    throw SceneError(path + ":" + std::to_string(lineno + 1) + ":1: header says " +
+                     std::to_string(expected) + " particles, file has " +
                      std::to_string(pack.particles.size()) + " (truncated?)");
   return pack;
 }

@@ -42,7 +42,7 @@ void add_generated(Scene& scene, const SourceLocations& where, const Reporter& r
 }
 
 // `particle_names`: the names so far, in the order the section readers defined them.
-void add_pack(Scene& scene, const SourceLocations& where, const Reporter& rep,
+void add_pack(Scene& scene, SourceLocations& where, const Reporter& rep,
               NameIndex& particle_names) {
   auto fail = [&](std::string_view what) { rep.fail(where.pack_file, "pack.file", what); };
   Pack pk;
@@ -55,26 +55,24 @@ void add_pack(Scene& scene, const SourceLocations& where, const Reporter& rep,
   for (std::size_t m = 0; m < scene.materials.size(); ++m)
     material_names.insert(scene.materials[m].name, m, "materials[" + std::to_string(m) + "]");
   const std::size_t first = scene.particles.size();
-  const std::string in_file = " (pack file " + scene.pack_file + ")";
+  // read_pack refused values that are not finite numbers and repeated ids.
+  auto in_file = [&](std::size_t k, int field) {
+    return " (pack file " + pack_place(pk, k, field) + ")";
+  };
   for (std::size_t k = 0; k < pk.particles.size(); ++k) {
     const Particle& p = pk.particles[k];
     const std::string who = "pack particle " + std::to_string(k);
     if (material_names.owner(p.material) == nullptr)
       fail(who + " has material " + quote(p.material) + ", which the scene does not define" +
-           suggestion(p.material, material_names.names()) + in_file);
-    bool finite = std::isfinite(p.radius);
-    for (int d = 0; d < 3; ++d)
-      finite = finite && std::isfinite(p.position[d]) && std::isfinite(p.velocity[d]) &&
-               std::isfinite(p.angular_velocity[d]);
-    if (!finite)
-      fail(who + " has a value that is not a finite number" + in_file);
+           suggestion(p.material, material_names.names()) + in_file(k, 2));
     if (!p.name.empty()) {
       if (const std::string* other = particle_names.owner(p.name))
         fail(who + " is named " + quote(p.name) + ", like " + *other +
-             "; particle names must be unique" + in_file);
+             "; particle names must be unique" + in_file(k, 1));
       particle_names.insert(p.name, first + k, who);
     }
   }
+  where.pack_rows = pk.rows;
   scene.particles.insert(scene.particles.end(), std::make_move_iterator(pk.particles.begin()),
                          std::make_move_iterator(pk.particles.end()));
 }
@@ -87,7 +85,8 @@ struct Origin {
   std::string note;  // appended to the message
 };
 
-Origin origin(const Scene& scene, const SourceLocations& where, std::size_t i) {
+// `field`: the pack column a [pack] particle's message points at (4 = x).
+Origin origin(const Scene& scene, const SourceLocations& where, std::size_t i, int field = 4) {
   const std::size_t n_file = where.particle_positions.size();
   const std::size_t n_generated =
       scene.generate.enabled ? static_cast<std::size_t>(scene.generate.count) : 0;
@@ -99,10 +98,14 @@ Origin origin(const Scene& scene, const SourceLocations& where, std::size_t i) {
             " (region_min and region_max must keep the cloud clear of walls and other "
             "particles)"};
   const Particle& p = scene.particles[i];
+  const std::size_t k = i - n_file - n_generated;
+  std::string place = scene.pack_file;
+  if (k < where.pack_rows.size())
+    place += ":" + std::to_string(where.pack_rows[k].line) + ":" +
+             std::to_string(where.pack_rows[k].column[field]);
   return {where.pack_file, "pack.file",
-          "pack particle " + std::to_string(i - n_file - n_generated) +
-              (p.name.empty() ? "" : " " + quote(p.name)),
-          " (pack file " + scene.pack_file + ")"};
+          "pack particle " + std::to_string(k) + (p.name.empty() ? "" : " " + quote(p.name)),
+          " (pack file " + place + ")"};
 }
 
 } // namespace
@@ -112,7 +115,7 @@ void require_particles(const Scene& scene, const SourceLocations& where) {
     Reporter(scene.source).fail(where.particles, "particles", "scene has no particles");
 }
 
-void add_particle_sources(Scene& scene, const SourceLocations& where) {
+void add_particle_sources(Scene& scene, SourceLocations& where) {
   const Reporter rep(scene.source);
   // The [[particles]] names, as the section readers indexed them (same order of insertion, so
   // suggestions come out the same).
@@ -143,12 +146,13 @@ void check_geometry(const Scene& scene, const SourceLocations& where) {
     const auto& hi = *scene.simulation.domain_max;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const auto& x = ps[i].position;
-      bool inside = true;
-      for (int k = 0; k < 3; ++k)
-        inside = inside && x[k] >= (*lo)[k] && x[k] <= hi[k];
-      if (inside)
+      int outside = -1; // the first coordinate outside
+      for (int k = 2; k >= 0; --k)
+        if (!(x[k] >= (*lo)[k] && x[k] <= hi[k]))
+          outside = k;
+      if (outside < 0)
         continue;
-      const Origin o = origin(scene, where, i);
+      const Origin o = origin(scene, where, i, 4 + outside);
       rep.fail(o.where, o.path,
                o.label + ": centre (" + fmt_short(x[0]) + ", " + fmt_short(x[1]) + ", " +
                    fmt_short(x[2]) +

@@ -3,6 +3,7 @@
 //! (particle_sources.hpp) use it to point their messages at the right line and column.
 //! Plain data: no toml++ here.
 #pragma once
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,6 +15,14 @@ namespace rolldem::scene {
 struct Location {
   std::uint32_t line = 0;
   std::uint32_t column = 0;
+};
+
+//! Where a pack particle's row is in its pack file (scene/pack_io.hpp): line, and the column
+//! where each of its 13 fields starts (id, name, material, radius, x, y, z, vx, vy, vz, wx, wy,
+//! wz), all from 1.
+struct PackRow {
+  int line = 0;
+  std::array<int, 13> column{};
 };
 
 //! The nodes that messages after the section readers point at.
@@ -29,6 +38,8 @@ struct SourceLocations {
     Location where;
   };
   std::vector<ProbeParticle> probe_particles;
+  //! The [pack] particles' rows in the pack file (set when the pack is read).
+  std::vector<PackRow> pack_rows;
 };
 
 } // namespace rolldem::scene

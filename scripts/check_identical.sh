@@ -46,8 +46,8 @@ for c in "${cases[@]}"; do
     find "$out" -name summary.json -exec sed -i -E '/"(wall_seconds|ns_per_particle_step)"/d' {} +
     [ "$which" = old ] && touch "$cache/$name.done"
   done
-  (cd "$cache/$name" && find . -type f ! -name checkpoint.bin | sort) >"$work/$name.old.list"
-  (cd "$work/new/$name" && find . -type f ! -name checkpoint.bin | sort) >"$work/$name.new.list"
+  (cd "$cache/$name" && find . -type f ! -name 'checkpoint.bin*' | sort) >"$work/$name.old.list"
+  (cd "$work/new/$name" && find . -type f ! -name 'checkpoint.bin*' | sort) >"$work/$name.new.list"
   if ! diff -q "$work/$name.old.list" "$work/$name.new.list" >/dev/null; then
     echo "DIFF: $name writes other files:"
     diff "$work/$name.old.list" "$work/$name.new.list" || true

@@ -59,6 +59,20 @@ add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<T
 set_tests_properties(resume PROPERTIES LABELS slow TIMEOUT 600)
 rolldem_add_host_test(test_run_checkpoint test_run_checkpoint.cpp)
 target_link_libraries(test_run_checkpoint PRIVATE rolldem_app)
+# The checkpoint reader fuzzed in process (fuzz/fuzz_checkpoint.cpp): a fixed, seeded set of
+# damaged copies of a real checkpoint of tests/scenes/vtk.toml's 151 spheres, every one refused
+# as damaged (or, resealed, refused or read without a crash). Inputs and time: docs/results.md.
+add_executable(fuzz_checkpoint ${PROJECT_SOURCE_DIR}/fuzz/fuzz_checkpoint.cpp)
+target_link_libraries(fuzz_checkpoint PRIVATE rolldem_app rolldem_warnings)
+add_test(NAME checkpoint_fuzz COMMAND fuzz_checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/scenes/vtk.toml
+  20000 26 ${CMAKE_CURRENT_BINARY_DIR}/checkpoint_fuzz)
+# Damaged files through the command line: a damaged checkpoint.bin refused (exit 2, the folder
+# unchanged) with the previous one offered and --from-previous resuming from it to the
+# uninterrupted run's outputs; a seeded set of damaged checkpoints, series.csv and .pvd files
+# refused; a pack with a NaN refused by `rolldem render`. A few seconds in Release; slow under
+# the sanitizers, so labelled slow.
+add_test(NAME damaged_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_damaged_files.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(damaged_files PROPERTIES LABELS slow TIMEOUT 600)
 # The watchdog through the command line: an unstable run stops with exit status 3, a stable one
 # is unchanged by it (a few seconds).
 add_test(NAME watchdog_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdog_run.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})

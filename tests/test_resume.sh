@@ -42,12 +42,12 @@ wait_for() {
 }
 
 # Every file of the reference run exists in $1 with the same bytes (summary.json: without
-# the wall-time lines; checkpoint.bin is not a result).
+# the wall-time lines; checkpoint.bin and checkpoint.bin.prev are not results).
 same_as_ref() {
   local dir=$1 n=0
   while IFS= read -r f; do
     case "$f" in
-    */checkpoint.bin) continue ;;
+    */checkpoint.bin*) continue ;;
     */summary.json)
       diff <(grep -v '"wall_seconds"\|"ns_per_particle_step"' "$out/ref/$f") \
            <(grep -v '"wall_seconds"\|"ns_per_particle_step"' "$dir/$f") >/dev/null ||

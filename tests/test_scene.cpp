@@ -1064,10 +1064,12 @@ TEST(ScenePack, BadPacksAreClearErrors) {
   pack.particles = awkward_particles();
   pack.particles[3].material = "steel";
   write_pack(pack_path, pack);
-  EXPECT_EQ(error(), at +
-                         "pack particle 3 has material \"steel\", which the scene does not "
-                         "define (pack file " +
-                         pack_path + ")");
+  const std::string steel = error(); // row 3 is line 9; its material starts after "3,,"
+  EXPECT_EQ(steel, at +
+                       "pack particle 3 has material \"steel\", which the scene does not "
+                       "define (pack file " +
+                       pack_path + ":9:4)")
+      << steel;
 
   // Truncated: a row missing, or a row cut short.
   pack.particles = awkward_particles();
@@ -1079,12 +1081,15 @@ TEST(ScenePack, BadPacksAreClearErrors) {
     ss << in.rdbuf();
     text = ss.str();
   }
-  const std::size_t last_row = text.rfind('\n', text.size() - 2) + 1;
+  const std::size_t checksum_line = text.rfind('\n', text.size() - 2) + 1;
+  EXPECT_EQ(text.compare(checksum_line, 11, "# checksum "), 0) << "write_pack's last line";
+  const std::size_t last_row = text.rfind('\n', checksum_line - 2) + 1;
   std::ofstream(pack_path, std::ios::trunc) << text.substr(0, last_row);
-  EXPECT_EQ(error(), at + pack_path + ": header says 50 particles, file has 49 (truncated?)");
+  EXPECT_EQ(error(), at + pack_path + ":55:1: header says 50 particles, file has 49 (truncated?)");
   std::ofstream(pack_path, std::ios::trunc) << text.substr(0, last_row + 20);
   const std::string cut = error();
-  EXPECT_EQ(cut.rfind(at + pack_path + ":55: expected 13 columns, got ", 0), 0u) << cut;
+  EXPECT_EQ(cut.rfind(at + pack_path + ":55:", 0), 0u) << cut;
+  EXPECT_NE(cut.find(": expected 13 columns, got "), std::string::npos) << cut;
 
   // A pack that does not fit the scene: a sphere sunk into the floor, or overlapping another.
   pack.particles = awkward_particles();
@@ -1093,12 +1098,13 @@ TEST(ScenePack, BadPacksAreClearErrors) {
   const std::string wall = error();
   EXPECT_EQ(wall.rfind(at + "pack particle 4 overlaps wall walls[0] \"floor\": centre is ", 0), 0u)
       << wall;
-  EXPECT_NE(wall.find("(pack file " + pack_path + ")"), std::string::npos) << wall;
+  EXPECT_NE(wall.find("(pack file " + pack_path + ":10:"), std::string::npos) << wall;
   pack.particles = awkward_particles();
   pack.particles[9].position = pack.particles[8].position;
   write_pack(pack_path, pack);
   const std::string pair = error();
   EXPECT_EQ(pair.rfind(at + "pack particle 9 overlaps pack particle 8 by ", 0), 0u) << pair;
+  EXPECT_NE(pair.find("(pack file " + pack_path + ":15:"), std::string::npos) << pair;
 
   // Names are unique across [[particles]] and the pack.
   pack.particles = awkward_particles();
@@ -1114,6 +1120,125 @@ TEST(ScenePack, BadPacksAreClearErrors) {
               std::string::npos)
         << e.what();
   }
+}
+
+std::string refusal_text(const std::string& path) {
+  try {
+    read_pack(path);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "loaded";
+}
+
+// Each refusal of read_pack names the file, the line and the column of the offending value:
+// numbers that are not finite, radii that are not > 0, ids that repeat or are not whole
+// numbers, and a checksum line that does not match what precedes it (without one, a pack
+// written by hand still loads).
+TEST(ScenePack, EachRefusalNamesFileLineAndColumn) {
+  const TempDir dir;
+  const std::string head = "# rolldem pack v1\n# scene hand\n# time 0\n# particles 2\n"
+                           "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz\n";
+  const std::string row0 = "0,,glass,0.01,0.3,0,0.02,0,0,0,0,0,0\n";
+  const std::string row1 = "1,b,glass,0.01,0.5,0,0.02,0,0,0,0,0,0\n";
+  const std::string path = dir.file("pack.csv", head + row0 + row1);
+  EXPECT_EQ(read_pack(path).particles.size(), 2u); // by hand, no checksum line: loads
+  EXPECT_EQ(read_pack(path).rows.at(1).line, 7);
+  EXPECT_EQ(read_pack(path).rows.at(1).column[4], 16); // x of "1,b,glass,0.01,0.5"
+  auto refusal = [&](const std::string& second_row) {
+    dir.file("pack.csv", head + row0 + second_row);
+    try {
+      read_pack(path);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  EXPECT_EQ(refusal("1,b,glass,0.01,nan,0,0.02,0,0,0,0,0,0\n"),
+            path + ":7:16: x: nan is not a finite number");
+  EXPECT_EQ(refusal("1,b,glass,0.01,0.5,0,0.02,0,0,-inf,0,0,0\n"),
+            path + ":7:31: vz: -inf is not a finite number");
+  EXPECT_EQ(refusal("1,b,glass,0.01,0.5,0,0.02,0,0,0,0,0,1e999\n"),
+            path + ":7:37: wz: 1e999 is not a finite number");
+  EXPECT_EQ(refusal("1,b,glass,0,0.5,0,0.02,0,0,0,0,0,0\n"),
+            path + ":7:11: radius: must be > 0 (got 0)");
+  EXPECT_EQ(refusal("1,b,glass,-0.01,0.5,0,0.02,0,0,0,0,0,0\n"),
+            path + ":7:11: radius: must be > 0 (got -0.01)");
+  EXPECT_EQ(refusal("1,b,glass,0.01,0.5,0,0.02,0,0,0,0,0,0\n").substr(0, 6), "loaded");
+  EXPECT_EQ(refusal("0,b,glass,0.01,0.5,0,0.02,0,0,0,0,0,0\n"),
+            path + ":7:1: id: 0 repeats the id of line 6 (ids must be unique)");
+  EXPECT_EQ(refusal("1.5,b,glass,0.01,0.5,0,0.02,0,0,0,0,0,0\n"),
+            path + ":7:1: id: \"1.5\" is not a whole number >= 0");
+  EXPECT_EQ(refusal("1,b,glass,0.01,0.5,0,0.0x2,0,0,0,0,0,0\n"),
+            path + ":7:22: z: malformed number \"0.0x2\"");
+  EXPECT_EQ(refusal("1,b,glass,0.01,0.5,0,0.02,0,0,0,0,0\n"),
+            path + ":7:36: expected 13 columns, got 12");
+
+  // write_pack's checksum line: checked when present, anywhere a byte changed.
+  Pack pack;
+  pack.scene_name = "deposit";
+  pack.particles = awkward_particles();
+  write_pack(path, pack);
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t sum_at = text.rfind("# checksum rolldem-hash64 ");
+  ASSERT_NE(sum_at, std::string::npos);
+  EXPECT_EQ(text.size() - sum_at, 26 + 16 + 1u) << "the last line, 16 hex digits";
+  EXPECT_EQ(read_pack(path).particles.size(), 50u);
+  std::string edited = text;
+  const std::size_t y = edited.find(",-0.33333333333333331,");
+  ASSERT_NE(y, std::string::npos);
+  edited[y + 5] = '4'; // still a valid pack, a different y
+  dir.file("pack.csv", edited);
+  try {
+    read_pack(path);
+    ADD_FAILURE() << "an edited pack with its old checksum loaded";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ":56:27: checksum ", 0), 0u) << e.what();
+  }
+  dir.file("pack.csv", edited.substr(0, sum_at)); // the checksum line deleted: a hand edit
+  EXPECT_EQ(read_pack(path).particles.size(), 50u);
+  dir.file("pack.csv", text.substr(0, sum_at) + text.substr(sum_at) + row0);
+  EXPECT_EQ(refusal_text(path).rfind(path + ":57:1: a line after the \"# checksum\" line", 0), 0u)
+      << refusal_text(path);
+}
+
+// A scene reading a pack refuses, with the pack file's line and column, a centre outside the
+// scene's domain and spheres overlapping beyond the scene's overlap limit.
+TEST(ScenePack, SceneRefusalsNameThePackFilesLineAndColumn) {
+  const TempDir dir;
+  const std::string head = "# rolldem pack v1\n# particles 2\n"
+                           "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz\n"
+                           "0,,glass,0.01,0.3,0,0.02,0,0,0,0,0,0\n";
+  dir.file("data/pack.csv", head + "1,,glass,0.01,0.5,0.25,0.02,0,0,0,0,0,0\n");
+  const std::string scene = std::string(kPackScene).replace(
+      std::string(kPackScene).find("duration = 1.0\n"), 15,
+      "duration = 1.0\ndomain_min = [-1, -0.1, -1]\ndomain_max = [1, 0.1, 1]\n");
+  const std::string scene_path = dir.file("scene.toml", scene);
+  const std::string pack_path = (dir.path() / "data/pack.csv").string();
+  auto error = [&] {
+    try {
+      parse_scene_file(scene_path);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("parsed");
+  };
+  const std::string outside = error(); // y = 0.25 > 0.1: line 5, column 19
+  EXPECT_NE(outside.find("pack particle 1: centre (0.5, 0.25, 0.02) m lies outside the domain"),
+            std::string::npos)
+      << outside;
+  EXPECT_NE(outside.find("(pack file " + pack_path + ":5:19)"), std::string::npos) << outside;
+  dir.file("data/pack.csv", head + "1,,glass,0.01,0.319,0,0.02,0,0,0,0,0,0\n");
+  const std::string overlap = error(); // 0.001 m, 10% of r: beyond the scene's 1%
+  EXPECT_NE(overlap.find("pack particle 1 overlaps pack particle 0 by "), std::string::npos)
+      << overlap;
+  EXPECT_NE(overlap.find("(pack file " + pack_path + ":5:15)"), std::string::npos) << overlap;
+  dir.file("data/pack.csv", head + "1,,glass,0.01,0.31995,0,0.02,0,0,0,0,0,0\n");
+  EXPECT_EQ(error(), "parsed"); // 5e-5 m = 0.5% of r: within the limit
 }
 
 // read_pack parses with std::strtod: std::stod would throw std::out_of_range for subnormal
