@@ -142,8 +142,7 @@ std::uint64_t check_sum(const std::string& path) {
   }
   char tag[sizeof kTrailerTag];
   std::uint64_t stored = 0;
-  if (!in.read(tag, sizeof tag) ||
-      !in.read(reinterpret_cast<char*>(&stored), sizeof stored))
+  if (!in.read(tag, sizeof tag) || !in.read(reinterpret_cast<char*>(&stored), sizeof stored))
     throw checkpoint::Error("error reading " + path);
   if (std::memcmp(tag, kTrailerTag, sizeof tag) != 0)
     damaged(path, "it does not end in its checksum (truncated, or not a whole checkpoint)");
@@ -168,8 +167,12 @@ std::uint64_t verify(const std::string& path) {
       version = r.get<std::uint32_t>();
     } catch (const checkpoint::Error&) {
     }
-    // Formats before 4 had no checksum: they end without one, and say their version.
-    if (magic == kMagic && version >= 1 && version < kVersion)
+    // Formats before 4 had no checksum: they end without its tag, and say their version.
+    in.clear();
+    char tag[sizeof kTrailerTag];
+    const bool tagged = in.seekg(-static_cast<std::streamoff>(kTrailerSize), std::ios::end) &&
+                        in.read(tag, sizeof tag) && std::memcmp(tag, kTrailerTag, sizeof tag) == 0;
+    if (magic == kMagic && version >= 1 && version < kVersion && !tagged)
       throw checkpoint::Error(path + ": checkpoint format version " + std::to_string(version) +
                               ", this rolldem reads version " + std::to_string(kVersion));
     throw;
@@ -290,7 +293,9 @@ void write_run_checkpoint(const std::string& path, const CheckpointHeader& heade
       });
 }
 
-void verify_checkpoint(const std::string& path) { verify(path); }
+void verify_checkpoint(const std::string& path) {
+  verify(path);
+}
 
 std::optional<CheckpointHeader> read_checkpoint_header(const std::string& path) {
   std::error_code ec;
@@ -334,7 +339,7 @@ void read_run_checkpoint(const std::string& path, CheckpointHeader& header, RunS
 
 void remove_run_checkpoints(const std::string& path) {
   for (const std::string& p : {path, previous_checkpoint_path(path), path + ".tmp",
-                               previous_checkpoint_path(path) + ".tmp"})
+                               previous_checkpoint_path(path) + ".tmp", path + ".damaged"})
     std::filesystem::remove(p);
 }
 

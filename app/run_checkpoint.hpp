@@ -83,7 +83,9 @@ std::uint64_t run_fingerprint(std::uint64_t file_hash, const scene::Scene& scene
 std::string pack_fingerprint(const scene::Scene& scene);
 
 // The previous checkpoint, kept beside the current one.
-inline std::string previous_checkpoint_path(const std::string& path) { return path + ".prev"; }
+inline std::string previous_checkpoint_path(const std::string& path) {
+  return path + ".prev";
+}
 
 // Writes header, state, simulation(out), then the checksum, atomically; an existing file at
 // `path` becomes previous_checkpoint_path(path) (a hard link) just before the new one is
@@ -102,8 +104,8 @@ std::optional<CheckpointHeader> read_checkpoint_header(const std::string& path);
 // simulation must read exactly up to the trailer.
 void read_run_checkpoint(const std::string& path, CheckpointHeader& header, RunState& state,
                          const std::function<void(std::istream&)>& simulation);
-// Removes the checkpoint at `path`, its previous one and a left-over temporary file (a new run
-// into the folder must not resume from them later).
+// Removes the checkpoint at `path`, its previous one, left-over temporary files and a damaged
+// one kept aside by --from-previous (a new run into the folder must not resume from them later).
 void remove_run_checkpoints(const std::string& path);
 
 } // namespace rolldem

@@ -72,6 +72,7 @@ public:
     const auto h = resume_header();
     return h && h->finished;
   }
+
   RunSummary run(const std::vector<scene::Stage>& stages) {
     if (const int sig = pending_interrupt())
       throw Interrupted(sig, "stopped by " + signal_name(sig) + " before " + dir_ +
@@ -234,7 +235,7 @@ private:
   // --- checkpoints ------------------------------------------------------------------------
 
   CheckpointHeader header(bool finished) const {
-    return {scene_.name,      fingerprint_, finished,   options_.backend,
+    return {scene_.name,      fingerprint_, finished,    options_.backend,
             options_.threads, sim_.time(),  sim_.steps()};
   }
 
@@ -450,7 +451,7 @@ private:
   std::unique_ptr<FrameWriter<ExecSpace, P>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;
-  std::string resume_path_; // the checkpoint resume_header() chose
+  std::string resume_path_;                            // the checkpoint resume_header() chose
   std::map<std::string, std::string> summary_entries_; // extra summary.json entries
   std::string pack_path_;
   bool settled_ = false;             // the current stage ended settled

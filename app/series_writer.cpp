@@ -58,7 +58,7 @@ void check_rows(const std::string& path, const std::string& text, std::size_t he
       char* tail = nullptr;
       std::strtod(cell.c_str(), &tail);
       if (cell.empty() || tail != cell.c_str() + cell.size())
-        fail(line, start - at + 1, """ + cell + "" is not a number");
+        fail(line, start - at + 1, "\"" + cell + "\" is not a number");
       if (++c > columns)
         fail(line, start - at + 1, "more than " + std::to_string(columns) + " columns");
       start = stop + 1;
@@ -96,8 +96,8 @@ SeriesWriter::SeriesWriter(const std::string& path, const std::vector<std::strin
     while (col < h.size() && col < kept.size() && kept[col] == h[col])
       ++col;
     throw checkpoint::Error(path + ":1:" + std::to_string(col + 1) +
-                            ": its column header differs from the scene's (" + h.substr(0, h.size() - 1) +
-                            "); run without --resume to start again");
+                            ": its column header differs from the scene's (" +
+                            h.substr(0, h.size() - 1) + "); run without --resume to start again");
   }
   check_rows(path, kept, h.size(), n_columns_, rows);
   hash_.add(kept);

@@ -67,8 +67,11 @@ void check_collection(const std::string& path, const std::vector<CollectionEntry
     std::size_t c = 0;
     while (c < g.size() && c < expected.size() && g[c] == expected[c])
       ++c;
-    fail(line, c + 1, "expected "" + expected + """ + (line < n + head && line >= head ?
-                       " (frame " + std::to_string(line - head) + " of the checkpoint)" : ""));
+    fail(line, c + 1,
+         "expected \"" + expected + "\"" +
+             (line < n + head && line >= head
+                  ? " (frame " + std::to_string(line - head) + " of the checkpoint)"
+                  : ""));
   };
   if (text.empty() || text.back() != '\n')
     fail(got.empty() ? 0 : got.size() - 1, 1, "the file does not end in a whole line");
@@ -99,8 +102,8 @@ void check_collection(const std::string& path, const std::vector<CollectionEntry
       in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
     }
     if (size < 0)
-      throw checkpoint::Error(file + " is missing: " + path + " lists it (frame at t = " +
-                              std::to_string(e.time) + " s)" + again);
+      throw checkpoint::Error(file + " is missing: " + path +
+                              " lists it (frame at t = " + std::to_string(e.time) + " s)" + again);
     if (!in || tail != end)
       throw checkpoint::Error(file + " is damaged: it does not end as a VTK file (cut short?)" +
                               again);

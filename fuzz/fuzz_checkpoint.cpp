@@ -1,17 +1,17 @@
 // Seeded fuzzing of the checkpoint reader (app/run_checkpoint.hpp, kernels/checkpoint.hpp,
 // Simulation::read_checkpoint), the way `rolldem run --resume` reads a checkpoint:
 //   fuzz_checkpoint SCENE INPUTS SEED DIR
-// (DIR is made if missing) runs SCENE's simulation for a few hundred steps (contacts, neighbour lists and wall histories
-// in play), writes a real checkpoint of it to DIR/checkpoint.bin with write_run_checkpoint, then
-// reads INPUTS damaged copies back with read_run_checkpoint. Each input is the checkpoint with
-// one random damage: a cut at any length, flipped bits, changed bytes, an overwritten, deleted,
-// inserted or repeated range. Three in four are read as they are: every one must be refused with
-// DamagedCheckpoint (its checksum), before the simulation's part is read and with the
-// simulation unchanged -- never a resumed state. The fourth is "resealed": the damage is made
-// inside the payload and the checksum recomputed, as a writer bug would leave it, so the parser
-// behind the checksum sees it: it must refuse it with checkpoint::Error or read a state, never
-// crash, hang (every input is timed) or throw anything else. Built in the main build (it needs
-// Kokkos); the sanitizer build runs it under ASan and UBSan. Exit status 0, or 1 on the first
+// (DIR is made if missing) runs SCENE's simulation for a few hundred steps (contacts, neighbour
+// lists and wall histories in play), writes a real checkpoint of it to DIR/checkpoint.bin with
+// write_run_checkpoint, then reads INPUTS damaged copies back with read_run_checkpoint. Each input
+// is the checkpoint with one random damage: a cut at any length, flipped bits, changed bytes, an
+// overwritten, deleted, inserted or repeated range. Three in four are read as they are: every one
+// must be refused with DamagedCheckpoint (its checksum), before the simulation's part is read and
+// with the simulation unchanged -- never a resumed state. The fourth is "resealed": the damage is
+// made inside the payload and the checksum recomputed, as a writer bug would leave it, so the
+// parser behind the checksum sees it: it must refuse it with checkpoint::Error or read a state,
+// never crash, hang (every input is timed) or throw anything else. Built in the main build (it
+// needs Kokkos); the sanitizer build runs it under ASan and UBSan. Exit status 0, or 1 on the first
 // failing input (its seed and damage printed, the input kept as DIR/failing.bin).
 #include "app/run_checkpoint.hpp"
 #include "kernels/checkpoint.hpp"
@@ -140,8 +140,8 @@ int fuzz(const std::string& scene_path, long inputs, unsigned long long seed,
   state.extra_values = {"151"};
   state.series_bytes = 1234;
   state.series_rows = 5;
-  write_run_checkpoint(path, {scene.name, 42, false, "serial", 1, sim.time(), sim.steps()},
-                       &state, [&](std::ostream& out) { sim.write_checkpoint(out); });
+  write_run_checkpoint(path, {scene.name, 42, false, "serial", 1, sim.time(), sim.steps()}, &state,
+                       [&](std::ostream& out) { sim.write_checkpoint(out); });
   const std::string good = slurp(path);
   { // the undamaged checkpoint reads back
     Sim back(simulation_config(scene));
@@ -187,7 +187,8 @@ int fuzz(const std::string& scene_path, long inputs, unsigned long long seed,
     } catch (const std::exception& e) {
       outcome = std::string("another exception: ") + e.what();
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     slowest = std::max(slowest, seconds);
     std::string wrong;
     if (seconds > 10)
@@ -221,8 +222,8 @@ int fuzz(const std::string& scene_path, long inputs, unsigned long long seed,
   std::printf("fuzz_checkpoint: %ld inputs (seed %llu) in %.2f s (slowest %.3f s): %ld of %ld "
               "damaged ones refused by the checksum; %ld resealed ones, %ld refused by the "
               "parser, %ld read, none crashed\n",
-              inputs, seed, total, slowest, refused, inputs - resealed, resealed,
-              resealed_refused, resealed - resealed_refused);
+              inputs, seed, total, slowest, refused, inputs - resealed, resealed, resealed_refused,
+              resealed - resealed_refused);
   return 0;
 }
 

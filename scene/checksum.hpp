@@ -85,6 +85,8 @@ inline std::uint64_t hash64(const void* data, std::size_t n) {
   h.add(data, n);
   return h.value();
 }
-inline std::uint64_t hash64(const std::string& s) { return hash64(s.data(), s.size()); }
+inline std::uint64_t hash64(const std::string& s) {
+  return hash64(s.data(), s.size());
+}
 
 } // namespace rolldem

@@ -184,8 +184,8 @@ Pack read_pack(const std::string& path) {
       const std::size_t comma = line.find(',', start);
       if (cols.size() < row.column.size())
         row.column[cols.size()] = static_cast<int>(start + 1);
-      cols.push_back(line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                   : comma - start));
+      cols.push_back(
+          line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
       if (comma == std::string::npos)
         break;
       start = comma + 1;

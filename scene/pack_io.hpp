@@ -13,7 +13,6 @@
 
 namespace rolldem::scene {
 
-
 struct Pack {
   std::string scene_name;                           // scene that wrote it
   double time = 0;                                  // simulated time when written

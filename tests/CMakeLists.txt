@@ -61,11 +61,15 @@ rolldem_add_host_test(test_run_checkpoint test_run_checkpoint.cpp)
 target_link_libraries(test_run_checkpoint PRIVATE rolldem_app)
 # The checkpoint reader fuzzed in process (fuzz/fuzz_checkpoint.cpp): a fixed, seeded set of
 # damaged copies of a real checkpoint of tests/scenes/vtk.toml's 151 spheres, every one refused
-# as damaged (or, resealed, refused or read without a crash). Inputs and time: docs/results.md.
+# as damaged (or, resealed, refused or read without a crash). 60,000 inputs, about 30 s in
+# Release (docs/results.md), labelled slow; the sanitizer build runs 1,000 of its own.
 add_executable(fuzz_checkpoint ${PROJECT_SOURCE_DIR}/fuzz/fuzz_checkpoint.cpp)
 target_link_libraries(fuzz_checkpoint PRIVATE rolldem_app rolldem_warnings)
 add_test(NAME checkpoint_fuzz COMMAND fuzz_checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/scenes/vtk.toml
-  20000 26 ${CMAKE_CURRENT_BINARY_DIR}/checkpoint_fuzz)
+  60000 26 ${CMAKE_CURRENT_BINARY_DIR}/checkpoint_fuzz)
+set_tests_properties(checkpoint_fuzz PROPERTIES LABELS slow TIMEOUT 600)
+add_test(NAME checkpoint_fuzz_short COMMAND fuzz_checkpoint
+  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/vtk.toml 1000 27 ${CMAKE_CURRENT_BINARY_DIR}/checkpoint_fuzz_short)
 # Damaged files through the command line: a damaged checkpoint.bin refused (exit 2, the folder
 # unchanged) with the previous one offered and --from-previous resuming from it to the
 # uninterrupted run's outputs; a seeded set of damaged checkpoints, series.csv and .pvd files

@@ -23,10 +23,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <utility>
-#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -185,9 +185,16 @@ TEST_F(RunCheckpoint, HeaderAndStateRoundTrip) {
   RunState r;
   std::string rest;
   read_run_checkpoint(path, h2, r, [&](std::istream& in) {
-    rest.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    rest.resize(10);
+    in.read(rest.data(), 10);
   });
-  EXPECT_EQ(rest, "SIMULATION"); // the simulation's part follows the driver's state exactly
+  EXPECT_EQ(rest, "SIMULATION"); // the simulation's part follows the driver's state exactly,
+  EXPECT_THROW(read_run_checkpoint(path, h2, r,
+                                   [&](std::istream& in) {
+                                     rest.assign(std::istreambuf_iterator<char>(in),
+                                                 std::istreambuf_iterator<char>());
+                                   }),
+               checkpoint::Error); // and the checksum trailer follows it
   EXPECT_EQ(r.stage, 2);
   EXPECT_EQ(r.stage_t0, 0.125);
   EXPECT_EQ(r.wall_start.x, 0.04);
@@ -397,8 +404,9 @@ TEST_F(RunCheckpoint, SigkillBeforeTheRenameLeavesAnIntactCheckpoint) {
   const std::string path = (dir_ / "checkpoint.bin").string();
   RunState s;
   auto write = [&](double t, const std::string& sim, const std::function<void()>& hook) {
-    write_run_checkpoint(path, {"scene", 42, false, "serial", 1, t, long(t * 100)}, &s,
-                         [&](std::ostream& out) { out << sim; }, hook);
+    write_run_checkpoint(
+        path, {"scene", 42, false, "serial", 1, t, long(t * 100)}, &s,
+        [&](std::ostream& out) { out << sim; }, hook);
   };
   auto sim_of = [](const std::string& p) {
     CheckpointHeader h;

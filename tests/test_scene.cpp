@@ -1214,9 +1214,10 @@ TEST(ScenePack, SceneRefusalsNameThePackFilesLineAndColumn) {
                            "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz\n"
                            "0,,glass,0.01,0.3,0,0.02,0,0,0,0,0,0\n";
   dir.file("data/pack.csv", head + "1,,glass,0.01,0.5,0.25,0.02,0,0,0,0,0,0\n");
-  const std::string scene = std::string(kPackScene).replace(
-      std::string(kPackScene).find("duration = 1.0\n"), 15,
-      "duration = 1.0\ndomain_min = [-1, -0.1, -1]\ndomain_max = [1, 0.1, 1]\n");
+  const std::string scene =
+      std::string(kPackScene)
+          .replace(std::string(kPackScene).find("duration = 1.0\n"), 15,
+                   "duration = 1.0\ndomain_min = [-1, -0.1, -1]\ndomain_max = [1, 0.1, 1]\n");
   const std::string scene_path = dir.file("scene.toml", scene);
   const std::string pack_path = (dir.path() / "data/pack.csv").string();
   auto error = [&] {
