@@ -10,8 +10,9 @@
 #      2 with "is damaged", never resumes, changes nothing (ROLLDEM_DAMAGE_INPUTS, default 30);
 #   C. series.csv changed inside the rows the checkpoint recorded, a .pvd collection edited, a
 #      VTK frame cut: exit 2 naming the file (and line and column where it can), nothing changed;
-#   D. a pack with a NaN: `rolldem render` exits 2 naming file, line and column, with and
-#      without the checksum line write_pack wrote.
+#   D. a pack with a NaN, with and without the checksum line write_pack wrote, and one edited to
+#      another valid number under its checksum: `rolldem render` exits 2 naming file, line and
+#      column.
 set -euo pipefail
 rolldem=$1
 src=$2
@@ -104,7 +105,8 @@ echo "B: $inputs damaged checkpoints refused (exit 2, nothing changed) in $ms ms
 # C. series.csv and the VTK files a resumed run reads back.
 fresh() { rm -rf "$out/c" && cp -a "$out/k0" "$out/c"; }
 fresh
-sed -i '3s/^\([0-9]\)/\1\1/' "$out/c/series.csv" # row 2's time, a digit more: same shape
+sed -i '3s/^0\./1./' "$out/c/series.csv" # row 2's time 0.01 made 1.01: same shape and length
+! cmp -s "$out/c/series.csv" "$out/k0/series.csv" || fail "C: series.csv was not changed"
 refused "$out/c" "error: $out/c/series.csv is damaged: its first "
 fresh
 sed -i '3s/^./x/' "$out/c/series.csv"
@@ -117,13 +119,16 @@ truncate -s 100 "$out/c/vtk/particles_00001.vtp"
 refused "$out/c" "error: $out/c/vtk/particles_00001.vtp is damaged"
 echo "C: damaged series.csv, .pvd and .vtp files refused, nothing changed"
 
-# D. A pack with a NaN, with write_pack's checksum line and without.
+# D. A pack with a NaN, with write_pack's checksum line and without; a pack edited to another
+# valid number, with its checksum line.
 pack="$out/ref/final.csv"
 tail -n 1 "$pack" | grep -q '^# checksum rolldem-hash64 [0-9a-f]\{16\}$' || fail "D: write_pack wrote no checksum line"
 row=$(($(grep -n '^id,name,' "$pack" | cut -d: -f1) + 1)) # the first particle's line
 sed "${row}s/^\([^,]*,[^,]*,[^,]*,[^,]*,\)[^,]*/\1nan/" "$pack" >"$out/nan_sum.csv"
 sed '$d' "$out/nan_sum.csv" >"$out/nan.csv"
-for p in nan_sum nan; do
+sed "${row}s/^\([^,]*,[^,]*,[^,]*,[^,]*,\)[^,]*/\10.0125/" "$pack" >"$out/edited.csv"
+last=$(wc -l <"$pack")
+for p in nan_sum nan edited; do
   set +e
   "$rolldem" render "$out/$p.csv" --out "$out/$p.png" 2>"$out/r.log"
   rc=$?
@@ -131,9 +136,10 @@ for p in nan_sum nan; do
   [ "$rc" = 2 ] || { cat "$out/r.log" >&2; fail "D: render of $p.csv: exit status $rc, not 2"; }
   [ ! -e "$out/$p.png" ] || fail "D: render of $p.csv drew it"
   case $p in
-  nan_sum) grep -q "error: $out/nan_sum.csv:[0-9]*:27: checksum [0-9a-f]* does not match" "$out/r.log" ;;
-  nan) grep -q "error: $out/nan.csv:$row:[0-9]*: x: nan is not a finite number" "$out/r.log" ;;
+  edited) grep -q "error: $out/edited.csv:$last:27: checksum [0-9a-f]* does not match" "$out/r.log" ;;
+  *) grep -q "error: $out/$p.csv:$row:[0-9]*: x: nan is not a finite number" "$out/r.log" ;;
   esac || { cat "$out/r.log" >&2; fail "D: $p.csv: no message naming file, line and column"; }
 done
-echo "D: a pack with a NaN is refused by render (exit 2, file:line:column)"
+"$rolldem" render "$pack" --out "$out/good.png" 2>/dev/null || fail "D: the written pack does not render"
+echo "D: packs with a NaN or edited under their checksum are refused by render (exit 2, file:line:column)"
 echo "damaged_files: 1 passed, 0 failed"

@@ -317,8 +317,9 @@ TEST(Checksum, EveryFlippedBitAndEveryCutChangesTheHash) {
   EXPECT_EQ(Hash64::to_hex(0x00ab), "00000000000000ab");
 }
 
-// Every bit of a real checkpoint file, header, state, simulation part and trailer, flipped one at
-// a time: each is refused as damaged before the simulation's part is read.
+// A bit of every byte of a checkpoint file, header, state, simulation part and trailer (every bit
+// of the trailer), flipped one at a time: each is refused as damaged before the simulation's part
+// is read. (Every bit of a buffer, in memory: Checksum.EveryFlippedBitAndEveryCutChangesTheHash.)
 TEST_F(RunCheckpoint, EveryFlippedBitOfACheckpointIsRefused) {
   const std::string path = (dir_ / "checkpoint.bin").string();
   RunState s;
@@ -333,8 +334,12 @@ TEST_F(RunCheckpoint, EveryFlippedBitOfACheckpointIsRefused) {
                        [&](std::ostream& out) { out << sim; });
   const std::string good = slurp(path);
   int refused = 0;
+  int flips = 0;
   for (std::size_t i = 0; i < good.size(); ++i)
     for (int b = 0; b < 8; ++b) {
+      if (i + 16 < good.size() && b != static_cast<int>((3 * i) % 8))
+        continue; // one bit of each byte but the trailer's, a different one byte to byte
+      ++flips;
       std::string bad = good;
       bad[i] = static_cast<char>(bad[i] ^ (1 << b));
       spit(path, bad);
@@ -348,7 +353,8 @@ TEST_F(RunCheckpoint, EveryFlippedBitOfACheckpointIsRefused) {
       }
       ASSERT_FALSE(read_simulation) << "byte " << i << " bit " << b;
     }
-  EXPECT_EQ(refused, static_cast<int>(8 * good.size()));
+  EXPECT_EQ(refused, flips);
+  EXPECT_EQ(flips, static_cast<int>(good.size() - 16 + 8 * 16));
 }
 
 // checkpoint.bin.prev is the checkpoint before the current one; a new run's clean-up removes both.
