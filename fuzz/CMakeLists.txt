@@ -1,6 +1,8 @@
 # libFuzzer target for the scene parser (scene/ and toml++, both instrumented). Needs clang.
 # scripts/fuzz.sh builds this folder as a project of its own (no Kokkos needed); the main build
-# adds it with -DROLLDEM_FUZZ=ON when it is itself compiled with clang.
+# adds it with -DROLLDEM_FUZZ=ON when it is itself compiled with clang. The checkpoint reader's
+# fuzzer, fuzz_checkpoint.cpp, needs Kokkos and the simulation: tests/CMakeLists.txt builds it in
+# the main build (CTest checkpoint_fuzz, checkpoint_fuzz_short).
 cmake_minimum_required(VERSION 3.16)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(rolldem_fuzz LANGUAGES CXX)

@@ -6,7 +6,9 @@
 # -- copy it into fuzz/regressions/ once fixed.
 #   ROLLDEM_FUZZ_RUNS=N    a reproducible session: N inputs from seed ROLLDEM_FUZZ_SEED (default 1),
 #                          what CI runs, so a red CI is never a roll of the dice
-#   otherwise              ROLLDEM_FUZZ_SECONDS (default 45) of open-ended fuzzing, random seed
+#   otherwise              ROLLDEM_FUZZ_SECONDS (default 45) of open-ended fuzzing, random seed,
+#                          then ROLLDEM_FUZZ_CHECKPOINTS (default 60000) damaged checkpoints from
+#                          a random seed if the main build has fuzz_checkpoint (fuzz/fuzz_checkpoint.cpp)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ROLLDEM_FUZZ_BUILD_DIR:-$here/build-fuzz}
@@ -30,3 +32,10 @@ fi
   -max_len=16384 -dict="$here/fuzz/scene.dict" -artifact_prefix="$build/" -print_final_stats=1 \
   "$corpus" 2>"$build/fuzz.log" || { tail -n 60 "$build/fuzz.log" >&2; exit 1; }
 grep -E '^stat::number_of_executed_units|^Done' "$build/fuzz.log" | sed 's/^/[fuzz] /'
+# The checkpoint reader's fuzzer is built by the main build (it needs Kokkos; CTest runs its fixed,
+# seeded set): open-ended sessions also run it from a random seed when that build has it.
+checkpoint_fuzzer=${ROLLDEM_BUILD_DIR:-$here/build}/tests/fuzz_checkpoint
+if [ -z "${ROLLDEM_FUZZ_RUNS:-}" ] && [ -x "$checkpoint_fuzzer" ]; then
+  "$checkpoint_fuzzer" "$here/tests/scenes/vtk.toml" "${ROLLDEM_FUZZ_CHECKPOINTS:-60000}" \
+    "${ROLLDEM_FUZZ_SEED:-$RANDOM$RANDOM}" "$build/checkpoint" | sed 's/^/[fuzz] /'
+fi
