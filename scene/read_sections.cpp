@@ -4,9 +4,12 @@
 
 #include "scene/memory_check.hpp"
 #include "scene/particle_sources.hpp"
+#include "scene/size_distribution.hpp"
 #include "scene/toml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -16,6 +19,13 @@ namespace rolldem::scene {
 namespace {
 
 using namespace reader;
+
+// A sum of fractions in a message: 10 significant digits (0.3 + 0.3 + 0.3 is "0.9").
+std::string fmt_sum(double sum) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", sum);
+  return buf;
+}
 
 class SceneParser {
 public:
@@ -238,29 +248,200 @@ private:
     }
   }
 
+  // A component's size keys (material, distribution, basis, diameter, mean, sd, table), from a
+  // [[generate.components]] entry or from [generate] itself (the form without components).
+  SizeComponent size_component(const Fields& f, Location& size_at, std::string& size_path) {
+    SizeComponent c;
+    const Val mat = f.need("material");
+    c.material = kName(mat);
+    c.density = scene_.materials[material_names_.resolve(mat, c.material)].density;
+    const auto dist = f.maybe("distribution");
+    if (dist) {
+      const std::string name = Choice{{"uniform", "normal", "lognormal", "table"}}(*dist);
+      c.distribution = name == "normal"      ? SizeDistribution::Normal
+                       : name == "lognormal" ? SizeDistribution::Lognormal
+                       : name == "table"     ? SizeDistribution::Table
+                                             : SizeDistribution::Uniform;
+    }
+    if (auto v = f.maybe("basis"))
+      c.basis = Choice{{"number", "mass"}}(*v) == "mass" ? SizeBasis::Mass : SizeBasis::Number;
+    const std::string kind = "distribution = " + quote(distribution_name(c.distribution)) +
+                             (dist ? "" : " (the default)");
+    const bool continuous =
+        c.distribution == SizeDistribution::Normal || c.distribution == SizeDistribution::Lognormal;
+    for (const char* key : {"mean", "sd"})
+      if (auto v = f.maybe(key); v && !continuous)
+        v->fail(std::string("only for distribution = \"normal\" or \"lognormal\", not ") + kind);
+    if (c.distribution == SizeDistribution::Table) {
+      if (auto v = f.maybe("diameter"))
+        v->fail("not used by distribution = \"table\": its diameters are the table's");
+      const Val t = f.need("table");
+      size_at = where(t.node);
+      size_path = t.path;
+      c.table = size_table(t);
+      c.diameter_min = c.table.front()[0];
+      c.diameter_max = c.table.back()[0];
+      return c;
+    }
+    if (auto v = f.maybe("table"))
+      v->fail("only for distribution = \"table\", not " + kind);
+    const Val d = f.need("diameter");
+    size_at = where(d.node);
+    size_path = d.path;
+    const toml::array& a = array_of(d, 2, "numbers");
+    c.diameter_min = Number{kPositive}(d.at(0, *a.get(0)));
+    c.diameter_max = Number{kPositive}(d.at(1, *a.get(1)));
+    if (!(c.diameter_min <= c.diameter_max))
+      d.fail("min must be <= max (got [" + fmt(c.diameter_min) + ", " + fmt(c.diameter_max) + "])");
+    if (!continuous)
+      return c;
+    if (!(c.diameter_min < c.diameter_max))
+      d.fail("the cut-offs of distribution = " + quote(distribution_name(c.distribution)) +
+             " must have min < max (got [" + fmt(c.diameter_min) + ", " + fmt(c.diameter_max) +
+             "])");
+    const Val mean = f.need("mean");
+    c.mean = Number{kPositive}(mean);
+    c.sd = f.req("sd", Number{kPositive});
+    if (!(c.mean >= c.diameter_min && c.mean <= c.diameter_max))
+      mean.fail("must lie within the cut-offs " + d.path + " = [" + fmt(c.diameter_min) + ", " +
+                fmt(c.diameter_max) + "] (got " + fmt(c.mean) + ")");
+    const ComponentMoments m = component_moments(c);
+    if (!(m.acceptance >= kMinAcceptance)) {
+      std::string what =
+          "the cut-offs keep only " + fmt_short(100 * m.kept) + "% of the distribution";
+      if (c.basis == SizeBasis::Mass)
+        what += ", and by mass " + fmt_short(100 * m.acceptance) +
+                "% of the draws (each kept with probability (d_min/d)^3)";
+      d.fail(what + ", less than " + fmt_short(100 * kMinAcceptance) +
+             "%: widen them around mean, or check mean and sd (m)");
+    }
+    return c;
+  }
+
+  // table = [[d, fraction], ...]: diameters > 0 and distinct, fractions > 0 summing to 1;
+  // returned sorted by diameter.
+  std::vector<std::array<double, 2>> size_table(const Val& t) {
+    const auto* a = t.node.as_array();
+    if (!a)
+      t.fail("expected an array of [diameter, fraction] pairs, got " + type_name(t.node));
+    if (a->empty())
+      t.fail("must list at least one [diameter, fraction] pair");
+    std::vector<std::array<double, 2>> out;
+    std::map<double, std::size_t> seen; // diameter -> entry
+    double sum = 0;
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const Val e = t.at(k, *a->get(k));
+      const toml::array& pair = array_of(e, 2, "numbers ([diameter, fraction])");
+      const Val dv = e.at(0, *pair.get(0)), fv = e.at(1, *pair.get(1));
+      const double d = Number{kPositive}(dv), frac = Number{kPositive}(fv);
+      const auto [it, inserted] = seen.emplace(d, k);
+      if (!inserted)
+        dv.fail("diameter " + fmt(d) + " is already given in " + t.path + "[" +
+                std::to_string(it->second) + "]");
+      out.push_back({d, frac});
+      sum += frac;
+    }
+    if (!(std::abs(sum - 1) <= kFractionSumTolerance))
+      t.fail("the fractions sum to " + fmt_sum(sum) + ", not 1");
+    for (auto& e : out)
+      e[1] /= sum;
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
   void generate(const Fields& top) {
     if (!top.has("generate"))
       return;
     const toml::table& table = section(top, "generate");
     const Fields f(rep_, table, "generate",
-                   {"material", "count", "seed", "diameter", "region_min", "region_max"});
+                   {"material", "count", "seed", "diameter", "region_min", "region_max",
+                    "distribution", "basis", "mean", "sd", "table", "fractions", "components"});
     Generate& g = scene_.generate;
     g.enabled = true;
-    const Val mat = f.need("material");
-    g.material = kName(mat);
-    material_names_.resolve(mat, g.material);
+    g.first_particle = scene_.particles.size(); // [[particles]] are read first
+    // The size keys: of the one component, or of each [[generate.components]] entry.
+    const auto components = f.maybe("components");
+    std::vector<Location> size_at;
+    std::vector<std::string> size_path;
+    if (!components) {
+      if (auto v = f.maybe("fractions"))
+        v->fail("only with [[generate.components]] (how their fractions count)");
+      size_at.emplace_back();
+      size_path.emplace_back();
+      g.components.push_back(size_component(f, size_at.back(), size_path.back()));
+      g.material = g.components.front().material;
+    } else {
+      for (const char* key :
+           {"material", "distribution", "basis", "diameter", "mean", "sd", "table"})
+        if (auto v = f.maybe(key))
+          v->fail("with [[generate.components]], each component gives its own " + std::string(key));
+      if (auto v = f.maybe("fractions"))
+        g.fractions =
+            Choice{{"number", "mass"}}(*v) == "mass" ? SizeBasis::Mass : SizeBasis::Number;
+      const auto entries = table_array(f, "components");
+      if (entries.empty())
+        components->fail("must list at least one component");
+      std::map<std::string, std::string> names; // name -> the entry's path
+      double sum = 0;
+      for (const auto& [entry, path] : entries) {
+        const Fields cf(rep_, *entry, path,
+                        {"name", "material", "fraction", "distribution", "basis", "diameter",
+                         "mean", "sd", "table"});
+        size_at.emplace_back();
+        size_path.emplace_back();
+        SizeComponent c = size_component(cf, size_at.back(), size_path.back());
+        const auto name = cf.maybe("name");
+        c.name = name ? kName(*name) : c.material;
+        if (const auto [it, inserted] = names.emplace(c.name, path); !inserted) {
+          const Val at = name ? *name : cf.need("material");
+          at.fail("component name " + quote(c.name) + " is already used by " + it->second +
+                  (name ? "" : " (a component is named after its material unless it has a name)"));
+        }
+        if (entries.size() > 1)
+          c.fraction = cf.req("fraction", Number{kFraction});
+        else
+          cf.opt("fraction", c.fraction, Number{kFraction});
+        sum += c.fraction;
+        g.components.push_back(std::move(c));
+      }
+      if (!(std::abs(sum - 1) <= kFractionSumTolerance))
+        components->fail("the components' fractions (by " + std::string(basis_name(g.fractions)) +
+                         ") sum to " + fmt_sum(sum) + ", not 1");
+      for (SizeComponent& c : g.components)
+        c.fraction /= sum;
+    }
+    // The deposit's extreme diameters: the cells' edge, and the width the neighbour list takes.
+    std::size_t smallest = 0, largest = 0;
+    for (std::size_t k = 0; k < g.components.size(); ++k) {
+      if (g.components[k].diameter_min < g.components[smallest].diameter_min)
+        smallest = k;
+      if (g.components[k].diameter_max > g.components[largest].diameter_max)
+        largest = k;
+    }
+    g.diameter_min = g.components[smallest].diameter_min;
+    g.diameter_max = g.components[largest].diameter_max;
+    if (g.diameter_max > kMaxDiameterRatio * g.diameter_min) {
+      std::string span = fmt(g.diameter_min) + " m";
+      if (g.components.size() > 1)
+        span += " (" + size_path[smallest] + ") to " + fmt(g.diameter_max) + " m (" +
+                size_path[largest] + ")";
+      else
+        span += " to " + fmt(g.diameter_max) + " m";
+      rep_.fail(size_at[smallest], size_path[smallest],
+                "the deposit's diameters span " + span +
+                    ", d_max/d_min = " + fmt_short(g.diameter_max / g.diameter_min) +
+                    ", more than " + fmt_short(kMaxDiameterRatio) +
+                    ": the neighbour list's cells are 2 r_max + skin wide for every sphere, so "
+                    "each would hold about (d_max/d_min)^3 of the smallest spheres and every "
+                    "list build would test as many pairs per sphere (docs/scene-file.md, "
+                    "[generate])");
+    }
     const Val count = f.need("count");
     g.count = Integer{1, std::numeric_limits<int>::max()}(count);
     if (const std::string why = memory_shortfall(g.count); !why.empty())
       count.fail(why);
     if (auto v = f.maybe("seed"))
       g.seed = static_cast<unsigned long long>(Integer64{0}(*v));
-    const Val d = f.need("diameter");
-    const toml::array& a = array_of(d, 2, "numbers");
-    g.diameter_min = Number{kPositive}(d.at(0, *a.get(0)));
-    g.diameter_max = Number{kPositive}(d.at(1, *a.get(1)));
-    if (!(g.diameter_min <= g.diameter_max))
-      d.fail("min must be <= max (got [" + fmt(g.diameter_min) + ", " + fmt(g.diameter_max) + "])");
     g.region_min = f.req("region_min", Vec3{});
     const Val rmax = f.need("region_max");
     g.region_max = Vec3{}(rmax);

@@ -6,6 +6,7 @@
 #include "render/render_settings.hpp"
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -117,14 +118,37 @@ struct MaterialOverride {
   std::optional<RollingModel> rolling_model;
 };
 
+// How a size distribution or a set of fractions counts: by number of spheres or by their mass.
+enum class SizeBasis { Number, Mass };
+enum class SizeDistribution { Uniform, Normal, Lognormal, Table };
+
+// One component of a [generate] deposit (docs/scene-file.md, [generate]): a material and the
+// distribution of its diameters. The form without [[generate.components]] is one uniform
+// component by number with fraction 1.
+struct SizeComponent {
+  std::string name;     // [[generate.components]] name; default: the material's
+  std::string material; // a material's name
+  double density = 0;   // kg/m^3: the material's (set by the parser)
+  double fraction = 1;  // share of the deposit, by [generate] fractions (number or mass)
+  SizeDistribution distribution = SizeDistribution::Uniform;
+  SizeBasis basis = SizeBasis::Number;       // what the distribution or table describes
+  double diameter_min = 0, diameter_max = 0; // m: cut-offs (a table's smallest and largest)
+  double mean = 0, sd = 0; // m: normal and lognormal, of the diameter (untruncated)
+  std::vector<std::array<double, 2>> table; // (diameter m, fraction): sorted by diameter
+};
+
 // [generate]: a reproducible random cloud of non-overlapping spheres (appended to [[particles]]).
 struct Generate {
   bool enabled = false;
-  std::string material;
+  std::string material; // the form without components: its material (else empty)
   int count = 0;
   unsigned long long seed = 1;
-  double diameter_min = 0, diameter_max = 0;      // m; diameters uniform in [min, max]
+  // m: the smallest and largest diameter any component can draw (the cells' edge is 1.02 max)
+  double diameter_min = 0, diameter_max = 0;
   Vec3d region_min{0, 0, 0}, region_max{0, 0, 0}; // every sphere lies wholly inside this box
+  SizeBasis fractions = SizeBasis::Number;        // how the components' fractions count
+  std::vector<SizeComponent> components;          // empty: one uniform component (material)
+  std::size_t first_particle = 0; // index of the cloud's first sphere in Scene::particles
 };
 
 // [[stages]]: run one after another; each may change the physics and ends on a condition.
