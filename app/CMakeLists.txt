@@ -21,8 +21,12 @@ add_dependencies(rolldem_app rolldem_git_commit)
 target_include_directories(rolldem_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_source_files_properties(version_info.cpp PROPERTIES COMPILE_DEFINITIONS ROLLDEM_VERSION="${PROJECT_VERSION}")
 
-# `cmake --install build --prefix P`: P/bin/rolldem and P/share/rolldem/{examples,docs,README.md}.
+# `cmake --install build --prefix P`: P/bin/rolldem and P/share/rolldem/{examples,docs,README.md},
+# and the plotting scripts of Figs. 1 and 5 (with the awk file plot_fig1.sh reads beside it).
 install(TARGETS rolldem RUNTIME DESTINATION bin)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_fig1.sh ${PROJECT_SOURCE_DIR}/scripts/plot_fig5.sh
+        DESTINATION share/rolldem/scripts)
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/exact_rolling.awk DESTINATION share/rolldem/scripts)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION share/rolldem/examples)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION share/rolldem/docs)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION share/rolldem)

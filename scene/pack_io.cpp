@@ -119,7 +119,7 @@ Pack read_pack(const std::string& path) {
   };
   auto fail = [&](const std::string& what) { fail_at(1, what); };
   size_t expected = 0;
-  bool header = false, checksum = false;
+  bool header = false, checksum = false, counted = false;
   std::unordered_map<long long, int> id_line; // id -> line of its row
   std::size_t at = 0;
   while (at < text.size()) {
@@ -161,6 +161,7 @@ Pack read_pack(const std::string& path) {
         if (!(n >= 0 && n <= 1e15 && n == std::floor(n)))
           fail_at(13, "malformed particle count \"" + line + "\"");
         expected = static_cast<size_t>(n);
+        counted = true;
       } else if (line.rfind("# wall ", 0) == 0) {
         std::istringstream ws(line.substr(7));
         std::pair<std::string, Vec3d> w;
@@ -170,9 +171,11 @@ Pack read_pack(const std::string& path) {
           if (!std::isfinite(v))
             fail("wall " + w.first + ": a coordinate that is not a finite number");
         pack.walls.push_back(w);
-      } else if (line == kHeader)
+      } else if (line == kHeader) {
+        if (!counted)
+          fail("the column header comes before a \"# particles N\" line (N = the number of rows)");
         header = true;
-      else
+      } else
         fail("unexpected header line \"" + line + "\"");
       continue;
     }

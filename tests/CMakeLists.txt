@@ -123,3 +123,12 @@ add_executable(vtk_write_time vtk_write_time.cpp)
 target_link_libraries(vtk_write_time PRIVATE rolldem_app rolldem_warnings)
 add_test(NAME vtk_write_time COMMAND vtk_write_time 10 2)
 set_tests_properties(vtk_write_time PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# docs/first-scene.md done as it says, on examples/first_scene.toml (4 s in Release; labelled
+# slow: the sanitizers see the same code in the other run tests).
+add_test(NAME first_scene COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_first_scene.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(first_scene PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=passive)
+# A pack written by hand from docs/outputs.md's description loads and runs (seconds).
+add_test(NAME hand_pack COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hand_pack.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hand_pack PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# docs/timings.md and README.md's command table are those docs/data/timings.csv renders to.
+add_test(NAME timings_doc COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/timings.sh check)
