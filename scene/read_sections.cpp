@@ -421,12 +421,12 @@ private:
     g.diameter_min = g.components[smallest].diameter_min;
     g.diameter_max = g.components[largest].diameter_max;
     if (g.diameter_max > kMaxDiameterRatio * g.diameter_min) {
-      std::string span = fmt(g.diameter_min) + " m";
+      std::string span = fmt_short(g.diameter_min) + " m";
       if (g.components.size() > 1)
-        span += " (" + size_path[smallest] + ") to " + fmt(g.diameter_max) + " m (" +
+        span += " (" + size_path[smallest] + ") to " + fmt_short(g.diameter_max) + " m (" +
                 size_path[largest] + ")";
       else
-        span += " to " + fmt(g.diameter_max) + " m";
+        span += " to " + fmt_short(g.diameter_max) + " m";
       rep_.fail(size_at[smallest], size_path[smallest],
                 "the deposit's diameters span " + span +
                     ", d_max/d_min = " + fmt_short(g.diameter_max / g.diameter_min) +

@@ -132,3 +132,9 @@ add_test(NAME hand_pack COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hand_pack.
 set_tests_properties(hand_pack PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 # docs/timings.md and README.md's command table are those docs/data/timings.csv renders to.
 add_test(NAME timings_doc COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/timings.sh check)
+# [generate] size distributions: the old form's recorded cloud, each distribution's sample
+# moments against the requested truncated ones, mixtures by number and mass, the refusals, the
+# example scene (host, about a second).
+rolldem_add_host_test(test_size_distribution test_size_distribution.cpp)
+target_link_libraries(test_size_distribution PRIVATE rolldem_scene)
+target_compile_definitions(test_size_distribution PRIVATE ROLLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
