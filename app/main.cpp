@@ -1,8 +1,10 @@
 // rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]
-// [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem backends`.
+// [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem bench error-vs-time`,
+// `rolldem bench backends SCENE` (docs/running.md; how long each takes: docs/timings.md).
 // Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, a damaged or foreign
-// checkpoint, series.csv or .pvd file on --resume), 128 + signal
-// when stopped by SIGINT (130) or SIGTERM (143) after writing a checkpoint.
+// checkpoint, series.csv or .pvd file on --resume), 3 stopped by the run-time watchdog (the last
+// good state in failure_state.csv), 128 + signal when stopped by SIGINT (130) or SIGTERM (143)
+// after writing a checkpoint; `rolldem validate` exits 1 when a case is out of its tolerance.
 #include "backends_command.hpp"
 #include "error_vs_time_command.hpp"
 #include "interrupt.hpp"
@@ -169,7 +171,7 @@ int main(int argc, char** argv) {
   auto* evt = bench->add_subcommand(
       "error-vs-time", "Run time against error of every case at every setting of the sweep: "
                        "error_vs_time.csv, error_vs_time.md and bench_error_vs_time.png in DIR");
-  evt->add_flag("--quick", ec.quick, "The coarser documented sweep (within 15 min here)");
+  evt->add_flag("--quick", ec.quick, "The coarser documented sweep (its time: docs/timings.md)");
   evt->add_option("--out", ec.out, "Output folder (default out/bench_error_vs_time/)");
   evt->add_option("--threads", ec.threads,
                   "OpenMP threads of the retaining-wall runs (default: all cores)")

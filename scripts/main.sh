@@ -9,8 +9,9 @@
 # [generate] seeds + 1, + 2: rolldem run --ensemble 3 --ensemble-packs independent; jittered
 # copies of one pack spread 2.2-2.6x less, docs/results.md) and draws Fig. 5 as mean curves with
 # +- sd bands. ENSEMBLE=N sets the number of packs (the full job: 1 by default, since one full
-# push takes ~40 min here; each further pack ~3 min); VARIANTS="psi0 psi30 psi30_epsd" the
-# variants (the full job: psi0 psi30 by default, for time).
+# push takes about 20 min of a core; each further pack a few minutes); VARIANTS="psi0 psi30
+# psi30_epsd" the variants (the full job: psi0 psi30 by default, for time). How long each
+# takes: docs/timings.md.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
