@@ -56,7 +56,8 @@ public:
       : scene_(scene), dir_(dir), options_(options), sim_(simulation_config(scene)),
         guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene), vtk_(sim_, scene, dir),
         checkpoints_(scene.output.checkpoint_every, scene.output.checkpoint_wall_seconds),
-        fingerprint_(run_fingerprint(options.scene_hash, scene)) {
+        fingerprint_(run_fingerprint(options.scene_hash, scene)),
+        sizes_(generated_size_report(scene)) {
     std::filesystem::create_directories(dir_);
     // Fitted to the initial state, also when resuming: a resumed run draws the same frames.
     frames_ = std::make_unique<FrameWriter<ExecSpace, P>>(sim_, scene_.render, dir_);
@@ -89,6 +90,8 @@ public:
                  scene_.name.c_str(), dir_.c_str(), sim_.n(), options_.backend.c_str(),
                  options_.threads);
     print_accuracy(scene_.simulation);
+    if (sizes_)
+      print_size_report(*sizes_);
     segment_start_ = std::chrono::steady_clock::now();
     checkpoints_.start_clock();
     const size_t first = resumed ? static_cast<size_t>(resumed->index) : 0;
@@ -435,6 +438,8 @@ private:
          << "  \"peak_displacement\": " << num("%.6g", summary.peak_displacement) << ",\n";
     for (const auto& [k, v] : summary_entries_)
       js << "  \"" << k << "\": " << v << ",\n";
+    if (sizes_) // the [generate] cloud this run started from, against the requested sizes
+      js << "  \"generated_sizes\": " << size_report_json(*sizes_) << ",\n";
     js << "  \"wall_seconds\": " << num("%.6f", summary.wall_seconds) << ",\n"
        << "  \"ns_per_particle_step\": " << num("%.3f", summary.ns_per_particle_step) << "\n"
        << "}\n";
@@ -451,7 +456,8 @@ private:
   std::unique_ptr<FrameWriter<ExecSpace, P>> frames_;
   CheckpointPolicy checkpoints_;
   std::uint64_t fingerprint_;
-  std::string resume_path_;                            // the checkpoint resume_header() chose
+  std::optional<scene::SizeReport> sizes_; // of the [generate] cloud, if the run starts from it
+  std::string resume_path_;                // the checkpoint resume_header() chose
   std::map<std::string, std::string> summary_entries_; // extra summary.json entries
   std::string pack_path_;
   bool settled_ = false;             // the current stage ended settled

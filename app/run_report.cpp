@@ -1,8 +1,11 @@
 #include "app/run_report.hpp"
 
+#include "scene/generate_particles.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace rolldem {
 
@@ -81,6 +84,69 @@ void report_pack(const std::string& stage, const std::string& path,
       "in eq. (6) units for this %.4f m wide box\n",
       stage.c_str(), path.c_str(), s.particles, s.mass, s.height, s.bulk_density,
       m.friction_angle_deg, rankine, rankine * s.width / s.height, s.width);
+}
+
+std::optional<scene::SizeReport> generated_size_report(const scene::Scene& scene) {
+  const scene::Generate& g = scene.generate;
+  if (!g.enabled)
+    return std::nullopt;
+  const scene::GeneratedCloud cloud = scene::generate_cloud(g);
+  const std::size_t first = g.first_particle;
+  if (scene.particles.size() < first + cloud.particles.size())
+    return std::nullopt;
+  for (std::size_t k = 0; k < cloud.particles.size(); ++k) {
+    const scene::Particle &p = scene.particles[first + k], &q = cloud.particles[k];
+    if (p.radius != q.radius || p.position != q.position || p.material != q.material)
+      return std::nullopt;
+  }
+  return scene::size_report(g, cloud);
+}
+
+std::string size_report_json(const scene::SizeReport& r) {
+  auto pair = [](double requested, double generated) {
+    return "{\"requested\": " + num("%.6g", requested) +
+           ", \"generated\": " + num("%.6g", generated) + "}";
+  };
+  auto percentiles = [](double d10, double d50, double d90) {
+    return "\"d10_by_mass_m\": " + num("%.6g", d10) + ", \"d50_by_mass_m\": " + num("%.6g", d50) +
+           ", \"d90_by_mass_m\": " + num("%.6g", d90);
+  };
+  std::ostringstream js;
+  js << "{\n    \"count\": " << r.count << ",\n    \"fractions\": \""
+     << scene::basis_name(r.fractions) << "\",\n    " << percentiles(r.d10, r.d50, r.d90)
+     << ",\n    \"components\": [";
+  for (std::size_t c = 0; c < r.components.size(); ++c) {
+    const scene::SizeReport::Component& k = r.components[c];
+    js << (c ? "," : "") << "\n      {\"name\": " << json_string(k.name)
+       << ", \"material\": " << json_string(k.material) << ", \"distribution\": \""
+       << scene::distribution_name(k.distribution) << "\", \"basis\": \""
+       << scene::basis_name(k.basis) << "\", \"count\": " << k.count
+       << ",\n       \"number_fraction\": "
+       << pair(k.requested_number_fraction, k.generated_number_fraction)
+       << ",\n       \"mass_fraction\": "
+       << pair(k.requested_mass_fraction, k.generated_mass_fraction)
+       << ",\n       \"mean_d_m\": " << pair(k.requested_mean, k.generated_mean)
+       << ", \"sd_d_m\": " << pair(k.requested_sd, k.generated_sd) << ",\n       "
+       << percentiles(k.d10, k.d50, k.d90) << "}";
+  }
+  js << "\n    ]\n  }";
+  return js.str();
+}
+
+void print_size_report(const scene::SizeReport& r) {
+  std::fprintf(stderr,
+               "rolldem: [generate] %ld spheres, fractions by %s; d10, d50, d90 by mass %.4g, "
+               "%.4g, %.4g mm; generated (requested):\n",
+               r.count, scene::basis_name(r.fractions), 1e3 * r.d10, 1e3 * r.d50, 1e3 * r.d90);
+  for (const scene::SizeReport::Component& k : r.components)
+    std::fprintf(stderr,
+                 "  %s (%s, %s by %s): %ld spheres, number fraction %.4f (%.4f), mass fraction "
+                 "%.4f (%.4f), d by %s: mean %.4g (%.4g) mm, sd %.3g (%.3g) mm\n",
+                 k.name.c_str(), k.material.c_str(), scene::distribution_name(k.distribution),
+                 scene::basis_name(k.basis), k.count, k.generated_number_fraction,
+                 k.requested_number_fraction, k.generated_mass_fraction, k.requested_mass_fraction,
+                 scene::basis_name(k.basis), 1e3 * k.generated_mean, 1e3 * k.requested_mean,
+                 1e3 * k.generated_sd, 1e3 * k.requested_sd);
 }
 
 } // namespace rolldem

@@ -2,8 +2,10 @@
 //! Rankine passive reference (eq. (2)), plus the small formatting helpers of summary.json.
 #pragma once
 #include "scene/scene.hpp"
+#include "scene/size_distribution.hpp"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,5 +33,14 @@ double inertial_number(const PackStats& stats, double speed, double g, const sce
 void report_pack(const std::string& stage, const std::string& path,
                  const std::vector<scene::Particle>& particles, const scene::Scene& scene,
                  std::map<std::string, std::string>& summary);
+
+//! The [generate] cloud's sizes against the requested distribution, when the run starts from
+//! that cloud (the scene's particles at generate.first_particle are the cloud again); nullopt
+//! without [generate] or for a run from a pack (a variant, a jittered ensemble member).
+std::optional<scene::SizeReport> generated_size_report(const scene::Scene& scene);
+//! summary.json's "generated_sizes" value: a JSON object, indented for its place at depth 1.
+std::string size_report_json(const scene::SizeReport& report);
+//! What `rolldem run` prints of it: one line for the deposit, one per component.
+void print_size_report(const scene::SizeReport& report);
 
 } // namespace rolldem

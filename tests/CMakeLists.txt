@@ -138,3 +138,7 @@ add_test(NAME timings_doc COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/timings.sh 
 rolldem_add_host_test(test_size_distribution test_size_distribution.cpp)
 target_link_libraries(test_size_distribution PRIVATE rolldem_scene)
 target_compile_definitions(test_size_distribution PRIVATE ROLLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# examples/graded_deposit.toml --quick: runs and reports its generated size distribution
+# against the requested one (under a second in Release).
+add_test(NAME graded_deposit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_graded_deposit.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(graded_deposit PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
