@@ -739,3 +739,25 @@ TEST(SizeDistribution, ExampleSceneParsesAsTwoMaterialsByMass) {
     EXPECT_NEAR(r.components[c].generated_mass_fraction, r.components[c].requested_mass_fraction,
                 0.05);
 }
+
+TEST(SizeDistribution, QuickOverlayChangesAComponentByName) {
+  const std::string text = std::string(kHead) + kNumberMix +
+                           "[quick.generate]\ncount = 500\n[[quick.generate.components]]\n"
+                           "name = \"coarse\"\ndiameter = [0.0015, 0.002]\n";
+  const Scene full = parse_scene_string(text, "g.toml");
+  const Scene quick = parse_scene_string(text, "g.toml", true);
+  EXPECT_EQ(full.generate.count, 10001);
+  EXPECT_EQ(quick.generate.count, 500);
+  EXPECT_EQ(quick.generate.components.at(0).diameter_max, 0.002);
+  EXPECT_EQ(quick.generate.components.at(1).diameter_max, 0.0025);
+  // A component without a name cannot be changed under [quick]: the message says so.
+  const std::string unnamed = std::string(kHead) + kNumberMix +
+                              "[[quick.generate.components]]\nname = \"steel\"\nfraction = 0.5\n";
+  try {
+    parse_scene_string(unnamed, "g.toml", true);
+    ADD_FAILURE() << "parsed";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("quick.generate.components[0].name"), std::string::npos)
+        << e.what();
+  }
+}
