@@ -369,7 +369,7 @@ private:
       size_at.emplace_back();
       size_path.emplace_back();
       g.components.push_back(size_component(f, size_at.back(), size_path.back()));
-      g.material = g.components.front().material;
+      g.components.front().name = g.material = g.components.front().material;
     } else {
       for (const char* key :
            {"material", "distribution", "basis", "diameter", "mean", "sd", "table"})

@@ -287,6 +287,7 @@ TEST(SizeDistribution, FormWithoutComponentsDrawsTheRecordedCloud) {
   EXPECT_EQ(s.generate.components[0].distribution, SizeDistribution::Uniform);
   EXPECT_EQ(s.generate.components[0].basis, SizeBasis::Number);
   EXPECT_EQ(s.generate.material, "glass");
+  EXPECT_EQ(s.generate.components[0].name, "glass"); // the report's name for it
   const std::vector<Particle> parsed(s.particles.begin(), s.particles.end());
   const std::vector<Pinned> stages = {{0, 0x1.167aadd19630fp-10, 0x1.66b5b95d11a93p-10,
                                        0x1.6c230b1fd3f99p-10, 0x1.63017bfa74b7ap-10},
