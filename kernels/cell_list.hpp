@@ -86,7 +86,8 @@ public:
     Kokkos::Profiling::popRegion();
   }
 
-private:
+  // Public, not private: nvcc refuses a KOKKOS_LAMBDA inside a private or protected member
+  // function (CUDA's extended-lambda rules); the same below wherever a member launches one.
   template <class PositionView>
   void bounding_box(const PositionView& x, int n, real min_cell_size, ExecSpace space) {
     real lo[3], hi[3];

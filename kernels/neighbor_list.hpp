@@ -149,6 +149,8 @@ private:
   int_view prev_index_;
   bool permuted_ = false;
 
+public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member function
+
   void allocate_history(Buffers& b) {
     const int cap = static_cast<int>(b.neighbors.extent(0));
     if (static_cast<int>(b.shear.extent(0)) != cap)
@@ -172,6 +174,9 @@ private:
     Kokkos::parallel_for(
         Fill ? "rolldem::neighbor_fill" : "rolldem::neighbor_count",
         Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
+          // nvcc: an extended lambda may not first capture a variable inside `if constexpr`.
+          (void)nb;
+          (void)cnt;
           const real xi = x(i, 0), yi = x(i, 1), zi = x(i, 2), ri = radius(i);
           const int cx = g.coord(xi, 0), cy = g.coord(yi, 1), cz = g.coord(zi, 2);
           const int base = Fill ? row(i) : 0;

@@ -33,7 +33,7 @@ template <class T>
 struct SlotColumns {
   T *x, *y, *z;
   template <class View>
-  static SlotColumns of(const View& v) {
+  KOKKOS_INLINE_FUNCTION static SlotColumns of(const View& v) {
     T* p = v.data();
     const size_t s = v.extent(0);
     return {p, p + s, p + 2 * s};
@@ -120,7 +120,8 @@ struct PairForceKernel {
   KOKKOS_FORCEINLINE_FUNCTION void lane_loop(const Lanes& l, const int k0, const int k1) const {
     if (s.one_pair >= 0) { // one pair type: its parameters stay in registers
       const PairParamsT<F> pp = s.pairs(s.one_pair);
-      lane_loop<Vector>(l, k0, k1, [&](int) -> const PairParamsT<F>& { return pp; });
+      const PairParamsT<F>* one = &pp; // by pointer: nvcc takes `return pp` for a local's address
+      lane_loop<Vector>(l, k0, k1, [one](int) -> const PairParamsT<F>& { return *one; });
     } else {
       lane_loop<Vector>(l, k0, k1, [&](int k) -> const PairParamsT<F>& {
         return s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k]));

@@ -71,6 +71,11 @@ View gather_rows(const View& in, const RowView& rows, ExecSpace space, const cha
   const int e1 = static_cast<int>(in.extent(1)), e2 = static_cast<int>(in.extent(2));
   Kokkos::parallel_for(
       kernel, Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
+        // nvcc: an extended lambda may not first capture a variable inside `if constexpr`.
+        (void)out;
+        (void)in;
+        (void)e1;
+        (void)e2;
         const int o = rows(i);
         if constexpr (View::rank == 1) {
           out(i) = in(o);
