@@ -40,6 +40,9 @@ std::vector<Backend> built_backends(const std::vector<int>& threads) {
 #else
   (void)threads;
 #endif
+#ifdef KOKKOS_ENABLE_CUDA
+  b.push_back({"cuda", 1});
+#endif
   return b;
 }
 
@@ -183,6 +186,10 @@ int run_backends_worker(const BackendsCommand& c) {
 #ifdef KOKKOS_ENABLE_OPENMP
     if (c.backend == "openmp")
       return worker<Kokkos::OpenMP>(c);
+#endif
+#ifdef KOKKOS_ENABLE_CUDA
+    if (c.backend == "cuda")
+      return worker<Kokkos::Cuda>(c);
 #endif
     std::fprintf(stderr, "rolldem: backend %s is not built\n", c.backend.c_str());
     return 2;

@@ -21,19 +21,42 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
 
 namespace {
 
+// The backends rolldem instantiates (kernels/CMakeLists.txt), the default first: the fastest on
+// large scenes.
 std::vector<std::string> available_backends() {
   std::vector<std::string> b;
+#ifdef KOKKOS_ENABLE_CUDA
+  b.push_back("cuda");
+#endif
 #ifdef KOKKOS_ENABLE_OPENMP
   b.push_back("openmp");
 #endif
   b.push_back("serial");
   return b;
+}
+
+// --backend NAME: one of this build's, or a message that says which are built and, for a device
+// backend this build lacks, how to get one.
+CLI::Validator backend_check(const std::vector<std::string>& backends) {
+  return CLI::Validator(
+      [backends](std::string& b) -> std::string {
+        if (std::find(backends.begin(), backends.end(), b) != backends.end())
+          return "";
+        const std::string built = CLI::detail::join(backends, ", ");
+        if (b == "cuda")
+          return "this rolldem is built without the CUDA backend (built in: " + built +
+                 "); a CUDA build needs a Kokkos with CUDA: scripts/check_cuda_build.sh, "
+                 "scripts/gpu_run.sh (docs/running.md, \"GPU\")";
+        return "\"" + b + "\" is not a backend (built in: " + built + ")";
+      },
+      "BACKEND");
 }
 
 // A command's own status, or the documented one for what it throws: 2 for a bad scene, 1 else.
@@ -72,9 +95,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "Output folder (default out/<scene name>/)");
   run->add_option("--backend", backend,
                   "Kokkos backend: " + CLI::detail::join(backends, ", ") +
-                      " (default: openmp for scenes of 2000 particles or more, where it is"
-                      " the fastest; serial below, where thread start-up costs more than it saves)")
-      ->check(CLI::IsMember(backends));
+                      " (default: " + backends.front() +
+                      " for scenes of 2000 particles or more, where it is the fastest; serial "
+                      "below, where thread start-up costs more than it saves)")
+      ->check(backend_check(backends));
   run->add_option("--threads", threads, "Threads for the OpenMP backend (default: all cores)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "No progress line");
@@ -155,7 +179,7 @@ int main(int argc, char** argv) {
       "validate", "Run the exact-answer cases (docs/validation.md): a table and DIR/validate.json");
   validate->add_option("--out", vc.out, "Output folder (default out/validate/)");
   validate->add_option("--backend", vc.backend, "Kokkos backend (default serial)")
-      ->check(CLI::IsMember(backends));
+      ->check(backend_check(backends));
   validate->add_option("--threads", vc.threads, "Threads for the OpenMP backend (default 1)")
       ->check(CLI::PositiveNumber);
   validate
@@ -287,8 +311,14 @@ int main(int argc, char** argv) {
   rolldem::install_interrupt_handlers();
   try {
     options.scene_hash = rolldem::scene_file_hash(scene_path, quick);
+#ifdef KOKKOS_ENABLE_CUDA
+    if (backend == "cuda") {
+      options.threads = 1; // one device; its host threads are the host backend's business
+      rolldem::run_scene<Kokkos::Cuda>(scene, options);
+    } else
+#endif
 #ifdef KOKKOS_ENABLE_OPENMP
-    if (backend == "openmp") {
+        if (backend == "openmp") {
       options.threads = Kokkos::OpenMP().concurrency(); // public in 3.4 (static) and 4.x
       rolldem::run_scene<Kokkos::OpenMP>(scene, options);
     } else

@@ -644,5 +644,8 @@ template RunSummary run_scene<Kokkos::Serial>(const scene::Scene&, const RunOpti
 #ifdef KOKKOS_ENABLE_OPENMP
 template RunSummary run_scene<Kokkos::OpenMP>(const scene::Scene&, const RunOptions&);
 #endif
+#ifdef KOKKOS_ENABLE_CUDA
+template RunSummary run_scene<Kokkos::Cuda>(const scene::Scene&, const RunOptions&);
+#endif
 
 } // namespace rolldem

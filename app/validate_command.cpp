@@ -22,8 +22,13 @@ int run_validate_command(const ValidateCommand& command) {
               options.numerics.skin_fraction);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Record> records;
+#ifdef KOKKOS_ENABLE_CUDA
+  if (command.backend == "cuda")
+    records = run_validation<Kokkos::Cuda>(options);
+  else
+#endif
 #ifdef KOKKOS_ENABLE_OPENMP
-  if (command.backend == "openmp")
+      if (command.backend == "openmp")
     records = run_validation<Kokkos::OpenMP>(options);
   else
 #endif

@@ -23,10 +23,7 @@ std::string version_text() {
   add("openmp");
 #endif
 #ifdef KOKKOS_ENABLE_CUDA
-  add("cuda");
-#endif
-#ifdef KOKKOS_ENABLE_HIP
-  add("hip");
+  add("cuda"); // instantiated whenever Kokkos has it (kernels/CMakeLists.txt); HIP is not
 #endif
   // KOKKOS_VERSION is major * 10000 + minor * 100 + patch in 3.x and 4.x.
   const int kv = KOKKOS_VERSION;

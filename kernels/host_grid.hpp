@@ -17,8 +17,9 @@ inline int grid_cells(real extent, real cell, long cap) {
   return bounded >= 1 ? static_cast<int>(bounded) : 1;
 }
 
-// The cell in [0, cells) of a position already scaled to cell units; NaN -> 0.
-inline int grid_coord(real scaled, int cells) {
+// The cell in [0, cells) of a position already scaled to cell units; NaN -> 0. Also on devices
+// (the spatial sort's keys).
+KOKKOS_INLINE_FUNCTION int grid_coord(real scaled, int cells) {
   return scaled >= 0 ? (scaled < cells ? static_cast<int>(scaled) : cells - 1) : 0;
 }
 

@@ -150,7 +150,6 @@ private:
   bool permuted_ = false;
 
 public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member function
-
   void allocate_history(Buffers& b) {
     const int cap = static_cast<int>(b.neighbors.extent(0));
     if (static_cast<int>(b.shear.extent(0)) != cap)

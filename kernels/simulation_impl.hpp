@@ -234,34 +234,44 @@ void Simulation<ExecSpace, P>::rebuild_neighbors() {
 
 template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::sort_particles() {
-  if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace,
-                                            typename ExecSpace::memory_space>::accessible) {
-    return; // device backends: not implemented (locality matters less there)
-  } else {
-    Kokkos::Profiling::pushRegion("rolldem::spatial_sort");
+  Kokkos::Profiling::pushRegion("rolldem::spatial_sort");
+  const real cell = 2 * r_max_ + neighbors_.skin;
+  Kokkos::View<int*, device_type> perm;
+  bool identity = true;
+  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace,
+                                           typename ExecSpace::memory_space>::accessible) {
     space_.fence();
-    const auto order = spatial_order(particles_.x, particles_.n, 2 * r_max_ + neighbors_.skin);
-    Kokkos::View<int*, device_type> perm("sort_perm", particles_.n);
-    bool identity = true;
+    const auto order = spatial_order(particles_.x, particles_.n, cell);
+    perm = Kokkos::View<int*, device_type>("sort_perm", particles_.n);
     for (int i = 0; i < particles_.n; ++i) {
       perm(i) = order[i];
       identity &= order[i] == i;
     }
-    last_sort_step_ = steps_;
-    if (!identity) {
-      particles_ = gather_particles(particles_, perm, space_, "rolldem::permute_rows");
-      permute_rows(wall_shear_, perm, space_);
-      permute_rows(wall_spring_, perm, space_);
-      permute_rows(wall_load_, perm, space_);
-      permute_rows(wall_touch_, perm, space_);
-      permute_rows(pair_state_, perm, space_); // a pending opening follows its particles
-      if (neighbors_.builds > 0)
-        neighbors_.set_permutation(perm);
-      ++sorts_;
-      ++layout_version_;
-    }
-    Kokkos::Profiling::popRegion();
+  } else {
+    // Device backends: the same order, made on the device (one reduction tells the host whether
+    // it is the identity).
+    perm = spatial_order_in(particles_.x, particles_.n, cell, space_);
+    int moved = 0;
+    const auto pv = perm;
+    Kokkos::parallel_reduce(
+        "rolldem::sort_moved", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
+        KOKKOS_LAMBDA(const int i, int& m) { m += pv(i) != i; }, moved);
+    identity = moved == 0;
   }
+  last_sort_step_ = steps_;
+  if (!identity) {
+    particles_ = gather_particles(particles_, perm, space_, "rolldem::permute_rows");
+    permute_rows(wall_shear_, perm, space_);
+    permute_rows(wall_spring_, perm, space_);
+    permute_rows(wall_load_, perm, space_);
+    permute_rows(wall_touch_, perm, space_);
+    permute_rows(pair_state_, perm, space_); // a pending opening follows its particles
+    if (neighbors_.builds > 0)
+      neighbors_.set_permutation(perm);
+    ++sorts_;
+    ++layout_version_;
+  }
+  Kokkos::Profiling::popRegion();
 }
 
 template <class ExecSpace, class P>

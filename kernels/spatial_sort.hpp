@@ -7,6 +7,8 @@
 #include "particles.hpp"
 #include "types.hpp"
 
+#include <Kokkos_Sort.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -14,7 +16,53 @@
 
 namespace rolldem {
 
+// The sort's grid: slabs one cell thick along the longest axis a, cells across them (b, c).
+// Made on the host from the positions' bounds; its key() is the same arithmetic on every
+// backend, so the host and the device order agree.
+struct SortGrid {
+  int a = 0, b = 1, c = 2;
+  int dims[3] = {1, 1, 1};
+  real lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+
+  // lo/hi: the bounds of the finite coordinates (NaN ignored), each clamped into +-1e300.
+  static SortGrid make(const real (&lo)[3], const real (&hi)[3], int n, real cell) {
+    SortGrid g;
+    for (int d = 0; d < 3; ++d) {
+      g.lo[d] = lo[d];
+      g.hi[d] = hi[d];
+    }
+    for (int d = 1; d < 3; ++d)
+      if (hi[d] - lo[d] > hi[g.a] - lo[g.a])
+        g.a = d;
+    g.b = (g.a + 1) % 3;
+    g.c = (g.a + 2) % 3;
+    // Along a: slabs one cell thick. Across: at most ~8 cells per particle
+    // in all (a dense pack has fewer than one), so that a sparse or blown-up cloud cannot ask for
+    // a huge key table.
+    const long cap = 8L * n + 64;
+    g.dims[g.a] = grid_cells(hi[g.a] - lo[g.a], cell, std::max(1, n));
+    const long across = std::max(1L, cap / g.dims[g.a]);
+    for (int d : {g.b, g.c})
+      g.dims[d] = grid_cells(hi[d] - lo[d], cell, across);
+    while (static_cast<long>(g.dims[g.b]) * g.dims[g.c] > across)
+      (g.dims[g.b] >= g.dims[g.c] ? g.dims[g.b] : g.dims[g.c]) /= 2;
+    return g;
+  }
+  long keys() const { return static_cast<long>(dims[a]) * dims[b] * dims[c]; }
+  KOKKOS_INLINE_FUNCTION int coord(real v, int d) const {
+    const real w = (hi[d] - lo[d]) / dims[d];
+    return grid_coord(w > 0 ? (v - lo[d]) / w : 0, dims[d]);
+  }
+  // The cell of (x0, x1, x2), slab-major: [0, keys()).
+  KOKKOS_INLINE_FUNCTION int key(real x0, real x1, real x2) const {
+    const real v[3] = {x0, x1, x2};
+    return static_cast<int>(
+        (static_cast<long>(coord(v[a], a)) * dims[b] + coord(v[b], b)) * dims[c] + coord(v[c], c));
+  }
+};
+
 // perm[new] = old for the n first rows of a host-readable position View; `cell` >= list cutoff.
+// The order: by cell key, then by the previous index (a stable counting sort).
 template <class PositionView>
 std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
   real lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -23,38 +71,64 @@ std::vector<int> spatial_order(const PositionView& x, int n, real cell) {
       lo[d] = std::min(lo[d], static_cast<real>(x(i, d)));
       hi[d] = std::max(hi[d], static_cast<real>(x(i, d)));
     }
-  int a = 0;
-  for (int d = 1; d < 3; ++d)
-    if (hi[d] - lo[d] > hi[a] - lo[a])
-      a = d;
-  const int b = (a + 1) % 3, c = (a + 2) % 3;
-  // Along a: slabs one cell thick. Across: at most ~8 cells per particle
-  // in all (a dense pack has fewer than one), so that a sparse or blown-up cloud cannot ask for
-  // a huge key table.
-  int dims[3];
-  const long cap = 8L * n + 64;
-  dims[a] = grid_cells(hi[a] - lo[a], cell, std::max(1, n));
-  const long across = std::max(1L, cap / dims[a]);
-  for (int d : {b, c})
-    dims[d] = grid_cells(hi[d] - lo[d], cell, across);
-  while (static_cast<long>(dims[b]) * dims[c] > across)
-    (dims[b] >= dims[c] ? dims[b] : dims[c]) /= 2;
-  auto coord = [&](real v, int d) {
-    const real w = (hi[d] - lo[d]) / dims[d];
-    return grid_coord(w > 0 ? (v - lo[d]) / w : 0, dims[d]);
-  };
-  const long n_keys = static_cast<long>(dims[a]) * dims[b] * dims[c];
+  const SortGrid g = SortGrid::make(lo, hi, n, cell);
+  const long n_keys = g.keys();
   std::vector<int> key(n), start(n_keys + 1, 0), perm(n);
   for (int i = 0; i < n; ++i) {
-    key[i] = static_cast<int>((static_cast<long>(coord(x(i, a), a)) * dims[b] + coord(x(i, b), b)) *
-                                  dims[c] +
-                              coord(x(i, c), c));
+    key[i] = g.key(x(i, 0), x(i, 1), x(i, 2));
     ++start[key[i] + 1];
   }
   for (long k = 0; k < n_keys; ++k)
     start[k + 1] += start[k];
   for (int i = 0; i < n; ++i)
     perm[start[key[i]]++] = i; // counting sort: stable in i
+  return perm;
+}
+
+// The same order computed in `space` (device backends: no host round trip but the bounds'
+// six numbers): the bounds by reductions, each particle's key (cell, previous index) as one
+// 64-bit number, sorted by Kokkos::sort; keys are distinct, so the order is deterministic and
+// equals spatial_order's.
+template <class PositionView, class ExecSpace>
+Kokkos::View<int*, typename ExecSpace::memory_space> spatial_order_in(const PositionView& x, int n,
+                                                                      real cell, ExecSpace space) {
+  using Space = typename ExecSpace::memory_space;
+  real lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) {
+    real mn, mx;
+    Kokkos::parallel_reduce(
+        "rolldem::sort_bounds", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int i, real& m) {
+          const real v = x(i, d);
+          if (v < m)
+            m = v;
+        },
+        Kokkos::Min<real>(mn));
+    Kokkos::parallel_reduce(
+        "rolldem::sort_bounds", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+        KOKKOS_LAMBDA(const int i, real& m) {
+          const real v = x(i, d);
+          if (v > m)
+            m = v;
+        },
+        Kokkos::Max<real>(mx));
+    lo[d] = std::min(real(1e300), mn); // as the host loop, which starts from +-1e300
+    hi[d] = std::max(real(-1e300), mx);
+  }
+  const SortGrid g = SortGrid::make(lo, hi, n, cell);
+  Kokkos::View<long long*, Space> keys(Kokkos::view_alloc("sort_keys", Kokkos::WithoutInitializing),
+                                       n);
+  const long long nn = n;
+  Kokkos::parallel_for(
+      "rolldem::sort_keys", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+      KOKKOS_LAMBDA(const int i) {
+        keys(i) = static_cast<long long>(g.key(x(i, 0), x(i, 1), x(i, 2))) * nn + i;
+      });
+  Kokkos::sort(keys);
+  Kokkos::View<int*, Space> perm(Kokkos::view_alloc("sort_perm", Kokkos::WithoutInitializing), n);
+  Kokkos::parallel_for(
+      "rolldem::sort_perm", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
+      KOKKOS_LAMBDA(const int i) { perm(i) = static_cast<int>(keys(i) % nn); });
   return perm;
 }
 

@@ -5,9 +5,11 @@
 #include "backends.hpp"
 #include "kernels/cell_list.hpp"
 #include "kernels/neighbor_list.hpp"
+#include "kernels/spatial_sort.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -443,4 +445,57 @@ TYPED_TEST(NeighborListTest, DeferredListHoldsExactlyTheParticlesReachedFromAnEa
   }
   nl.index.build_deferred(n, 1, TypeParam());
   EXPECT_EQ(nl.index.n_deferred, 0);
+}
+
+// The spatial sort made in the execution space (what device backends use, kernels/spatial_sort.hpp)
+// is the host's order, permutation for permutation: on the clustered cloud, on a slab-shaped one
+// (another longest axis), on a cloud with a stray particle far away and with non-finite
+// coordinates (the watchdog's business; the order must still be a permutation), and on 0 and 1
+// particles. A test that the order does what it is for: consecutive indices end up close.
+TYPED_TEST(NeighborListTest, DeviceSpatialOrderIsTheHostOrder) {
+  const double cell = 2 * kRMax + kSkin;
+  auto check = [&](const Cloud& c, const char* what) -> std::vector<int> {
+    DeviceCloud<TypeParam> d(c);
+    const auto host_x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d.x);
+    const std::vector<int> expect = spatial_order(host_x, c.n(), cell);
+    const auto perm = spatial_order_in(d.x, c.n(), cell, TypeParam());
+    const auto got_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), perm);
+    const std::vector<int> got(got_h.data(), got_h.data() + c.n());
+    EXPECT_EQ(got, expect) << what;
+    std::vector<int> sorted = got;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 0; i < c.n(); ++i)
+      if (sorted[i] != i) {
+        ADD_FAILURE() << what << ": not a permutation";
+        break;
+      }
+    return got;
+  };
+  const Cloud cloud = make_cloud(3000, 300, 7);
+  const std::vector<int> order = check(cloud, "clustered cloud");
+  // Locality: after the sort, consecutive particles are far closer on average than before.
+  double before = 0, after = 0;
+  for (int k = 1; k < cloud.n(); ++k) {
+    auto dist = [&](int i, int j) {
+      const Vec3 e = cloud.x[i] - cloud.x[j];
+      return std::sqrt(dot(e, e));
+    };
+    before += dist(k - 1, k);
+    after += dist(order[k - 1], order[k]);
+  }
+  EXPECT_LT(after, 0.25 * before);
+
+  Cloud slab = make_cloud(2000, 0, 8);
+  for (auto& p : slab.x)
+    p = {p.x * 0.1, p.y * 0.2, p.z * 3}; // longest along z
+  check(slab, "slab along z");
+  Cloud stray = make_cloud(500, 0, 9);
+  stray.x[17] = {1e3, -2e3, 5e2};
+  check(stray, "a stray particle");
+  Cloud broken = make_cloud(500, 0, 10);
+  broken.x[3] = {std::nan(""), 0.01, 0.01};
+  broken.x[40] = {0.01, std::numeric_limits<double>::infinity(), 0.01};
+  check(broken, "non-finite coordinates");
+  check(make_cloud(1, 0, 11), "one particle");
+  check(Cloud{}, "no particle");
 }

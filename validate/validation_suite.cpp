@@ -132,5 +132,8 @@ template std::vector<Record> run_validation<Kokkos::Serial>(const ValidationOpti
 #ifdef KOKKOS_ENABLE_OPENMP
 template std::vector<Record> run_validation<Kokkos::OpenMP>(const ValidationOptions&);
 #endif
+#ifdef KOKKOS_ENABLE_CUDA
+template std::vector<Record> run_validation<Kokkos::Cuda>(const ValidationOptions&);
+#endif
 
 } // namespace rolldem::validation
