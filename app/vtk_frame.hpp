@@ -106,14 +106,17 @@ public:
     std::vector<double> normal, velocity;
     for (int k = 0; k < sim.walls().n; ++k) {
       const auto& wall = sim.walls().w[k];
-      const auto polygon =
-          render::clip_plane_to_box({wall.point.x, wall.point.y, wall.point.z},
-                                    {wall.normal.x, wall.normal.y, wall.normal.z}, lo, hi);
+      // Named arrays, not braced lists in the calls: nvcc's host pass (CUDA builds compile this
+      // file with nvcc_wrapper) mis-parses braced lists beside Eigen's accessors.
+      const std::array<double, 3> point = {wall.point.x, wall.point.y, wall.point.z};
+      const std::array<double, 3> facing = {wall.normal.x, wall.normal.y, wall.normal.z};
+      const auto polygon = render::clip_plane_to_box(point, facing, lo, hi);
       if (polygon.size() < 3)
         continue;
       for (const auto& q : polygon) {
         d.connectivity.push_back(static_cast<std::int64_t>(d.n_points()));
-        d.points.insert(d.points.end(), {q.x(), q.y(), q.z()});
+        for (int c = 0; c < 3; ++c)
+          d.points.push_back(q[c]);
       }
       d.offsets.push_back(static_cast<std::int64_t>(d.connectivity.size()));
       index.push_back(k);

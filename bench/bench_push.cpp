@@ -1,7 +1,7 @@
 // Push-stage benchmark: loads a settled pack into the retaining-wall scene, switches on the push
 // stage's physics (friction, rolling variant, moving wall at full speed) and times a fixed
 // number of steps with the per-phase profile of Simulation::step().
-//   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp]
+//   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp|cuda]
 //              [--precision double|mixed|float] [--series FILE --every N]
 // Prints ns per particle-step in total (wall and process CPU time) and per phase, and the kernel
 // instantiation, then an estimate of the bytes a step moves per particle (bench/memory_floor.hpp)
@@ -152,7 +152,14 @@ int main(int argc, char** argv) {
     if (o.backend == "openmp")
       return run<Kokkos::OpenMP>(o);
 #endif
-    return run<Kokkos::Serial>(o);
+#ifdef KOKKOS_ENABLE_CUDA
+    if (o.backend == "cuda")
+      return run<Kokkos::Cuda>(o);
+#endif
+    if (o.backend == "serial")
+      return run<Kokkos::Serial>(o);
+    std::fprintf(stderr, "bench_push: backend %s is not built in\n", o.backend.c_str());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_push: %s\n", e.what());
     return 1;

@@ -7,7 +7,11 @@
 # present); then compiles rolldem against it with nvcc into build-cuda/ and fails on any compile
 # error, or on any warning in rolldem's own code. It runs nothing: this machine has no GPU
 # (scripts/gpu_run.sh runs it on one).
-#   bash scripts/check_cuda_build.sh [CMAKE_ARGS...]
+#   bash scripts/check_cuda_build.sh [CMAKE_ARGS...]     (ROLLDEM_CUDA_BUILD_DIR: default build-cuda/)
+# CMake runs the project with the host compiler and Kokkos's kokkos_launch_compiler, which hands
+# only the translation units that use Kokkos to nvcc_wrapper (scene/'s toml++ does not survive
+# nvcc's host pass). Double precision and no tests by default (the compile check's time);
+# scripts/gpu_run.sh adds the tests and the other precisions.
 # Needs nvcc (CUDA 13 here: /usr/local/cuda/bin/nvcc, or NVCC/CUDA_HOME). Not part of .ci/run:
 # its time is in docs/timings.md.
 set -euo pipefail
@@ -49,3 +53,33 @@ if [ ! -f "$prefix/.complete" ]; then
   touch "$prefix/.complete"
 fi
 echo "[cuda] Kokkos with CUDA in $prefix"
+
+build=${ROLLDEM_CUDA_BUILD_DIR:-$here/build-cuda}
+log=$build/cuda_build.log
+mkdir -p "$build"
+echo "[cuda] configuring rolldem in $build"
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DKokkos_ROOT="$prefix" \
+  -DROLLDEM_PRECISIONS=double -DROLLDEM_NATIVE=OFF -DROLLDEM_ENABLE_TESTS=OFF "$@" > "$build/configure.log" ||
+  { cat "$build/configure.log"; exit 1; }
+grep -q "Enabled Kokkos devices:.*CUDA" "$build/configure.log" ||
+  { echo "[cuda] the Kokkos in $prefix has no CUDA"; exit 1; }
+echo "[cuda] compiling rolldem with nvcc (log: $log)"
+status=0
+cmake --build "$build" -j"$jobs" > "$log" 2>&1 || status=$?
+# Warnings in rolldem's own files (nvcc's "file(line): warning", gcc's "file:line:col: warning"),
+# not in the system's or Kokkos's headers.
+own=$(grep -E "^$here/(kernels|setup|app|render|scene|validate|bench|tests)/[^ :(]+[:(][0-9]+[):].*(warning|error)" "$log" |
+  sort -u || true)
+if [ -n "$own" ]; then
+  echo "[cuda] errors or warnings in rolldem's code:"
+  echo "$own" | head -50
+  exit 1
+fi
+if [ "$status" != 0 ]; then
+  echo "[cuda] the build failed:"
+  grep -E "error|FAILED" "$log" | head -30
+  exit 1
+fi
+nm -C "$build/kernels/librolldem_core.a" 2>/dev/null | grep -q "Simulation<Kokkos::Cuda" ||
+  { echo "[cuda] no Simulation<Kokkos::Cuda> in librolldem_core.a"; exit 1; }
+echo "[cuda] rolldem compiles for CUDA ($arch, $sm) without a warning in its code: $build/app/rolldem"
