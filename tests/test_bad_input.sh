@@ -34,4 +34,20 @@ for file in "$src"/tests/scenes/bad/*.toml; do
   n=$((n + 1))
 done
 [ "$n" -ge 180 ] || fail "only $n bad scenes"
+
+# A backend this build lacks: exit 2, a message that says which are built (and, for CUDA, how
+# to get it), nothing written; `rolldem --version` lists the same backends.
+backends=$("$rolldem" --version | sed -n 's/^Kokkos [0-9.]*; backends: //p')
+[ -n "$backends" ] || fail "--version lists no backends"
+for b in cuda hip; do
+  case ", $backends," in *", $b,"*) continue ;; esac
+  set +e
+  "$rolldem" run "$src/examples/rolling_sphere.toml" --backend "$b" --out "$out/$b" 2>"$out/err" >/dev/null
+  rc=$?
+  set -e
+  [ "$rc" = 2 ] || fail "--backend $b: exit status $rc, not 2"
+  grep -qF "(built in: " "$out/err" || fail "--backend $b: no list of the built backends: $(cat "$out/err")"
+  [ "$b" != cuda ] || grep -qF "built without the CUDA backend" "$out/err" || fail "--backend cuda: $(cat "$out/err")"
+  [ ! -e "$out/$b" ] || fail "--backend $b: the output folder was created"
+done
 echo "$n bad scenes: exit status 2, message naming the place, nothing written"
