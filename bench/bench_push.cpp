@@ -1,7 +1,8 @@
 // Push-stage benchmark: loads a settled pack into the retaining-wall scene, switches on the push
 // stage's physics (friction, rolling variant, moving wall at full speed) and times a fixed
 // number of steps with the per-phase profile of Simulation::step().
-//   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend serial|openmp|cuda]
+//   bench_push SCENE PACK [--variant psi30] [--steps 2000] [--warmup 200] [--backend
+//   serial|openmp|cuda]
 //              [--precision double|mixed|float] [--series FILE --every N]
 // Prints ns per particle-step in total (wall and process CPU time) and per phase, and the kernel
 // instantiation, then an estimate of the bytes a step moves per particle (bench/memory_floor.hpp)

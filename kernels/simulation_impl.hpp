@@ -251,12 +251,7 @@ void Simulation<ExecSpace, P>::sort_particles() {
     // Device backends: the same order, made on the device (one reduction tells the host whether
     // it is the identity).
     perm = spatial_order_in(particles_.x, particles_.n, cell, space_);
-    int moved = 0;
-    const auto pv = perm;
-    Kokkos::parallel_reduce(
-        "rolldem::sort_moved", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
-        KOKKOS_LAMBDA(const int i, int& m) { m += pv(i) != i; }, moved);
-    identity = moved == 0;
+    identity = moved_rows(perm, space_) == 0;
   }
   last_sort_step_ = steps_;
   if (!identity) {

@@ -132,6 +132,16 @@ Kokkos::View<int*, typename ExecSpace::memory_space> spatial_order_in(const Posi
   return perm;
 }
 
+// How many rows a permutation moves (perm(i) != i), reduced in `space`.
+template <class PermView, class ExecSpace>
+int moved_rows(const PermView& perm, ExecSpace space) {
+  int moved = 0;
+  Kokkos::parallel_reduce(
+      "rolldem::sort_moved", Kokkos::RangePolicy<ExecSpace>(space, 0, perm.extent(0)),
+      KOKKOS_LAMBDA(const int i, int& m) { m += perm(i) != i; }, moved);
+  return moved;
+}
+
 //! out(k, ...) = in(rows(k), ...) for every k < rows.extent(0): a new View of in's type (any
 //! rank 1 to 3, any value type) and label, in kernel `kernel`. Permutes (rows = a permutation)
 //! and compacts (rows = the kept indices, ascending) a per-particle View.

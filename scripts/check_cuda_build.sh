@@ -65,7 +65,7 @@ grep -q "Enabled Kokkos devices:.*CUDA" "$build/configure.log" ||
   { echo "[cuda] the Kokkos in $prefix has no CUDA"; exit 1; }
 echo "[cuda] compiling rolldem with nvcc (log: $log)"
 status=0
-cmake --build "$build" -j"$jobs" > "$log" 2>&1 || status=$?
+cmake --build "$build" -j"$jobs" -- -k 0 > "$log" 2>&1 || status=$? # -k 0: every error at once
 # Warnings in rolldem's own files (nvcc's "file(line): warning", gcc's "file:line:col: warning"),
 # not in the system's or Kokkos's headers.
 own=$(grep -E "^$here/(kernels|setup|app|render|scene|validate|bench|tests)/[^ :(]+[:(][0-9]+[):].*(warning|error)" "$log" |
