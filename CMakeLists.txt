@@ -12,6 +12,15 @@ option(ROLLDEM_SANITIZE "Build with address and undefined-behaviour sanitizers" 
 option(ROLLDEM_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(ROLLDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(ROLLDEM_FUZZ "Build the libFuzzer target of the scene parser (fuzz/; needs clang)" OFF)
+# MPI domain decomposition (parallel/, docs/mpi.md): on when an MPI for C++ is found (Debian's
+# Open MPI: libopenmpi-dev, scripts/setup.sh). Off, the build holds no MPI symbol and every
+# command is unchanged.
+set(MPI_CXX_SKIP_MPICXX ON) # the C API only: not the deprecated C++ bindings (libmpi_cxx)
+find_package(MPI QUIET COMPONENTS CXX)
+option(ROLLDEM_MPI "Build the MPI layer (parallel/mpi_*; needs MPI for C++)" ${MPI_CXX_FOUND})
+if(ROLLDEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Kokkos: scripts/setup.sh installs one into .cache/kokkos; -DKokkos_ROOT=... picks any other (>= 3.4).
 list(APPEND CMAKE_PREFIX_PATH "${CMAKE_CURRENT_SOURCE_DIR}/.cache/kokkos")
@@ -40,6 +49,7 @@ endif()
 add_subdirectory(scene)
 add_subdirectory(kernels)
 add_subdirectory(setup)
+add_subdirectory(parallel)
 add_subdirectory(render)
 add_subdirectory(validate)
 add_subdirectory(app)

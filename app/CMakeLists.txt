@@ -8,6 +8,11 @@ set_source_files_properties(error_vs_time_command.cpp PROPERTIES COMPILE_DEFINIT
   ROLLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render rolldem_validate PRIVATE rolldem_warnings)
+# With ROLLDEM_MPI the app links the MPI layer (`rolldem --version` names the MPI library);
+# without it nothing of MPI is linked.
+if(ROLLDEM_MPI)
+  target_link_libraries(rolldem_app PUBLIC rolldem_parallel_mpi)
+endif()
 
 add_executable(rolldem main.cpp)
 target_link_libraries(rolldem PRIVATE rolldem_app CLI11::CLI11 rolldem_warnings)

@@ -2,6 +2,9 @@
 
 #include "rolldem_git_commit.h" // generated at build time (cmake/git_commit.cmake)
 #include "scene/accuracy_presets.hpp"
+#ifdef ROLLDEM_WITH_MPI
+#include "parallel/mpi_context.hpp"
+#endif
 
 #include <Kokkos_Core.hpp>
 
@@ -32,9 +35,14 @@ std::string version_text() {
   const int kv = KOKKOS_VERSION;
   const std::string kokkos = std::to_string(kv / 10000) + "." + std::to_string(kv / 100 % 100) +
                              "." + std::to_string(kv % 100);
+#ifdef ROLLDEM_WITH_MPI
+  const std::string mpi = "MPI: " + parallel::mpi_library_version() + " (ROLLDEM_MPI=ON)\n";
+#else
+  const std::string mpi = "MPI: not built in (ROLLDEM_MPI=OFF)\n";
+#endif
   const scene::AccuracyPreset& preset = *scene::accuracy_preset(scene::kDefaultAccuracy);
   return std::string("rolldem ") + ROLLDEM_VERSION + " (commit " + ROLLDEM_GIT_COMMIT + ")\n" +
-         "Kokkos " + kokkos + "; backends: " + backends + "\n" +
+         "Kokkos " + kokkos + "; backends: " + backends + "\n" + mpi +
          "default precision: " + preset.precision + " (accuracy \"" + preset.name + "\")\n";
 }
 

@@ -1,5 +1,6 @@
 // `rolldem --version`: the rolldem version and git commit it was built from, the Kokkos it was
-// built against, the backends built in, and the default precision.
+// built against, the backends built in, whether MPI is built in (ROLLDEM_MPI), and the default
+// precision.
 #pragma once
 #include <string>
 

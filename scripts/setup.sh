@@ -11,7 +11,7 @@ prefix="$cache/kokkos"
 pkgs=(build-essential cmake ninja-build pkg-config dpkg-dev xz-utils
       libeigen3-dev libosmesa6-dev libpng-dev libgtest-dev libgmock-dev
       libtomlplusplus-dev libcli11-dev libfmt-dev libbenchmark-dev
-      libfreetype-dev fonts-dejavu-core gnuplot-nox)
+      libfreetype-dev fonts-dejavu-core gnuplot-nox libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

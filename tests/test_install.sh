@@ -20,6 +20,12 @@ grep -Eq '^rolldem [0-9]+\.[0-9]+ \(commit [0-9a-f]{12}(-dirty)?\)$|^rolldem [0-
   || { echo "bad version line:"; cat version.txt; exit 1; }
 grep -Eq '^Kokkos [34]\.[0-9]+\.[0-9]+; backends: serial' version.txt || { cat version.txt; exit 1; }
 grep -q '^default precision: double' version.txt || { cat version.txt; exit 1; }
+# The MPI line says what the build has (ROLLDEM_MPI in the build's cache).
+if grep -q '^ROLLDEM_MPI:BOOL=ON$' "$build/CMakeCache.txt"; then
+  grep -Eq '^MPI: .+ \(MPI [0-9]+\.[0-9]+\) \(ROLLDEM_MPI=ON\)$' version.txt || { cat version.txt; exit 1; }
+else
+  grep -q '^MPI: not built in (ROLLDEM_MPI=OFF)$' version.txt || { cat version.txt; exit 1; }
+fi
 
 "$bin" run "$share/examples/rolling_sphere.toml" --out rs --quiet 2> run.log
 [ -s rs/series.csv ] && [ -s rs/summary.json ] || { cat run.log; exit 1; }
