@@ -3,6 +3,8 @@
 
 #include <mpi.h>
 
+#include <stdexcept>
+
 namespace rolldem::parallel {
 
 std::string mpi_library_version() {
@@ -32,6 +34,63 @@ MpiSession::~MpiSession() {
   MPI_Finalized(&finalized);
   if (finalize_ && !finalized)
     MPI_Finalize();
+}
+
+namespace {
+constexpr int kCountTag = 2701, kRowsTag = 2702;
+
+void check(int status, const char* what) {
+  if (status != MPI_SUCCESS)
+    throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+} // namespace
+
+ReceivedRows exchange_rows(const std::vector<int>& neighbors, const std::vector<int>& send_offset,
+                           const double* send, int width) {
+  const int n = static_cast<int>(neighbors.size());
+  std::vector<int> send_count(n), recv_count(n);
+  std::vector<MPI_Request> req(2 * static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    send_count[k] = send_offset[k + 1] - send_offset[k];
+    check(
+        MPI_Irecv(&recv_count[k], 1, MPI_INT, neighbors[k], kCountTag, MPI_COMM_WORLD, &req[2 * k]),
+        "MPI_Irecv");
+    check(MPI_Isend(&send_count[k], 1, MPI_INT, neighbors[k], kCountTag, MPI_COMM_WORLD,
+                    &req[2 * k + 1]),
+          "MPI_Isend");
+  }
+  check(MPI_Waitall(2 * n, req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+  ReceivedRows out;
+  out.offset.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k)
+    out.offset[k + 1] = out.offset[k] + recv_count[k];
+  out.rows.resize(static_cast<std::size_t>(out.offset[n]) * width);
+  for (int k = 0; k < n; ++k) {
+    check(MPI_Irecv(out.rows.data() + static_cast<std::size_t>(out.offset[k]) * width,
+                    recv_count[k] * width, MPI_DOUBLE, neighbors[k], kRowsTag, MPI_COMM_WORLD,
+                    &req[2 * k]),
+          "MPI_Irecv");
+    check(MPI_Isend(send + static_cast<std::size_t>(send_offset[k]) * width, send_count[k] * width,
+                    MPI_DOUBLE, neighbors[k], kRowsTag, MPI_COMM_WORLD, &req[2 * k + 1]),
+          "MPI_Isend");
+  }
+  check(MPI_Waitall(2 * n, req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+  return out;
+}
+
+long sum_over_ranks(long value) {
+  long sum = 0;
+  check(MPI_Allreduce(&value, &sum, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD), "MPI_Allreduce");
+  return sum;
+}
+
+std::vector<long> gather_all(long value) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  std::vector<long> out(size);
+  check(MPI_Allgather(&value, 1, MPI_LONG, out.data(), 1, MPI_LONG, MPI_COMM_WORLD),
+        "MPI_Allgather");
+  return out;
 }
 
 } // namespace rolldem::parallel

@@ -2,6 +2,7 @@
 //! Everything MPI-free (the decomposition, ghost plans, packing) is in the other parallel/ files.
 #pragma once
 #include <string>
+#include <vector>
 
 namespace rolldem::parallel {
 
@@ -24,5 +25,25 @@ private:
   int rank_ = 0, size_ = 1;
   bool finalize_ = false;
 };
+
+//! Rows received from the adjacent ranks: neighbors[k]'s rows are
+//! rows[offset[k] * width .. offset[k + 1] * width).
+struct ReceivedRows {
+  std::vector<int> offset;
+  std::vector<double> rows;
+};
+
+//! One exchange with the adjacent ranks on MPI_COMM_WORLD (a ghost update, or a migration):
+//! neighbors ascending, and rank r lists s exactly when s lists r (adjacency is symmetric);
+//! `send` holds the rows for neighbors[k] at send_offset[k] * width .., each `width` doubles
+//! (a packed host buffer: parallel/ghost_plan.hpp). First the row counts, then the rows: every
+//! message nonblocking, posted at once, then waited for.
+ReceivedRows exchange_rows(const std::vector<int>& neighbors, const std::vector<int>& send_offset,
+                           const double* send, int width);
+
+//! Sum of a value over all ranks (the reductions of docs/mpi.md: one per output row).
+long sum_over_ranks(long value);
+//! Every rank's value, on every rank, in rank order.
+std::vector<long> gather_all(long value);
 
 } // namespace rolldem::parallel

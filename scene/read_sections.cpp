@@ -4,6 +4,7 @@
 
 #include "scene/memory_check.hpp"
 #include "scene/particle_sources.hpp"
+#include "scene/read_parallel.hpp"
 #include "scene/toml_reader.hpp"
 
 #include <cmath>
@@ -25,7 +26,8 @@ public:
   SceneDescription parse() {
     const Fields top(rep_, root_, "",
                      {"simulation", "output", "materials", "interactions", "walls", "particles",
-                      "generate", "pack", "probes", "render", "stages", "variants", "quick"});
+                      "generate", "pack", "probes", "render", "stages", "variants", "quick",
+                      "parallel"});
     scene_.source = source_;
     scene_.name = std::filesystem::path(source_).stem().string();
     simulation(top);
@@ -42,6 +44,7 @@ public:
     render(top);
     stages(top);
     variants(top);
+    read_parallel(rep_, source_, top, scene_.parallel); // scene/read_parallel.cpp
     if (!top.has("output"))
       scene_.output.every = scene_.simulation.duration / 1000;
     return {std::move(scene_), std::move(where_)};

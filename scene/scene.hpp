@@ -155,6 +155,14 @@ struct Variant {
   std::vector<MaterialOverride> materials;
 };
 
+// [parallel] (docs/mpi.md): how an MPI run divides the domain; a one-rank run ignores it.
+struct ParallelSection {
+  std::optional<std::array<int, 3>> ranks_grid; // [nx, ny, nz]; empty: chosen from the box
+  // "<source>:<line>:<col>: parallel.ranks_grid", for the messages of the decomposition, which
+  // checks the grid against the rank count and the interaction range when the run starts.
+  std::string ranks_grid_where;
+};
+
 struct Scene {
   std::string name;   // from the file name (stem) unless [simulation].name is set
   std::string source; // file path, for messages
@@ -170,6 +178,7 @@ struct Scene {
   std::string pack_file; // [pack] file: initial particles from a saved pack (resolved path)
   std::vector<Stage> stages;
   std::vector<Variant> variants;
+  ParallelSection parallel;
   // Everything that decides the saved pack, as canonical TOML (packing_recipe.hpp): an earlier
   // run's pack is reused when this and the particles it starts from are the same.
   std::string packing_recipe;

@@ -123,3 +123,21 @@ add_executable(vtk_write_time vtk_write_time.cpp)
 target_link_libraries(vtk_write_time PRIVATE rolldem_app rolldem_warnings)
 add_test(NAME vtk_write_time COMMAND vtk_write_time 10 2)
 set_tests_properties(vtk_write_time PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# The MPI layer's pure geometry (parallel/decomposition.hpp): no MPI, no Kokkos (milliseconds).
+rolldem_add_host_test(test_decomposition test_decomposition.cpp)
+target_link_libraries(test_decomposition PRIVATE rolldem_parallel)
+# The ghost-exchange plan and its pack/unpack kernels in one process, every backend: a pile split
+# into 2 to 8 sub-domains against brute force (no MPI, no Simulation: links Kokkos only; ~1 s).
+add_executable(test_ghost_plan test_ghost_plan.cpp kokkos_test_main.cpp)
+target_link_libraries(test_ghost_plan PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
+add_test(NAME test_ghost_plan COMMAND test_ghost_plan)
+set_tests_properties(test_ghost_plan PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# The MPI layer under mpirun: 1, 2 and 4 ranks exchange the ghosts of a pile and check them;
+# bad grids refused with exit 2 (ROLLDEM_MPI only; a few seconds).
+if(ROLLDEM_MPI)
+  add_executable(mpi_smoke mpi_smoke.cpp)
+  target_link_libraries(mpi_smoke PRIVATE rolldem_parallel_mpi rolldem_warnings)
+  add_test(NAME mpi_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_smoke.sh
+    $<TARGET_FILE:mpi_smoke> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_smoke PROPERTIES TIMEOUT 300)
+endif()

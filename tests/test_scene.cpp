@@ -1290,3 +1290,23 @@ TEST(PackJitter, ReproducibleFromTheSeedBoundedAndValid) {
   EXPECT_THROW(rolldem::scene::jittered(pack, -1e-9, 1, 0.1), SceneError);
   EXPECT_THROW(rolldem::scene::jittered(pack, std::nan(""), 1, 0.1), SceneError);
 }
+
+TEST(SceneParse, ParallelRanksGrid) {
+  EXPECT_FALSE(parse_scene_string(kMinimal, "m.toml").parallel.ranks_grid);
+  EXPECT_FALSE(parse_scene_string(std::string(kMinimal) + "[parallel]\n", "m.toml")
+                   .parallel.ranks_grid); // an empty table: the grid is chosen at run time
+  const Scene s =
+      parse_scene_string(std::string(kMinimal) + "[parallel]\nranks_grid = [2, 3, 1]\n", "p.toml");
+  ASSERT_TRUE(s.parallel.ranks_grid);
+  EXPECT_EQ(*s.parallel.ranks_grid, (std::array<int, 3>{2, 3, 1}));
+  // Where the decomposition's messages point (it checks the grid against the rank count).
+  EXPECT_EQ(s.parallel.ranks_grid_where, "p.toml:16:14: parallel.ranks_grid");
+  // The [quick] overlay may change it.
+  const std::string quick = std::string(kMinimal) +
+                            "[parallel]\nranks_grid = [2, 3, 1]\n[quick.parallel]\n" +
+                            "ranks_grid = [1, 1, 4]\n";
+  EXPECT_EQ(*parse_scene_string(quick, "q.toml").parallel.ranks_grid,
+            (std::array<int, 3>{2, 3, 1}));
+  EXPECT_EQ(*parse_scene_string(quick, "q.toml", true).parallel.ranks_grid,
+            (std::array<int, 3>{1, 1, 4}));
+}

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The MPI layer under mpirun (tests/mpi_smoke.cpp): 1, 2 and 4 ranks (oversubscribed on a small
+# machine) start, decompose a 2,304-sphere pile, exchange ghosts and check them; a grid that is
+# not the rank count and a sub-domain thinner than the interaction range are refused with exit
+# status 2 before any exchange. A few seconds.
+set -euo pipefail
+bin=$1
+mpirun=${2:-mpirun}
+# Open MPI refuses to run as root without these; one thread per rank; no single-copy transfers
+# (containers often forbid the ptrace they need).
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 \
+  OMP_WAIT_POLICY=passive OMPI_MCA_btl_vader_single_copy_mechanism=none \
+  OMPI_MCA_rmaps_base_oversubscribe=1
+fail() { echo "mpi_smoke: $*"; exit 1; }
+
+check_run() { # ranks, expected grid line
+  local out
+  out=$("$mpirun" -np "$1" "$bin") || fail "-np $1 failed: $out"
+  echo "$out"
+  grep -q "^grid $2, 2304 particles" <<< "$out" || fail "-np $1: expected grid $2"
+  [ "$(grep -c '^rank [0-9]*: owned [0-9]*, ghosts [0-9]*, neighbours [0-9]*$' <<< "$out")" = "$1" ] \
+    || fail "-np $1: expected $1 rank lines"
+  [ "$(tail -n 1 <<< "$out")" = ok ] || fail "-np $1: not ok"
+}
+check_run 1 "1 x 1 x 1"
+check_run 2 "2 x 1 x 1"
+check_run 4 "2 x 2 x 1"
+
+check_refused() { # expected message, mpirun arguments...
+  local expect=$1 status=0 out
+  shift
+  out=$("$mpirun" "$@" 2>&1) || status=$?
+  [ "$status" = 2 ] || fail "$*: exit status $status, expected 2: $out"
+  grep -qF "$expect" <<< "$out" || fail "$*: message: $out"
+  grep -q '^rank ' <<< "$out" && fail "$*: ran past the decomposition: $out"
+  echo "refused as expected: $(grep -F "$expect" <<< "$out" | head -n 1)"
+}
+check_refused "--grid: 3 x 1 x 1 makes 3 sub-domains but the run has 2 ranks" \
+  -np 2 "$bin" --grid 3 1 1
+check_refused "are thinner than the interaction range 0.03 m" -np 2 "$bin" --grid 1 1 2 --range 0.03
+echo "mpi_smoke: ok"
