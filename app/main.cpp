@@ -8,6 +8,7 @@
 #include "interrupt.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/kokkos_session.hpp"
+#include "parallel/launched_ranks.hpp"
 #include "render_command.hpp"
 #include "run_checkpoint.hpp"
 #include "run_driver.hpp"
@@ -253,6 +254,15 @@ int main(int argc, char** argv) {
     scene = rolldem::scene::parse_scene_file(scene_path, quick);
   } catch (const rolldem::scene::SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  // Started on several ranks (mpirun -np N): the run is not decomposed yet (docs/mpi.md), and N
+  // copies of the whole run would write one folder, so refuse before anything is written.
+  if (const int ranks = rolldem::parallel::launched_ranks(); ranks > 1) {
+    std::fprintf(stderr,
+                 "error: rolldem run on %d MPI ranks is not implemented yet (docs/mpi.md); run "
+                 "it on one rank\n",
+                 ranks);
     return 2;
   }
   if (backend.empty())

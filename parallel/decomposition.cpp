@@ -81,12 +81,13 @@ Int3 choose_grid(const Vec3d& length, int ranks, double range, const Vec3d& grav
                              ")");
   const int up = vertical_axis(gravity);
   std::optional<Int3> best;
-  std::tuple<bool, double> best_key{};
+  std::tuple<bool, double, int, int> best_key{};
   for (const Int3& g : factorizations(ranks)) {
     if (!fits(g, length, range))
       continue;
-    const std::tuple<bool, double> key{up >= 0 && g[up] > 1, cut_surface(g, length)};
-    if (!best || key < best_key) { // strict: the first in lexicographic order wins a tie
+    const std::tuple<bool, double, int, int> key{up >= 0 && g[up] > 1, cut_surface(g, length),
+                                                 -g[0], -g[1]};
+    if (!best || key < best_key) {
       best = g;
       best_key = key;
     }

@@ -47,8 +47,8 @@ struct SubDomain {
 //! `range` wide: among the factorizations nx ny nz = ranks that fit, those that do not cut the
 //! axis of gravity (a pile is cut in x and y: its weight sits on the floor, so cutting z loads
 //! the bottom ranks), then the least cut surface (sum over cuts of the cut plane's area: the
-//! ghost volume), then the smallest (nx, ny, nz) in lexicographic order. Throws
-//! DecompositionError if none fits.
+//! ghost volume), then the most cuts along x, then along y. Throws DecompositionError if none
+//! fits.
 Int3 choose_grid(const Vec3d& length, int ranks, double range, const Vec3d& gravity);
 
 //! The axis along the gravity vector (largest |component|), or -1 for no gravity.

@@ -1,6 +1,8 @@
 // A deterministic pile for the MPI layer's tests (tests/test_ghost_plan.cpp and the mpirun
-// smoke test): spheres of radius in [0.8, 1.2] r on a jittered lattice of spacing 2.1 r in a box
-// nx x ny x nz cells from the origin, some pairs in contact and some within the skin.
+// smoke test): spheres of radius in [0.8, 1.2] r, one at a uniformly random point of each cell
+// of a lattice of spacing 2.1 r, nx x ny x nz cells from the origin. Geometry only (some
+// overlap): the distances to a cut plane and between centres take every value, so a ghost rule
+// that is a little too short or too long shows.
 #pragma once
 #include <array>
 #include <cmath>
@@ -21,7 +23,7 @@ struct Pile {
 inline Pile make_pile(int nx, int ny, int nz, double r = 0.002, unsigned seed = 27) {
   Pile p;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> radius(0.8 * r, 1.2 * r), jitter(-0.15 * r, 0.15 * r);
+  std::uniform_real_distribution<double> radius(0.8 * r, 1.2 * r), jitter(-1.05 * r, 1.05 * r);
   const double h = 2.1 * r;
   double r_min = 1e300;
   for (int k = 0; k < nz; ++k)

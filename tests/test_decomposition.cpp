@@ -41,8 +41,12 @@ TEST(ChooseGrid, TheAxisOfGravityIsCutOnlyWhenNothingElseFits) {
   // Without gravity the least surface wins.
   EXPECT_EQ(choose_grid({0.1, 0.1, 1.0}, 2, 0.01, kNoGravity), (Int3{1, 1, 2}));
   EXPECT_EQ(choose_grid({0.1, 0.1, 0.1}, 8, 0.01, kNoGravity), (Int3{2, 2, 2}));
-  // Gravity along x: x is the axis left whole.
+  // A tie in cut area: x is cut first, then y.
+  EXPECT_EQ(choose_grid({0.1, 0.1, 0.1}, 2, 0.01, kNoGravity), (Int3{2, 1, 1}));
+  EXPECT_EQ(choose_grid({0.1, 0.1, 0.1}, 4, 0.01, kNoGravity), (Int3{2, 2, 1}));
+  // Gravity along x: x is the axis left whole (y before z at a tie).
   EXPECT_EQ(choose_grid({1.0, 0.1, 0.1}, 2, 0.01, {-9.81, 0, 0}), (Int3{1, 2, 1}));
+  EXPECT_EQ(choose_grid({1.0, 0.1, 0.1}, 4, 0.01, {-9.81, 0, 0}), (Int3{1, 2, 2}));
   // Too thin to cut across: x and y are 0.01 m, narrower than two ranges of 0.006 m.
   EXPECT_EQ(choose_grid({0.01, 0.01, 1.0}, 2, 0.006, kDown), (Int3{1, 1, 2}));
 }
@@ -169,8 +173,9 @@ TEST(Decomposition, EveryPointHasExactlyOneOwnerAndLiesInItsBounds) {
       for (int a = 0; a < 3; ++a)
         in &= p[a] >= b.lo[a] && p[a] < b.hi[a]; // half open: a cut belongs to the upper side
       holders += in;
-      if (in)
+      if (in) {
         ASSERT_EQ(r, o);
+      }
     }
     ASSERT_EQ(holders, 1) << p[0] << " " << p[1] << " " << p[2];
     ASSERT_EQ(d.bounds(o).distance2(p), 0.0);

@@ -86,8 +86,9 @@ void check_plans(const Pile& p, const Decomposition& d, int* total_ghosts = null
       const auto it = ranks[a].sent.find(b);
       const std::vector<int> got = it == ranks[a].sent.end() ? std::vector<int>{} : it->second;
       EXPECT_EQ(got, expect) << "rank " << a << " -> rank " << b;
-      if (it == ranks[a].sent.end())
+      if (it == ranks[a].sent.end()) {
         EXPECT_TRUE(expect.empty()) << "rank " << b << " needs ghosts of non-adjacent rank " << a;
+      }
       ghosts[b].insert(got.begin(), got.end());
       total += static_cast<int>(got.size());
     }
@@ -110,8 +111,9 @@ void check_plans(const Pile& p, const Decomposition& d, int* total_ghosts = null
       EXPECT_TRUE(ghosts[oj].count(i)) << "pair " << i << "-" << j;
     }
   EXPECT_GT(pairs, p.size()); // a pile: several neighbours per particle
-  if (d.ranks() > 1)
+  if (d.ranks() > 1) {
     EXPECT_GT(split_pairs, 0);
+  }
   if (total_ghosts)
     *total_ghosts = total;
 }

@@ -9,7 +9,7 @@ mpirun=${2:-mpirun}
 # Open MPI refuses to run as root without these; one thread per rank; no single-copy transfers
 # (containers often forbid the ptrace they need).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 \
-  OMP_WAIT_POLICY=passive OMPI_MCA_btl_vader_single_copy_mechanism=none \
+  OMP_WAIT_POLICY=passive OMP_PROC_BIND=false OMPI_MCA_btl_vader_single_copy_mechanism=none \
   OMPI_MCA_rmaps_base_oversubscribe=1
 fail() { echo "mpi_smoke: $*"; exit 1; }
 
@@ -31,9 +31,9 @@ check_refused() { # expected message, mpirun arguments...
   shift
   out=$("$mpirun" "$@" 2>&1) || status=$?
   [ "$status" = 2 ] || fail "$*: exit status $status, expected 2: $out"
-  grep -qF "$expect" <<< "$out" || fail "$*: message: $out"
+  grep -qF -- "$expect" <<< "$out" || fail "$*: message: $out"
   grep -q '^rank ' <<< "$out" && fail "$*: ran past the decomposition: $out"
-  echo "refused as expected: $(grep -F "$expect" <<< "$out" | head -n 1)"
+  echo "refused as expected: $(grep -F -- "$expect" <<< "$out" | head -n 1)"
 }
 check_refused "--grid: 3 x 1 x 1 makes 3 sub-domains but the run has 2 ranks" \
   -np 2 "$bin" --grid 3 1 1

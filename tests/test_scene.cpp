@@ -1292,6 +1292,9 @@ TEST(PackJitter, ReproducibleFromTheSeedBoundedAndValid) {
 }
 
 TEST(SceneParse, ParallelRanksGrid) {
+  const Scene good = parse_scene_file(kScenes + "/good.toml");
+  ASSERT_TRUE(good.parallel.ranks_grid);
+  EXPECT_EQ(*good.parallel.ranks_grid, (std::array<int, 3>{2, 1, 1}));
   EXPECT_FALSE(parse_scene_string(kMinimal, "m.toml").parallel.ranks_grid);
   EXPECT_FALSE(parse_scene_string(std::string(kMinimal) + "[parallel]\n", "m.toml")
                    .parallel.ranks_grid); // an empty table: the grid is chosen at run time
