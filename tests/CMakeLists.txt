@@ -133,11 +133,12 @@ target_link_libraries(test_ghost_plan PRIVATE rolldem_parallel GTest::gtest roll
 add_test(NAME test_ghost_plan COMMAND test_ghost_plan)
 set_tests_properties(test_ghost_plan PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The MPI layer under mpirun: 1, 2 and 4 ranks exchange the ghosts of a pile and check them;
-# bad grids refused with exit 2 (ROLLDEM_MPI only; a few seconds).
+# bad grids refused with exit 2; `rolldem run` on 2 ranks refused (not decomposed yet), on one
+# an ordinary run (ROLLDEM_MPI only; about 10 s).
 if(ROLLDEM_MPI)
   add_executable(mpi_smoke mpi_smoke.cpp)
   target_link_libraries(mpi_smoke PRIVATE rolldem_parallel_mpi rolldem_warnings)
   add_test(NAME mpi_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_smoke.sh
-    $<TARGET_FILE:mpi_smoke> ${MPIEXEC_EXECUTABLE})
+    $<TARGET_FILE:mpi_smoke> ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
   set_tests_properties(mpi_smoke PROPERTIES TIMEOUT 300)
 endif()

@@ -2,10 +2,14 @@
 # The MPI layer under mpirun (tests/mpi_smoke.cpp): 1, 2 and 4 ranks (oversubscribed on a small
 # machine) start, decompose a 2,304-sphere pile, exchange ghosts and check them; a grid that is
 # not the rank count and a sub-domain thinner than the interaction range are refused with exit
-# status 2 before any exchange. A few seconds.
+# status 2 before any exchange. Given the rolldem binary and the source tree, also: `rolldem run`
+# on 2 ranks refuses to start (exit 2, nothing written: not decomposed yet), and on one rank
+# under mpirun it is an ordinary rolldem. About 10 s.
 set -euo pipefail
 bin=$1
 mpirun=${2:-mpirun}
+rolldem=${3:-} # with the source tree ($4): `rolldem run` under mpirun -np 2 refuses to start
+src=${4:-}
 # Open MPI refuses to run as root without these; one thread per rank; no single-copy transfers
 # (containers often forbid the ptrace they need).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 \
@@ -38,4 +42,15 @@ check_refused() { # expected message, mpirun arguments...
 check_refused "--grid: 3 x 1 x 1 makes 3 sub-domains but the run has 2 ranks" \
   -np 2 "$bin" --grid 3 1 1
 check_refused "are thinner than the interaction range 0.03 m" -np 2 "$bin" --grid 1 1 2 --range 0.03
+
+if [ -n "$rolldem" ]; then
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+  # Not decomposed yet (docs/mpi.md): two copies of the run would write one folder.
+  check_refused "rolldem run on 2 MPI ranks is not implemented yet" \
+    -np 2 "$rolldem" run "$src/examples/rolling_sphere.toml" --out "$work/out" --quiet
+  [ ! -e "$work/out" ] || fail "rolldem run on 2 ranks wrote $work/out"
+  # One rank under mpirun is an ordinary run.
+  "$mpirun" -np 1 "$rolldem" --version | grep -q '^MPI: ' || fail "mpirun -np 1 rolldem --version"
+fi
 echo "mpi_smoke: ok"
