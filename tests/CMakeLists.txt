@@ -142,3 +142,16 @@ if(ROLLDEM_MPI)
     $<TARGET_FILE:mpi_smoke> ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
   set_tests_properties(mpi_smoke PROPERTIES TIMEOUT 300)
 endif()
+# Migration in one process, every backend and precision: a pile's leavers packed with every field
+# of the particle field list and assembled at their new owners (links Kokkos only; ~1 s).
+add_executable(test_migration test_migration.cpp kokkos_test_main.cpp)
+target_link_libraries(test_migration PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
+add_test(NAME test_migration COMMAND test_migration)
+set_tests_properties(test_migration PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# kernels/ and the MPI-free part of parallel/ hold no MPI symbol; without ROLLDEM_MPI neither does
+# rolldem (nm; a second).
+set(no_mpi_files $<TARGET_FILE:rolldem_core> $<TARGET_FILE:rolldem_parallel>)
+if(NOT ROLLDEM_MPI)
+  list(APPEND no_mpi_files $<TARGET_FILE:rolldem>)
+endif()
+add_test(NAME no_mpi_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_no_mpi_symbols.sh ${no_mpi_files})
