@@ -155,3 +155,10 @@ if(NOT ROLLDEM_MPI)
   list(APPEND no_mpi_files $<TARGET_FILE:rolldem>)
 endif()
 add_test(NAME no_mpi_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_no_mpi_symbols.sh ${no_mpi_files})
+# Contact histories by partner global id in one process, every backend, double and mixed: records
+# seen from each particle, re-attached to a list built afresh after a shuffle, bit for bit as the
+# kernels' own permuted transfer (links Kokkos only; ~1 s).
+add_executable(test_pair_histories test_pair_histories.cpp kokkos_test_main.cpp)
+target_link_libraries(test_pair_histories PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
+add_test(NAME test_pair_histories COMMAND test_pair_histories)
+set_tests_properties(test_pair_histories PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
