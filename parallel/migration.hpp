@@ -41,6 +41,12 @@ void pack_field(const View& v, const IndexView& rows, const BufferView& buffer, 
       "rolldem::migrate_pack",
       Kokkos::RangePolicy<ExecSpace>(space, 0, static_cast<int>(rows.extent(0))),
       KOKKOS_LAMBDA(const int m) {
+        // nvcc: an extended lambda may not first capture a variable inside `if constexpr`.
+        (void)v;
+        (void)buffer;
+        (void)col;
+        (void)e1;
+        (void)e2;
         const int i = rows(m);
         if constexpr (View::rank == 1) {
           buffer(m, col) = static_cast<double>(v(i));
@@ -64,6 +70,11 @@ void unpack_field(const BufferView& buffer, const View& v, int first, int col, E
       "rolldem::migrate_unpack",
       Kokkos::RangePolicy<ExecSpace>(space, 0, static_cast<int>(buffer.extent(0))),
       KOKKOS_LAMBDA(const int m) {
+        (void)v; // nvcc: no first capture inside `if constexpr`
+        (void)buffer;
+        (void)col;
+        (void)e1;
+        (void)e2;
         const int i = first + m;
         if constexpr (View::rank == 1) {
           v(i) = static_cast<T>(buffer(m, col));
@@ -86,6 +97,10 @@ void copy_field_rows(const View& in, const IndexView& rows, const View& out, Exe
       "rolldem::migrate_keep",
       Kokkos::RangePolicy<ExecSpace>(space, 0, static_cast<int>(rows.extent(0))),
       KOKKOS_LAMBDA(const int m) {
+        (void)in; // nvcc: no first capture inside `if constexpr`
+        (void)out;
+        (void)e1;
+        (void)e2;
         const int i = rows(m);
         if constexpr (View::rank == 1) {
           out(m) = in(i);
