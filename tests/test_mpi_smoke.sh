@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The MPI layer under mpirun (tests/mpi_smoke.cpp): 1, 2 and 4 ranks (oversubscribed on a small
-# machine) start, decompose a 2,304-sphere pile, exchange ghosts and check them; a grid that is
+# machine) start, decompose a 2,304-sphere pile, exchange ghosts and check them, move every
+# sphere by up to half the interaction range and migrate the leavers with every field (each rank
+# then holds exactly the spheres in its sub-domain, every field bit for bit); a grid that is
 # not the rank count and a sub-domain thinner than the interaction range are refused with exit
 # status 2 before any exchange. Given the rolldem binary and the source tree, also: `rolldem run`
 # on 2 ranks refuses to start (exit 2, nothing written: not decomposed yet), and on one rank
@@ -24,6 +26,11 @@ check_run() { # ranks, expected grid line
   grep -q "^grid $2, 2304 particles" <<< "$out" || fail "-np $1: expected grid $2"
   [ "$(grep -c '^rank [0-9]*: owned [0-9]*, ghosts [0-9]*, neighbours [0-9]*$' <<< "$out")" = "$1" ] \
     || fail "-np $1: expected $1 rank lines"
+  [ "$(grep -c '^migration: rank [0-9]*: left [0-9]*, arrived [0-9]*, owned [0-9]*$' <<< "$out")" = "$1" ] \
+    || fail "-np $1: expected $1 migration lines"
+  if [ "$1" -gt 1 ]; then # particles did cross the cuts
+    grep -q '^migration: rank [0-9]*: left [1-9]' <<< "$out" || fail "-np $1: nobody migrated"
+  fi
   [ "$(tail -n 1 <<< "$out")" = ok ] || fail "-np $1: not ok"
 }
 check_run 1 "1 x 1 x 1"
