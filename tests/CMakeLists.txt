@@ -142,3 +142,42 @@ target_compile_definitions(test_size_distribution PRIVATE ROLLDEM_SOURCE_DIR="${
 # against the requested one (under a second in Release).
 add_test(NAME graded_deposit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_graded_deposit.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(graded_deposit PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# The MPI layer's pure geometry (parallel/decomposition.hpp): no MPI, no Kokkos (milliseconds).
+rolldem_add_host_test(test_decomposition test_decomposition.cpp)
+target_link_libraries(test_decomposition PRIVATE rolldem_parallel)
+# The ghost-exchange plan and its pack/unpack kernels in one process, every backend: a pile split
+# into 2 to 8 sub-domains against brute force (no MPI, no Simulation: links Kokkos only; ~1 s).
+add_executable(test_ghost_plan test_ghost_plan.cpp kokkos_test_main.cpp)
+target_link_libraries(test_ghost_plan PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
+add_test(NAME test_ghost_plan COMMAND test_ghost_plan)
+set_tests_properties(test_ghost_plan PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# The MPI layer under mpirun: 1, 2 and 4 ranks exchange the ghosts of a pile and check them;
+# bad grids refused with exit 2; `rolldem run` on 2 ranks refused (not decomposed yet), on one
+# an ordinary run (ROLLDEM_MPI only; about 10 s).
+if(ROLLDEM_MPI)
+  add_executable(mpi_smoke mpi_smoke.cpp)
+  target_link_libraries(mpi_smoke PRIVATE rolldem_parallel_mpi rolldem_warnings)
+  add_test(NAME mpi_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_smoke.sh
+    $<TARGET_FILE:mpi_smoke> ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mpi_smoke PROPERTIES TIMEOUT 300)
+endif()
+# Migration in one process, every backend and precision: a pile's leavers packed with every field
+# of the particle field list and assembled at their new owners (links Kokkos only; ~1 s).
+add_executable(test_migration test_migration.cpp kokkos_test_main.cpp)
+target_link_libraries(test_migration PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
+add_test(NAME test_migration COMMAND test_migration)
+set_tests_properties(test_migration PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# kernels/ and the MPI-free part of parallel/ hold no MPI symbol; without ROLLDEM_MPI neither does
+# rolldem (nm; a second).
+set(no_mpi_files $<TARGET_FILE:rolldem_core> $<TARGET_FILE:rolldem_parallel>)
+if(NOT ROLLDEM_MPI)
+  list(APPEND no_mpi_files $<TARGET_FILE:rolldem>)
+endif()
+add_test(NAME no_mpi_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_no_mpi_symbols.sh ${no_mpi_files})
+# Contact histories by partner global id in one process, every backend, double and mixed: records
+# seen from each particle, re-attached to a list built afresh after a shuffle, bit for bit as the
+# kernels' own permuted transfer (links Kokkos only; ~1 s).
+add_executable(test_pair_histories test_pair_histories.cpp kokkos_test_main.cpp)
+target_link_libraries(test_pair_histories PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
+add_test(NAME test_pair_histories COMMAND test_pair_histories)
+set_tests_properties(test_pair_histories PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
