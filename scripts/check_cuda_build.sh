@@ -80,6 +80,7 @@ if [ "$status" != 0 ]; then
   grep -E "error|FAILED" "$log" | head -30
   exit 1
 fi
-nm -C "$build/kernels/librolldem_core.a" 2>/dev/null | grep -q "Simulation<Kokkos::Cuda" ||
-  { echo "[cuda] no Simulation<Kokkos::Cuda> in librolldem_core.a"; exit 1; }
+# (Counted, not grep -q: an early exit would break nm's pipe under pipefail.)
+cuda_symbols=$(nm -C "$build/kernels/librolldem_core.a" 2>/dev/null | grep -c "Simulation<Kokkos::Cuda" || true)
+[ "$cuda_symbols" -gt 0 ] || { echo "[cuda] no Simulation<Kokkos::Cuda> in librolldem_core.a"; exit 1; }
 echo "[cuda] rolldem compiles for CUDA ($arch, $sm) without a warning in its code: $build/app/rolldem"

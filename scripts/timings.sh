@@ -19,7 +19,8 @@ quick|bash scripts/main.sh --quick|as the main job|out/rolling_sphere/, out/vali
 test|bash scripts/test.sh|as the main job, then clang-format, python3-vtk9, python3-numpy, clang-14, libclang-rt-14-dev|build/, build-kokkos4/, build-sanitize/ (test logs in their Testing/)
 validate|./build/app/rolldem validate|nothing (needs a build)|out/validate/
 evt_quick|./build/app/rolldem bench error-vs-time --quick|nothing (needs a build)|out/bench_error_vs_time/
-evt|./build/app/rolldem bench error-vs-time|nothing (needs a build)|out/bench_error_vs_time/'
+evt|./build/app/rolldem bench error-vs-time|nothing (needs a build)|out/bench_error_vs_time/
+cuda_check|bash scripts/check_cuda_build.sh|nothing (needs nvcc and ../shared/kokkos/)|.cache/kokkos-4.6.01-cuda-HOPPER90/, build-cuda/'
 
 duration() { awk -v s="$1" 'BEGIN { s = s + 0; if (s < 90) printf "%d s", s
   else if (s < 5400) printf "%d min", int(s / 60 + 0.5); else printf "%.1f h", s / 3600 }'; }
