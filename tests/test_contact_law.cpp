@@ -561,6 +561,36 @@ TYPED_TEST(ContactLaw, CdtMoment) {
   }
 }
 
+struct RotorRun {
+  double theta, w, torque;
+};
+
+// The rotor of the next test on the device: `steps` steps of w += dt (T + M) / I, theta += dt w
+// with M the contact's rolling moment. A free function: nvcc refuses a KOKKOS_LAMBDA inside a
+// test body (a private member function of gtest's class).
+template <class Space>
+RotorRun cdt_rotor(const PairParams& p, const ContactKinematics& c, double inertia, double t_ext,
+                   double dt, long steps) {
+  using Dev = Kokkos::Device<Space, typename Space::memory_space>;
+  Kokkos::View<RotorRun*, Dev> out("out", 1);
+  Kokkos::parallel_for(
+      "test::cdt_rotor", Kokkos::RangePolicy<Space>(0, 1), KOKKOS_LAMBDA(int) {
+        ContactKinematics k = c;
+        Vec3 shear{0, 0, 0}, spring{0, 0, 0};
+        double w = 0, theta = 0, m = 0;
+        for (long i = 0; i < steps; ++i) {
+          k.w_rel = {0, w, 0};
+          const ContactResult r = contact_force<false, false, kCdtBit>(p, k, dt, shear, spring);
+          m = r.rolling.y;
+          w += dt * (t_ext + m) / inertia;
+          theta += dt * w;
+        }
+        out(0) = RotorRun{theta, w, m};
+      });
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
+  return h(0);
+}
+
 // One sphere on a fixed plane under a steady external torque T about a tangent axis, its spin
 // integrated with the contact's rolling moment (as the integrator does: w += dt (T + M) / I,
 // theta += dt w), on the device:
@@ -570,7 +600,6 @@ TYPED_TEST(ContactLaw, CdtMoment) {
 //  - T = 1.5 of the limit: it rolls with the angular acceleration (T - limit) / I of eq. (5).
 TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
   using Space = TypeParam;
-  using Dev = Kokkos::Device<Space, typename Space::memory_space>;
   const PairParams p = mixed_pair();
   const Body s = sphere(kRa, 2500, {0, 0, 0});
   ContactKinematics c{};
@@ -584,28 +613,9 @@ TYPED_TEST(ContactLaw, CdtHoldsASubLimitTorqueWithoutCreep) {
   const Outcome rest = evaluate1<Space, false, false, kCdtBit>(p, c, 1e-7);
   const double m_plastic = p.mu_r * s.r * rest.r.fn;
 
-  struct Run {
-    double theta, w, torque;
-  };
+  using Run = RotorRun;
   auto run = [&](double load, double dt, long steps) {
-    Kokkos::View<Run*, Dev> out("out", 1);
-    const double inertia = s.inertia(), t_ext = load * m_plastic;
-    Kokkos::parallel_for(
-        "test::cdt_rotor", Kokkos::RangePolicy<Space>(0, 1), KOKKOS_LAMBDA(int) {
-          ContactKinematics k = c;
-          Vec3 shear{0, 0, 0}, spring{0, 0, 0};
-          double w = 0, theta = 0, m = 0;
-          for (long i = 0; i < steps; ++i) {
-            k.w_rel = {0, w, 0};
-            const ContactResult r = contact_force<false, false, kCdtBit>(p, k, dt, shear, spring);
-            m = r.rolling.y;
-            w += dt * (t_ext + m) / inertia;
-            theta += dt * w;
-          }
-          out(0) = Run{theta, w, m};
-        });
-    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
-    return h(0);
+    return cdt_rotor<Space>(p, c, s.inertia(), load * m_plastic, dt, steps);
   };
   const double dt = 1e-7;
   const long hold = 20000; // 20,000 steps: ~640 rocking periods, ~150 decay times
