@@ -132,8 +132,8 @@ std::vector<double> positions(const Simulation<Space, P>& sim) {
 }
 
 // The falling box with a wall pushed inward: sliding, both rolling models, wall springs, moving
-// walls and neighbour rebuilds are all in play.
-scene::Scene pushed_box() {
+// walls and neighbour rebuilds are all in play. (Unused in a double-only build.)
+[[maybe_unused]] scene::Scene pushed_box() {
   scene::Scene s = falling_box();
   s.walls[2].velocity = {-0.2, 0, 0};
   return s;
