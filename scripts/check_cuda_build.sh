@@ -10,8 +10,8 @@
 #   bash scripts/check_cuda_build.sh [CMAKE_ARGS...]     (ROLLDEM_CUDA_BUILD_DIR: default build-cuda/)
 # CMake runs the project with the host compiler and Kokkos's kokkos_launch_compiler, which hands
 # only the translation units that use Kokkos to nvcc_wrapper (scene/'s toml++ does not survive
-# nvcc's host pass). Double precision and no tests by default (the compile check's time);
-# scripts/gpu_run.sh adds the tests and the other precisions.
+# nvcc's host pass). Double precision, with the tests (every kernel test runs on CUDA on a GPU
+# machine: they must compile here); scripts/gpu_run.sh adds the other precisions.
 # Needs nvcc (CUDA 13 here: /usr/local/cuda/bin/nvcc, or NVCC/CUDA_HOME). Not part of .ci/run:
 # its time is in docs/timings.md.
 set -euo pipefail
@@ -59,7 +59,7 @@ log=$build/cuda_build.log
 mkdir -p "$build"
 echo "[cuda] configuring rolldem in $build"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DKokkos_ROOT="$prefix" \
-  -DROLLDEM_PRECISIONS=double -DROLLDEM_NATIVE=OFF -DROLLDEM_ENABLE_TESTS=OFF "$@" > "$build/configure.log" ||
+  -DROLLDEM_PRECISIONS=double -DROLLDEM_NATIVE=OFF -DROLLDEM_ENABLE_TESTS=ON "$@" > "$build/configure.log" ||
   { cat "$build/configure.log"; exit 1; }
 grep -q "Enabled Kokkos devices:.*CUDA" "$build/configure.log" ||
   { echo "[cuda] the Kokkos in $prefix has no CUDA"; exit 1; }

@@ -22,7 +22,7 @@ steps=${STEPS:-200}
 command -v nvidia-smi >/dev/null && nvidia-smi -L || echo "[gpu] note: no nvidia-smi"
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-# Tests and every precision for the GPU run (the compile check builds double only).
+# Every precision for the GPU run (the compile check builds double only), native host code.
 ROLLDEM_CUDA_BUILD_DIR=$build bash "$here/scripts/check_cuda_build.sh" -DROLLDEM_ENABLE_TESTS=ON \
   -DROLLDEM_PRECISIONS="double;mixed;float" -DROLLDEM_NATIVE=ON
 rolldem=$build/app/rolldem
