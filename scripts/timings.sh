@@ -44,7 +44,10 @@ table() {
   echo "| command | fresh clone | built | installs | writes to |"
   echo "|---|---|---|---|---|"
   while IFS='|' read -r id cmd installs out; do
-    echo "| \`$cmd\` | $(cell "$id" fresh) | $(cell "$id" built) | $installs | $out |"
+    fresh=$(cell "$id" fresh)
+    # A command that needs a build has no fresh-clone time of its own: the build is the main job's.
+    case $installs in *"needs a build"*) [ "$fresh" = "not measured" ] && fresh="– (after a build)" ;; esac
+    echo "| \`$cmd\` | $fresh | $(cell "$id" built) | $installs | $out |"
   done <<< "$catalogue"
 }
 
