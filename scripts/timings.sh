@@ -14,7 +14,7 @@ doc="$here/docs/timings.md"
 readme="$here/README.md"
 
 # id|command|what it installs|where it writes
-catalogue='main|bash scripts/main.sh|build tools, Kokkos (from the trilinos source package), Eigen, OSMesa, libpng, GoogleTest, toml++, CLI11, fmt, gnuplot|out/rolling_sphere/, out/validate/, out/retaining_wall/
+catalogue='main|bash scripts/main.sh|build tools, Kokkos (from the trilinos source package), Eigen, OSMesa, libpng, GoogleTest, toml++, CLI11, fmt, gnuplot, Open MPI|out/rolling_sphere/, out/validate/, out/retaining_wall/
 quick|bash scripts/main.sh --quick|as the main job|out/rolling_sphere/, out/validate/, out/retaining_wall_quick/
 test|bash scripts/test.sh|as the main job, then clang-format, python3-vtk9, python3-numpy, clang-14, libclang-rt-14-dev|build/, build-kokkos4/, build-sanitize/ (test logs in their Testing/)
 validate|./build/app/rolldem validate|nothing (needs a build)|out/validate/
