@@ -48,9 +48,13 @@ struct ContactIndex {
       return 0;
   }
 
-  // offset/count/neighbors: the CSR rows of the half list (neighbor_list.hpp), `pairs` slots.
+  // offset/count/neighbors: the CSR rows of the half list (neighbor_list.hpp), `pairs` slots;
+  // `summed`: the rows 0 .. summed - 1 the particle launch sums (the owned ones of a sub-domain,
+  // whose ghost rows follow; n on one rank), which the stripes and the deferred list are of.
   void build(const int_view& offset, const int_view& count, const int_view& neighbors, int n,
-             int pairs, ExecSpace space = ExecSpace()) {
+             int pairs, ExecSpace space = ExecSpace(), int summed = -1) {
+    if (summed < 0)
+      summed = n;
     Kokkos::Profiling::pushRegion("rolldem::contact_index");
     const size_t cap = neighbors.extent(0);
     if (owner.extent(0) != cap) {
@@ -95,7 +99,7 @@ struct ContactIndex {
             cs(b) = k;
           }
         });
-    build_deferred(n, stripes_for(n, space), space);
+    build_deferred(summed, stripes_for(summed, space), space);
     Kokkos::Profiling::popRegion();
   }
 

@@ -82,6 +82,19 @@ real run_force_kernel(const ForceViews<ExecSpace, P>& v, ExecSpace space) {
   real moved2 = 0, deferred2 = 0;
   if constexpr (kHostLanes<ExecSpace>) {
     using Blocked = BlockedForceKernel<ExecSpace, P, F, D, R, M, Rec>;
+    // A sub-domain's ghost rows: their slots reach owned particles from rows above every owned
+    // one, so they are evaluated before the stripes sum anything.
+    if (v.ghost_slots < v.n_slots) {
+      const Pairs pairs{v};
+      const int first = v.ghost_slots, end = v.n_slots, slots = end - first;
+      Kokkos::parallel_for(
+          "rolldem::ghost_pair_forces",
+          Kokkos::RangePolicy<ExecSpace>(space, 0, Pairs::work_items(slots)),
+          KOKKOS_LAMBDA(const int block) {
+            const int k0 = first + block * Pairs::kLanes;
+            pairs.slots(k0, k0 + Pairs::kLanes < end ? k0 + Pairs::kLanes : end);
+          });
+    }
     const int stripes = ContactIndex<ExecSpace>::stripes_for(v.p.n, space);
     const Blocked k{Pairs{v}, Particles{v}, v.p.n, stripes};
     Kokkos::parallel_reduce(

@@ -53,6 +53,9 @@ struct ForceViews {
   ContactIndex<ExecSpace> index;
   SlotResults<ExecSpace, F> slot;
   int n_slots;       // slots in use (NeighborList::pairs)
+  int ghost_slots;   // first slot of the ghost rows (a sub-domain of several; else n_slots)
+  Kokkos::View<const int*, device_type> material; // of every row, ghosts too (p.material on one
+                                                  // rank)
   bool vector_lanes; // pair launch: SIMD lanes over every slot, or a scalar loop skipping pairs
                      // apart
   Kokkos::View<F** [3], device_type> wall_shear;   // (n, n_walls)

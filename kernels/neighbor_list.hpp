@@ -45,6 +45,17 @@ public:
   long builds = 0;
   bool rolling_history = false; // allocate/transfer the rolling spring (CDT, EPSD)
 
+  // The rows of one sub-domain of several (sub_domain_link.hpp): rows from `owned` on are
+  // ghosts. A pair of an owned and a ghost row lives in the row of the lower key (global id), so
+  // the two ranks holding it evaluate it in one orientation, with the same bits; two ghosts make
+  // no pair (their owners hold it). Pairs of two owned rows keep the lower index's row, so a
+  // particle's column still holds only lower owned rows (the blocked launch relies on it) and
+  // ghost rows (evaluated before it). owned < 0: every row is owned (one rank: no keys read).
+  struct Keys {
+    Kokkos::View<const int*, device_type> key;
+    int owned = -1;
+  };
+
   // Rebuild when some particle moved more than half the skin since the last build: then no
   // pair can have come from beyond r_i + r_j + skin into contact.
   template <class PositionView>
@@ -65,19 +76,24 @@ public:
   }
 
   // Builds the list for pairs with |x_i - x_j| < r_i + r_j + skin and carries the history of
-  // every pair present before and after over to its new slot: count -> scan -> fill.
+  // every pair present before and after over to its new slot: count -> scan -> fill. With keys
+  // (a sub-domain's rows), the histories start at zero: the link attaches them by global id.
   template <class PositionView, class RadiusView>
   void build(const PositionView& x, const RadiusView& radius, int n, real r_max,
-             ExecSpace space = ExecSpace()) {
+             ExecSpace space = ExecSpace(), const Keys& keys = Keys()) {
     Kokkos::Profiling::pushRegion("rolldem::neighbor_build");
-    const bool keep_history = builds > 0 && static_cast<int>(cur.count.extent(0)) == n;
+    const bool keyed = keys.owned >= 0;
+    const bool keep_history = !keyed && builds > 0 && static_cast<int>(cur.count.extent(0)) == n;
     std::swap(cur, old);
     cells_.build(x, n, 2 * r_max + skin, space);
     if (static_cast<int>(cur.count.extent(0)) != n) {
       cur.count = int_view("nb_count", n);
       cur.offset = int_view("nb_offset", n + 1);
     }
-    visit_pairs<false>(x, radius, n, space); // counts
+    if (keyed)
+      visit_pairs<false, true>(x, radius, n, space, keys); // counts
+    else
+      visit_pairs<false, false>(x, radius, n, space, keys);
     auto cnt = cur.count;
     auto off = cur.offset;
     int total = 0;
@@ -100,7 +116,10 @@ public:
           int_view(Kokkos::view_alloc("nb_index", Kokkos::WithoutInitializing), capacity);
     }
     capacity = static_cast<int>(cur.neighbors.extent(0));
-    visit_pairs<true>(x, radius, n, space); // sorted rows
+    if (keyed)
+      visit_pairs<true, true>(x, radius, n, space, keys); // sorted rows
+    else
+      visit_pairs<true, false>(x, radius, n, space, keys);
     allocate_history(cur);
     if (keep_history && permuted_)
       transfer_history_permuted(n, space);
@@ -111,10 +130,12 @@ public:
       if (rolling_history)
         Kokkos::deep_copy(space, cur.spring, 0);
     }
-    if (static_cast<int>(x_build.extent(0)) != n)
-      x_build = Kokkos::View<S* [3], device_type>("x_build", n);
-    Kokkos::deep_copy(space, x_build, Kokkos::subview(x, Kokkos::make_pair(0, n), Kokkos::ALL));
-    build_index(n, space);
+    const int moving = keyed ? keys.owned : n; // the rows the skin check follows (not ghosts)
+    if (static_cast<int>(x_build.extent(0)) != moving)
+      x_build = Kokkos::View<S* [3], device_type>("x_build", moving);
+    Kokkos::deep_copy(space, x_build,
+                      Kokkos::subview(x, Kokkos::make_pair(0, moving), Kokkos::ALL));
+    build_index(n, space, keyed ? keys.owned : n);
     ++builds;
     permuted_ = false;
     Kokkos::Profiling::popRegion();
@@ -134,9 +155,21 @@ public:
     return n > 0 ? static_cast<double>(pairs) / n : 0.0;
   }
 
-  // The contact index of cur (after a build, or after cur was read from a checkpoint).
-  void build_index(int n, ExecSpace space = ExecSpace()) {
-    index.build(cur.offset, cur.count, cur.neighbors, n, pairs, space);
+  // The contact index of cur (after a build, or after cur was read from a checkpoint); `summed`:
+  // the rows the particle launch sums (the owned ones).
+  void build_index(int n, ExecSpace space = ExecSpace(), int summed = -1) {
+    index.build(cur.offset, cur.count, cur.neighbors, n, pairs, space, summed < 0 ? n : summed);
+  }
+
+  // The first slot of rows `owned` .. (the ghost rows): pairs when every row is owned. One
+  // value read back, at a build.
+  int first_slot_of_row(int owned, ExecSpace space = ExecSpace()) const {
+    if (owned >= static_cast<int>(cur.count.extent(0)))
+      return pairs;
+    int first = 0;
+    Kokkos::deep_copy(space, first, Kokkos::subview(cur.offset, owned));
+    space.fence();
+    return first;
   }
 
   // Forgets all history (e.g. after particles were removed or reordered).
@@ -160,9 +193,10 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
   }
 
   // Fill = false: counts each row's pairs. Fill = true: writes each row, sorted by neighbour
-  // index (insertion into the row), at its offset.
-  template <bool Fill, class PositionView, class RadiusView>
-  void visit_pairs(const PositionView& x, const RadiusView& radius, int n, ExecSpace space) {
+  // index (insertion into the row), at its offset. Keyed: the rule of Keys for ghost rows.
+  template <bool Fill, bool Keyed, class PositionView, class RadiusView>
+  void visit_pairs(const PositionView& x, const RadiusView& radius, int n, ExecSpace space,
+                   const Keys& keys) {
     auto nb = cur.neighbors;
     auto cnt = cur.count;
     auto row = cur.offset;
@@ -170,12 +204,16 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
     auto off = cells_.cell_offset;
     auto parts = cells_.particles;
     const real s = skin;
+    const auto key = keys.key;
+    const int owned = keys.owned;
     Kokkos::parallel_for(
         Fill ? "rolldem::neighbor_fill" : "rolldem::neighbor_count",
         Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
           // nvcc: an extended lambda may not first capture a variable inside `if constexpr`.
           (void)nb;
           (void)cnt;
+          (void)key;
+          (void)owned;
           const real xi = x(i, 0), yi = x(i, 1), zi = x(i, 2), ri = radius(i);
           const int cx = g.coord(xi, 0), cy = g.coord(yi, 1), cz = g.coord(zi, 2);
           const int base = Fill ? row(i) : 0;
@@ -195,8 +233,15 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
                 const int cell = g.index(xx, y, z);
                 for (int k = off(cell); k < off(cell + 1); ++k) {
                   const int j = parts(k);
-                  if (j <= i)
+                  if constexpr (Keyed) {
+                    const bool ghost_i = i >= owned, ghost_j = j >= owned;
+                    if (ghost_i && ghost_j)
+                      continue; // their owners hold the pair
+                    if (ghost_i != ghost_j ? key(j) <= key(i) : j <= i)
+                      continue; // across ranks: the lower key's row; else the lower index's
+                  } else if (j <= i) {
                     continue; // half list: the pair lives in the lower index's row
+                  }
                   const real ex = x(j, 0) - xi, ey = x(j, 1) - yi, ez = x(j, 2) - zi;
                   const real cut = ri + radius(j) + s;
                   if (ex * ex + ey * ey + ez * ez < cut * cut) {

@@ -124,7 +124,7 @@ struct PairForceKernel {
       lane_loop<Vector>(l, k0, k1, [one](int) -> const PairParamsT<F>& { return *one; });
     } else {
       lane_loop<Vector>(l, k0, k1, [&](int k) -> const PairParamsT<F>& {
-        return s.pairs(s.p.material(l.owner[k]) * s.n_materials + s.p.material(l.neighbor[k]));
+        return s.pairs(s.material(l.owner[k]) * s.n_materials + s.material(l.neighbor[k]));
       });
     }
   }

@@ -8,12 +8,14 @@
 #include "neighbor_list.hpp"
 #include "particles.hpp"
 #include "simulation_config.hpp"
+#include "sub_domain_link.hpp"
 #include "wall_load.hpp"
 #include "walls.hpp"
 
 #include <algorithm>
 
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,8 +41,14 @@ public:
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   using Particles = ParticleViews<device_type, Precision>;
 
+  using Link = SubDomainLink<ExecSpace, Precision>;
+
   //! Uploads the config's particles, walls and contact table (setup/simulation_config.hpp).
-  explicit Simulation(const SimulationConfig& config, ExecSpace space = ExecSpace());
+  //! With a link (parallel/sub_domain_run.hpp) the simulation is one sub-domain of several: every
+  //! rank constructs it from the whole config, and the first list build keeps this rank's
+  //! particles. Every rank must then make the same calls in the same order (they communicate).
+  explicit Simulation(const SimulationConfig& config, ExecSpace space = ExecSpace(),
+                      std::shared_ptr<Link> link = nullptr);
 
   // Advances one step. With record_loads, the step also fills the per-wall loads.
   void step(bool record_loads = false);
@@ -77,13 +85,20 @@ public:
   //! Host copy of the current state in id (input) order, whatever the current memory order;
   //! setup::scene_particles names it for pack files.
   std::vector<ParticleState> snapshot() const;
-  double total_mass() const; // [kg]
+  double total_mass() const; // [kg]; with a link, of the whole system
+
+  //! The sub-domain link (null: the simulation is the whole system), and the rows it adds.
+  Link* link() const { return link_.get(); }
+  int ghosts() const { return n_ghost_; }
+  //! With a link: the global id of every row of the list (owned, then ghosts).
+  const Kokkos::View<int*, device_type>& row_keys() const { return row_key_; }
 
   // Per-phase timing of step() (fenced); for benchmarks.
   void set_profiling(bool on) { profiling_ = on; }
   const StepProfile& profile() const { return profile_; }
   void reset_profile() { profile_ = StepProfile{}; }
 
+  // With a link, these three are of the whole system (sums over the ranks).
   double kinetic_energy() const;            // translational + rotational [J]
   std::vector<WallLoad> wall_loads() const; // per wall, from the last recording step
 
@@ -148,10 +163,21 @@ private:
   void allocate_wall_history();
   bool walls_moved_half_skin() const;
   void sort_particles();
-  void rebuild_neighbors();   // spatial sort if due, then the list build
-  void allocate_pair_state(); // one row per particle (contents undefined)
+  // With a link: migration, then the sort if due, the ghosts, the keyed build and the histories.
+  // rows_hold_opening: called in a step, the rows hold its (committed) opening.
+  void rebuild_neighbors(bool rows_hold_opening = false);
+  void allocate_pair_state(); // one row per particle and ghost (contents undefined)
+  SubDomainRows<ExecSpace, Precision> rows();
+  bool any_rank(bool local) const {
+    return link_ ? link_->max_over_ranks(local ? 1 : 0) > 0 : local;
+  }
 
   ExecSpace space_;
+  std::shared_ptr<Link> link_;
+  int n_ghost_ = 0; // ghost rows after the owned ones (a link's; pair_state_, row_*_ only)
+  // With a link: the material and global id of every row, ghosts too (the keyed list, the pair
+  // launch's materials); without, row_material_ is particles_.material.
+  Kokkos::View<int*, device_type> row_material_, row_key_;
   SimulationLabels labels_;
   WatchdogSettings watchdog_settings_;
   int n_ids_ = 0;              // particles at construction: ids are 0 .. n_ids_ - 1

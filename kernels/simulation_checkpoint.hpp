@@ -85,6 +85,8 @@ void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
 
 template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::write_checkpoint(std::ostream& out) const {
+  if (link_) // a sub-domain's rows are not the system's (docs/mpi.md: N -> M checkpoints)
+    throw checkpoint::Error("checkpoint: not written by a run on several ranks (not yet)");
   Kokkos::fence();
   checkpoint::Writer w(out);
   w.put_string(detail::kSimulationMagic);
@@ -101,6 +103,8 @@ void Simulation<ExecSpace, P>::write_checkpoint(std::ostream& out) const {
 
 template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::read_checkpoint(std::istream& in) {
+  if (link_)
+    throw checkpoint::Error("checkpoint: not read by a run on several ranks (not yet)");
   checkpoint::Reader r(in);
   if (r.get_string() != detail::kSimulationMagic)
     throw checkpoint::Error("checkpoint: no simulation state where one was expected");

@@ -15,9 +15,11 @@
 namespace rolldem {
 
 template <class ExecSpace, class P>
-Simulation<ExecSpace, P>::Simulation(const SimulationConfig& config, ExecSpace space)
-    : space_(space), labels_(config.labels), watchdog_settings_(config.watchdog),
-      n_ids_(config.particles.size()), n_materials_(config.table.n_materials) {
+Simulation<ExecSpace, P>::Simulation(const SimulationConfig& config, ExecSpace space,
+                                     std::shared_ptr<Link> link)
+    : space_(space), link_(std::move(link)), labels_(config.labels),
+      watchdog_settings_(config.watchdog), n_ids_(config.particles.size()),
+      n_materials_(config.table.n_materials) {
   if (config.walls.n > kMaxWalls)
     throw std::invalid_argument("Simulation: at most " + std::to_string(kMaxWalls) + " walls");
   gravity_ = config.gravity;
@@ -70,8 +72,12 @@ void Simulation<ExecSpace, P>::allocate_wall_history() {
   if (wall_shear_.extent(0) != static_cast<size_t>(n) ||
       wall_shear_.extent(1) != static_cast<size_t>(nw)) {
     wall_shear_ = decltype(wall_shear_)("wall_shear", n, nw);
-    wall_load_ = decltype(wall_load_)("wall_load", n, nw);
     wall_touch_ = decltype(wall_touch_)("wall_touch", n);
+  }
+  if (wall_load_.extent(0) != static_cast<size_t>(n) ||
+      wall_load_.extent(1) != static_cast<size_t>(nw))
+    wall_load_ = decltype(wall_load_)("wall_load", n, nw); // scratch of recording steps
+  if (wall_near_.extent(0) != static_cast<size_t>(n)) {
     wall_near_ = decltype(wall_near_)("wall_near", n);
     Kokkos::deep_copy(wall_near_, ~0u); // every wall, until the next build marks the near ones
   }
@@ -107,7 +113,7 @@ void Simulation<ExecSpace, P>::set_contact_table(const ContactTable& table) {
   wall_tangential_ = tangential_walls(table_, walls_);
   pick_kernels();
   allocate_wall_history();
-  if (neighbors_.needs_rebuild(particles_.x, particles_.n, space_))
+  if (any_rank(neighbors_.needs_rebuild(particles_.x, particles_.n, space_)))
     rebuild_neighbors();
   compute_forces(true, false); // forces and wall loads of the current state; histories stay
 }
@@ -136,6 +142,10 @@ void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
   if (!advance) { // the current state as it is (the dashpots see v, omega)
     allocate_pair_state();
     pack_pair_state(pair_state_, particles_, particles_.v, particles_.omega, space_);
+    if (link_) {
+      auto r = rows();
+      link_->update_ghosts(r);
+    }
   } // a step: step() saw to it that the rows hold its opening
   pair_state_fresh_ = false;
   ForceViews<ExecSpace, P> v{
@@ -145,6 +155,8 @@ void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
       neighbors_.index,
       slot_,
       neighbors_.pairs,
+      link_ ? neighbors_.first_slot_of_row(particles_.n, space_) : neighbors_.pairs,
+      link_ ? row_material_ : particles_.material,
       particles_.n >= kVectorLanesFrom,
       wall_shear_,
       wall_spring_,
@@ -171,9 +183,16 @@ void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
 
 template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::allocate_pair_state() {
-  if (pair_state_.extent(0) != static_cast<size_t>(particles_.n))
+  const int rows = particles_.n + n_ghost_;
+  if (pair_state_.extent(0) != static_cast<size_t>(rows))
     pair_state_ = decltype(pair_state_)(
-        Kokkos::view_alloc(std::string("pair_state"), Kokkos::WithoutInitializing), particles_.n);
+        Kokkos::view_alloc(std::string("pair_state"), Kokkos::WithoutInitializing), rows);
+}
+
+template <class ExecSpace, class P>
+SubDomainRows<ExecSpace, P> Simulation<ExecSpace, P>::rows() {
+  return {particles_,    pair_state_, wall_shear_, wall_spring_, wall_touch_,
+          row_material_, row_key_,    n_ghost_,    neighbors_,   walls_.n};
 }
 
 template <class ExecSpace, class P>
@@ -196,15 +215,20 @@ void Simulation<ExecSpace, P>::step(bool record_loads) {
   for (int w = 0; w < walls_.n; ++w)
     walls_.w[w].point += dt_ * walls_.w[w].velocity;
   lap(profile_.integrate);
-  if (neighbors_.builds == 0 || 4 * moved2_ > neighbors_.skin * neighbors_.skin ||
+  // With a link, every rank rebuilds when one must (walls move alike on every rank).
+  const real moved2 = link_ ? link_->max_over_ranks(moved2_) : moved2_;
+  if (neighbors_.builds == 0 || 4 * moved2 > neighbors_.skin * neighbors_.skin ||
       walls_moved_half_skin()) {
     // The build bins, sorts and marks walls by the particle Views: give them x(t+dt) (and the
     // half-step velocities, which the sort carries along) first.
     commit_prediction(particles_, pair_state_, space_);
     lap(profile_.integrate);
-    rebuild_neighbors();
+    rebuild_neighbors(true);
     ++profile_.builds;
     lap(profile_.neighbor);
+  } else if (link_) { // the ghosts' openings, which their owners' last particle launch wrote
+    auto r = rows();
+    link_->update_ghosts(r);
   }
   compute_forces(record_loads, true); // ends with the closing kick
   lap(profile_.forces);
@@ -224,10 +248,34 @@ bool Simulation<ExecSpace, P>::walls_moved_half_skin() const {
 }
 
 template <class ExecSpace, class P>
-void Simulation<ExecSpace, P>::rebuild_neighbors() {
+void Simulation<ExecSpace, P>::rebuild_neighbors(bool rows_hold_opening) {
+  if (link_) {
+    // The rows travel with their particles and become the ghosts: outside a step, make them
+    // the current state first (in a step they hold its opening, committed to the Views).
+    if (!rows_hold_opening) {
+      n_ghost_ = 0;
+      allocate_pair_state();
+      pack_pair_state(pair_state_, particles_, particles_.v, particles_.omega, space_);
+      pair_state_fresh_ = false;
+    }
+    auto r = rows();
+    link_->migrate(r);
+    ++layout_version_;
+    allocate_wall_history(); // wall_near_ for the new count (the histories came with the rows)
+  }
   if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_)
     sort_particles();
-  neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  if (link_) {
+    auto r = rows();
+    link_->make_ghosts(r);
+    const int total = particles_.n + n_ghost_;
+    const auto x = Kokkos::subview(pair_state_, Kokkos::ALL, Kokkos::make_pair(0, 3));
+    const auto radius = Kokkos::subview(pair_state_, Kokkos::ALL, pair_state::kRadius);
+    neighbors_.build(x, radius, total, r_max_, space_, {row_key_, particles_.n});
+    link_->attach_histories(neighbors_, r);
+  } else {
+    neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
+  }
   mark_near_walls(particles_, walls_, neighbors_.skin, wall_near_, space_);
   walls_at_build_ = walls_;
 }
@@ -261,7 +309,9 @@ void Simulation<ExecSpace, P>::sort_particles() {
     permute_rows(wall_load_, perm, space_);
     permute_rows(wall_touch_, perm, space_);
     permute_rows(pair_state_, perm, space_); // a pending opening follows its particles
-    if (neighbors_.builds > 0)
+    if (link_)
+      link_->permute(perm); // the contact histories it holds until the build
+    else if (neighbors_.builds > 0)
       neighbors_.set_permutation(perm);
     ++sorts_;
     ++layout_version_;
@@ -289,7 +339,7 @@ double Simulation<ExecSpace, P>::kinetic_energy() const {
         sum += 0.5 * p.mass(i) * dot(v, v) + 0.5 / p.inv_inertia(i) * dot(w, w);
       },
       ke);
-  return ke;
+  return link_ ? link_->sum_over_ranks(ke) : ke;
 }
 
 template <class ExecSpace, class P>
@@ -315,6 +365,13 @@ std::vector<WallLoad> Simulation<ExecSpace, P>::wall_loads() const {
           "rolldem::wall_load_height", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
           KOKKOS_LAMBDA(const int i, double& m) { m = load(i, w, 3) > m ? load(i, w, 3) : m; },
           Kokkos::Max<double>(zmax));
+    if (link_) { // the whole wall: one reduction per quantity of a recorded row
+      for (double& c : f)
+        c = link_->sum_over_ranks(c);
+      const long total = link_->sum_over_ranks(static_cast<long>(contacts));
+      zmax = link_->max_over_ranks(contacts > 0 ? zmax : -std::numeric_limits<real>::max());
+      contacts = static_cast<int>(total);
+    }
     out[w].force = {f[0], f[1], f[2]};
     out[w].max_contact_z = contacts > 0 ? zmax : 0;
     out[w].contacts = contacts;
@@ -324,6 +381,8 @@ std::vector<WallLoad> Simulation<ExecSpace, P>::wall_loads() const {
 
 template <class ExecSpace, class P>
 std::vector<ParticleState> Simulation<ExecSpace, P>::snapshot() const {
+  if (link_)
+    return link_->gather(particles_in_id_order(particles_));
   return particles_in_id_order(particles_);
 }
 
@@ -334,7 +393,7 @@ double Simulation<ExecSpace, P>::total_mass() const {
   Kokkos::parallel_reduce(
       "rolldem::total_mass", Kokkos::RangePolicy<ExecSpace>(space_, 0, particles_.n),
       KOKKOS_LAMBDA(const int i, double& a) { a += m(i); }, sum);
-  return sum;
+  return link_ ? link_->sum_over_ranks(sum) : sum;
 }
 
 template <class ExecSpace, class P>
@@ -353,7 +412,9 @@ int Simulation<ExecSpace, P>::remove_above(real z_max) {
     if (!(x(i, 2) > z_max))
       keep.push_back(i);
   const int removed = n - static_cast<int>(keep.size());
-  if (removed == 0)
+  // With a link every rank goes on together (the rebuild below communicates).
+  const long removed_all = link_ ? link_->sum_over_ranks(static_cast<long>(removed)) : removed;
+  if (removed_all == 0)
     return 0;
   Kokkos::View<int*, device_type> map("keep", keep.size());
   auto map_h = Kokkos::create_mirror_view(map);
@@ -366,7 +427,7 @@ int Simulation<ExecSpace, P>::remove_above(real z_max) {
   allocate_wall_history();
   rebuild_neighbors();
   compute_forces(true, false);
-  return removed;
+  return static_cast<int>(removed_all);
 }
 
 } // namespace rolldem

@@ -93,4 +93,67 @@ std::vector<long> gather_all(long value) {
   return out;
 }
 
+MpiCommunicator::MpiCommunicator() {
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+ReceivedRows MpiCommunicator::exchange(const std::vector<int>& neighbors,
+                                       const std::vector<int>& send_offset, const double* send,
+                                       int width) {
+  return exchange_rows(neighbors, send_offset, send, width);
+}
+
+void MpiCommunicator::exchange_known(const std::vector<int>& neighbors,
+                                     const std::vector<int>& send_offset, const double* send,
+                                     const std::vector<int>& recv_offset, double* recv, int width) {
+  const int n = static_cast<int>(neighbors.size());
+  std::vector<MPI_Request> req(2 * static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    check(MPI_Irecv(recv + static_cast<std::size_t>(recv_offset[k]) * width,
+                    (recv_offset[k + 1] - recv_offset[k]) * width, MPI_DOUBLE, neighbors[k],
+                    kRowsTag, MPI_COMM_WORLD, &req[2 * k]),
+          "MPI_Irecv");
+    check(MPI_Isend(send + static_cast<std::size_t>(send_offset[k]) * width,
+                    (send_offset[k + 1] - send_offset[k]) * width, MPI_DOUBLE, neighbors[k],
+                    kRowsTag, MPI_COMM_WORLD, &req[2 * k + 1]),
+          "MPI_Isend");
+  }
+  check(MPI_Waitall(2 * n, req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+}
+
+double MpiCommunicator::max(double value) {
+  double out = 0;
+  check(MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+  return out;
+}
+
+double MpiCommunicator::sum(double value) {
+  double out = 0;
+  check(MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD), "MPI_Allreduce");
+  return out;
+}
+
+long MpiCommunicator::sum(long value) {
+  return sum_over_ranks(value);
+}
+
+std::vector<double> MpiCommunicator::all_rows(const std::vector<double>& mine, int width) {
+  const std::vector<long> rows = gather_all(static_cast<long>(mine.size() / width));
+  std::vector<int> count(rows.size()), offset(rows.size() + 1, 0);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    count[r] = static_cast<int>(rows[r]) * width;
+    offset[r + 1] = offset[r] + count[r];
+  }
+  std::vector<double> out(static_cast<std::size_t>(offset.back()));
+  check(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, out.data(),
+                       count.data(), offset.data(), MPI_DOUBLE, MPI_COMM_WORLD),
+        "MPI_Allgatherv");
+  return out;
+}
+
+std::vector<long> MpiCommunicator::all_values(long value) {
+  return gather_all(value);
+}
+
 } // namespace rolldem::parallel

@@ -1,6 +1,8 @@
 //! The MPI session of a run (built only with ROLLDEM_MPI; the one place MPI is initialised).
 //! Everything MPI-free (the decomposition, ghost plans, packing) is in the other parallel/ files.
 #pragma once
+#include "parallel/communicator.hpp"
+
 #include <string>
 #include <vector>
 
@@ -26,13 +28,6 @@ private:
   bool finalize_ = false;
 };
 
-//! Rows received from the adjacent ranks: neighbors[k]'s rows are
-//! rows[offset[k] * width .. offset[k + 1] * width).
-struct ReceivedRows {
-  std::vector<int> offset;
-  std::vector<double> rows;
-};
-
 //! One exchange with the adjacent ranks on MPI_COMM_WORLD (a ghost update, or a migration):
 //! neighbors ascending, and rank r lists s exactly when s lists r (adjacency is symmetric);
 //! `send` holds the rows for neighbors[k] at send_offset[k] * width .., each `width` doubles
@@ -45,5 +40,26 @@ ReceivedRows exchange_rows(const std::vector<int>& neighbors, const std::vector<
 long sum_over_ranks(long value);
 //! Every rank's value, on every rank, in rank order.
 std::vector<long> gather_all(long value);
+
+//! The Communicator of MPI_COMM_WORLD (parallel/communicator.hpp).
+class MpiCommunicator final : public Communicator {
+public:
+  MpiCommunicator();
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  ReceivedRows exchange(const std::vector<int>& neighbors, const std::vector<int>& send_offset,
+                        const double* send, int width) override;
+  void exchange_known(const std::vector<int>& neighbors, const std::vector<int>& send_offset,
+                      const double* send, const std::vector<int>& recv_offset, double* recv,
+                      int width) override;
+  double max(double value) override;
+  double sum(double value) override;
+  long sum(long value) override;
+  std::vector<double> all_rows(const std::vector<double>& mine, int width) override;
+  std::vector<long> all_values(long value) override;
+
+private:
+  int rank_ = 0, size_ = 1;
+};
 
 } // namespace rolldem::parallel

@@ -160,6 +160,12 @@ if(ROLLDEM_MPI)
   add_test(NAME mpi_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_smoke.sh
     $<TARGET_FILE:mpi_smoke> ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
   set_tests_properties(mpi_smoke PROPERTIES TIMEOUT 300)
+  # Simulations decomposed over 2 and 4 ranks against one rank (tests/mpi_simulation.cpp).
+  add_executable(mpi_simulation mpi_simulation.cpp)
+  target_link_libraries(mpi_simulation PRIVATE rolldem_setup rolldem_parallel_mpi rolldem_warnings)
+  add_test(NAME mpi_simulation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_simulation.sh
+    $<TARGET_FILE:mpi_simulation> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_simulation PROPERTIES TIMEOUT 600)
 endif()
 # Migration in one process, every backend and precision: a pile's leavers packed with every field
 # of the particle field list and assembled at their new owners (links Kokkos only; ~1 s).

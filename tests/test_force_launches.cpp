@@ -181,6 +181,8 @@ Launch launch(const std::vector<Body>& bodies, const ContactTable& table, double
                        nl.index,
                        slot,
                        nl.pairs,
+                       nl.pairs,
+                       p.material,
                        vector_lanes,
                        Kokkos::View<real** [3], Dev>("ws", n, walls.n),
                        Kokkos::View<real** [3], Dev>("wsp", nl.rolling_history ? n : 0, walls.n),

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Simulations decomposed over MPI ranks against one rank (tests/mpi_simulation.cpp), oversubscribed
+# on a small machine: the falling box (324 spheres, CDT and EPSD, walls) on 2 ranks and, with a
+# small skin that rebuilds every ~30 steps and migrates dozens of spheres over 10,000 steps, on 4; a 1,500-sphere pile falling
+# into a box (CDT, friction) on 2 and 4 ranks. Each run checks ownership, count and mass after
+# every build, every cross-rank pair's two copies bit for bit every 10 steps, and the final state
+# against one rank within round-off. About 15 s.
+set -euo pipefail
+bin=$1
+mpirun=${2:-mpirun}
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 \
+  OMP_WAIT_POLICY=passive OMP_PROC_BIND=false OMPI_MCA_btl_vader_single_copy_mechanism=none \
+  OMPI_MCA_rmaps_base_oversubscribe=1 KOKKOS_DISABLE_WARNINGS=1
+fail() { echo "mpi_simulation: $*"; exit 1; }
+
+check() { # ranks, expected grid, at least this many migrated, mpi_simulation arguments...
+  local ranks=$1 grid=$2 min_moved=$3 out
+  shift 3
+  out=$("$mpirun" -np "$ranks" "$bin" "$@" 2>&1) || fail "-np $ranks $*: $out"
+  echo "$out"
+  grep -q "grid $grid," <<< "$out" || fail "-np $ranks $*: expected grid $grid"
+  local moved
+  moved=$(sed -n 's/.*migrated \([0-9]*\),.*/\1/p' <<< "$out")
+  [ "${moved:-0}" -ge "$min_moved" ] || fail "-np $ranks $*: migrated $moved < $min_moved"
+  [ "$(tail -n 1 <<< "$out")" = ok ] || fail "-np $ranks $*: not ok"
+}
+check 2 "2 x 1 x 1" 0 box 500
+check 4 "2 x 2 x 1" 20 box 10000 --skin 0.05
+check 2 "2 x 1 x 1" 1 pile 3000
+check 4 "4 x 1 x 1" 1 pile 3000 --skin 0.1
+echo "mpi_simulation: all passed"
