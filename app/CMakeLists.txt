@@ -7,10 +7,11 @@ add_library(rolldem_app STATIC run_driver.cpp run_report.cpp series_writer.cpp a
 set_source_files_properties(error_vs_time_command.cpp PROPERTIES COMPILE_DEFINITIONS
   ROLLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(rolldem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render rolldem_validate PRIVATE rolldem_warnings)
+target_link_libraries(rolldem_app PUBLIC rolldem_setup rolldem_render rolldem_validate rolldem_parallel PRIVATE rolldem_warnings)
 # With ROLLDEM_MPI the app links the MPI layer (`rolldem --version` names the MPI library);
 # without it nothing of MPI is linked.
 if(ROLLDEM_MPI)
+  target_sources(rolldem_app PRIVATE mpi_run.cpp)
   target_link_libraries(rolldem_app PUBLIC rolldem_parallel_mpi)
 endif()
 

@@ -18,31 +18,40 @@ namespace rolldem {
 template <class ExecSpace, class P = DoublePrecision>
 class FrameWriter {
 public:
+  // draw = false: another rank of an MPI run draws; this one only takes part in the gathers
+  // (every rank keeps the same schedule).
   FrameWriter(const Simulation<ExecSpace, P>& sim, const scene::RenderSection& section,
-              const std::string& dir)
+              const std::string& dir, bool draw = true)
       : dir_(dir + "/frames") {
     if (!section.enabled)
       return;
+    enabled_ = true;
     std::array<double, 3> lo, hi;
-    render::frame_box(sim, lo, hi);
-    renderer_ =
-        std::make_unique<render::Renderer>(section.settings, lo, hi, render::wall_planes(sim));
-    std::filesystem::create_directories(dir_);
+    render::frame_box(sim, lo, hi); // collective with a link
+    if (draw) {
+      renderer_ =
+          std::make_unique<render::Renderer>(section.settings, lo, hi, render::wall_planes(sim));
+      std::filesystem::create_directories(dir_);
+    }
     every_ = section.every;
     next_ = sim.time();
   }
 
-  bool enabled() const { return renderer_ != nullptr; }
+  bool enabled() const { return enabled_; }
   // True when the step about to end at time t should produce a frame.
-  bool due(double t) const { return renderer_ && t >= next_ - 1e-12; }
+  bool due(double t) const { return enabled_ && t >= next_ - 1e-12; }
 
   void write(const Simulation<ExecSpace, P>& sim) {
     const ProfilingRegion region("rolldem::render_frame");
-    renderer_->set_walls(render::wall_planes(sim));
-    const auto& image = renderer_->render_frame(sim.particles(), sim.time());
-    char name[64];
-    std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
-    render::write_png(dir_ + name, image);
+    if (sim.link()) { // several ranks: the whole system, gathered (every rank takes part)
+      const auto whole = sim.whole_particles();
+      if (renderer_)
+        draw(sim, whole);
+      else
+        ++index_;
+    } else {
+      draw(sim, sim.particles());
+    }
     next_ = std::max(next_ + every_, sim.time() + 0.5 * sim.dt());
   }
 
@@ -55,7 +64,17 @@ public:
   }
 
 private:
+  template <class Particles>
+  void draw(const Simulation<ExecSpace, P>& sim, const Particles& p) {
+    renderer_->set_walls(render::wall_planes(sim));
+    const auto& image = renderer_->render_frame(p, sim.time());
+    char name[64];
+    std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
+    render::write_png(dir_ + name, image);
+  }
+
   std::string dir_;
+  bool enabled_ = false;
   std::unique_ptr<render::Renderer> renderer_;
   double every_ = 0, next_ = 0;
   int index_ = 0;
@@ -65,29 +84,38 @@ private:
 // Fig. 3: "layers"; Fig. 4: "uz" in gray), with the scene's camera settings.
 template <class ExecSpace, class P = DoublePrecision>
 void write_still(const Simulation<ExecSpace, P>& sim, const scene::RenderSection& section,
-                 render::Field field, render::Colormap colormap, const std::string& path) {
+                 render::Field field, render::Colormap colormap, const std::string& path,
+                 bool draw = true) {
   render::RenderSettings settings = section.settings;
   settings.field = field;
   settings.colormap = colormap;
   settings.range.reset();
   std::array<double, 3> lo, hi;
-  render::frame_box(sim, lo, hi);
+  render::frame_box(sim, lo, hi); // collective with a link
+  if (!sim.link()) {
+    render::Renderer r(settings, lo, hi, render::wall_planes(sim));
+    render::write_png(path, r.render_frame(sim.particles(), sim.time()));
+    return;
+  }
+  const auto whole = sim.whole_particles();
+  if (!draw) // another rank draws
+    return;
   render::Renderer r(settings, lo, hi, render::wall_planes(sim));
-  render::write_png(path, r.render_frame(sim.particles(), sim.time()));
+  render::write_png(path, r.render_frame(whole, sim.time()));
 }
 
 // [[render.stills]] of the current state into `dir`, "{variant}" in their names replaced by
 // `variant` (the paper's Figs. 3 and 4 in examples/retaining_wall.toml).
 template <class ExecSpace, class P = DoublePrecision>
 void write_stills(const Simulation<ExecSpace, P>& sim, const scene::RenderSection& section,
-                  const std::string& dir, const std::string& variant) {
+                  const std::string& dir, const std::string& variant, bool draw = true) {
   for (const scene::Still& still : section.stills) {
     std::string file = still.file;
     const std::string placeholder = "{variant}";
     for (size_t at = 0; (at = file.find(placeholder, at)) != std::string::npos;
          at += variant.size())
       file.replace(at, placeholder.size(), variant);
-    write_still(sim, section, still.field, still.colormap, dir + "/" + file);
+    write_still(sim, section, still.field, still.colormap, dir + "/" + file, draw);
   }
 }
 

@@ -11,6 +11,9 @@
 #include "kernels/checkpoint.hpp"
 #include "kernels/kokkos_session.hpp"
 #include "parallel/launched_ranks.hpp"
+#ifdef ROLLDEM_WITH_MPI
+#include "mpi_run.hpp"
+#endif
 #include "render_command.hpp"
 #include "run_checkpoint.hpp"
 #include "run_driver.hpp"
@@ -282,21 +285,32 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
-  // Started on several ranks (mpirun -np N): the run is not decomposed yet (docs/mpi.md), and N
-  // copies of the whole run would write one folder, so refuse before anything is written.
-  if (const int ranks = rolldem::parallel::launched_ranks(); ranks > 1) {
-    std::fprintf(stderr,
-                 "error: rolldem run on %d MPI ranks is not implemented yet (docs/mpi.md); run "
-                 "it on one rank\n",
-                 ranks);
-    return 2;
+  // Started on several ranks (mpirun -np N): one sub-domain per rank (docs/mpi.md). What the
+  // decomposed run cannot do yet is refused here, before anything is written.
+  const int ranks = rolldem::parallel::launched_ranks();
+  if (ranks > 1) {
+    std::string refused;
+#ifndef ROLLDEM_WITH_MPI
+    refused = "this rolldem is built without MPI (ROLLDEM_MPI=OFF)";
+#endif
+    if (!resume_dir.empty())
+      refused = "--resume: runs on several ranks write no checkpoints yet";
+    else if (scene.output.vtk_every > 0)
+      refused = "[output] vtk_every: VTK output of a run on several ranks is not written yet";
+    if (!refused.empty()) {
+      std::fprintf(stderr,
+                   "error: rolldem run on %d MPI ranks: %s (docs/mpi.md); run it on one "
+                   "rank\n",
+                   ranks, refused.c_str());
+      return 2;
+    }
   }
   if (backend.empty())
     backend = scene.particles.size() >= 2000 ? backends.front() : "serial";
   if (backend == "serial")
     threads = 1;
-  if (threads == 0)
-    threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads == 0) // on several ranks of one machine, its cores shared among them
+    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / ranks);
   if (!resume_dir.empty()) {
     if (!out_dir.empty() && std::filesystem::path(out_dir).lexically_normal() !=
                                 std::filesystem::path(resume_dir).lexically_normal()) {
@@ -309,9 +323,48 @@ int main(int argc, char** argv) {
   if (out_dir.empty())
     out_dir = "out/" + scene.name;
 
+#ifdef ROLLDEM_WITH_MPI
+  std::unique_ptr<rolldem::MpiRun> mpi; // before Kokkos: finalised after it
+  if (ranks > 1) {
+    mpi = std::make_unique<rolldem::MpiRun>(argc, argv);
+    // The packs the run may reuse, so that every rank decides alike.
+    std::vector<std::string> packs;
+    for (const auto& st : scene.stages)
+      if (!st.save_pack.empty()) {
+        packs.push_back(st.save_pack);
+        for (int k = 1; k < ensemble; ++k)
+          packs.push_back("pack_" + std::to_string(k) + "/" + st.save_pack);
+      }
+    out_dir = mpi->output_folder(out_dir, packs);
+  }
+#endif
   rolldem::KokkosSession kokkos(threads);
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
-  options.watchdog = !no_watchdog;
+#ifdef ROLLDEM_WITH_MPI
+  if (mpi) {
+    options.comm = &mpi->comm();
+    options.draws = mpi->rank() == 0;
+    options.watchdog = false; // its verdicts are per rank (docs/mpi.md)
+    if (mpi->rank() == 0)
+      std::fprintf(stderr,
+                   "rolldem: %d MPI ranks, one sub-domain each; the watchdog and "
+                   "checkpoints are off on several ranks (docs/mpi.md)\n",
+                   ranks);
+  }
+  // An error on one rank would leave the others waiting in a collective: it stops them all.
+  auto fail = [&](int status, const std::string& message) {
+    if (mpi)
+      mpi->fail(status, message);
+    std::fprintf(stderr, "%s\n", message.c_str());
+    return status;
+  };
+#else
+  auto fail = [&](int status, const std::string& message) {
+    std::fprintf(stderr, "%s\n", message.c_str());
+    return status;
+  };
+#endif
+  options.watchdog = options.watchdog && !no_watchdog;
   options.resume = !resume_dir.empty();
   options.from_previous = from_previous;
   options.repack = repack;
@@ -355,17 +408,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rolldem: %s\nrolldem: continue with: %s\n", e.what(), again.c_str());
     return e.exit_status();
   } catch (const rolldem::scene::SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return fail(2, std::string("error: ") + e.what());
   } catch (const rolldem::WatchdogError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 3;
+    return fail(3, std::string("error: ") + e.what());
   } catch (const rolldem::checkpoint::Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return fail(2, std::string("error: ") + e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    return fail(1, std::string("error: ") + e.what());
   }
   return 0;
 }

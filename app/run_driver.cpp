@@ -16,6 +16,7 @@
 #include "app/vtk_output.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/simulation.hpp"
+#include "parallel/sub_domain_run.hpp"
 #include "scene/generate_particles.hpp"
 #include "scene/pack_io.hpp"
 #include "scene/pack_jitter.hpp"
@@ -46,6 +47,32 @@ const char* until_name(scene::Stage::Until u) {
   }
 }
 
+// The widest skin any stage uses (the decomposition's interaction range).
+inline double widest_skin(const scene::Scene& scene) {
+  double skin = scene.simulation.skin_fraction;
+  for (const auto& st : effective_stages(scene))
+    if (st.skin_fraction)
+      skin = std::max(skin, *st.skin_fraction);
+  return skin;
+}
+
+// The sub-domain of this rank, on several ranks (null on one); a decomposition that cannot run
+// is a scene error (exit status 2, before any step).
+template <class ExecSpace, class P>
+std::shared_ptr<parallel::SubDomainRun<ExecSpace, P>> sub_domain_of(const scene::Scene& scene,
+                                                                    const RunOptions& options) {
+  if (!options.comm)
+    return nullptr;
+  try {
+    return std::make_shared<parallel::SubDomainRun<ExecSpace, P>>(
+        *options.comm, parallel::decompose(simulation_config(scene), options.comm->size(),
+                                           scene.parallel.ranks_grid, widest_skin(scene),
+                                           scene.parallel.ranks_grid_where));
+  } catch (const parallel::DecompositionError& e) {
+    throw scene::SceneError(e.what());
+  }
+}
+
 //! One run (the shared stages, or one variant) in one output folder: its stages in order, each
 //! a loop of steps with its outputs (series rows, PNG frames), the watchdog, checkpoints and a
 //! progress line; then summary.json.
@@ -53,14 +80,17 @@ template <class ExecSpace, class P>
 class StageRunner {
 public:
   StageRunner(const scene::Scene& scene, const std::string& dir, const RunOptions& options)
-      : scene_(scene), dir_(dir), options_(options), sim_(simulation_config(scene)),
+      : scene_(scene), dir_(dir), options_(options),
+        link_(sub_domain_of<ExecSpace, P>(scene, options)),
+        sim_(simulation_config(scene), ExecSpace(), link_),
         guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene), vtk_(sim_, scene, dir),
-        checkpoints_(scene.output.checkpoint_every, scene.output.checkpoint_wall_seconds),
+        checkpoints_(options.comm ? 0.0 : scene.output.checkpoint_every,
+                     options.comm ? 0.0 : scene.output.checkpoint_wall_seconds),
         fingerprint_(run_fingerprint(options.scene_hash, scene)),
         sizes_(generated_size_report(scene)) {
     std::filesystem::create_directories(dir_);
     // Fitted to the initial state, also when resuming: a resumed run draws the same frames.
-    frames_ = std::make_unique<FrameWriter<ExecSpace, P>>(sim_, scene_.render, dir_);
+    frames_ = std::make_unique<FrameWriter<ExecSpace, P>>(sim_, scene_.render, dir_, options.draws);
   }
 
   const Simulation<ExecSpace, P>& simulation() const { return sim_; }
@@ -87,7 +117,7 @@ public:
       checkpoints_.start(sim_.time());
     }
     std::fprintf(stderr, "rolldem: scene %s -> %s: %d particles, backend %s, %d thread(s)\n",
-                 scene_.name.c_str(), dir_.c_str(), sim_.n(), options_.backend.c_str(),
+                 scene_.name.c_str(), dir_.c_str(), particles(), options_.backend.c_str(),
                  options_.threads);
     print_accuracy(scene_.simulation);
     if (sizes_)
@@ -167,7 +197,7 @@ private:
     if (st.remove_above) {
       const int removed = sim_.remove_above(*st.remove_above);
       std::fprintf(stderr, "[%s] removed %d particles with z > %g m, %d remain\n", st.name.c_str(),
-                   removed, *st.remove_above, sim_.n());
+                   removed, *st.remove_above, particles());
       summary_entries_["removed_particles"] = num("%.0f", removed);
     }
     if (st.reset_reference)
@@ -258,6 +288,8 @@ private:
   void checkpoint_if_due(const scene::Stage& st, const StageRun& run,
                          const ProgressMeter& progress) {
     const int sig = pending_interrupt();
+    if (options_.comm) // several ranks: no checkpoints yet (docs/mpi.md)
+      return;
     if (!checkpoints_.due(sim_.time(), sim_.dt(), sig != 0))
       return;
     guard_.check(sim_, true); // no checkpoint of a state the watchdog rejects
@@ -408,16 +440,71 @@ private:
     RunSummary out;
     out.wall_seconds = wall_seconds();
     out.steps = sim_.steps();
-    out.particles = sim_.n();
+    const long particles = this->particles();
+    const long particle_steps = link_ ? link_->sum_over_ranks(particle_steps_) : particle_steps_;
+    if (link_)
+      rank_report();
+    out.particles = static_cast<int>(particles);
     out.dt = sim_.dt();
     out.ns_per_particle_step =
-        particle_steps_ > 0 ? out.wall_seconds * 1e9 / static_cast<double>(particle_steps_) : 0;
+        particle_steps > 0 ? out.wall_seconds * 1e9 / static_cast<double>(particle_steps) : 0;
     out.peak_pressure = series_.peak_pressure();
     out.peak_displacement = series_.peak_displacement();
     write_summary(out);
     std::fprintf(stderr, "rolldem: %ld steps in %.1f s (%.1f ns per particle-step), wrote %s\n",
                  out.steps, out.wall_seconds, out.ns_per_particle_step, dir_.c_str());
     return out;
+  }
+
+  //! The whole system's particle count (a sum over the ranks on several: collective).
+  int particles() const {
+    return link_ ? static_cast<int>(link_->sum_over_ranks(static_cast<long>(sim_.n()))) : sim_.n();
+  }
+
+  //! Several ranks: the load of each at the last list build (owned particles, ghosts, pairs in
+  //! contact), printed and kept for summary.json's "ranks"; and the grid.
+  void rank_report() {
+    const auto& nl = sim_.neighbors();
+    const long contacts = count_contacts();
+    const auto loads = link_->loads(contacts);
+    std::ostringstream js;
+    js << "[";
+    for (std::size_t r = 0; r < loads.size(); ++r) {
+      js << (r ? ",\n    " : "\n    ") << "{\"rank\": " << r << ", \"owned\": " << loads[r].owned
+         << ", \"ghosts\": " << loads[r].ghosts << ", \"contacts\": " << loads[r].contacts << "}";
+      std::fprintf(stderr, "rolldem: rank %zu: %ld particles, %ld ghosts, %ld contacts\n", r,
+                   loads[r].owned, loads[r].ghosts, loads[r].contacts);
+    }
+    js << "\n  ]";
+    summary_entries_["ranks"] = js.str();
+    summary_entries_["ranks_grid"] = "[" + std::to_string(link_->decomposition().grid()[0]) + ", " +
+                                     std::to_string(link_->decomposition().grid()[1]) + ", " +
+                                     std::to_string(link_->decomposition().grid()[2]) + "]";
+    (void)nl;
+  }
+
+  //! This rank's pairs in contact now (a pair across ranks counts on both).
+  long count_contacts() const {
+    const auto snap = sim_.neighbors().cur;
+    const auto state =
+        Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim_.pair_state_rows());
+    const auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), snap.offset);
+    const auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), snap.count);
+    const auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), snap.neighbors);
+    long contacts = 0;
+    const int rows = static_cast<int>(cnt.extent(0));
+    for (int i = 0; i < rows && i < static_cast<int>(state.extent(0)); ++i)
+      for (int k = off(i); k < off(i) + cnt(i); ++k) {
+        const int j = nb(k);
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double d = state(j, a) - state(i, a);
+          d2 += d * d;
+        }
+        const double rsum = state(i, pair_state::kRadius) + state(j, pair_state::kRadius);
+        contacts += d2 < rsum * rsum;
+      }
+    return contacts;
   }
 
   void write_summary(const RunSummary& summary) const {
@@ -449,6 +536,7 @@ private:
   const scene::Scene& scene_;
   std::string dir_;
   RunOptions options_;
+  std::shared_ptr<parallel::SubDomainRun<ExecSpace, P>> link_; // several ranks only
   Simulation<ExecSpace, P> sim_;
   RunGuard<ExecSpace, P> guard_;
   SeriesOutput<ExecSpace, P> series_;
@@ -522,7 +610,8 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
   const auto nothing = [](const StageRunner<ExecSpace, P>&) {};
   if (scene.variants.empty())
     return run_in(scene, options.out_dir, stages, [&](const StageRunner<ExecSpace, P>& runner) {
-      write_stills(runner.simulation(), scene.render, options.out_dir, ""); // [[render.stills]]
+      write_stills(runner.simulation(), scene.render, options.out_dir, "",
+                   options.draws); // [[render.stills]]
     });
 
   const int k = last_pack_stage(stages);
@@ -600,7 +689,8 @@ RunSummary run_scene_in(const scene::Scene& scene, const RunOptions& options) {
     const RunSummary s = run_in(sv, dir, rest, [&](const StageRunner<ExecSpace, P>& runner) {
       // The final state, for `rolldem render` (e.g. with --reference the shared pack).
       runner.write_state(dir + "/final.csv");
-      write_stills(runner.simulation(), scene.render, options.out_dir, v.name); // [[render.stills]]
+      write_stills(runner.simulation(), scene.render, options.out_dir, v.name,
+                   options.draws); // [[render.stills]]
     });
     total.steps += s.steps;
     total.wall_seconds += s.wall_seconds;

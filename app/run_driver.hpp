@@ -10,6 +10,9 @@
 #include <string>
 
 namespace rolldem {
+namespace parallel {
+class Communicator;
+}
 
 // The run-time watchdog stopped the run (kernels/watchdog.hpp); what() is its message, which
 // also names the saved failure_state.csv. The app exits with status 3.
@@ -48,6 +51,12 @@ struct RunOptions {
   // `--ensemble-packs independent`: members 1..N-1 push from their own deposits instead (the
   // packing stages with [generate] seed + k, saved in out_dir/pack_<k>/).
   bool independent_packs = false;
+  // A run on several MPI ranks (`mpirun -np N rolldem run`, docs/mpi.md): every rank runs its
+  // sub-domain of every Simulation through this communicator; null on one rank. Every rank
+  // computes the same outputs (reductions and gathers); only the one that `draws` renders
+  // frames and stills, and main.cpp points the others' out_dir at a scratch folder.
+  parallel::Communicator* comm = nullptr;
+  bool draws = true;
 };
 
 struct RunSummary {

@@ -9,6 +9,7 @@
 #include "kernels/view_element.hpp"
 #include "scene/scene.hpp"
 #include "setup/stage_physics.hpp"
+#include <optional>
 
 #include <algorithm>
 #include <map>
@@ -80,9 +81,14 @@ public:
         summary_peak_displacement_ = disp;
       }
     }
+    // Several ranks: a probed particle may be another rank's; read the gathered system (one
+    // gather per row, of scenes with probes: a few particles).
+    std::optional<typename Simulation<ExecSpace, P>::Particles> whole;
+    if (sim.link() && !probes_.empty())
+      whole = sim.whole_particles();
     for (const auto& pc : probes_) {
-      const int i = index_of(sim, pc.particle_name);
-      const auto& p = sim.particles();
+      const int i = whole ? index_in(*whole, pc.particle_name) : index_of(sim, pc.particle_name);
+      const auto& p = whole ? *whole : sim.particles();
       switch (pc.quantity) {
       case 'v':
         row.push_back(view_element(p.v, i, pc.component));
@@ -131,6 +137,16 @@ private:
     char quantity; // 'x' position, 'v' velocity, 'w' angular velocity, 'f' force
     int component;
   };
+
+  // Index of a named particle in gathered Views (id order, ids ascending).
+  template <class Particles>
+  int index_in(const Particles& p, const std::string& name) const {
+    const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+    for (int i = 0; i < p.n; ++i)
+      if (scene_.particles[id(i)].name == name)
+        return i;
+    throw std::runtime_error("probe particle \"" + name + "\" was removed");
+  }
 
   // Current index of a named particle (indices change when particles are removed or sorted).
   int index_of(const Simulation<ExecSpace, P>& sim, const std::string& name) {

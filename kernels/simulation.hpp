@@ -109,7 +109,16 @@ public:
     return particles_;
   }
   const Particles& particles() const { return particles_; }
+  //! The whole system's particles: these Views on one rank; with a link, every rank's gathered
+  //! in id order (collective; a copy made per call, for frames).
+  Particles whole_particles() const {
+    return link_ ? link_->gather_particles(particles_) : particles_;
+  }
   const NeighborList<ExecSpace, Precision>& neighbors() const { return neighbors_; }
+  //! The packed rows the pair launch reads (pair_state.hpp): owned, then ghost rows.
+  const PairStateView<device_type, typename Precision::state>& pair_state_rows() const {
+    return pair_state_;
+  }
   const WallSet& walls() const { return walls_; }
   const ContactTable& contact_table() const { return table_; }
   // The contact table on the device (what the force kernel reads), for the watchdog's scan.

@@ -48,6 +48,9 @@ public:
   virtual long sum_over_ranks(long local) = 0;
   //! Every rank's particles, on every rank, in id order (outputs: packs, frames, final states).
   virtual std::vector<ParticleState> gather(const std::vector<ParticleState>& local) = 0;
+  //! Every rank's particles with every field, on every rank, in id order (frames).
+  virtual ParticleViews<device_type, P>
+  gather_particles(const ParticleViews<device_type, P>& local) = 0;
   //! At a list build, the opening committed to the particle Views: the particles whose centre
   //! left the sub-domain move to their owner with every field, their pair-state row, wall
   //! histories and contact-history records (kept by the link until attach_histories). The first

@@ -118,6 +118,42 @@ public:
     return out;
   }
 
+  ParticleViews<device_type, P>
+  gather_particles(const ParticleViews<device_type, P>& local) override {
+    ExecSpace space;
+    const int width = particle_row_width(local);
+    Index all_rows("gather_rows", local.n);
+    Kokkos::parallel_for(
+        "rolldem::gather_index", Kokkos::RangePolicy<ExecSpace>(space, 0, local.n),
+        KOKKOS_LAMBDA(const int i) { all_rows(i) = i; });
+    Buffer out(Kokkos::view_alloc(std::string("gather_send"), Kokkos::WithoutInitializing), local.n,
+               width);
+    pack_particles(local, all_rows, out, space);
+    space.fence();
+    const auto out_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
+    const std::vector<double> mine(out_h.data(), out_h.data() + out_h.size());
+    const std::vector<double> rows = comm_.all_rows(mine, width);
+    const int n = static_cast<int>(rows.size() / width);
+    const Buffer in = to_device(rows, n, width, "gather_received");
+    ParticleViews<device_type, P> whole;
+    whole.allocate(n);
+    unpack_particles(in, whole, 0, space);
+    // In id order.
+    const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), whole.id);
+    Index perm("gather_order", n);
+    auto perm_h = Kokkos::create_mirror_view(perm);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i)
+      order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return id(a) < id(b); });
+    for (int i = 0; i < n; ++i)
+      perm_h(i) = order[i];
+    Kokkos::deep_copy(perm, perm_h);
+    auto sorted = rolldem::gather_particles(whole, perm, space, "rolldem::gather_order");
+    space.fence();
+    return sorted;
+  }
+
   void migrate(Rows& r) override {
     ExecSpace space;
     const int n = r.particles.n;
@@ -547,7 +583,7 @@ private:
     for (std::size_t k = 0; k < keep.size(); ++k)
       rows_h(k) = keep[k];
     Kokkos::deep_copy(rows, rows_h);
-    r.particles = gather_particles(r.particles, rows, space, "rolldem::keep_own");
+    r.particles = rolldem::gather_particles(r.particles, rows, space, "rolldem::keep_own");
     r.state = gather_rows(r.state, rows, space, "rolldem::keep_own");
     r.wall_shear = gather_rows(r.wall_shear, rows, space, "rolldem::keep_own");
     if (r.wall_spring.extent(0) > 0)

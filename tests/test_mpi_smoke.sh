@@ -5,8 +5,8 @@
 # then holds exactly the spheres in its sub-domain, every field bit for bit); a grid that is
 # not the rank count and a sub-domain thinner than the interaction range are refused with exit
 # status 2 before any exchange. Given the rolldem binary and the source tree, also: `rolldem run`
-# on 2 ranks refuses to start (exit 2, nothing written: not decomposed yet), and on one rank
-# under mpirun it is an ordinary rolldem. About 10 s.
+# of a scene whose [parallel] ranks_grid is not the rank count is refused (exit 2, at the key's
+# line, nothing written), and on one rank under mpirun it is an ordinary rolldem. About 10 s.
 set -euo pipefail
 bin=$1
 mpirun=${2:-mpirun}
@@ -43,7 +43,7 @@ check_refused() { # expected message, mpirun arguments...
   out=$("$mpirun" "$@" 2>&1) || status=$?
   [ "$status" = 2 ] || fail "$*: exit status $status, expected 2: $out"
   grep -qF -- "$expect" <<< "$out" || fail "$*: message: $out"
-  grep -q '^rank ' <<< "$out" && fail "$*: ran past the decomposition: $out"
+  grep -q '^rank [0-9]*: owned' <<< "$out" && fail "$*: ran past the decomposition: $out"
   echo "refused as expected: $(grep -F -- "$expect" <<< "$out" | head -n 1)"
 }
 check_refused "--grid: 3 x 1 x 1 makes 3 sub-domains but the run has 2 ranks" \
@@ -53,10 +53,16 @@ check_refused "are thinner than the interaction range 0.03 m" -np 2 "$bin" --gri
 if [ -n "$rolldem" ]; then
   work=$(mktemp -d)
   trap 'rm -rf "$work"' EXIT
-  # Not decomposed yet (docs/mpi.md): two copies of the run would write one folder.
-  check_refused "rolldem run on 2 MPI ranks is not implemented yet" \
-    -np 2 "$rolldem" run "$src/examples/rolling_sphere.toml" --out "$work/out" --quiet
+  # A scene's ranks_grid that is not the rank count: refused before any step, nothing written,
+  # no scratch folder of the other rank left behind.
+  before=$(find /tmp -maxdepth 1 -name 'rolldem-rank-*' | wc -l)
+  { cat "$src/examples/rolling_sphere.toml"; printf '\n[parallel]\nranks_grid = [3, 1, 1]\n'; } \
+    > "$work/grid.toml"
+  check_refused "grid.toml:" -np 2 "$rolldem" run "$work/grid.toml" --out "$work/out" --quiet
+  check_refused "parallel.ranks_grid: 3 x 1 x 1 makes 3 sub-domains but the run has 2 ranks" \
+    -np 2 "$rolldem" run "$work/grid.toml" --out "$work/out" --quiet
   [ ! -e "$work/out" ] || fail "rolldem run on 2 ranks wrote $work/out"
+  [ "$(find /tmp -maxdepth 1 -name 'rolldem-rank-*' | wc -l)" = "$before" ] || fail "a scratch folder was left"
   # One rank under mpirun is an ordinary run.
   "$mpirun" -np 1 "$rolldem" --version | grep -q '^MPI: ' || fail "mpirun -np 1 rolldem --version"
 fi

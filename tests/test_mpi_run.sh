@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# `mpirun -np N rolldem run` end to end (docs/mpi.md), oversubscribed on a small machine:
+# 1. the retaining wall's --quick scene on 2 ranks: pack, three pushes, frames and stills, written
+#    once into the output folder (the other rank's scratch folder gone); summary.json lists both
+#    ranks, whose particles add up to the pack's; P rises in every push.
+# 2. the psi = 30 push from that one pack as an ensemble of 6 (the pack and 5 copies jittered by
+#    1e-9 m) on 1 rank and on 2: the mean peak pressures agree within 3 standard errors of their
+#    difference (Welch), and each mean lies within the other's spread (the push is chaotic: the
+#    two runs are different members of one distribution, not the same curve).
+# 3. the psi = 0 push on 4 ranks (grid 4 x 1 x 1).
+# 4. three rolling spheres on 2 ranks against one rank: the probes bit for bit.
+# 5. refused with exit status 2 before anything is written: --resume, VTK output.
+# About 60 s.
+set -euo pipefail
+rolldem=$1
+mpirun=${2:-mpirun}
+src=$3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 \
+  OMP_WAIT_POLICY=passive OMP_PROC_BIND=false OMPI_MCA_btl_vader_single_copy_mechanism=none \
+  OMPI_MCA_rmaps_base_oversubscribe=1 KOKKOS_DISABLE_WARNINGS=1
+fail() { echo "mpi_run: FAIL: $*" >&2; exit 1; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+scene=$src/examples/retaining_wall.toml
+before=$(find /tmp -maxdepth 1 -name 'rolldem-rank-*' | wc -l)
+
+# 1. The whole quick scene on 2 ranks.
+"$mpirun" -np 2 "$rolldem" run "$scene" --quick --out "$work/two" --backend serial --quiet \
+  2> "$work/two.log" || { cat "$work/two.log"; fail "2 ranks: exit status $?"; }
+for f in pack.csv summary.json series.csv fig3_layers_psi30.png fig4_uz_psi0.png \
+         psi0/series.csv psi30/series.csv psi30/final.csv psi30/summary.json psi30/frames/layers_00000.png; do
+  [ -s "$work/two/$f" ] || fail "2 ranks: missing $f"
+done
+[ "$(find /tmp -maxdepth 1 -name 'rolldem-rank-*' | wc -l)" = "$before" ] || fail "a scratch folder was left in /tmp"
+particles=$(awk '/^# particles/ { print $3; exit }' "$work/two/pack.csv")
+python3 - "$work/two/psi30/summary.json" "$particles" <<'PY' || fail "2 ranks: summary.json"
+import json, sys
+s = json.load(open(sys.argv[1]))
+ranks = s["ranks"]
+assert len(ranks) == 2, ranks
+assert s["ranks_grid"] == [2, 1, 1], s["ranks_grid"]
+assert sum(r["owned"] for r in ranks) == int(sys.argv[2]) == s["particles"], (ranks, sys.argv[2])
+assert all(r["ghosts"] > 0 and r["contacts"] > 0 for r in ranks), ranks
+print("2 ranks: %d particles, ranks %s" % (s["particles"], ranks))
+PY
+[ "$(($(wc -l < "$work/two/psi30/final.csv")))" -gt "$particles" ] || fail "final.csv lacks particles"
+for v in psi0 psi30 psi30_epsd; do
+  awk -F, -v v="$v" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    NR == 2 { p0 = $c["gamma.P"] } { if ($c["gamma.P"] > pmax) pmax = $c["gamma.P"] }
+    END { if (!(pmax > 2 * p0)) { print "FAIL: " v ": P did not rise"; exit 1 }
+          printf "2 ranks: %s: peak P %.4g N/m\n", v, pmax }' "$work/two/$v/series.csv"
+done
+
+# 2. One pack, an ensemble on 1 rank and on 2.
+for n in 1 2; do
+  mkdir -p "$work/e$n"
+  cp "$work/two/pack.csv" "$work/e$n/"
+done
+"$rolldem" run "$scene" --quick --out "$work/e1" --variant psi30 --ensemble 6 --backend serial --quiet 2> "$work/e1.log" \
+  || { cat "$work/e1.log"; fail "ensemble on 1 rank"; }
+"$mpirun" -np 2 "$rolldem" run "$scene" --quick --out "$work/e2" --variant psi30 --ensemble 6 --backend serial --quiet \
+  2> "$work/e2.log" || { cat "$work/e2.log"; fail "ensemble on 2 ranks"; }
+python3 - "$work/e1/psi30/ensemble.csv" "$work/e2/psi30/ensemble.csv" <<'PY' || fail "ensembles differ"
+import csv, math, sys
+rows = [next(csv.DictReader(open(f))) for f in sys.argv[1:]]
+(m1, s1, n1), (m2, s2, n2) = [(float(r["peak_mean"]), float(r["peak_sd"]), int(r["packs"])) for r in rows]
+se = math.sqrt(s1 * s1 / n1 + s2 * s2 / n2)
+print("psi30 peak P: 1 rank %.1f +- %.1f, 2 ranks %.1f +- %.1f N/m (%d members each): difference %.2f standard errors"
+      % (m1, s1, m2, s2, n1, abs(m1 - m2) / se))
+assert abs(m1 - m2) <= 3 * se, "means differ by more than 3 standard errors"
+assert abs(m1 - m2) <= max(s1, s2), "a mean is outside the other's spread"
+PY
+
+# 3. Four ranks.
+mkdir -p "$work/four"
+cp "$work/two/pack.csv" "$work/four/"
+"$mpirun" -np 4 "$rolldem" run "$scene" --quick --out "$work/four" --variant psi0 --backend serial --quiet \
+  2> "$work/four.log" || { cat "$work/four.log"; fail "4 ranks"; }
+grep -q '"ranks_grid": \[4, 1, 1\]' "$work/four/psi0/summary.json" || fail "4 ranks: grid"
+[ -s "$work/four/psi0/series.csv" ] || fail "4 ranks: no series.csv"
+echo "4 ranks: $(grep -o '"peak_pressure": [0-9.]*' "$work/four/psi0/summary.json")"
+
+# 4. The rolling spheres (examples/rolling_sphere.toml: three spheres apart) on 2 ranks: every
+#    probe column bit for bit as on one rank; the sums over ranks (kinetic energy, floor force)
+#    within 1e-15 relative (their order of addition differs).
+"$rolldem" run "$src/examples/rolling_sphere.toml" --out "$work/rs1" --quiet 2> /dev/null
+"$mpirun" -np 2 "$rolldem" run "$src/examples/rolling_sphere.toml" --out "$work/rs2" --quiet \
+  2> "$work/rs2.log" || { cat "$work/rs2.log"; fail "rolling spheres on 2 ranks"; }
+python3 - "$work/rs1/series.csv" "$work/rs2/series.csv" <<'PY' || fail "rolling spheres differ"
+import csv, sys
+a, b = [list(csv.reader(open(f))) for f in sys.argv[1:]]
+assert a[0] == b[0] and len(a) == len(b), "columns or rows differ"
+worst = {}
+for ra, rb in zip(a[1:], b[1:]):
+    for name, x, y in zip(a[0], ra, rb):
+        if x != y:
+            x, y = float(x), float(y)
+            worst[name] = max(worst.get(name, 0), abs(x - y) / max(abs(x), abs(y)))
+probes = [c for c in a[0] if c.startswith("psi")]
+assert not any(c in worst for c in probes), "probe columns differ: %s" % worst
+assert all(r <= 1e-15 for r in worst.values()), worst
+print("rolling spheres on 2 ranks: %d rows, %d probe columns bit for bit; sums within %s"
+      % (len(a) - 1, len(probes), ", ".join("%s %.1e" % kv for kv in sorted(worst.items())) or "0"))
+PY
+
+# 5. Refusals.
+refused() { # expected message, arguments...
+  local expect=$1 status=0 out
+  shift
+  out=$("$mpirun" -np 2 "$rolldem" run "$@" 2>&1) || status=$?
+  [ "$status" = 2 ] || fail "$*: exit status $status, expected 2: $out"
+  grep -qF -- "$expect" <<< "$out" || fail "$*: message: $out"
+  echo "refused as expected: $(grep -F -- "$expect" <<< "$out" | head -n 1)"
+}
+refused "--resume: runs on several ranks write no checkpoints yet" "$scene" --quick --resume "$work/two"
+grep -Eq '^vtk_every = [0-9.]*[1-9]' "$src/examples/first_scene.toml" || fail "first_scene.toml writes no VTK"
+refused "VTK output of a run on several ranks" "$src/examples/first_scene.toml" --out "$work/vtk"
+[ ! -e "$work/vtk" ] || fail "the refused run wrote $work/vtk"
+echo "mpi_run: all passed"
