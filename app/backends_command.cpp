@@ -3,11 +3,16 @@
 #include "atomic_file.hpp"
 #include "kernels/kokkos_session.hpp"
 #include "kernels/simulation.hpp"
+#include "parallel/launched_ranks.hpp"
+#include "parallel/sub_domain_run.hpp"
 #include "scene/scene.hpp"
 #include "setup/push_scene.hpp"
 #include "setup/simulation_config.hpp"
 
 #include <Kokkos_Core.hpp>
+#ifdef ROLLDEM_WITH_MPI
+#include "parallel/mpi_context.hpp"
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +35,11 @@ namespace fs = std::filesystem;
 struct Backend {
   std::string name;
   int threads;
+  int ranks = 1; // > 1: Serial under mpirun, one sub-domain per rank
 };
+// Agreement of a decomposed run with Serial: round-off of its other order of sums, far below
+// a sphere's size (1e-9 of a 1 mm radius) over a benchmark's steps.
+constexpr double kRanksToleranceDx = 1e-12;
 
 std::vector<Backend> built_backends(const std::vector<int>& threads) {
   std::vector<Backend> b = {{"serial", 1}};
@@ -90,9 +99,16 @@ Work load_work(const BackendsCommand& c) {
 }
 
 template <class Exec>
-int worker(const BackendsCommand& c) {
+int worker(const BackendsCommand& c, parallel::Communicator* comm = nullptr) {
   const Work w = load_work(c);
-  Simulation<Exec> sim(simulation_config(w.is_push ? w.push.scene : w.scene));
+  const SimulationConfig config = simulation_config(w.is_push ? w.push.scene : w.scene);
+  std::shared_ptr<parallel::SubDomainRun<Exec, DoublePrecision>> link;
+  if (comm)
+    link = std::make_shared<parallel::SubDomainRun<Exec, DoublePrecision>>(
+        *comm, parallel::decompose(config, comm->size(),
+                                   (w.is_push ? w.push.scene : w.scene).parallel.ranks_grid,
+                                   config.skin_fraction));
+  Simulation<Exec> sim(config, Exec(), link);
   if (w.is_push)
     start_push(sim, w.push);
   for (long s = 0; s < c.warmup; ++s)
@@ -102,17 +118,22 @@ int worker(const BackendsCommand& c) {
   for (long s = 0; s < c.steps; ++s)
     sim.step();
   Kokkos::fence();
-  const double seconds = timer.seconds();
-  // The state by particle id: x, v, w.
+  // Several ranks: the slowest rank's time (they wait for each other anyway).
+  const double seconds = link ? link->max_over_ranks(timer.seconds()) : timer.seconds();
+  // The state by particle id: x, v, w (gathered on several ranks).
+  const auto snapshot = sim.snapshot();
+  if (comm && comm->rank() != 0)
+    return 0;
   std::vector<double> out;
-  for (const auto& p : sim.snapshot())
+  for (const auto& p : snapshot)
     for (const auto* a : {&p.position, &p.velocity, &p.angular_velocity})
       out.insert(out.end(), a->begin(), a->end());
   std::ofstream f(c.state, std::ios::binary);
   f.write(reinterpret_cast<const char*>(out.data()),
           static_cast<std::streamsize>(out.size() * sizeof(double)));
-  std::printf("particles %d\nseconds %.17g\nns %.17g\n", sim.n(), seconds,
-              1e9 * seconds / (static_cast<double>(c.steps) * sim.n()));
+  const int n = static_cast<int>(snapshot.size());
+  std::printf("particles %d\nseconds %.17g\nns %.17g\n", n, seconds,
+              1e9 * seconds / (static_cast<double>(c.steps) * n));
   std::printf("kernel %s\nwhat %s\n", sim.kernel_name().c_str(), w.what.c_str());
   return f ? 0 : 1;
 }
@@ -137,8 +158,12 @@ Result run_child(const std::string& self, const BackendsCommand& c, const Backen
   Result r;
   r.backend = b;
   const std::string state =
-      (fs::path(c.out) / ("state_" + b.name + "_" + std::to_string(b.threads) + ".bin")).string();
+      (fs::path(c.out) / ("state_" + b.name + "_" + std::to_string(b.threads) + "_" +
+                          std::to_string(b.ranks) + ".bin"))
+          .string();
   std::ostringstream cmd;
+  if (b.ranks > 1)
+    cmd << quote(c.mpirun) << " -np " << b.ranks << " ";
   cmd << quote(self) << " bench backends-worker " << quote(c.scene) << " --backend " << b.name
       << " --worker-threads " << b.threads << " --steps " << c.steps << " --warmup " << c.warmup
       << " --state " << quote(state);
@@ -178,9 +203,27 @@ Result run_child(const std::string& self, const BackendsCommand& c, const Backen
 
 } // namespace
 
-int run_backends_worker(const BackendsCommand& c) {
+int run_backends_worker(int& argc, char**& argv, const BackendsCommand& c) {
+#ifdef ROLLDEM_WITH_MPI
+  std::unique_ptr<parallel::MpiSession> mpi; // before Kokkos: finalised after it
+  std::unique_ptr<parallel::MpiCommunicator> comm;
+  if (parallel::launched_ranks() > 1) {
+    mpi = std::make_unique<parallel::MpiSession>(argc, argv);
+    comm = std::make_unique<parallel::MpiCommunicator>();
+  }
+#else
+  (void)argc;
+  (void)argv;
+#endif
   KokkosSession kokkos(c.worker_threads);
   try {
+#ifdef ROLLDEM_WITH_MPI
+    if (comm) {
+      if (c.backend != "serial")
+        throw std::runtime_error("bench backends-worker: several ranks run Serial only");
+      return worker<Kokkos::Serial>(c, comm.get());
+    }
+#endif
     if (c.backend == "serial")
       return worker<Kokkos::Serial>(c);
 #ifdef KOKKOS_ENABLE_OPENMP
@@ -205,13 +248,22 @@ int run_backends_command(const BackendsCommand& command, const std::string& self
     for (int t = 1; t <= static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); ++t)
       c.threads.push_back(t);
   fs::create_directories(c.out);
-  const auto backends = built_backends(c.threads);
+  auto backends = built_backends(c.threads);
+#ifndef ROLLDEM_WITH_MPI
+  if (!c.ranks.empty()) {
+    std::fprintf(stderr, "rolldem: --ranks: this rolldem is built without MPI (ROLLDEM_MPI=OFF)\n");
+    return 2;
+  }
+#endif
+  for (int r : c.ranks)
+    backends.push_back({"serial", 1, r});
   std::vector<Result> res;
   for (const auto& b : backends) {
     std::fflush(stdout);
     res.push_back(run_child(self, c, b));
     if (!res.back().ok) {
-      std::fprintf(stderr, "rolldem: %s with %d thread(s) failed\n", b.name.c_str(), b.threads);
+      std::fprintf(stderr, "rolldem: %s with %d thread(s) on %d rank(s) failed\n", b.name.c_str(),
+                   b.threads, b.ranks);
       return 1;
     }
   }
@@ -220,11 +272,12 @@ int run_backends_command(const BackendsCommand& command, const std::string& self
               "%s\n\n",
               c.scene.c_str(), ref.what.c_str(), ref.particles, c.steps, c.warmup,
               ref.kernel.c_str());
-  std::printf("%-8s %7s %18s %9s %14s %14s %16s  %s\n", "backend", "threads", "ns/particle-step",
-              "speed-up", "max |dx| [m]", "max |dv| [m/s]", "max |dw| [rad/s]",
+  std::printf("%-8s %7s %5s %18s %9s %14s %14s %16s  %s\n", "backend", "threads", "ranks",
+              "ns/particle-step", "speed-up", "max |dx| [m]", "max |dv| [m/s]", "max |dw| [rad/s]",
               "agrees with Serial");
   std::ostringstream csv;
-  csv << "backend,threads,ns_per_particle_step,speedup,max_dx,max_dv,max_dw,tolerance_dx,agrees\n";
+  csv << "backend,threads,ranks,ns_per_particle_step,speedup,max_dx,max_dv,max_dw,tolerance_dx,"
+         "agrees\n";
   int rc = 0;
   for (const auto& r : res) {
     // The same particles, every value compared: a state of another size never agrees.
@@ -236,15 +289,19 @@ int run_backends_command(const BackendsCommand& command, const std::string& self
       const double diff = std::fabs(r.state[k] - ref.state[k]);
       m = std::isnan(diff) ? HUGE_VAL : std::max(m, diff);
     }
-    const bool agrees = same_size && d[0] == 0 && d[1] == 0 && d[2] == 0;
+    const bool ranks = r.backend.ranks > 1;
+    const double tolerance = ranks ? kRanksToleranceDx : 0.0;
+    const bool agrees =
+        same_size && (ranks ? d[0] <= tolerance : d[0] == 0 && d[1] == 0 && d[2] == 0);
     rc |= agrees ? 0 : 1;
-    std::printf("%-8s %7d %18.1f %9.2f %14.3g %14.3g %16.3g  %s\n", r.backend.name.c_str(),
-                r.backend.threads, r.ns, ref.ns / r.ns, d[0], d[1], d[2],
-                agrees      ? "yes (bit for bit)"
-                : same_size ? "NO"
-                            : "NO (another particle count)");
-    csv << r.backend.name << ',' << r.backend.threads << ',' << r.ns << ',' << ref.ns / r.ns << ','
-        << d[0] << ',' << d[1] << ',' << d[2] << ",0," << (agrees ? 1 : 0) << '\n';
+    std::printf("%-8s %7d %5d %18.1f %9.2f %14.3g %14.3g %16.3g  %s\n", r.backend.name.c_str(),
+                r.backend.threads, r.backend.ranks, r.ns, ref.ns / r.ns, d[0], d[1], d[2],
+                !agrees ? (same_size ? "NO" : "NO (another particle count)")
+                : ranks ? "yes (round-off: |dx| <= 1e-12 m)"
+                        : "yes (bit for bit)");
+    csv << r.backend.name << ',' << r.backend.threads << ',' << r.backend.ranks << ',' << r.ns
+        << ',' << ref.ns / r.ns << ',' << d[0] << ',' << d[1] << ',' << d[2] << ',' << tolerance
+        << ',' << (agrees ? 1 : 0) << '\n';
   }
   const std::string path = (fs::path(c.out) / "backends.csv").string();
   write_file_atomic(path, csv.str());

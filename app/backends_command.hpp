@@ -4,7 +4,10 @@
 // each in a process of its own (a Kokkos process has one thread count). The work is the scene's
 // wall-pushing stage from its saved pack when it has both, else the scene from its initial state
 // with its first stage's physics. Each backend's final state is checked against Serial's;
-// DIR/backends.csv gets one row per backend.
+// DIR/backends.csv gets one row per backend. With `--ranks LIST` (ROLLDEM_MPI builds), also
+// Serial on each rank count of LIST under `mpirun -np R` (docs/mpi.md): one sub-domain per
+// rank, one thread each; its state agrees with Serial's within round-off (a particle's contacts
+// across ranks are summed in another order), not bit for bit.
 #pragma once
 #include <string>
 #include <vector>
@@ -18,6 +21,8 @@ struct BackendsCommand {
   std::string out = "out/bench_backends";
   long steps = 1000, warmup = 100;
   std::vector<int> threads; //!< OpenMP thread counts (default 1 .. all cores)
+  std::vector<int> ranks;   //!< MPI rank counts of Serial runs (default none)
+  std::string mpirun = "mpirun";
   // Worker (one backend, internal)
   std::string backend, state;
   int worker_threads = 1;
@@ -26,6 +31,6 @@ struct BackendsCommand {
 //! The parent: every backend, the table, backends.csv. Exit 0 when all agree with Serial.
 int run_backends_command(const BackendsCommand& command, const std::string& self);
 //! One backend in this process (Kokkos initialised with worker_threads): prints "key value".
-int run_backends_worker(const BackendsCommand& command);
+int run_backends_worker(int& argc, char**& argv, const BackendsCommand& command);
 
 } // namespace rolldem

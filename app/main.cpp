@@ -226,6 +226,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   bb->add_option("--variant", bc.variant, "Variant of the push (default: the first)");
   bb->add_option("--out", bc.out, "Output folder (default out/bench_backends/)");
+  bb->add_option("--ranks", bc.ranks,
+                 "MPI rank counts of Serial runs, e.g. 2,4, under mpirun (ROLLDEM_MPI builds)")
+      ->delimiter(',')
+      ->check(CLI::Range(2, 1 << 20));
+  bb->add_option("--mpirun", bc.mpirun, "The MPI launcher for --ranks (default mpirun)");
   bb->footer("The work: the scene's wall-pushing stage from its saved pack when it has both, "
              "else the scene from its initial state. Every backend must agree with Serial bit "
              "for bit (Serial and OpenMP; no device backend is instantiated yet). Exit status: "
@@ -258,7 +263,7 @@ int main(int argc, char** argv) {
     return exit_status_of([&] { return rolldem::run_validate_command(vc); });
   }
   if (*bw)
-    return rolldem::run_backends_worker(bc);
+    return rolldem::run_backends_worker(argc, argv, bc);
   if (*bb) {
     std::error_code ec;
     const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `rolldem bench backends`: every built backend on the Fig. 1 scene, each in its own process;
-# host backends agree with Serial bit for bit and backends.csv has one row per backend.
+# host backends agree with Serial bit for bit and backends.csv has one row per backend; with MPI,
+# Serial on 2 ranks agrees within round-off.
 set -euo pipefail
 rolldem=$1
 src=$2
@@ -34,6 +35,21 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert all(r["agrees"] == "1" and float(r["max_dx"]) == 0 for r in rows), rows
 PY
+# With MPI: Serial on 2 ranks too (a row with ranks 2, agreeing within round-off).
+if "$rolldem" --version | grep -q 'ROLLDEM_MPI=ON'; then
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+    OMPI_MCA_btl_vader_single_copy_mechanism=none KOKKOS_DISABLE_WARNINGS=1 \
+    "$rolldem" bench backends "$src/examples/rolling_sphere.toml" --steps 300 --warmup 10 \
+    --threads 1 --ranks 2 --out "$tmp/ranks" > "$tmp/ranks.log"
+  cat "$tmp/ranks.log"
+  python3 - "$tmp/ranks/backends.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [(r["backend"], r["threads"], r["ranks"]) for r in rows][-1] == ("serial", "1", "2"), rows
+assert all(r["agrees"] == "1" for r in rows), rows
+assert float(rows[-1]["max_dx"]) <= float(rows[-1]["tolerance_dx"]) == 1e-12, rows[-1]
+PY
+fi
 status=0
 "$rolldem" bench backends "$src/examples/rolling_sphere.toml" --threads 0 > /dev/null 2>&1 || status=$?
 [ "$status" = 2 ] || { echo "--threads 0: expected exit 2, got $status"; exit 1; }
