@@ -37,9 +37,11 @@ struct Backend {
   int threads;
   int ranks = 1; // > 1: Serial under mpirun, one sub-domain per rank
 };
-// Agreement of a decomposed run with Serial: round-off of its other order of sums, far below
-// a sphere's size (1e-9 of a 1 mm radius) over a benchmark's steps.
-constexpr double kRanksToleranceDx = 1e-12;
+// Agreement of a decomposed run with Serial: the round-off of its other order of sums, grown by
+// the dynamics (chaotic: the full push's 2,000 steps on 2 ranks end 2.5e-11 m apart,
+// docs/results.md), far below what a wrong force does (one missed contact force of one step
+// moves a sphere of the pack by ~1e-5 m within 1,000 steps): 1e-6 of a 1 mm radius.
+constexpr double kRanksToleranceDx = 1e-9;
 
 std::vector<Backend> built_backends(const std::vector<int>& threads) {
   std::vector<Backend> b = {{"serial", 1}};
@@ -118,8 +120,22 @@ int worker(const BackendsCommand& c, parallel::Communicator* comm = nullptr) {
   for (long s = 0; s < c.steps; ++s)
     sim.step();
   Kokkos::fence();
-  // Several ranks: the slowest rank's time (they wait for each other anyway).
-  const double seconds = link ? link->max_over_ranks(timer.seconds()) : timer.seconds();
+  // Several ranks: the slowest rank's time (they wait for each other anyway), and per rank its
+  // load and its ghost updates' share of the timed steps (comm: the exchange with its waits).
+  const double local_seconds = timer.seconds();
+  const double seconds = link ? link->max_over_ranks(local_seconds) : local_seconds;
+  if (link && comm) {
+    const auto loads = link->loads(0);
+    const double updates = std::max(1L, link->ghost_updates());
+    const auto comm_ms = comm->all_rows(
+        {1e3 * link->ghost_seconds() / updates, 8e-3 * link->ghost_doubles_sent() / updates}, 2);
+    if (comm->rank() == 0)
+      for (std::size_t r = 0; r < loads.size(); ++r)
+        std::fprintf(stderr,
+                     "rank %zu: %ld particles, %ld ghosts; ghost update %.4f ms per step, "
+                     "%.1f kB sent per step\n",
+                     r, loads[r].owned, loads[r].ghosts, comm_ms[2 * r], comm_ms[2 * r + 1]);
+  }
   // The state by particle id: x, v, w (gathered on several ranks).
   const auto snapshot = sim.snapshot();
   if (comm && comm->rank() != 0)
@@ -297,7 +313,7 @@ int run_backends_command(const BackendsCommand& command, const std::string& self
     std::printf("%-8s %7d %5d %18.1f %9.2f %14.3g %14.3g %16.3g  %s\n", r.backend.name.c_str(),
                 r.backend.threads, r.backend.ranks, r.ns, ref.ns / r.ns, d[0], d[1], d[2],
                 !agrees ? (same_size ? "NO" : "NO (another particle count)")
-                : ranks ? "yes (round-off: |dx| <= 1e-12 m)"
+                : ranks ? "yes (round-off: |dx| <= 1e-9 m)"
                         : "yes (bit for bit)");
     csv << r.backend.name << ',' << r.backend.threads << ',' << r.backend.ranks << ',' << r.ns
         << ',' << ref.ns / r.ns << ',' << d[0] << ',' << d[1] << ',' << d[2] << ',' << tolerance

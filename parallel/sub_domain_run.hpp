@@ -322,7 +322,21 @@ public:
     have_records_ = false;
   }
 
+  //! Wall-clock seconds spent in the ghost updates of the steps (pack, exchange, unpack; fenced)
+  //! and the doubles this rank sent in them: the communication a step costs.
+  double ghost_seconds() const { return ghost_seconds_; }
+  double ghost_doubles_sent() const { return ghost_doubles_; }
+  long ghost_updates() const { return ghost_updates_; }
+
   void update_ghosts(Rows& r) override {
+    Kokkos::Timer timer;
+    update_ghost_rows(r);
+    ghost_seconds_ += timer.seconds();
+    ghost_doubles_ += static_cast<double>(plan_.total()) * kStateWidth;
+    ++ghost_updates_;
+  }
+
+  void update_ghost_rows(Rows& r) {
     ExecSpace space;
     const int n = r.particles.n;
     const auto state = r.state;
@@ -608,7 +622,8 @@ private:
   Buffer send_, recv_;
   ParticleHistories<device_type, F> records_;
   bool have_records_ = false;
-  long owned_ = 0, ghosts_ = 0, migrations_ = 0, arrived_ = 0;
+  long owned_ = 0, ghosts_ = 0, migrations_ = 0, arrived_ = 0, ghost_updates_ = 0;
+  double ghost_seconds_ = 0, ghost_doubles_ = 0;
 };
 
 } // namespace rolldem::parallel

@@ -47,7 +47,7 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert [(r["backend"], r["threads"], r["ranks"]) for r in rows][-1] == ("serial", "1", "2"), rows
 assert all(r["agrees"] == "1" for r in rows), rows
-assert float(rows[-1]["max_dx"]) <= float(rows[-1]["tolerance_dx"]) == 1e-12, rows[-1]
+assert float(rows[-1]["max_dx"]) <= float(rows[-1]["tolerance_dx"]) == 1e-9, rows[-1]
 PY
 fi
 status=0
