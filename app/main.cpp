@@ -300,8 +300,6 @@ int main(int argc, char** argv) {
 #endif
     if (!resume_dir.empty())
       refused = "--resume: runs on several ranks write no checkpoints yet";
-    else if (scene.output.vtk_every > 0)
-      refused = "[output] vtk_every: VTK output of a run on several ranks is not written yet";
     if (!refused.empty()) {
       std::fprintf(stderr,
                    "error: rolldem run on %d MPI ranks: %s (docs/mpi.md); run it on one "

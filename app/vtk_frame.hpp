@@ -8,6 +8,7 @@
 #pragma once
 #include "app/vtk_polydata.hpp"
 #include "kernels/contact_count.hpp"
+#include "kernels/pair_state.hpp"
 #include "render/field_kernel.hpp"
 #include "render/walls.hpp"
 
@@ -28,18 +29,49 @@ public:
   //! Points in id (input) order, whatever the memory order, so point k is the same particle in
   //! every frame; point data: id, radius, velocity, angular_velocity, displacement (x - x_ref),
   //! material, initial_layer, contact_count.
+  //! On several ranks (collective): each rank counts its particles' contacts (its list reaches
+  //! ghost rows, which hold their owners' current positions after a step), the counts and the
+  //! particles are gathered, and every rank makes the whole frame.
   vtk::PolyData particles(const Sim& sim) {
+    if (!sim.link()) {
+      count_contacts(sim, sim.particles().x, sim.particles().radius);
+      return frame_of(sim, sim.particles(), [&](int i) { return contacts_h_(i); });
+    }
     const auto& p = sim.particles();
+    const int n = p.n, total = n + sim.ghosts();
+    using S = typename Sim::precision::state;
+    Kokkos::View<S* [3], device_type> x("rolldem::vtk::x_rows", total);
+    Kokkos::View<S*, device_type> r("rolldem::vtk::r_rows", total);
+    const auto state = sim.pair_state_rows();
+    Kokkos::parallel_for(
+        "rolldem::vtk_rows", Kokkos::RangePolicy<typename Sim::execution_space>(0, total),
+        KOKKOS_LAMBDA(const int i) {
+          for (int d = 0; d < 3; ++d)
+            x(i, d) = i < n ? p.x(i, d) : state(i, pair_state::kX + d);
+          r(i) = i < n ? p.radius(i) : state(i, pair_state::kRadius);
+        });
+    count_contacts(sim, x, r);
+    const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+    std::vector<double> mine;
+    for (int i = 0; i < n; ++i)
+      mine.insert(mine.end(), {static_cast<double>(id(i)), static_cast<double>(contacts_h_(i))});
+    const std::vector<double> all = sim.link()->all_rows(mine, 2);
+    std::vector<int> by_id(sim.initial_particles(), 0);
+    for (std::size_t k = 0; k + 1 < all.size(); k += 2)
+      by_id[static_cast<int>(all[k])] = static_cast<int>(all[k + 1]);
+    const auto whole = sim.whole_particles();
+    const auto whole_id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), whole.id);
+    return frame_of(sim, whole, [&](int i) { return by_id[whole_id(i)]; });
+  }
+
+  // The frame of particles p (the simulation's, or the gathered system) with contact counts
+  // count_of(row).
+  template <class Particles, class CountOf>
+  vtk::PolyData frame_of(const Sim& sim, const Particles& p, const CountOf& count_of) {
     const int n = p.n;
-    if (static_cast<int>(contacts_.extent(0)) < n) {
-      contacts_ = decltype(contacts_)(
-          Kokkos::view_alloc(Kokkos::WithoutInitializing, "rolldem::vtk::contacts"), n);
+    if (static_cast<int>(layer_.extent(0)) < n)
       layer_ = decltype(layer_)(
           Kokkos::view_alloc(Kokkos::WithoutInitializing, "rolldem::vtk::layer"), n);
-    }
-    const auto& nb = sim.neighbors();
-    contact_count(p.x, p.radius, nb.cur.offset, nb.cur.count, nb.cur.neighbors, nb.index.col_offset,
-                  nb.index.col_slot, nb.index.owner, sim.walls(), n, contacts_);
     render::compute_field(p, render::Field::Layers, layers_, layer_);
     Kokkos::fence();
 
@@ -51,7 +83,6 @@ public:
     const auto r = Kokkos::create_mirror_view_and_copy(host, p.radius);
     const auto mat = Kokkos::create_mirror_view_and_copy(host, p.material);
     const auto id = Kokkos::create_mirror_view_and_copy(host, p.id);
-    const auto contacts = Kokkos::create_mirror_view_and_copy(host, contacts_);
     const auto layer = Kokkos::create_mirror_view_and_copy(host, layer_);
 
     // Memory rows in id order: ids are unique and below initial_particles() (no sort needed).
@@ -79,7 +110,7 @@ public:
       ids[k] = id(i);
       material[k] = mat(i);
       layers[k] = static_cast<std::int32_t>(layer(i));
-      count[k] = contacts(i);
+      count[k] = count_of(i);
     }
     d.vertex_per_point();
     d.point_data.push_back(vtk::make_array("id", ids));
@@ -129,10 +160,27 @@ public:
     return d;
   }
 
+  // contacts_ (and its host copy) of the simulation's particles; x, r: the positions and radii of
+  // every row its list reaches (the particle Views on one rank). Public: nvcc refuses a
+  // KOKKOS_LAMBDA in a private member function.
+  template <class X, class R>
+  void count_contacts(const Sim& sim, const X& x, const R& r) {
+    const int n = sim.particles().n;
+    if (static_cast<int>(contacts_.extent(0)) < n)
+      contacts_ = decltype(contacts_)(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "rolldem::vtk::contacts"), n);
+    const auto& nb = sim.neighbors();
+    contact_count(x, r, nb.cur.offset, nb.cur.count, nb.cur.neighbors, nb.index.col_offset,
+                  nb.index.col_slot, nb.index.owner, sim.walls(), n, contacts_);
+    Kokkos::fence();
+    contacts_h_ = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts_);
+  }
+
 private:
   using device_type = typename Sim::device_type;
   int layers_;
   Kokkos::View<int*, device_type> contacts_;
+  Kokkos::View<int*, Kokkos::HostSpace> contacts_h_;
   render::FieldView<device_type> layer_;
 };
 

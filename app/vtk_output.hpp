@@ -25,11 +25,14 @@ namespace rolldem {
 template <class Sim>
 class VtkOutput {
 public:
-  VtkOutput(const Sim& sim, const scene::Scene& scene, const std::string& dir)
-      : dir_(dir), every_(scene.output.vtk_every), frame_(scene.render.settings.layers) {
+  // writes = false: another rank of an MPI run writes; this one takes part in the gathers.
+  VtkOutput(const Sim& sim, const scene::Scene& scene, const std::string& dir, bool writes = true)
+      : dir_(dir), every_(scene.output.vtk_every), frame_(scene.render.settings.layers),
+        writes_(writes) {
     if (every_ <= 0)
       return;
-    std::filesystem::create_directories(dir_ + "/vtk");
+    if (writes_)
+      std::filesystem::create_directories(dir_ + "/vtk");
     // Walls are clipped to the box the PNG frames are fitted to (the initial particles' extent,
     // with head room above) grown to hold the walls' points: a floor under the lowest sphere
     // would miss the particles' box. Fixed for the run, so a polygon only moves with its wall.
@@ -53,7 +56,13 @@ public:
     const ProfilingRegion region("rolldem::vtk_frame");
     char name[64];
     std::snprintf(name, sizeof name, "vtk/particles_%05d.vtp", static_cast<int>(times_.size()));
-    write_vtp(name, frame_.particles(sim));
+    const vtk::PolyData particles = frame_.particles(sim); // collective on several ranks
+    if (!writes_) {
+      times_.push_back(sim.time());
+      next_ = std::max(next_ + every_, sim.time() + 0.5 * sim.dt());
+      return;
+    }
+    write_vtp(name, particles);
     if (sim.walls().n > 0) {
       std::snprintf(name, sizeof name, "vtk/walls_%05d.vtp", static_cast<int>(times_.size()));
       write_vtp(name, VtkFrame<Sim>::walls(sim, lo_, hi_));
@@ -116,6 +125,7 @@ private:
   std::string dir_;
   double every_ = 0, next_ = 0;
   VtkFrame<Sim> frame_;
+  bool writes_ = true;
   std::array<double, 3> lo_{}, hi_{};
   std::vector<double> times_; // of the frames written, in order
 };

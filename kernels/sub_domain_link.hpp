@@ -48,6 +48,8 @@ public:
   virtual long sum_over_ranks(long local) = 0;
   //! Every rank's particles, on every rank, in id order (outputs: packs, frames, final states).
   virtual std::vector<ParticleState> gather(const std::vector<ParticleState>& local) = 0;
+  //! Every rank's rows of `width` doubles, concatenated in rank order, on every rank.
+  virtual std::vector<double> all_rows(const std::vector<double>& mine, int width) = 0;
   //! Every rank's particles with every field, on every rank, in id order (frames).
   virtual ParticleViews<device_type, P>
   gather_particles(const ParticleViews<device_type, P>& local) = 0;

@@ -118,17 +118,21 @@ public:
     return out;
   }
 
+  std::vector<double> all_rows(const std::vector<double>& mine, int width) override {
+    return comm_.all_rows(mine, width);
+  }
+
   ParticleViews<device_type, P>
   gather_particles(const ParticleViews<device_type, P>& local) override {
     ExecSpace space;
     const int width = particle_row_width(local);
-    Index all_rows("gather_rows", local.n);
+    Index every_row("gather_rows", local.n);
     Kokkos::parallel_for(
         "rolldem::gather_index", Kokkos::RangePolicy<ExecSpace>(space, 0, local.n),
-        KOKKOS_LAMBDA(const int i) { all_rows(i) = i; });
+        KOKKOS_LAMBDA(const int i) { every_row(i) = i; });
     Buffer out(Kokkos::view_alloc(std::string("gather_send"), Kokkos::WithoutInitializing), local.n,
                width);
-    pack_particles(local, all_rows, out, space);
+    pack_particles(local, every_row, out, space);
     space.fence();
     const auto out_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
     const std::vector<double> mine(out_h.data(), out_h.data() + out_h.size());

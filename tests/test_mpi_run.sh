@@ -9,7 +9,9 @@
 #    two runs are different members of one distribution, not the same curve).
 # 3. the psi = 0 push on 4 ranks (grid 4 x 1 x 1).
 # 4. three rolling spheres on 2 ranks against one rank: the probes bit for bit.
-# 5. refused with exit status 2 before anything is written: --resume, VTK output.
+# 5. the first scene (400 spheres, VTK frames) on 2 ranks: its VTK frame at t = 0 byte-identical
+#    to one rank's (the same state, gathered), every frame with every particle and contact counts.
+# 6. refused with exit status 2 before anything is written: --resume.
 # About 60 s.
 set -euo pipefail
 rolldem=$1
@@ -103,7 +105,28 @@ print("rolling spheres on 2 ranks: %d rows, %d probe columns bit for bit; sums w
       % (len(a) - 1, len(probes), ", ".join("%s %.1e" % kv for kv in sorted(worst.items())) or "0"))
 PY
 
-# 5. Refusals.
+# 5. VTK on 2 ranks.
+"$rolldem" run "$src/examples/first_scene.toml" --out "$work/fs1" --quiet 2> /dev/null
+"$mpirun" -np 2 "$rolldem" run "$src/examples/first_scene.toml" --out "$work/fs2" --quiet \
+  2> "$work/fs2.log" || { cat "$work/fs2.log"; fail "first scene on 2 ranks"; }
+cmp "$work/fs1/vtk/particles_00000.vtp" "$work/fs2/vtk/particles_00000.vtp" \
+  || fail "the VTK frame at t = 0 differs from one rank's"
+# The deposit settles a little earlier or later on 2 ranks (chaotic), so the frame count may
+# differ; each run's collection lists its own frames, each of all 400 spheres.
+python3 - "$work/fs2" <<'PY' || fail "VTK frames on 2 ranks"
+import os, re, sys
+d = sys.argv[1]
+frames = sorted(f for f in os.listdir(d + "/vtk") if f.startswith("particles_"))
+listed = re.findall(r'file="vtk/(particles_\d+\.vtp)"', open(d + "/particles.pvd").read())
+assert listed == frames and len(frames) > 2, (listed, frames)
+for f in frames:
+    text = open(os.path.join(d, "vtk", f), encoding="latin-1").read()
+    assert int(re.search(r'NumberOfPoints="(\d+)"', text).group(1)) == 400, f
+print("VTK on 2 ranks: frame 0 byte-identical to one rank's; %d frames listed, each of 400 points"
+      % len(frames))
+PY
+
+# 6. Refusals.
 refused() { # expected message, arguments...
   local expect=$1 status=0 out
   shift
@@ -113,7 +136,5 @@ refused() { # expected message, arguments...
   echo "refused as expected: $(grep -F -- "$expect" <<< "$out" | head -n 1)"
 }
 refused "--resume: runs on several ranks write no checkpoints yet" "$scene" --quick --resume "$work/two"
-grep -Eq '^vtk_every = [0-9.]*[1-9]' "$src/examples/first_scene.toml" || fail "first_scene.toml writes no VTK"
-refused "VTK output of a run on several ranks" "$src/examples/first_scene.toml" --out "$work/vtk"
-[ ! -e "$work/vtk" ] || fail "the refused run wrote $work/vtk"
+[ ! -e "$work/rs9" ] || fail "unexpected $work/rs9"
 echo "mpi_run: all passed"
