@@ -167,10 +167,11 @@ if(ROLLDEM_MPI)
     $<TARGET_FILE:mpi_simulation> ${MPIEXEC_EXECUTABLE})
   set_tests_properties(mpi_simulation PROPERTIES TIMEOUT 600)
   # `mpirun -np 2|4 rolldem run` end to end: the quick retaining wall, an ensemble against one
-  # rank, refusals (about 60 s).
+  # rank, the rolling spheres, VTK, refusals (about 45 s in Release; label slow: the quick scene's
+  # pushes take many minutes under the sanitizers, which run mpi_simulation instead).
   add_test(NAME mpi_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_run.sh
     $<TARGET_FILE:rolldem> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(mpi_run PROPERTIES TIMEOUT 900)
+  set_tests_properties(mpi_run PROPERTIES LABELS slow TIMEOUT 900)
 endif()
 # Migration in one process, every backend and precision: a pile's leavers packed with every field
 # of the particle field list and assembled at their new owners (links Kokkos only; ~1 s).
