@@ -374,7 +374,9 @@ public:
     space.fence();
   }
 
-private:
+  // The helpers below launch kernels: public, as nvcc refuses a KOKKOS_LAMBDA in a private member
+  // function (CUDA's extended-lambda rules); they are not for callers.
+
   // A migration row: the particle fields (migration.hpp), the pair-state row, the wall shear and
   // spring histories, wall_touch and the particle's record count.
   struct Layout {
@@ -618,6 +620,7 @@ private:
     return b;
   }
 
+private:
   Communicator& comm_;
   Decomposition d_;
   bool distributed_ = false;
