@@ -52,8 +52,8 @@ struct ForceViews {
   typename NeighborList<ExecSpace, P>::Buffers nb;
   ContactIndex<ExecSpace> index;
   SlotResults<ExecSpace, F> slot;
-  int n_slots;       // slots in use (NeighborList::pairs)
-  int ghost_slots;   // first slot of the ghost rows (a sub-domain of several; else n_slots)
+  int n_slots;     // slots in use (NeighborList::pairs)
+  int ghost_slots; // first slot of the ghost rows (a sub-domain of several; else n_slots)
   Kokkos::View<const int*, device_type> material; // of every row, ghosts too (p.material on one
                                                   // rank)
   bool vector_lanes; // pair launch: SIMD lanes over every slot, or a scalar loop skipping pairs
