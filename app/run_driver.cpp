@@ -465,7 +465,6 @@ private:
   //! Several ranks: the load of each at the last list build (owned particles, ghosts, pairs in
   //! contact), printed and kept for summary.json's "ranks"; and the grid.
   void rank_report() {
-    const auto& nl = sim_.neighbors();
     const long contacts = count_contacts();
     const auto loads = link_->loads(contacts);
     std::ostringstream js;
@@ -481,7 +480,6 @@ private:
     summary_entries_["ranks_grid"] = "[" + std::to_string(link_->decomposition().grid()[0]) + ", " +
                                      std::to_string(link_->decomposition().grid()[1]) + ", " +
                                      std::to_string(link_->decomposition().grid()[2]) + "]";
-    (void)nl;
   }
 
   //! This rank's pairs in contact now (a pair across ranks counts on both).

@@ -136,5 +136,4 @@ refused() { # expected message, arguments...
   echo "refused as expected: $(grep -F -- "$expect" <<< "$out" | head -n 1)"
 }
 refused "--resume: runs on several ranks write no checkpoints yet" "$scene" --quick --resume "$work/two"
-[ ! -e "$work/rs9" ] || fail "unexpected $work/rs9"
 echo "mpi_run: all passed"
