@@ -167,6 +167,8 @@ private:
   template <class Self, class Archive>
   static void checkpoint_fields(Self& self, Archive& ar);
   void pick_kernels();
+  // table_ to the device (both scalars) and the walls' tangential mask: what the kernels read.
+  void upload_contact_table();
   void compute_forces(bool record, bool advance);
   void upload_particles(const ParticleArrays& list, const std::vector<double>& density);
   void allocate_wall_history();

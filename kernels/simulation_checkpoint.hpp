@@ -166,11 +166,9 @@ void Simulation<ExecSpace, P>::read_checkpoint(std::istream& in) {
     if (id(i) < 0 || id(i) >= n_ids_ || mat(i) < 0 || mat(i) >= next.table_.n_materials)
       fail("particle " + std::to_string(i) + " has an id or material outside the scene");
 
-  next.pairs_ = Kokkos::View<PairParams*, device_type>("pair_params", next.table_.pairs.size());
-  auto host = Kokkos::create_mirror_view(next.pairs_);
-  for (size_t k = 0; k < next.table_.pairs.size(); ++k)
-    host(k) = next.table_.pairs[k];
-  Kokkos::deep_copy(next.pairs_, host);
+  // The checkpoint's table, not the scene's first one (a stage may have changed it): both the
+  // table's and the kernels' scalar.
+  next.upload_contact_table();
   next.pick_kernels();
   if (nb.builds > 0)
     nb.build_index(p.n, next.space_);

@@ -95,6 +95,21 @@ void Simulation<ExecSpace, P>::set_contact_table(const ContactTable& table) {
     const Vec3 v = walls_.w[w].velocity;
     features_.moving_walls |= v.x != 0 || v.y != 0 || v.z != 0;
   }
+  upload_contact_table();
+  const bool spring = features_.cdt || features_.epsd; // both rolling models keep a spring
+  if (spring != neighbors_.rolling_history) {
+    neighbors_.rolling_history = spring;
+    neighbors_.invalidate(); // the next build allocates (or drops) the rolling springs
+  }
+  pick_kernels();
+  allocate_wall_history();
+  if (any_rank(neighbors_.needs_rebuild(particles_.x, particles_.n, space_)))
+    rebuild_neighbors();
+  compute_forces(true, false); // forces and wall loads of the current state; histories stay
+}
+
+template <class ExecSpace, class P>
+void Simulation<ExecSpace, P>::upload_contact_table() {
   pairs_ = Kokkos::View<PairParams*, device_type>("pair_params", table_.pairs.size());
   auto host = Kokkos::create_mirror_view(pairs_);
   for (size_t k = 0; k < table_.pairs.size(); ++k)
@@ -105,17 +120,7 @@ void Simulation<ExecSpace, P>::set_contact_table(const ContactTable& table) {
   for (size_t k = 0; k < table_.pairs.size(); ++k)
     host_f(k) = table_.pairs[k].template as<F>();
   Kokkos::deep_copy(pairs_f_, host_f);
-  const bool spring = features_.cdt || features_.epsd; // both rolling models keep a spring
-  if (spring != neighbors_.rolling_history) {
-    neighbors_.rolling_history = spring;
-    neighbors_.invalidate(); // the next build allocates (or drops) the rolling springs
-  }
   wall_tangential_ = tangential_walls(table_, walls_);
-  pick_kernels();
-  allocate_wall_history();
-  if (any_rank(neighbors_.needs_rebuild(particles_.x, particles_.n, space_)))
-    rebuild_neighbors();
-  compute_forces(true, false); // forces and wall loads of the current state; histories stay
 }
 
 template <class ExecSpace, class P>

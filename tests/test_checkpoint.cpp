@@ -176,6 +176,29 @@ TYPED_TEST(Checkpoint, BrokenCheckpointsAreErrorsAndChangeNothing) {
   EXPECT_EQ(c.n(), static_cast<int>(other.particles.size()));
 }
 
+// A stage that changed the contact table before the checkpoint (the retaining wall's push
+// switches friction on): the loaded simulation runs with the checkpoint's table, not with the
+// one the scene started from.
+TYPED_TEST(Checkpoint, ContactTableOfTheCheckpointIsTheOneUsed) {
+  const scene::Scene s = pushed_box();
+  Simulation<TypeParam> a(simulation_config(s));
+  advance(a, 200);
+  ContactTable table = a.contact_table();
+  for (auto& pp : table.pairs) {
+    pp.mu *= 0.5;
+    pp.mu_r *= 2;
+  }
+  a.set_contact_table(table);
+  advance(a, 100);
+  std::stringstream ckpt;
+  a.write_checkpoint(ckpt);
+  advance(a, 300);
+  Simulation<TypeParam> b(simulation_config(s));
+  b.read_checkpoint(ckpt);
+  advance(b, 300);
+  expect_same_state(a, b);
+}
+
 // The stored form is row-major whatever the backend: a checkpoint written on OpenMP continues
 // on Serial as it would have on OpenMP (the two agree bit for bit, test_backends_agree).
 TEST(CheckpointAcrossBackends, OpenMPCheckpointContinuesOnSerial) {
