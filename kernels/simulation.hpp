@@ -21,6 +21,10 @@
 
 namespace rolldem {
 
+namespace checkpoint {
+class Reader;
+}
+
 // Wall-clock seconds per phase of step(), accumulated while profiling is on (each phase is
 // fenced, so turn it on only for benchmarks: the fences cost a little on GPUs).
 struct StepProfile {
@@ -158,14 +162,29 @@ public:
   // simulation constructed from the same scene and loaded from a checkpoint continues bit for
   // bit as the one that wrote it. read_checkpoint throws checkpoint::Error (and leaves this
   // simulation unchanged) on a checkpoint of another version, scene or a truncated one.
+  //! With a link the checkpoint is the whole system's state in id order (the "whole" form,
+  //! collective: every rank gets the same bytes), which a run on any rank count reads: it
+  //! decomposes afresh and builds its lists at once, the contact histories attached by partner
+  //! id. read_checkpoint reads either form, with a link or without.
   void write_checkpoint(std::ostream& out) const;
   void read_checkpoint(std::istream& in);
+  //! The whole form also on one rank (what a run on several ranks writes).
+  void write_whole_checkpoint(std::ostream& out) const;
 
 private:
   // Every field of a checkpoint, in order: the one list to extend when state is added (per-
   // particle fields: ROLLDEM_PARTICLE_FIELDS, kernels/particles.hpp).
   template <class Self, class Archive>
   static void checkpoint_fields(Self& self, Archive& ar);
+  // The whole system in id order, any rank count (simulation_checkpoint.hpp).
+  struct WholeState;
+  WholeState whole_state() const; // collective with a link
+  template <class Self, class Archive>
+  static void whole_fields(Self& self, WholeState& whole, Archive& ar);
+  void read_whole_checkpoint(checkpoint::Reader& r);
+  void check_scene_sizes(checkpoint::Reader& r) const;
+  // Takes the whole state (this rank's share of it with a link) and builds the list at once.
+  void restore(const WholeState& whole);
   void pick_kernels();
   // table_ to the device (both scalars) and the walls' tangential mask: what the kernels read.
   void upload_contact_table();

@@ -9,6 +9,7 @@
 // (one reduction, one ghost update); a virtual call there costs nothing measurable.
 #pragma once
 #include "neighbor_list.hpp"
+#include "pair_histories.hpp"
 #include "pair_state.hpp"
 #include "particles.hpp"
 #include "simulation_config.hpp"
@@ -69,6 +70,10 @@ public:
   virtual void attach_histories(NeighborList<ExecSpace, P>& list, const Rows& rows) = 0;
   //! Every step between builds: the ghost rows' pair-state rows from their owners' current rows.
   virtual void update_ghosts(Rows& rows) = 0;
+  //! The rows hold the whole system again, in id order (a checkpoint read on any rank count),
+  //! with `records` (one set per row): the next migrate keeps this rank's particles and their
+  //! records, as the first one did.
+  virtual void restart(const ParticleHistories<device_type, typename P::force>& records) = 0;
 };
 
 } // namespace rolldem

@@ -8,6 +8,7 @@
 //! Buffers are packed and unpacked by Kokkos kernels in the Simulation's memory space; on host
 //! backends the messages are sent from and received into those buffers directly.
 #pragma once
+#include "kernels/pair_histories.hpp"
 #include "kernels/simulation_config.hpp"
 #include "kernels/spatial_sort.hpp"
 #include "kernels/sub_domain_link.hpp"
@@ -15,7 +16,6 @@
 #include "parallel/decomposition.hpp"
 #include "parallel/ghost_plan.hpp"
 #include "parallel/migration.hpp"
-#include "parallel/pair_histories.hpp"
 
 #include <Kokkos_Core.hpp>
 
@@ -209,6 +209,12 @@ public:
     owned_ = n_stay + arrived;
     migrations_ += leaving;
     arrived_ += arrived;
+  }
+
+  void restart(const ParticleHistories<device_type, F>& records) override {
+    distributed_ = false;
+    records_ = records;
+    have_records_ = true;
   }
 
   void permute(const Index& perm) override {
@@ -557,7 +563,7 @@ public:
             oo(n_stay + 1 + m) = kept_total + sum;
         });
     const int total = kept_total + static_cast<int>(rec_in.extent(0));
-    detail::allocate_records(out, total, roll || rec_in.extent(0) > 0);
+    history_detail::allocate_records(out, total, roll || rec_in.extent(0) > 0);
     const auto partner = out.partner;
     const auto shear = out.shear, spring = out.spring;
     const bool out_spring = spring.extent(0) == partner.extent(0);
@@ -609,8 +615,9 @@ public:
     if (r.wall_spring.extent(0) > 0)
       r.wall_spring = gather_rows(r.wall_spring, rows, space, "rolldem::keep_own");
     r.wall_touch = gather_rows(r.wall_touch, rows, space, "rolldem::keep_own");
+    if (have_records_) // restarted from a whole state: its records follow the kept rows
+      records_ = gather_histories(records_, rows, space);
     space.fence();
-    have_records_ = false;
   }
 
   Buffer to_device(const std::vector<double>& rows, int count, int width, const char* label) const {

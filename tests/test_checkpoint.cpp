@@ -8,8 +8,11 @@
 #include "setup/simulation_config.hpp"
 #include "validate/scene_builders.hpp"
 
+#include <cmath>
+#include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -21,6 +24,16 @@ using namespace rolldem;
 scene::Scene pushed_box() {
   scene::Scene s = validation::falling_box();
   s.walls[2].velocity = {-0.2, 0, 0}; // "right"
+  return s;
+}
+
+// 400 spheres (CDT, friction 30 deg, psi 30 deg) dropped into a 20 x 20 mm box: after 3,000
+// steps most of them touch, so most list slots hold a history.
+scene::Scene dropped_pile() {
+  auto s = validation::pack_scene(scene::RollingModel::Cdt, 0.2, 0);
+  const scene::Vec3d lo{0, 0, 0}, hi{0.02, 0.02, 0.04};
+  s.walls = validation::box_walls(lo, hi, "glass", false);
+  s.particles = validation::cloud(400, 1.5e-3, 2.5e-3, lo, hi, "glass", 7);
   return s;
 }
 
@@ -97,6 +110,59 @@ void expect_same_state(const Simulation<SpaceA>& a, const Simulation<SpaceB>& b)
     EXPECT_EQ(la[w].max_contact_z, lb[w].max_contact_z) << "wall " << w;
     EXPECT_EQ(la[w].contacts, lb[w].contacts) << "wall " << w;
   }
+}
+
+// Every particle field, per id (whatever the rows' order).
+template <class Space>
+std::map<std::string, std::vector<double>> fields_by_id(const Simulation<Space>& sim) {
+  std::map<std::string, std::vector<double>> out;
+  const std::vector<int> index = sim.index_of_ids();
+  for_each_particle_field(
+      [&](const char* name, const auto& v) {
+        const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+        auto& o = out[name];
+        for (const int i : index) {
+          if (i < 0)
+            continue;
+          if constexpr (std::decay_t<decltype(h)>::rank == 1)
+            o.push_back(h(i));
+          else
+            for (size_t d = 0; d < h.extent(1); ++d)
+              o.push_back(h(i, d));
+        }
+      },
+      sim.particles());
+  return out;
+}
+
+// Every nonzero contact history, by the pair's ids, seen from the lower id.
+template <class Space>
+std::map<std::pair<int, int>, std::vector<double>> histories_by_ids(const Simulation<Space>& sim) {
+  const auto& nb = sim.neighbors().cur;
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.offset);
+  auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.count);
+  auto idx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.neighbors);
+  auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.shear);
+  auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nb.spring);
+  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
+  std::map<std::pair<int, int>, std::vector<double>> out;
+  for (int i = 0; i < sim.n(); ++i)
+    for (int k = off(i); k < off(i) + cnt(i); ++k) {
+      const int a = id(i), b = id(idx(k));
+      const double sign = a < b ? 1 : -1;
+      std::vector<double> v;
+      bool nonzero = false;
+      for (int d = 0; d < 3; ++d) {
+        v.push_back(sign * sh(k, d));
+        if (sp.extent(0) > 0)
+          v.push_back(sign * sp(k, d));
+      }
+      for (double x : v)
+        nonzero |= x != 0;
+      if (nonzero)
+        out[{std::min(a, b), std::max(a, b)}] = v;
+    }
+  return out;
 }
 
 template <class T>
@@ -197,6 +263,56 @@ TYPED_TEST(Checkpoint, ContactTableOfTheCheckpointIsTheOneUsed) {
   b.read_checkpoint(ckpt);
   advance(b, 300);
   expect_same_state(a, b);
+}
+
+// The whole form (what a run on several ranks writes, docs/mpi.md), read on one rank: the state
+// at the checkpoint bit for bit (every particle field by id, every contact history by its pair
+// of ids), the list built afresh; then the run goes on within round-off of the one that wrote it
+// (its list's rows, and so its force sums, are in another order).
+TYPED_TEST(Checkpoint, WholeFormRestoresTheStateAndContinues) {
+  const scene::Scene s = dropped_pile();
+  Simulation<TypeParam> a(simulation_config(s));
+  a.set_sort_interval(150);
+  advance(a, 8000);
+  std::stringstream ckpt;
+  a.write_whole_checkpoint(ckpt);
+  const auto fields = fields_by_id(a);
+  const auto histories = histories_by_ids(a);
+  const auto loads = a.wall_loads();
+
+  Simulation<TypeParam> b(simulation_config(s));
+  b.read_checkpoint(ckpt);
+  EXPECT_EQ(b.steps(), 8000);
+  EXPECT_EQ(b.time(), a.time());
+  EXPECT_EQ(b.kernel_name(), a.kernel_name());
+  EXPECT_TRUE(fields_by_id(b) == fields) << "particle fields by id";
+  EXPECT_TRUE(histories_by_ids(b) == histories) << "contact histories by pair";
+  EXPECT_GT(histories.size(), 50u);
+  const auto lb = b.wall_loads();
+  for (size_t w = 0; w < loads.size(); ++w) {
+    EXPECT_EQ(lb[w].contacts, loads[w].contacts);
+    for (const auto& [f, g] :
+         {std::pair{lb[w].force.x, loads[w].force.x}, std::pair{lb[w].force.y, loads[w].force.y},
+          std::pair{lb[w].force.z, loads[w].force.z}})
+      EXPECT_NEAR(f, g, 1e-12 * (1 + std::abs(g)));
+  }
+
+  advance(a, 300);
+  advance(b, 300);
+  const auto xa = fields_by_id(a)["x"], xb = fields_by_id(b)["x"];
+  const auto x0 = fields.at("x");
+  double diff = 0, moved = 0;
+  for (size_t k = 0; k < xa.size(); ++k) {
+    diff = std::max(diff, std::abs(xa[k] - xb[k]));
+    moved = std::max(moved, std::abs(xa[k] - x0[k]));
+  }
+  double r_min = 1e300;
+  for (const auto& q : s.particles)
+    r_min = std::min(r_min, q.radius);
+  EXPECT_LT(diff, 1e-9 * r_min) << "positions 300 steps after the resume";
+  EXPECT_GT(moved, 1e-3 * r_min) << "the comparison is not vacuous";
+  printf("[ measured ] whole form: 300 steps after the resume, |dx| %.2e of r_min (moved %.2e)\n",
+         diff / r_min, moved / r_min);
 }
 
 // The stored form is row-major whatever the backend: a checkpoint written on OpenMP continues

@@ -1,4 +1,4 @@
-// Contact histories by partner global id (parallel/pair_histories.hpp), in one process, every
+// Contact histories by partner global id (kernels/pair_histories.hpp), in one process, every
 // backend, double and mixed precision: a pile's list with a distinct history in every slot; each
 // particle's records seen from itself (the sign of every component where the particle is the
 // slot's column, not its row); the particles shuffled (new local indices: many pairs change
@@ -6,7 +6,7 @@
 // the histories re-attached: every slot has its pair's history in its orientation, new pairs
 // zero, and the same bits as the kernels' own transfer after a permutation.
 #include "backends.hpp"
-#include "parallel/pair_histories.hpp"
+#include "kernels/pair_histories.hpp"
 #include "pile.hpp"
 
 #include <algorithm>
@@ -17,7 +17,6 @@
 namespace {
 
 using namespace rolldem;
-using namespace rolldem::parallel;
 
 template <class Exec>
 class PairHistoriesTest : public ::testing::Test {};

@@ -8,13 +8,13 @@
 //! shear, spring) seen from itself, sorted by partner id. A pair's two records are opposite, so
 //! either particle alone can give the new slot its history in the new slot's orientation.
 #pragma once
-#include "kernels/neighbor_list.hpp"
+#include "neighbor_list.hpp"
 
 #include <Kokkos_Core.hpp>
 
 #include <string>
 
-namespace rolldem::parallel {
+namespace rolldem {
 
 template <class Device, class H>
 struct ParticleHistories {
@@ -27,7 +27,7 @@ struct ParticleHistories {
   int records() const { return n > 0 ? static_cast<int>(partner.extent(0)) : 0; }
 };
 
-namespace detail {
+namespace history_detail {
 template <class Device, class H>
 void allocate_records(ParticleHistories<Device, H>& h, int total, bool roll) {
   using HV = typename ParticleHistories<Device, H>::hist_view;
@@ -57,7 +57,7 @@ int scan_offsets(int n, const CountFn& count, const Kokkos::View<int*, Device>& 
     Kokkos::deep_copy(space, offset, 0);
   return total;
 }
-} // namespace detail
+} // namespace history_detail
 
 //! Every particle's records from the list's current slots (after a build, or a step: the
 //! histories as they are) and the particles' global ids.
@@ -74,10 +74,10 @@ extract_histories(const NeighborList<ExecSpace, P>& list, const IdView& id, int 
   const auto col_offset = list.index.col_offset, col_slot = list.index.col_slot,
              owner = list.index.owner;
   const bool roll = list.rolling_history && c.spring.extent(0) == c.neighbors.extent(0);
-  const int total = detail::scan_offsets(
+  const int total = history_detail::scan_offsets(
       n, KOKKOS_LAMBDA(const int p) { return c.count(p) + col_offset(p + 1) - col_offset(p); },
       h.offset, space);
-  detail::allocate_records(h, total, roll);
+  history_detail::allocate_records(h, total, roll);
   const auto off = h.offset, partner = h.partner;
   const auto shear = h.shear, spring = h.spring;
   Kokkos::parallel_for(
@@ -129,11 +129,11 @@ ParticleHistories<Device, H> gather_histories(const ParticleHistories<Device, H>
   out.n = m;
   out.offset = Kokkos::View<int*, Device>("hist_offset", m + 1);
   const auto in_off = h.offset;
-  const int total = detail::scan_offsets(
+  const int total = history_detail::scan_offsets(
       m, KOKKOS_LAMBDA(const int q) { return in_off(rows(q) + 1) - in_off(rows(q)); }, out.offset,
       space);
   const bool roll = h.spring.extent(0) == h.partner.extent(0) && h.partner.extent(0) > 0;
-  detail::allocate_records(out, total, roll);
+  history_detail::allocate_records(out, total, roll);
   const auto off = out.offset;
   const auto partner = out.partner, in_partner = h.partner;
   const auto shear = out.shear, spring = out.spring, in_shear = h.shear, in_spring = h.spring;
@@ -192,4 +192,4 @@ void attach_histories(NeighborList<ExecSpace, P>& list, const IdView& id, int n,
   space.fence();
 }
 
-} // namespace rolldem::parallel
+} // namespace rolldem
