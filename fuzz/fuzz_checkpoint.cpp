@@ -4,7 +4,8 @@
 // (DIR is made if missing) runs SCENE's simulation for a few hundred steps (contacts, neighbour
 // lists and wall histories in play), writes a real checkpoint of it to DIR/checkpoint.bin with
 // write_run_checkpoint, then reads INPUTS damaged copies back with read_run_checkpoint. Each input
-// is the checkpoint with one random damage: a cut at any length, flipped bits, changed bytes, an
+// is the checkpoint (every other four inputs its whole form, the one runs on several ranks write)
+// with one random damage: a cut at any length, flipped bits, changed bytes, an
 // overwritten, deleted, inserted or repeated range. Three in four are read as they are: every one
 // must be refused with DamagedCheckpoint (its checksum), before the simulation's part is read and
 // with the simulation unchanged -- never a resumed state. The fourth is "resealed": the damage is
@@ -143,7 +144,12 @@ int fuzz(const std::string& scene_path, long inputs, unsigned long long seed,
   write_run_checkpoint(path, {scene.name, 42, false, "serial", 1, sim.time(), sim.steps()}, &state,
                        [&](std::ostream& out) { sim.write_checkpoint(out); });
   const std::string good = slurp(path);
-  { // the undamaged checkpoint reads back
+  // The whole form too (what a run on several ranks writes): every other 4 inputs damage it.
+  write_run_checkpoint(path, {scene.name, 42, false, "serial", 1, sim.time(), sim.steps()}, &state,
+                       [&](std::ostream& out) { sim.write_whole_checkpoint(out); });
+  const std::string good_whole = slurp(path);
+  for (const std::string* form : {&good, &good_whole}) { // the undamaged checkpoints read back
+    spit(path, *form);
     Sim back(simulation_config(scene));
     CheckpointHeader h;
     RunState s;
@@ -153,8 +159,9 @@ int fuzz(const std::string& scene_path, long inputs, unsigned long long seed,
       return 1;
     }
   }
-  std::printf("fuzz_checkpoint: %s, %d particles after %ld steps: a checkpoint of %zu bytes\n",
-              scene.name.c_str(), sim.n(), sim.steps(), good.size());
+  std::printf("fuzz_checkpoint: %s, %d particles after %ld steps: checkpoints of %zu bytes "
+              "(whole form %zu)\n",
+              scene.name.c_str(), sim.n(), sim.steps(), good.size(), good_whole.size());
 
   Sim target(simulation_config(scene)); // at t = 0: a resumed state would show
   const double t0 = target.time();
@@ -164,9 +171,10 @@ int fuzz(const std::string& scene_path, long inputs, unsigned long long seed,
   double slowest = 0;
   const auto start = std::chrono::steady_clock::now();
   for (long i = 0; i < inputs; ++i) {
-    std::string bytes = good;
+    const std::string& base = (i / 4) % 2 ? good_whole : good;
+    std::string bytes = base;
     const bool seal = i % 4 == 3;
-    const std::string what = damage(bytes, 0, seal ? good.size() - kTrailer : good.size(), rng);
+    const std::string what = damage(bytes, 0, seal ? base.size() - kTrailer : base.size(), rng);
     if (seal)
       reseal(bytes);
     spit(path, bytes);

@@ -343,6 +343,9 @@ void Simulation<ExecSpace, P>::read_whole_checkpoint(checkpoint::Reader& r) {
       next.table_.pairs.size() != static_cast<size_t>(n_materials_) * n_materials_)
     fail("the contact table does not match the scene's " + std::to_string(n_materials_) +
          " materials");
+  for (int w = 0; w < next.walls_.n; ++w) // the kernels index the table with them
+    if (next.walls_.w[w].material < 0 || next.walls_.w[w].material >= n_materials_)
+      fail("wall " + std::to_string(w) + " has a material outside the scene");
   const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
   const auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
   for (size_t i = 0; i < n; ++i)
@@ -479,6 +482,9 @@ void Simulation<ExecSpace, P>::read_checkpoint(std::istream& in) {
       next.table_.pairs.size() != static_cast<size_t>(n_materials_) * n_materials_)
     fail("the contact table does not match the scene's " + std::to_string(n_materials_) +
          " materials");
+  for (int w = 0; w < next.walls_.n; ++w) // the kernels index the table with them
+    if (next.walls_.w[w].material < 0 || next.walls_.w[w].material >= n_materials_)
+      fail("wall " + std::to_string(w) + " has a material outside the scene");
   const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
   const auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
   for (size_t i = 0; i < n; ++i)
