@@ -298,8 +298,6 @@ int main(int argc, char** argv) {
 #ifndef ROLLDEM_WITH_MPI
     refused = "this rolldem is built without MPI (ROLLDEM_MPI=OFF)";
 #endif
-    if (!resume_dir.empty())
-      refused = "--resume: runs on several ranks write no checkpoints yet";
     if (!refused.empty()) {
       std::fprintf(stderr,
                    "error: rolldem run on %d MPI ranks: %s (docs/mpi.md); run it on one "
@@ -330,15 +328,23 @@ int main(int argc, char** argv) {
   std::unique_ptr<rolldem::MpiRun> mpi; // before Kokkos: finalised after it
   if (ranks > 1) {
     mpi = std::make_unique<rolldem::MpiRun>(argc, argv);
-    // The packs the run may reuse, so that every rank decides alike.
-    std::vector<std::string> packs;
+    // The packs the run may reuse, so that every rank decides alike; resuming, every file it
+    // reads back (checkpoints, series.csv, .pvd and VTK frames), so that every rank resumes alike
+    // (the PNG frames only rank 0 draws and reads).
+    std::vector<std::string> seeds;
     for (const auto& st : scene.stages)
       if (!st.save_pack.empty()) {
-        packs.push_back(st.save_pack);
+        seeds.push_back(st.save_pack);
         for (int k = 1; k < ensemble; ++k)
-          packs.push_back("pack_" + std::to_string(k) + "/" + st.save_pack);
+          seeds.push_back("pack_" + std::to_string(k) + "/" + st.save_pack);
       }
-    out_dir = mpi->output_folder(out_dir, packs);
+    if (!resume_dir.empty() && std::filesystem::is_directory(out_dir)) {
+      namespace fs = std::filesystem;
+      for (const auto& e : fs::recursive_directory_iterator(out_dir))
+        if (e.is_regular_file() && e.path().extension() != ".png")
+          seeds.push_back(fs::relative(e.path(), out_dir).string());
+    }
+    out_dir = mpi->output_folder(out_dir, seeds);
   }
 #endif
   rolldem::KokkosSession kokkos(threads);
@@ -350,8 +356,8 @@ int main(int argc, char** argv) {
     options.watchdog = false; // its verdicts are per rank (docs/mpi.md)
     if (mpi->rank() == 0)
       std::fprintf(stderr,
-                   "rolldem: %d MPI ranks, one sub-domain each; the watchdog and "
-                   "checkpoints are off on several ranks (docs/mpi.md)\n",
+                   "rolldem: %d MPI ranks, one sub-domain each; the watchdog is off on "
+                   "several ranks (docs/mpi.md)\n",
                    ranks);
   }
   // An error on one rank would leave the others waiting in a collective: it stops them all.

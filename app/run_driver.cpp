@@ -85,8 +85,7 @@ public:
         sim_(simulation_config(scene), ExecSpace(), link_),
         guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene),
         vtk_(sim_, scene, dir, options.draws),
-        checkpoints_(options.comm ? 0.0 : scene.output.checkpoint_every,
-                     options.comm ? 0.0 : scene.output.checkpoint_wall_seconds),
+        checkpoints_(scene.output.checkpoint_every, scene.output.checkpoint_wall_seconds),
         fingerprint_(run_fingerprint(options.scene_hash, scene)),
         sizes_(generated_size_report(scene)) {
     std::filesystem::create_directories(dir_);
@@ -106,7 +105,7 @@ public:
   }
 
   RunSummary run(const std::vector<scene::Stage>& stages) {
-    if (const int sig = pending_interrupt())
+    if (const int sig = agreed_interrupt())
       throw Interrupted(sig, "stopped by " + signal_name(sig) + " before " + dir_ +
                                  " started (nothing to keep there)");
     std::optional<StageRun> resumed;
@@ -268,6 +267,12 @@ private:
 
   // --- checkpoints ------------------------------------------------------------------------
 
+  //! The signal received, by this rank or, on several ranks, by any (collective there).
+  int agreed_interrupt() const {
+    const int sig = pending_interrupt();
+    return options_.comm ? static_cast<int>(options_.comm->max(sig)) : sig;
+  }
+
   CheckpointHeader header(bool finished) const {
     return {scene_.name,      fingerprint_, finished,    options_.backend,
             options_.threads, sim_.time(),  sim_.steps()};
@@ -288,10 +293,16 @@ private:
   //! then stops.
   void checkpoint_if_due(const scene::Stage& st, const StageRun& run,
                          const ProgressMeter& progress) {
-    const int sig = pending_interrupt();
-    if (options_.comm) // several ranks: no checkpoints yet (docs/mpi.md)
-      return;
-    if (!checkpoints_.due(sim_.time(), sim_.dt(), sig != 0))
+    int sig = pending_interrupt();
+    bool due = checkpoints_.due(sim_.time(), sim_.dt(), sig != 0);
+    if (options_.comm) {
+      // Every rank writes its part of one checkpoint at the same step: a signal or the wall
+      // clock may reach one rank first. One reduction: the largest signal, and whether any is due.
+      const double agreed = options_.comm->max(2.0 * sig + (due ? 1 : 0));
+      sig = static_cast<int>(agreed) / 2;
+      due = agreed > 0;
+    }
+    if (!due)
       return;
     guard_.check(sim_, true); // no checkpoint of a state the watchdog rejects
     const auto c0 = std::chrono::steady_clock::now();
@@ -426,7 +437,13 @@ private:
                  "continues after its row %ld\n",
                  scene_.name.c_str(), path.c_str(), sim_.time(), sim_.steps(),
                  stages[s.stage].name.c_str(), s.series_rows);
-    if (h->backend != options_.backend || h->threads != options_.threads)
+    if (sim_.restored_whole())
+      std::fprintf(stderr,
+                   "rolldem: note: the checkpoint holds the whole system (written on several "
+                   "ranks, or read on several): the state continues exactly from it, the lists "
+                   "built afresh, so sums over contacts come in another order and the run is "
+                   "within round-off of an uninterrupted one, not bit for bit (docs/mpi.md)\n");
+    else if (h->backend != options_.backend || h->threads != options_.threads)
       std::fprintf(stderr,
                    "rolldem: note: the checkpoint was written on %s with %d thread(s); positions "
                    "continue identically, sums over particles (kinetic energy, wall loads) may "

@@ -170,6 +170,8 @@ public:
   void read_checkpoint(std::istream& in);
   //! The whole form also on one rank (what a run on several ranks writes).
   void write_whole_checkpoint(std::ostream& out) const;
+  //! The last read_checkpoint restored a whole state (its lists built afresh).
+  bool restored_whole() const { return restored_whole_; }
 
 private:
   // Every field of a checkpoint, in order: the one list to extend when state is added (per-
@@ -241,6 +243,7 @@ private:
   long steps_ = 0;
   long sort_interval_ = 1000, last_sort_step_ = -1000000000L, sorts_ = 0, layout_version_ = 0;
   bool loads_valid_ = false;
+  bool restored_whole_ = false;
   bool profiling_ = false;
   StepProfile profile_;
 };

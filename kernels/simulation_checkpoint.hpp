@@ -406,6 +406,7 @@ void Simulation<ExecSpace, P>::restore(const WholeState& whole) {
     attach_histories(neighbors_, particles_.id, particles_.n, whole.records, space_);
   }
   neighbors_.builds = builds + 1;
+  restored_whole_ = true;
 }
 
 template <class ExecSpace, class P>
