@@ -14,7 +14,9 @@
 // Prints one line per check; exit 0 when every rank passed, 1 otherwise. With --ulp, rank 0 also
 // runs the reference with one coordinate of particle 0 moved by one ulp and prints how far that
 // run drifts from the reference: the scene's own sensitivity to round-off, to compare with.
-//   mpi_simulation box|pile STEPS [--grid NX NY NZ] [--skin FRACTION] [--ulp]
+// At the end it writes a checkpoint on the N ranks and reads it back on one rank and on N
+// (tests/test_mpi_simulation.sh says what is checked). --no-reference skips the one-rank run.
+//   mpi_simulation box|pile STEPS [--grid NX NY NZ] [--skin FRACTION] [--ulp] [--no-reference]
 #include "kernels/simulation.hpp"
 #include "parallel/mpi_context.hpp"
 #include "parallel/sub_domain_run.hpp"
@@ -23,13 +25,16 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -91,20 +96,77 @@ std::vector<double> cross_pairs(const Sim& sim) {
   return rows;
 }
 
+// Every slot's history, (lower id, higher id, shear[3], spring[3]) seen from the lower id, by the
+// rows' global ids (`key`): this rank's pairs, cross-rank ones included.
+template <class KeyView>
+std::vector<double> every_pair(const Sim& sim, const KeyView& keys) {
+  const auto& nl = sim.neighbors();
+  const int rows = static_cast<int>(nl.cur.count.extent(0));
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.offset);
+  auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.count);
+  auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.neighbors);
+  auto shear = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.shear);
+  auto spring = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.cur.spring);
+  auto key = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), keys);
+  const bool roll = spring.extent(0) == shear.extent(0);
+  std::vector<double> out;
+  for (int i = 0; i < rows; ++i)
+    for (int s = off(i); s < off(i) + cnt(i); ++s) {
+      const int a = key(i), b = key(nb(s));
+      const double sign = a < b ? 1 : -1;
+      std::vector<double> v;
+      for (int d = 0; d < 3; ++d)
+        v.push_back(sign * shear(s, d));
+      for (int d = 0; d < 3; ++d)
+        v.push_back(roll ? sign * spring(s, d) : 0.0);
+      if (std::any_of(v.begin(), v.end(), [](double x) { return x != 0; })) {
+        out.insert(out.end(),
+                   {static_cast<double>(std::min(a, b)), static_cast<double>(std::max(a, b))});
+        out.insert(out.end(), v.begin(), v.end());
+      }
+    }
+  return out;
+}
+
+std::map<PairKey, std::vector<double>> pair_map(const std::vector<double>& rows) {
+  std::map<PairKey, std::vector<double>> m;
+  for (std::size_t r = 0; r < rows.size(); r += 8)
+    m[{static_cast<int>(rows[r]), static_cast<int>(rows[r + 1])}] =
+        std::vector<double>(rows.begin() + r + 2, rows.begin() + r + 8);
+  return m;
+}
+
+// Positions, velocities and spins of two snapshots in id order: bitwise equal, or the largest
+// position difference.
+double position_gap(const std::vector<ParticleState>& a, const std::vector<ParticleState>& b,
+                    bool& bitwise) {
+  bitwise = a.size() == b.size();
+  double dx = bitwise ? 0 : 1e300;
+  for (std::size_t k = 0; bitwise && k < a.size(); ++k)
+    for (int d = 0; d < 3; ++d) {
+      dx = std::max(dx, std::abs(a[k].position[d] - b[k].position[d]));
+      bitwise = bitwise && a[k].id == b[k].id && a[k].position[d] == b[k].position[d] &&
+                a[k].velocity[d] == b[k].velocity[d] &&
+                a[k].angular_velocity[d] == b[k].angular_velocity[d];
+    }
+  return dx;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   parallel::MpiSession mpi(argc, argv);
   Kokkos::ScopeGuard kokkos(argc, argv);
   if (argc < 3) {
-    std::fprintf(stderr, "usage: mpi_simulation box|pile STEPS [--grid NX NY NZ] [--skin F]\n");
+    std::fprintf(stderr, "usage: mpi_simulation box|pile STEPS [--grid NX NY NZ] [--skin F] "
+                         "[--ulp] [--no-reference]\n");
     return 2;
   }
   const std::string name = argv[1];
   const int steps = std::atoi(argv[2]);
   std::optional<parallel::Int3> grid;
   double skin = -1;
-  bool ulp = false;
+  bool ulp = false, reference = true;
   for (int a = 3; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--grid") && a + 3 < argc) {
       grid = parallel::Int3{std::atoi(argv[a + 1]), std::atoi(argv[a + 2]), std::atoi(argv[a + 3])};
@@ -113,6 +175,8 @@ int main(int argc, char** argv) {
       skin = std::atof(argv[++a]);
     } else if (!std::strcmp(argv[a], "--ulp")) {
       ulp = true;
+    } else if (!std::strcmp(argv[a], "--no-reference")) {
+      reference = false; // past where the run is chaotic: invariants and the checkpoint only
     }
   }
   const scene::Scene s = make_scene(name);
@@ -127,7 +191,7 @@ int main(int argc, char** argv) {
   std::vector<ParticleState> ref;
   std::vector<WallLoad> ref_loads;
   double ref_ke = 0;
-  if (rank == 0) {
+  if (rank == 0 && reference) {
     Sim whole(config);
     for (int k = 1; k <= steps; ++k)
       whole.step(k == steps);
@@ -236,6 +300,8 @@ int main(int argc, char** argv) {
     std::printf("builds %ld (each checked), migrated %ld, cross-rank pairs up to %ld (each held "
                 "twice, the copies bit for bit)\n",
                 checked_builds, moved, cross_max);
+  }
+  if (rank == 0 && reference) {
     f.check(got.size() == ref.size(), "gathered snapshot size");
     double r_min = 1e300, v_max = 0, w_max = 0;
     for (const auto& q : ref) {
@@ -277,6 +343,54 @@ int main(int argc, char** argv) {
     }
     std::printf("wall loads: max |dF| %.3g of the largest\n", fscale > 0 ? dload / fscale : 0.0);
     f.check(dload <= 1e-6 * fscale + 1e-300, "wall loads beyond round-off");
+  }
+  // A checkpoint of the N-rank state (the whole form): the same bytes on every rank; read on one
+  // rank (no link) and on N ranks (a new link), the state at the checkpoint bit for bit (every
+  // particle by id, every contact history by its pair of ids); 200 steps on, both within
+  // round-off of the run that wrote it (their lists are built afresh: other sums' order).
+  {
+    std::stringstream ck;
+    sim.write_checkpoint(ck);
+    const std::string bytes = ck.str();
+    const auto hashes = comm.all_values(static_cast<long>(std::hash<std::string>{}(bytes) >> 1));
+    f.check(std::all_of(hashes.begin(), hashes.end(), [&](long h) { return h == hashes[0]; }),
+            "the ranks' checkpoints differ");
+    const auto pairs = pair_map(comm.all_rows(every_pair(sim, sim.row_keys()), 8));
+    Sim solo(config);
+    std::istringstream in1(bytes);
+    solo.read_checkpoint(in1);
+    auto again_run = std::make_shared<Run>(comm, d);
+    Sim again(config, Exec(), again_run);
+    std::istringstream in2(bytes);
+    again.read_checkpoint(in2);
+    bool same1 = false, same2 = false;
+    position_gap(solo.snapshot(), got, same1);
+    position_gap(again.snapshot(), got, same2);
+    f.check(same1, "the checkpoint read on one rank is not the state that wrote it");
+    f.check(same2, "the checkpoint read on " + std::to_string(comm.size()) +
+                       " ranks is not the state that wrote it");
+    const auto pairs1 = pair_map(every_pair(solo, solo.particles().id));
+    const auto pairs2 = pair_map(comm.all_rows(every_pair(again, again.row_keys()), 8));
+    f.check(pairs1 == pairs, "contact histories read on one rank differ");
+    f.check(pairs2 == pairs,
+            "contact histories read on " + std::to_string(comm.size()) + " ranks differ");
+    for (int k = 0; k < 200; ++k) {
+      sim.step();
+      solo.step();
+      again.step();
+    }
+    const auto after = sim.snapshot();
+    bool unused = false;
+    const double gap1 = position_gap(solo.snapshot(), after, unused);
+    const double gap2 = position_gap(again.snapshot(), after, unused);
+    double r_min = 1e300;
+    for (const auto& q : after)
+      r_min = std::min(r_min, q.radius);
+    if (rank == 0)
+      std::printf("checkpoint: %zu bytes, %zu contact histories; read on 1 and on %d ranks: the "
+                  "state bit for bit; 200 steps on: |dx| %.3g and %.3g r_min\n",
+                  bytes.size(), pairs.size(), comm.size(), gap1 / r_min, gap2 / r_min);
+    f.check(gap1 <= 1e-9 * r_min && gap2 <= 1e-9 * r_min, "resumed runs beyond round-off");
   }
   const long failed = comm.sum(static_cast<long>(f.count));
   if (rank == 0)

@@ -4,7 +4,9 @@
 # small skin that rebuilds every ~30 steps and migrates dozens of spheres over 10,000 steps, on 4; a 1,500-sphere pile falling
 # into a box (CDT, friction) on 2 and 4 ranks. Each run checks ownership, count and mass after
 # every build, every cross-rank pair's two copies bit for bit every 10 steps, and the final state
-# against one rank within round-off. About 15 s.
+# against one rank within round-off. At the end each writes a checkpoint (the whole form), reads it
+# on one rank and on as many ranks (the state bit for bit, every contact history by its pair of
+# ids) and runs both 200 steps on (within round-off). About 20 s.
 set -euo pipefail
 bin=$1
 mpirun=${2:-mpirun}
@@ -28,4 +30,8 @@ check 2 "2 x 1 x 1" 0 box 500
 check 4 "2 x 2 x 1" 20 box 10000 --skin 0.05
 check 2 "2 x 1 x 1" 1 pile 3000
 check 4 "4 x 1 x 1" 1 pile 3000 --skin 0.1
+# Past the pile's collapse (chaotic: no reference), where most spheres touch: the checkpoint
+# check with about a thousand contact histories.
+check 2 "2 x 1 x 1" 1 pile 9000 --no-reference
+check 4 "4 x 1 x 1" 1 pile 9000 --no-reference --skin 0.1
 echo "mpi_simulation: all passed"
