@@ -11,8 +11,9 @@
 # 4. three rolling spheres on 2 ranks against one rank: the probes bit for bit.
 # 5. the first scene (400 spheres, VTK frames) on 2 ranks: its VTK frame at t = 0 byte-identical
 #    to one rank's (the same state, gathered), every frame with every particle and contact counts.
-# 6. refused with exit status 2 before anything is written: --resume.
-# About 60 s.
+# 6. checkpoints across rank counts (2 -> 1, 2 -> 4, 1 -> 2, 2 -> 2) on the rolling spheres;
+# 7. SIGTERM on 2 ranks, resumed on 4.
+# About 80 s.
 set -euo pipefail
 rolldem=$1
 mpirun=${2:-mpirun}
@@ -126,14 +127,72 @@ print("VTK on 2 ranks: frame 0 byte-identical to one rank's; %d frames listed, e
       % len(frames))
 PY
 
-# 6. Refusals.
-refused() { # expected message, arguments...
-  local expect=$1 status=0 out
-  shift
-  out=$("$mpirun" -np 2 "$rolldem" run "$@" 2>&1) || status=$?
-  [ "$status" = 2 ] || fail "$*: exit status $status, expected 2: $out"
-  grep -qF -- "$expect" <<< "$out" || fail "$*: message: $out"
-  echo "refused as expected: $(grep -F -- "$expect" <<< "$out" | head -n 1)"
+# 6. Checkpoints across rank counts: the rolling spheres with a checkpoint at t = 1 s of 1.5. A
+#    finished run keeps its last real checkpoint as checkpoint.bin.prev beside the finished
+#    marker, so putting it back is a crash just after that checkpoint. Written on 2 ranks (the
+#    whole form), resumed on 1 and on 4; written on 1 rank (the single-rank form), resumed on 2:
+#    every probe column bit for bit as the uninterrupted one-rank run. Written on 2, resumed on 2:
+#    series.csv byte-identical to the uninterrupted 2-rank run.
+rs="$work/rs_ck.toml"
+sed 's/^every = 0.001$/every = 0.001\ncheckpoint_every = 1.0/' "$src/examples/rolling_sphere.toml" > "$rs"
+grep -q '^checkpoint_every = 1.0$' "$rs" || fail "could not add checkpoint_every to the rolling spheres"
+"$rolldem" run "$rs" --out "$work/ck1" --quiet 2> /dev/null
+"$mpirun" -np 2 "$rolldem" run "$rs" --out "$work/ck2" --quiet 2> /dev/null
+resume_copy() { # from, to, ranks
+  cp -r "$1" "$2"
+  mv "$2/checkpoint.bin.prev" "$2/checkpoint.bin"
+  local status=0
+  if [ "$3" = 1 ]; then
+    "$rolldem" run "$rs" --resume "$2" 2> "$2.log" || status=$?
+  else
+    "$mpirun" -np "$3" "$rolldem" run "$rs" --resume "$2" 2> "$2.log" || status=$?
+  fi
+  [ "$status" = 0 ] || { cat "$2.log"; fail "$2: resumed on $3 rank(s): exit status $status"; }
+  grep -q "resumed rolling_sphere from .* at t = 1.0" "$2.log" || { cat "$2.log"; fail "$2 did not resume at t = 1 s"; }
 }
-refused "--resume: runs on several ranks write no checkpoints yet" "$scene" --quick --resume "$work/two"
+resume_copy "$work/ck2" "$work/ck2to1" 1
+resume_copy "$work/ck2" "$work/ck2to4" 4
+resume_copy "$work/ck2" "$work/ck2to2" 2
+resume_copy "$work/ck1" "$work/ck1to2" 2
+cmp "$work/ck2/series.csv" "$work/ck2to2/series.csv" ||
+  fail "written on 2 ranks, resumed on 2: series.csv differs from the uninterrupted 2-rank run"
+python3 - "$work/ck1/series.csv" "$work/ck2to1/series.csv" "$work/ck2to4/series.csv" \
+  "$work/ck1to2/series.csv" <<'PY' || fail "resumed rolling spheres differ"
+import csv, sys
+ref = list(csv.reader(open(sys.argv[1])))
+probes = [i for i, c in enumerate(ref[0]) if c.startswith("psi")]
+assert probes
+for path in sys.argv[2:]:
+    got = list(csv.reader(open(path)))
+    assert got[0] == ref[0] and len(got) == len(ref), path + ": columns or rows differ"
+    bad = [r for r, (a, b) in enumerate(zip(ref, got)) if any(a[i] != b[i] for i in probes)]
+    assert not bad, "%s: probe columns differ from row %d on" % (path, bad[0])
+print("checkpoints across rank counts: 2 -> 1, 2 -> 4, 1 -> 2 give %d rows x %d probe columns bit "
+      "for bit as one rank; 2 -> 2 byte-identical to 2 ranks" % (len(ref) - 1, len(probes)))
+PY
+
+# 7. SIGTERM to mpirun during the quick scene's deposit on 2 ranks: every rank stops at the same
+#    step after writing its part of one checkpoint (the largest signal and "due" are agreed over
+#    the ranks), no scratch folder is left; resumed on 4 ranks, the pack is finished.
+sig="$work/sig"
+"$mpirun" -np 2 "$rolldem" run "$scene" --quick --shared-only --out "$sig" --backend serial \
+  --quiet 2> "$sig.log" &
+pid=$!
+while kill -0 "$pid" 2> /dev/null; do
+  [ -f "$sig/series.csv" ] && [ "$(wc -l < "$sig/series.csv")" -gt 60 ] && break
+  sleep 0.05
+done
+kill -TERM "$pid" 2> /dev/null || fail "the deposit on 2 ranks ended before the signal"
+status=0
+wait "$pid" || status=$?
+[ "$status" != 0 ] || fail "2 ranks stopped by SIGTERM: exit status 0"
+grep -q "stopped by SIGTERM at t = .*: checkpoint" "$sig.log" || { cat "$sig.log"; fail "no checkpoint on SIGTERM"; }
+[ -s "$sig/checkpoint.bin" ] || fail "no checkpoint.bin after SIGTERM"
+[ ! -f "$sig/pack.csv" ] || fail "the pack was written before the signal"
+[ "$(find /tmp -maxdepth 1 -name 'rolldem-rank-*' | wc -l)" = "$before" ] || fail "SIGTERM left a scratch folder in /tmp"
+"$mpirun" -np 4 "$rolldem" run "$scene" --quick --shared-only --resume "$sig" --backend serial \
+  --quiet 2> "$sig.resume.log" || { cat "$sig.resume.log"; fail "resumed on 4 ranks"; }
+grep -q "resumed retaining_wall_quick" "$sig.resume.log" || fail "not resumed on 4 ranks"
+[ "$(awk '/^# particles/ { print $3; exit }' "$sig/pack.csv")" -gt 1000 ] || fail "resumed on 4 ranks: no pack"
+echo "SIGTERM on 2 ranks: $(grep -o 'stopped by SIGTERM at t = [^:]*' "$sig.log"); resumed on 4 ranks, pack written"
 echo "mpi_run: all passed"
