@@ -142,8 +142,7 @@ void Simulation<ExecSpace, P>::whole_fields(Self& s, WholeState& whole, Archive&
   ar("steps", s.steps_);
   ar("sort_interval", s.sort_interval_);
   ar("last_sort_step", s.last_sort_step_);
-  ar("sorts", s.sorts_);
-  ar("layout_version", s.layout_version_);
+  // Not sorts_ or layout_version_: each rank counts its own (the reader keeps counting its own).
   ar("loads_valid", s.loads_valid_);
 }
 

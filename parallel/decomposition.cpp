@@ -154,6 +154,58 @@ Decomposition Decomposition::make(const DecompositionRequest& r) {
   return d;
 }
 
+int AxisHistograms::bin(int a, double v) const {
+  const int nb = static_cast<int>(bins[a].size());
+  const double len = hi[a] - lo[a];
+  if (nb == 0)
+    return -1;
+  if (!(len > 0) || !(v > lo[a]))
+    return 0;
+  return std::min(nb - 1, static_cast<int>((v - lo[a]) / len * nb));
+}
+
+namespace {
+// The coordinate along axis a below which a fraction q of h's particles lie (linear in a bin).
+double quantile(const AxisHistograms& h, int a, double q) {
+  const auto& b = h.bins[a];
+  double total = 0;
+  for (double c : b)
+    total += c;
+  const double want = q * total, width = (h.hi[a] - h.lo[a]) / static_cast<double>(b.size());
+  double below = 0;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    if (below + b[k] >= want && b[k] > 0)
+      return h.lo[a] + width * (static_cast<double>(k) + (want - below) / b[k]);
+    below += b[k];
+  }
+  return h.hi[a];
+}
+} // namespace
+
+Decomposition Decomposition::rebalanced(const AxisHistograms& h) const {
+  Decomposition d = *this;
+  for (int a = 0; a < 3; ++a) {
+    const int n = grid_[a];
+    if (n < 2 || h.bins[a].empty() || !(h.hi[a] > h.lo[a]))
+      continue;
+    const std::vector<double>& c = cuts_[a];
+    std::vector<double> next(c);
+    for (int k = 0; k < n - 1; ++k) {
+      // Within the two slabs cut k divides now, a range from their far faces.
+      const double lo = k > 0 ? c[k - 1] + range_ : -std::numeric_limits<double>::infinity();
+      const double hi = k < n - 2 ? c[k + 1] - range_ : std::numeric_limits<double>::infinity();
+      const double want = quantile(h, a, static_cast<double>(k + 1) / n);
+      next[k] = lo <= hi ? std::clamp(want, lo, hi) : c[k];
+    }
+    bool thick = true; // no inner slab thinner than the range
+    for (int k = 0; k + 1 < n - 1; ++k)
+      thick &= next[k + 1] - next[k] >= range_;
+    if (thick)
+      d.cuts_[a] = next;
+  }
+  return d;
+}
+
 Int3 Decomposition::coords(int rank) const {
   return {rank % grid_[0], rank / grid_[0] % grid_[1], rank / (grid_[0] * grid_[1])};
 }

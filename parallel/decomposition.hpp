@@ -2,7 +2,8 @@
 //! one per MPI rank, rank = ix + nx (iy + ny iz). Pure host geometry: no MPI, no Kokkos, so every
 //! rule is tested in one process (tests/test_decomposition.cpp).
 //!
-//! The cut planes divide the box (the particles' bounding box when the run decomposes) evenly;
+//! The cut planes divide the box (the particles' bounding box when the run decomposes) evenly, or
+//! where a rebalance moved them (Decomposition::rebalanced);
 //! the outer faces of the outer sub-domains are open (they reach to +-infinity), so a particle
 //! that leaves the box still has an owner: the rank whose slab it is in along every axis.
 #pragma once
@@ -57,6 +58,15 @@ int vertical_axis(const Vec3d& gravity);
 //! Sum over the cut planes of their areas in the box: the ghost layer's area.
 double cut_surface(const Int3& grid, const Vec3d& length);
 
+//! Particles counted along each axis in equal bins over [lo, hi] (the first and last bins also
+//! count those beyond): what a rebalance moves the cut planes by, summed over the ranks.
+struct AxisHistograms {
+  Vec3d lo{0, 0, 0}, hi{0, 0, 0};
+  std::array<std::vector<double>, 3> bins;
+  //! The bin of coordinate v along axis a.
+  int bin(int a, double v) const;
+};
+
 class Decomposition {
 public:
   //! Checks the request and makes the decomposition. Throws DecompositionError, naming the key
@@ -75,6 +85,12 @@ public:
   int owner(const Vec3d& x) const;
   //! The ranks adjacent to `rank` (sharing a face, an edge or a corner), ascending: at most 26.
   std::vector<int> neighbors(int rank) const;
+  //! The same grid with the cut planes moved toward the weighted quantiles k / n of `h` along
+  //! each cut axis (rebalancing: every slab then holds about as many particles). Each cut stays
+  //! at least the interaction range inside the two slabs it divides now, so a particle within
+  //! half a skin of its old sub-domain moves at most to an adjacent one (whom migration sends
+  //! to), and no inner slab becomes thinner than the range; a cut that cannot move stays.
+  Decomposition rebalanced(const AxisHistograms& h) const;
   //! The inner cut planes along an axis (grid[axis] - 1 of them, ascending).
   const std::vector<double>& cuts(int axis) const { return cuts_[axis]; }
   double range() const { return range_; }

@@ -83,6 +83,11 @@ public:
       out[r] = {owned[r], ghosts[r], touching[r]};
     return out;
   }
+  //! Rebalance at a list build when the most loaded rank owns more than (1 + tolerance) times
+  //! the mean (0: never): the cut planes move toward the particles' quantiles
+  //! (Decomposition::rebalanced), then the migration of that build moves the particles.
+  void set_rebalance(double tolerance) { rebalance_above_ = tolerance; }
+  long rebalances() const { return rebalances_; }
   long migrations() const { return migrations_; }
   long arrived() const { return arrived_; }
 
@@ -175,6 +180,7 @@ public:
     records_ = histories ? extract_histories(r.neighbors, r.key, n, space)
                          : ParticleHistories<device_type, F>{};
     have_records_ = histories;
+    rebalance_if_due(r);
     const auto plan = make_migration_plan(d_, comm_.rank(), r.particles.x, n, space);
     const Layout lay = layout(r);
     // The leavers' rows, then their records, to each neighbour.
@@ -593,6 +599,51 @@ public:
     return out;
   }
 
+  // At a build, before the migration plan: new cut planes if the owned counts are out of balance
+  // (collective: one gather of the counts, and of the histograms when it rebalances).
+  void rebalance_if_due(const Rows& r) {
+    if (!(rebalance_above_ > 0))
+      return;
+    const auto counts = comm_.all_values(static_cast<long>(r.particles.n));
+    long most = 0, total = 0;
+    for (const long c : counts) {
+      most = std::max(most, c);
+      total += c;
+    }
+    if (total == 0 || static_cast<double>(most) * static_cast<double>(counts.size()) <=
+                          (1 + rebalance_above_) * static_cast<double>(total))
+      return;
+    constexpr int kBins = 512;
+    AxisHistograms h;
+    h.lo = d_.box_lo();
+    h.hi = d_.box_hi();
+    std::vector<int> cut_axes;
+    for (int a = 0; a < 3; ++a)
+      if (d_.grid()[a] > 1) {
+        h.bins[a].assign(kBins, 0.0);
+        cut_axes.push_back(a);
+      }
+    const auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), r.particles.x);
+    for (int i = 0; i < r.particles.n; ++i)
+      for (const int a : cut_axes)
+        h.bins[a][h.bin(a, static_cast<double>(x(i, a)))] += 1;
+    std::vector<double> mine;
+    for (const int a : cut_axes)
+      mine.insert(mine.end(), h.bins[a].begin(), h.bins[a].end());
+    const int width = static_cast<int>(mine.size());
+    const std::vector<double> all = comm_.all_rows(mine, width);
+    for (const int a : cut_axes)
+      std::fill(h.bins[a].begin(), h.bins[a].end(), 0.0);
+    for (std::size_t row = 0; row < all.size(); row += width) {
+      std::size_t k = row;
+      for (const int a : cut_axes)
+        for (double& b : h.bins[a])
+          b += all[k++];
+    }
+    d_ = d_.rebalanced(h);
+    ++rebalances_;
+  }
+
   // The first migration: the rows whose centre is in this rank's sub-domain (every rank held
   // every particle; nothing is sent).
   void keep_own(Rows& r, ExecSpace space) {
@@ -637,6 +688,8 @@ private:
   ParticleHistories<device_type, F> records_;
   bool have_records_ = false;
   long owned_ = 0, ghosts_ = 0, migrations_ = 0, arrived_ = 0, ghost_updates_ = 0;
+  double rebalance_above_ = 0;
+  long rebalances_ = 0;
   double ghost_seconds_ = 0, ghost_doubles_ = 0;
 };
 

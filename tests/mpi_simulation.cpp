@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   const int steps = std::atoi(argv[2]);
   std::optional<parallel::Int3> grid;
-  double skin = -1;
+  double skin = -1, rebalance = 0;
   bool ulp = false, reference = true;
   for (int a = 3; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--grid") && a + 3 < argc) {
@@ -175,6 +175,8 @@ int main(int argc, char** argv) {
       skin = std::atof(argv[++a]);
     } else if (!std::strcmp(argv[a], "--ulp")) {
       ulp = true;
+    } else if (!std::strcmp(argv[a], "--rebalance") && a + 1 < argc) {
+      rebalance = std::atof(argv[++a]);
     } else if (!std::strcmp(argv[a], "--no-reference")) {
       reference = false; // past where the run is chaotic: invariants and the checkpoint only
     }
@@ -225,6 +227,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   auto run = std::make_shared<Run>(comm, d);
+  run->set_rebalance(rebalance);
   Sim sim(config, Exec(), run);
   const int n_all = config.particles.size();
   const double mass0 = sim.total_mass();
@@ -244,7 +247,7 @@ int main(int argc, char** argv) {
     int misplaced = 0;
     for (int i = 0; i < sim.n(); ++i) {
       mine.push_back(id(i));
-      misplaced += d.owner({x(i, 0), x(i, 1), x(i, 2)}) != rank;
+      misplaced += run->decomposition().owner({x(i, 0), x(i, 1), x(i, 2)}) != rank;
     }
     f.check(misplaced == 0, std::to_string(misplaced) + " particles outside their owner's box");
     const auto all = comm.all_rows(mine, 1);
@@ -300,6 +303,14 @@ int main(int argc, char** argv) {
     std::printf("builds %ld (each checked), migrated %ld, cross-rank pairs up to %ld (each held "
                 "twice, the copies bit for bit)\n",
                 checked_builds, moved, cross_max);
+    if (rebalance > 0) {
+      long most = 0;
+      for (const auto& l : load)
+        most = std::max(most, l.owned);
+      std::printf("rebalanced %ld times (above %.3g): the most loaded rank owns %.3f of the mean\n",
+                  run->rebalances(), rebalance,
+                  static_cast<double>(most) * static_cast<double>(load.size()) / n_all);
+    }
   }
   if (rank == 0 && reference) {
     f.check(got.size() == ref.size(), "gathered snapshot size");

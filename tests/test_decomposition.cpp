@@ -1,13 +1,15 @@
 // The domain decomposition's geometry (parallel/decomposition.hpp), no MPI: the grid chosen for a
 // box and a rank count, the checks that refuse a decomposition before any step, the sub-domain
-// bounds, the owner of a point and the adjacent ranks.
+// bounds, the owner of a point and the adjacent ranks; rebalancing's moved cut planes.
 #include "parallel/decomposition.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
+#include <vector>
 
 namespace {
 
@@ -253,6 +255,93 @@ TEST(CutSurface, IsTheAreaOfTheCutPlanes) {
   EXPECT_EQ(vertical_axis({0, 0, -9.81}), 2);
   EXPECT_EQ(vertical_axis({0, 0, 0}), -1);
   EXPECT_EQ(vertical_axis({1, -3, 2}), 1);
+}
+
+// A histogram of points along x over [lo, hi] (the other axes uncut).
+AxisHistograms histogram_x(const std::vector<double>& xs, double lo, double hi, int bins = 512) {
+  AxisHistograms h;
+  h.lo = {lo, 0, 0};
+  h.hi = {hi, 1, 1};
+  h.bins[0].assign(bins, 0.0);
+  for (double x : xs)
+    h.bins[0][h.bin(0, x)] += 1;
+  return h;
+}
+
+Decomposition four_slabs_in_x() {
+  DecompositionRequest r;
+  r.hi = {1, 1, 1};
+  r.ranks = 4;
+  r.grid = Int3{4, 1, 1};
+  r.range = 0.05;
+  return Decomposition::make(r);
+}
+
+// Particles all in the lower half: each cut moves toward its quantile, but no further than a
+// range inside the slabs it divides now (so nobody jumps over a sub-domain), and repeated
+// rebalances converge to the quantiles.
+TEST(Rebalance, CutsMoveTowardTheQuantilesAtMostIntoTheAdjacentSlabs) {
+  const Decomposition d = four_slabs_in_x();
+  std::vector<double> xs;
+  for (int k = 0; k < 100000; ++k)
+    xs.push_back(0.5 * (k + 0.5) / 100000);
+  const AxisHistograms h = histogram_x(xs, 0, 1);
+  const Decomposition once = d.rebalanced(h);
+  ASSERT_EQ(once.cuts(0).size(), 3u);
+  EXPECT_NEAR(once.cuts(0)[0], 0.125, 1e-3);        // its quantile: within reach
+  EXPECT_NEAR(once.cuts(0)[1], 0.25 + 0.05, 1e-12); // wants 0.25: a range above cut 0's old place
+  EXPECT_NEAR(once.cuts(0)[2], 0.5 + 0.05, 1e-12);  // wants 0.375: a range above cut 1's
+  EXPECT_EQ(once.grid(), d.grid());
+  EXPECT_TRUE(once.cuts(1).empty() && once.cuts(2).empty());
+  Decomposition many = once;
+  for (int k = 0; k < 10; ++k)
+    many = many.rebalanced(h);
+  EXPECT_NEAR(many.cuts(0)[0], 0.125, 1e-3);
+  EXPECT_NEAR(many.cuts(0)[1], 0.25, 1e-3);
+  EXPECT_NEAR(many.cuts(0)[2], 0.375, 1e-3);
+  // Each slab now holds a quarter of the points.
+  std::vector<int> held(4, 0);
+  for (double x : xs)
+    ++held[many.owner({x, 0.5, 0.5})];
+  for (int c : held)
+    EXPECT_NEAR(c, 25000, 200);
+}
+
+// A point within half a range of its old sub-domain (a particle that moved less than half the
+// skin since the last build) has a new owner adjacent to (or the same as) its old one: the
+// migration, which sends to adjacent ranks only, can move it.
+TEST(Rebalance, AParticleMovesAtMostToAnAdjacentSubDomain) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  Decomposition d = four_slabs_in_x();
+  for (int round = 0; round < 20; ++round) {
+    std::vector<double> xs; // clustered somewhere new each round
+    const double c = u(rng), w = 0.02 + 0.3 * u(rng);
+    for (int k = 0; k < 5000; ++k)
+      xs.push_back(std::clamp(c + w * (u(rng) - 0.5), 0.0, 1.0));
+    const Decomposition next = d.rebalanced(histogram_x(xs, 0, 1));
+    for (int k = 0; k < 20000; ++k) {
+      const double x = -0.1 + 1.2 * u(rng);
+      const int old_owner = d.owner({x, 0.5, 0.5});
+      for (const double moved : {x - 0.5 * d.range() * u(rng), x + 0.5 * d.range() * u(rng)}) {
+        const int new_owner = next.owner({moved, 0.5, 0.5});
+        ASSERT_LE(std::abs(next.coords(new_owner)[0] - d.coords(old_owner)[0]), 1)
+            << "round " << round << ": x " << moved;
+      }
+    }
+    for (std::size_t k = 0; k + 1 < next.cuts(0).size(); ++k)
+      ASSERT_GE(next.cuts(0)[k + 1] - next.cuts(0)[k], next.range() - 1e-12); // never too thin
+    d = next;
+  }
+}
+
+// Everything at one point: the quantiles coincide, which would make slabs thinner than the
+// range; those cuts stay where they are.
+TEST(Rebalance, NoSlabBecomesThinnerThanTheRange) {
+  const Decomposition d = four_slabs_in_x();
+  const Decomposition next = d.rebalanced(histogram_x(std::vector<double>(1000, 0.3), 0, 1));
+  for (std::size_t k = 0; k + 1 < next.cuts(0).size(); ++k)
+    EXPECT_GE(next.cuts(0)[k + 1] - next.cuts(0)[k], d.range() - 1e-12);
 }
 
 } // namespace

@@ -16,7 +16,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS
 fail() { echo "mpi_simulation: $*"; exit 1; }
 
 check() { # ranks, expected grid, at least this many migrated, mpi_simulation arguments...
-  local ranks=$1 grid=$2 min_moved=$3 out
+  local ranks=$1 grid=$2 min_moved=$3
   shift 3
   out=$("$mpirun" -np "$ranks" "$bin" "$@" 2>&1) || fail "-np $ranks $*: $out"
   echo "$out"
@@ -34,4 +34,18 @@ check 4 "4 x 1 x 1" 1 pile 3000 --skin 0.1
 # check with about a thousand contact histories.
 check 2 "2 x 1 x 1" 1 pile 9000 --no-reference
 check 4 "4 x 1 x 1" 1 pile 9000 --no-reference --skin 0.1
+# Rebalancing: the pile cut across gravity (1 x 1 x N) piles up on the lower ranks as it falls
+# (without: the most loaded of 4 ranks ends with 1.54 times the mean); with rebalance_above 0.05
+# the cuts follow it down, within round-off of one rank all the same.
+rebalance() { # ranks, grid text, most-loaded ratio bound, arguments...
+  local ranks=$1 grid=$2 bound=$3 times ratio
+  shift 3
+  check "$ranks" "$grid" 1 "$@"
+  times=$(sed -n 's/.*rebalanced \([0-9]*\) times.*/\1/p' <<< "$out")
+  ratio=$(sed -n 's/.* owns \([0-9.]*\) of the mean.*/\1/p' <<< "$out")
+  awk -v t="${times:-0}" -v r="${ratio:-9}" -v b="$bound" 'BEGIN { exit !(t >= 1 && r <= b) }' ||
+    fail "-np $ranks $*: rebalanced ${times:-0} times, most loaded ${ratio:-?} of the mean (bound $bound)"
+}
+rebalance 2 "1 x 1 x 2" 1.05 pile 4000 --grid 1 1 2 --rebalance 0.05
+rebalance 4 "1 x 1 x 4" 1.15 pile 4000 --grid 1 1 4 --rebalance 0.05
 echo "mpi_simulation: all passed"
