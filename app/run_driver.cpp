@@ -64,10 +64,12 @@ std::shared_ptr<parallel::SubDomainRun<ExecSpace, P>> sub_domain_of(const scene:
   if (!options.comm)
     return nullptr;
   try {
-    return std::make_shared<parallel::SubDomainRun<ExecSpace, P>>(
+    auto run = std::make_shared<parallel::SubDomainRun<ExecSpace, P>>(
         *options.comm, parallel::decompose(simulation_config(scene), options.comm->size(),
                                            scene.parallel.ranks_grid, widest_skin(scene),
                                            scene.parallel.ranks_grid_where));
+    run->set_rebalance(scene.parallel.rebalance_above);
+    return run;
   } catch (const parallel::DecompositionError& e) {
     throw scene::SceneError(e.what());
   }
@@ -497,6 +499,9 @@ private:
     summary_entries_["ranks_grid"] = "[" + std::to_string(link_->decomposition().grid()[0]) + ", " +
                                      std::to_string(link_->decomposition().grid()[1]) + ", " +
                                      std::to_string(link_->decomposition().grid()[2]) + "]";
+    summary_entries_["rebalances"] = std::to_string(link_->rebalances());
+    if (link_->rebalances() > 0)
+      std::fprintf(stderr, "rolldem: rebalanced %ld times\n", link_->rebalances());
   }
 
   //! This rank's pairs in contact now (a pair across ranks counts on both).

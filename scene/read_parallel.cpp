@@ -15,7 +15,8 @@ void read_parallel(const Reporter& rep, const std::string& source, const Fields&
   const auto section = top.maybe("parallel");
   if (!section)
     return;
-  const Fields f(rep, table_of(*section), "parallel", {"ranks_grid"});
+  const Fields f(rep, table_of(*section), "parallel", {"ranks_grid", "rebalance_above"});
+  f.opt("rebalance_above", out.rebalance_above, Number{kNonNegative});
   const auto v = f.maybe("ranks_grid");
   if (!v)
     return;

@@ -185,6 +185,9 @@ struct ParallelSection {
   // "<source>:<line>:<col>: parallel.ranks_grid", for the messages of the decomposition, which
   // checks the grid against the rank count and the interaction range when the run starts.
   std::string ranks_grid_where;
+  // Rebalance at a list build when the most loaded rank owns more than 1 + this times the mean
+  // (0 = never; parallel/decomposition.hpp, Decomposition::rebalanced).
+  double rebalance_above = 0;
 };
 
 struct Scene {

@@ -1291,6 +1291,21 @@ TEST(PackJitter, ReproducibleFromTheSeedBoundedAndValid) {
   EXPECT_THROW(rolldem::scene::jittered(pack, std::nan(""), 1, 0.1), SceneError);
 }
 
+TEST(SceneParse, ParallelRebalanceAbove) {
+  EXPECT_EQ(parse_scene_string(kMinimal, "m.toml").parallel.rebalance_above, 0); // off
+  EXPECT_EQ(
+      parse_scene_string(std::string(kMinimal) + "[parallel]\nrebalance_above = 0.1\n", "p.toml")
+          .parallel.rebalance_above,
+      0.1);
+  try {
+    parse_scene_string(std::string(kMinimal) + "[parallel]\nrebalance_above = -0.1\n", "p.toml");
+    ADD_FAILURE() << "a negative rebalance_above was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("parallel.rebalance_above"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SceneParse, ParallelRanksGrid) {
   const Scene good = parse_scene_file(kScenes + "/good.toml");
   ASSERT_TRUE(good.parallel.ranks_grid);
