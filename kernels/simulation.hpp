@@ -60,6 +60,13 @@ public:
   // Replaces the contact table (e.g. a stage switches friction on) and re-picks the kernel.
   void set_contact_table(const ContactTable& table);
   void set_wall_velocity(int wall, const Vec3& velocity);
+  //! Builds the neighbour list now, between two steps (with a link: migration, the ghosts, the
+  //! keyed list and the histories attached by partner id), not waiting for the skin check. The
+  //! state is unchanged; the next step's sums may come in another order.
+  void rebuild_now() {
+    rebuild_neighbors();
+    pair_state_fresh_ = false;
+  }
   // Removes every particle whose centre has z > z_max; returns how many were removed.
   int remove_above(real z_max);
   // Sets the displacement reference x_ref = x.

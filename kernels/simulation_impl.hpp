@@ -257,8 +257,9 @@ void Simulation<ExecSpace, P>::rebuild_neighbors(bool rows_hold_opening) {
   if (link_) {
     // The rows travel with their particles and become the ghosts: outside a step, make them
     // the current state first (in a step they hold its opening, committed to the Views).
+    // The ghost rows stay counted until the migration drops them: it reads the histories of
+    // the last build's list, whose rows they are.
     if (!rows_hold_opening) {
-      n_ghost_ = 0;
       allocate_pair_state();
       pack_pair_state(pair_state_, particles_, particles_.v, particles_.omega, space_);
       pair_state_fresh_ = false;

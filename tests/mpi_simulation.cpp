@@ -403,6 +403,22 @@ int main(int argc, char** argv) {
                   bytes.size(), pairs.size(), comm.size(), gap1 / r_min, gap2 / r_min);
     f.check(gap1 <= 1e-9 * r_min && gap2 <= 1e-9 * r_min, "resumed runs beyond round-off");
   }
+  // Histories across a migration: a list build between two steps (the same skin and table) with
+  // the cut planes rebalanced first, so that many particles change rank with their records;
+  // every contact history, by its pair of ids, bit for bit before and after.
+  {
+    const auto before = pair_map(comm.all_rows(every_pair(sim, sim.row_keys()), 8));
+    const long moved0 = run->sum_over_ranks(run->migrations());
+    run->set_rebalance(1e-9); // any imbalance at all: the cuts move
+    sim.rebuild_now();
+    const auto after = pair_map(comm.all_rows(every_pair(sim, sim.row_keys()), 8));
+    const long moved = run->sum_over_ranks(run->migrations()) - moved0;
+    if (rank == 0)
+      std::printf("a build between steps: %ld particles migrated, %zu contact histories before, "
+                  "%zu after, %s\n",
+                  moved, before.size(), after.size(), after == before ? "bit for bit" : "DIFFER");
+    f.check(after == before, "contact histories changed across a migration");
+  }
   const long failed = comm.sum(static_cast<long>(f.count));
   if (rank == 0)
     std::printf("%s\n", failed == 0 ? "ok" : "FAILED");

@@ -6,7 +6,9 @@
 # every build, every cross-rank pair's two copies bit for bit every 10 steps, and the final state
 # against one rank within round-off. At the end each writes a checkpoint (the whole form), reads it
 # on one rank and on as many ranks (the state bit for bit, every contact history by its pair of
-# ids) and runs both 200 steps on (within round-off). About 20 s.
+# ids) and runs both 200 steps on (within round-off); then a list build between two steps with the
+# cuts rebalanced first (dozens of particles change rank): every contact history by its pair of ids
+# bit for bit before and after. About 20 s.
 set -euo pipefail
 bin=$1
 mpirun=${2:-mpirun}
