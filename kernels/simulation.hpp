@@ -185,6 +185,10 @@ private:
   // particle fields: ROLLDEM_PARTICLE_FIELDS, kernels/particles.hpp).
   template <class Self, class Archive>
   static void checkpoint_fields(Self& self, Archive& ar);
+  template <class Archive>
+  static void precision_field(Archive& ar);
+  template <class Self, class Archive>
+  static void run_fields(Self& self, Archive& ar);
   // The whole system in id order, any rank count (simulation_checkpoint.hpp).
   struct WholeState;
   WholeState whole_state() const; // collective with a link

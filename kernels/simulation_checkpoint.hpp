@@ -51,16 +51,42 @@ struct Simulation<ExecSpace, P>::WholeState {
   ParticleHistories<device_type, F> records; // one set per particle, partner ids ascending
 };
 
+// A state is read back only by a simulation of the same precision (the fields' scalars).
 template <class ExecSpace, class P>
-template <class Self, class Archive>
-void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
-  // A state is read back only by a simulation of the same precision (the fields' scalars).
+template <class Archive>
+void Simulation<ExecSpace, P>::precision_field(Archive& ar) {
   int precision = static_cast<int>(P::tag);
   ar("precision", precision);
   if (precision != static_cast<int>(P::tag))
     throw checkpoint::Error(std::string("checkpoint: written in precision ") +
                             precision_name(static_cast<Precision>(precision)) +
                             ", this run is in " + precision_name(P::tag));
+}
+
+// The run's scalars both forms store, in this order: the contact table and its features, then
+// gravity, damping, the step and time, the radii's range and the sort schedule.
+template <class ExecSpace, class P>
+template <class Self, class Archive>
+void Simulation<ExecSpace, P>::run_fields(Self& s, Archive& ar) {
+  ar("table_n_materials", s.table_.n_materials);
+  ar("table_pairs", s.table_.pairs);
+  ar("features", s.features_);
+  ar("gravity", s.gravity_);
+  ar("damping_rate", s.damping_rate_);
+  ar("dt", s.dt_);
+  ar("rayleigh", s.rayleigh_);
+  ar("time", s.time_);
+  ar("r_max", s.r_max_);
+  ar("r_min", s.r_min_);
+  ar("steps", s.steps_);
+  ar("sort_interval", s.sort_interval_);
+  ar("last_sort_step", s.last_sort_step_);
+}
+
+template <class ExecSpace, class P>
+template <class Self, class Archive>
+void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
+  precision_field(ar);
   auto& p = s.particles_;
   ar("n", p.n);
   for_each_particle_field(ar, p); // ar("x", p.x), ... in the list's order
@@ -87,20 +113,7 @@ void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
   ar("walls", s.walls_); // points, normals, velocities, materials
   ar("walls_at_build", s.walls_at_build_);
 
-  ar("table_n_materials", s.table_.n_materials);
-  ar("table_pairs", s.table_.pairs);
-  ar("features", s.features_);
-
-  ar("gravity", s.gravity_);
-  ar("damping_rate", s.damping_rate_);
-  ar("dt", s.dt_);
-  ar("rayleigh", s.rayleigh_);
-  ar("time", s.time_);
-  ar("r_max", s.r_max_);
-  ar("r_min", s.r_min_);
-  ar("steps", s.steps_);
-  ar("sort_interval", s.sort_interval_);
-  ar("last_sort_step", s.last_sort_step_);
+  run_fields(s, ar);
   ar("sorts", s.sorts_);
   ar("layout_version", s.layout_version_);
   ar("loads_valid", s.loads_valid_);
@@ -109,12 +122,7 @@ void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
 template <class ExecSpace, class P>
 template <class Self, class Archive>
 void Simulation<ExecSpace, P>::whole_fields(Self& s, WholeState& whole, Archive& ar) {
-  int precision = static_cast<int>(P::tag);
-  ar("precision", precision);
-  if (precision != static_cast<int>(P::tag))
-    throw checkpoint::Error(std::string("checkpoint: written in precision ") +
-                            precision_name(static_cast<Precision>(precision)) +
-                            ", this run is in " + precision_name(P::tag));
+  precision_field(ar);
   auto& p = whole.particles;
   ar("n", p.n);
   for_each_particle_field(ar, p);
@@ -129,19 +137,7 @@ void Simulation<ExecSpace, P>::whole_fields(Self& s, WholeState& whole, Archive&
   ar("nb_skin", s.neighbors_.skin);
   ar("nb_builds", s.neighbors_.builds);
   ar("walls", s.walls_);
-  ar("table_n_materials", s.table_.n_materials);
-  ar("table_pairs", s.table_.pairs);
-  ar("features", s.features_);
-  ar("gravity", s.gravity_);
-  ar("damping_rate", s.damping_rate_);
-  ar("dt", s.dt_);
-  ar("rayleigh", s.rayleigh_);
-  ar("time", s.time_);
-  ar("r_max", s.r_max_);
-  ar("r_min", s.r_min_);
-  ar("steps", s.steps_);
-  ar("sort_interval", s.sort_interval_);
-  ar("last_sort_step", s.last_sort_step_);
+  run_fields(s, ar);
   // Not sorts_ or layout_version_: each rank counts its own (the reader keeps counting its own).
   ar("loads_valid", s.loads_valid_);
 }
