@@ -291,10 +291,10 @@ TYPED_TEST(Checkpoint, WholeFormRestoresTheStateAndContinues) {
   const auto lb = b.wall_loads();
   for (size_t w = 0; w < loads.size(); ++w) {
     EXPECT_EQ(lb[w].contacts, loads[w].contacts);
-    for (const auto& [f, g] :
-         {std::pair{lb[w].force.x, loads[w].force.x}, std::pair{lb[w].force.y, loads[w].force.y},
-          std::pair{lb[w].force.z, loads[w].force.z}})
-      EXPECT_NEAR(f, g, 1e-12 * (1 + std::abs(g)));
+    const double got[3] = {lb[w].force.x, lb[w].force.y, lb[w].force.z};
+    const double want[3] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
+    for (int d = 0; d < 3; ++d)
+      EXPECT_NEAR(got[d], want[d], 1e-12 * (1 + std::abs(want[d])));
   }
 
   advance(a, 300);
