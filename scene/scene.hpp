@@ -55,6 +55,9 @@ struct Particle {
   Vec3d velocity{0, 0, 0};
   Vec3d angular_velocity{0, 0, 0};
   std::string material;
+  // Periodic image counters: the unwrapped centre is position + image * (domain_max - domain_min)
+  // along each periodic axis (packs may carry them; 0 elsewhere).
+  std::array<int, 3> image{0, 0, 0};
 };
 
 struct Probe {
@@ -80,6 +83,11 @@ struct Simulation {
   // smaller radius, and the domain box (empty = automatic).
   double max_overlap_fraction = 0.1;
   std::optional<Vec3d> domain_min, domain_max;
+  // Periodic axes (`periodic = ["x", "y"]`): the domain box wraps along them (needs domain_min
+  // and domain_max); periodic_where: "<source>:<line>:<col>: simulation.periodic" for messages.
+  std::array<bool, 3> periodic{false, false, false};
+  std::string periodic_where;
+  bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
 };
 
 struct Output {
