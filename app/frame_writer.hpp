@@ -67,7 +67,7 @@ private:
   template <class Particles>
   void draw(const Simulation<ExecSpace, P>& sim, const Particles& p) {
     renderer_->set_walls(render::wall_planes(sim));
-    const auto& image = renderer_->render_frame(p, sim.time());
+    const auto& image = renderer_->render_frame(p, sim.time(), sim.periodic_box());
     char name[64];
     std::snprintf(name, sizeof name, "/%s_%05d.png", renderer_->field().key.c_str(), index_++);
     render::write_png(dir_ + name, image);
@@ -94,14 +94,14 @@ void write_still(const Simulation<ExecSpace, P>& sim, const scene::RenderSection
   render::frame_box(sim, lo, hi); // collective with a link
   if (!sim.link()) {
     render::Renderer r(settings, lo, hi, render::wall_planes(sim));
-    render::write_png(path, r.render_frame(sim.particles(), sim.time()));
+    render::write_png(path, r.render_frame(sim.particles(), sim.time(), sim.periodic_box()));
     return;
   }
   const auto whole = sim.whole_particles();
   if (!draw) // another rank draws
     return;
   render::Renderer r(settings, lo, hi, render::wall_planes(sim));
-  render::write_png(path, r.render_frame(whole, sim.time()));
+  render::write_png(path, r.render_frame(whole, sim.time(), sim.periodic_box()));
 }
 
 // [[render.stills]] of the current state into `dir`, "{variant}" in their names replaced by

@@ -78,6 +78,8 @@ public:
     const Kokkos::HostSpace host;
     const auto x = Kokkos::create_mirror_view_and_copy(host, p.x);
     const auto x_ref = Kokkos::create_mirror_view_and_copy(host, p.x_ref);
+    const auto image = Kokkos::create_mirror_view_and_copy(host, p.image);
+    const PeriodicBox box = sim.periodic_box();
     const auto v = Kokkos::create_mirror_view_and_copy(host, p.v);
     const auto w = Kokkos::create_mirror_view_and_copy(host, p.omega);
     const auto r = Kokkos::create_mirror_view_and_copy(host, p.radius);
@@ -104,7 +106,12 @@ public:
         d.points[3 * k + c] = x(i, c);
         vel[3 * k + c] = v(i, c);
         omega[3 * k + c] = w(i, c);
-        disp[3 * k + c] = static_cast<double>(x(i, c)) - x_ref(i, c); // in double in any precision
+        // In double in any precision; of the unwrapped position along a periodic axis.
+        const double xu = static_cast<double>(x(i, c)) +
+                          (box.along(c) ? image(i, c) * static_cast<double>(static_cast<
+                                              std::decay_t<decltype(x(i, c))>>(box.length[c]))
+                                        : 0.0);
+        disp[3 * k + c] = xu - x_ref(i, c);
       }
       radius[k] = r(i);
       ids[k] = id(i);
@@ -171,7 +178,8 @@ public:
           Kokkos::view_alloc(Kokkos::WithoutInitializing, "rolldem::vtk::contacts"), n);
     const auto& nb = sim.neighbors();
     contact_count(x, r, nb.cur.offset, nb.cur.count, nb.cur.neighbors, nb.index.col_offset,
-                  nb.index.col_slot, nb.index.owner, sim.walls(), n, contacts_);
+                  nb.index.col_slot, nb.index.owner, sim.walls(), n, contacts_, nb.cur.image,
+                  sim.periodic_box());
     Kokkos::fence();
     contacts_h_ = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts_);
   }

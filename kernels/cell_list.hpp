@@ -1,6 +1,7 @@
 // Uniform cell binning, count -> scan -> fill (the Cabana LinkedCellList pattern).
 // Allocations grow only, so rebuilding every few hundred steps allocates nothing.
 #pragma once
+#include "periodic_box.hpp"
 #include "types.hpp"
 
 #include <cmath>
@@ -16,13 +17,13 @@ public:
 
   struct Grid {
     real lo[3];
-    real inv_size; // 1 / cell size
+    real inv_size[3]; // 1 / cell size along each axis (cubic cells unless periodic: L / dims)
     int dims[3];
     // Clamped in floating point before the conversion, so that a non-finite or huge coordinate
     // (a run blowing up, until the watchdog stops it) maps to an edge cell, not to undefined
     // behaviour.
     KOKKOS_INLINE_FUNCTION int coord(real x, int d) const {
-      const real c = (x - lo[d]) * inv_size;
+      const real c = (x - lo[d]) * inv_size[d];
       return c >= 0 ? (c < dims[d] ? static_cast<int>(c) : dims[d] - 1) : 0;
     }
     KOKKOS_INLINE_FUNCTION int index(int cx, int cy, int cz) const {
@@ -38,11 +39,13 @@ public:
 
   int n_cells() const { return grid.dims[0] * grid.dims[1] * grid.dims[2]; }
 
-  // Bins the n first rows of x into cubic cells of edge >= min_cell_size.
+  // Bins the n first rows of x into cells of edge >= min_cell_size; along a periodic axis of
+  // `box` the cells tile the box exactly (positions wrapped into it: kernels/periodic_wrap.hpp).
   template <class PositionView>
-  void build(const PositionView& x, int n, real min_cell_size, ExecSpace space = ExecSpace()) {
+  void build(const PositionView& x, int n, real min_cell_size, ExecSpace space = ExecSpace(),
+             const PeriodicBox& box = PeriodicBox()) {
     Kokkos::Profiling::pushRegion("rolldem::cell_list");
-    bounding_box(x, n, min_cell_size, space);
+    bounding_box(x, n, min_cell_size, space, box);
     const int nc = n_cells();
     if (static_cast<int>(cursor.extent(0)) < nc) {
       cursor = int_view("cell_cursor", nc);
@@ -89,9 +92,15 @@ public:
   // Public, not private: nvcc refuses a KOKKOS_LAMBDA inside a private or protected member
   // function (CUDA's extended-lambda rules); the same below wherever a member launches one.
   template <class PositionView>
-  void bounding_box(const PositionView& x, int n, real min_cell_size, ExecSpace space) {
+  void bounding_box(const PositionView& x, int n, real min_cell_size, ExecSpace space,
+                    const PeriodicBox& box = PeriodicBox()) {
     real lo[3], hi[3];
     for (int d = 0; d < 3; ++d) {
+      if (box.along(d)) {
+        lo[d] = box.lo[d];
+        hi[d] = box.lo[d] + box.length[d];
+        continue;
+      }
       Kokkos::MinMaxScalar<real> r;
       Kokkos::parallel_reduce(
           "rolldem::cell_bounds", Kokkos::RangePolicy<ExecSpace>(space, 0, n),
@@ -119,16 +128,24 @@ public:
     for (;;) {
       double cells = 1;
       for (int d = 0; d < 3; ++d)
-        cells *= std::floor((hi[d] - lo[d]) / size) + 1;
+        cells *= dims_along(lo[d], hi[d], size, box.along(d));
       if (cells <= max_cells)
         break;
       size *= 1.25;
     }
     for (int d = 0; d < 3; ++d) {
       grid.lo[d] = lo[d];
-      grid.dims[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / size)) + 1;
+      grid.dims[d] = static_cast<int>(dims_along(lo[d], hi[d], size, box.along(d)));
+      // A periodic axis: dims whole cells of edge L / dims >= size, so that the cells wrap.
+      grid.inv_size[d] = box.along(d) ? grid.dims[d] / (hi[d] - lo[d]) : 1 / size;
     }
-    grid.inv_size = 1 / size;
+  }
+
+  // Cells along an axis: enough to cover [lo, hi] with cells of edge size, or along a periodic
+  // axis as many whole cells of edge >= size as fit in its length (at least one).
+  static double dims_along(real lo, real hi, real size, bool periodic) {
+    const double q = std::floor((hi - lo) / size);
+    return periodic ? (q > 1 ? q : 1) : q + 1;
   }
 };
 

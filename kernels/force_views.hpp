@@ -7,6 +7,7 @@
 #include "contact_law.hpp"
 #include "neighbor_list.hpp"
 #include "pair_state.hpp"
+#include "periodic_box.hpp"
 #include "particles.hpp"
 #include "walls.hpp"
 
@@ -76,6 +77,7 @@ struct ForceViews {
   bool predict; // with kick: open the next step into the rows (integrator.hpp, predict_row)
   S dt;         // the next step's dt
   Kokkos::View<S* [3], device_type> x_build; // the list's build positions: the skin check
+  PeriodicBox box{}; // periodic axes: a slot's partner is shifted by its image code (nb.image)
 };
 
 } // namespace rolldem

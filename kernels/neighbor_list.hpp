@@ -8,8 +8,12 @@
 #pragma once
 #include "cell_list.hpp"
 #include "contact_index.hpp"
+#include "periodic_box.hpp"
 #include "precision.hpp"
 #include "types.hpp"
+
+#include <stdexcept>
+#include <string>
 
 namespace rolldem {
 
@@ -34,6 +38,9 @@ public:
     hist_view shear;    // (capacity) tangential spring per slot
     hist_view
         spring; // (capacity) rolling spring moment (CDT, EPSD) per slot (extent 0 when unused)
+    // (capacity) the partner's periodic image per slot (PeriodicBox::code); extent 0 when no
+    // axis is periodic, so walled scenes carry no image traffic.
+    Kokkos::View<unsigned char*, device_type> image;
   };
 
   Buffers cur, old;
@@ -44,6 +51,7 @@ public:
   int pairs = 0;    // slots in use
   long builds = 0;
   bool rolling_history = false; // allocate/transfer the rolling spring (CDT, EPSD)
+  PeriodicBox box;              // periodic axes: pairs across their faces get image codes
 
   // The rows of one sub-domain of several (sub_domain_link.hpp): rows from `owned` on are
   // ghosts. A pair of an owned and a ghost row lives in the row of the lower key (global id), so
@@ -85,7 +93,9 @@ public:
     const bool keyed = keys.owned >= 0;
     const bool keep_history = !keyed && builds > 0 && static_cast<int>(cur.count.extent(0)) == n;
     std::swap(cur, old);
-    cells_.build(x, n, 2 * r_max + skin, space);
+    if (box.any())
+      check_periodic_length(r_max);
+    cells_.build(x, n, 2 * r_max + skin, space, box);
     if (static_cast<int>(cur.count.extent(0)) != n) {
       cur.count = int_view("nb_count", n);
       cur.offset = int_view("nb_offset", n + 1);
@@ -116,6 +126,10 @@ public:
           int_view(Kokkos::view_alloc("nb_index", Kokkos::WithoutInitializing), capacity);
     }
     capacity = static_cast<int>(cur.neighbors.extent(0));
+    const int image_slots = box.any() ? capacity : 0;
+    if (static_cast<int>(cur.image.extent(0)) != image_slots)
+      cur.image = decltype(cur.image)(
+          Kokkos::view_alloc("nb_image", Kokkos::WithoutInitializing), image_slots);
     if (keyed)
       visit_pairs<true, true>(x, radius, n, space, keys); // sorted rows
     else
@@ -172,6 +186,17 @@ public:
     return first;
   }
 
+  // The minimum image is unique only if a periodic length is at least twice the longest cutoff
+  // 2 r_max + skin (the scene refuses shorter boxes; a stage's larger skin is caught here).
+  void check_periodic_length(real r_max) const {
+    for (int d = 0; d < 3; ++d)
+      if (box.along(d) && box.length[d] < 2 * (2 * r_max + skin))
+        throw std::runtime_error(
+            "neighbour list: the periodic length along " + std::string(1, "xyz"[d]) + " (" +
+            std::to_string(box.length[d]) + " m) is below 2 x (d_max + skin) = " +
+            std::to_string(2 * (2 * r_max + skin)) + " m: a pair would meet two images");
+  }
+
   // Forgets all history (e.g. after particles were removed or reordered).
   void invalidate() { builds = 0; }
   // Keeps the history but forces a rebuild at the next check (e.g. the skin changed).
@@ -198,6 +223,9 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
   void visit_pairs(const PositionView& x, const RadiusView& radius, int n, ExecSpace space,
                    const Keys& keys) {
     auto nb = cur.neighbors;
+    auto img = cur.image;
+    const PeriodicBox pb = box;
+    const bool periodic = box.any();
     auto cnt = cur.count;
     auto row = cur.offset;
     const auto g = cells_.grid;
@@ -211,6 +239,7 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
         Kokkos::RangePolicy<ExecSpace>(space, 0, n), KOKKOS_LAMBDA(const int i) {
           // nvcc: an extended lambda may not first capture a variable inside `if constexpr`.
           (void)nb;
+          (void)img;
           (void)cnt;
           (void)key;
           (void)owned;
@@ -218,19 +247,26 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
           const int cx = g.coord(xi, 0), cy = g.coord(yi, 1), cz = g.coord(zi, 2);
           const int base = Fill ? row(i) : 0;
           int c = 0;
+          // Along a periodic axis the stencil wraps: a cell beyond a face is the one at the far
+          // face, its particles shifted by one length (w: that shift). The unwrapped cell
+          // indices cz + dz are distinct, so no (partner, image) is visited twice, even with one
+          // or two cells along the axis.
           for (int dz = -1; dz <= 1; ++dz) {
-            const int z = cz + dz;
-            if (z < 0 || z >= g.dims[2])
+            int z = cz + dz, wz = 0;
+            if (!wrap(z, wz, g.dims[2], pb.along(2)))
               continue;
             for (int dy = -1; dy <= 1; ++dy) {
-              const int y = cy + dy;
-              if (y < 0 || y >= g.dims[1])
+              int y = cy + dy, wy = 0;
+              if (!wrap(y, wy, g.dims[1], pb.along(1)))
                 continue;
               for (int dx = -1; dx <= 1; ++dx) {
-                const int xx = cx + dx;
-                if (xx < 0 || xx >= g.dims[0])
+                int xx = cx + dx, wx = 0;
+                if (!wrap(xx, wx, g.dims[0], pb.along(0)))
                   continue;
                 const int cell = g.index(xx, y, z);
+                const unsigned char code = PeriodicBox::code(wx, wy, wz);
+                const Vec3T<S> sh =
+                    periodic ? pb.shift<S>(code) : Vec3T<S>{S(0), S(0), S(0)};
                 for (int k = off(cell); k < off(cell + 1); ++k) {
                   const int j = parts(k);
                   if constexpr (Keyed) {
@@ -242,16 +278,22 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
                   } else if (j <= i) {
                     continue; // half list: the pair lives in the lower index's row
                   }
-                  const real ex = x(j, 0) - xi, ey = x(j, 1) - yi, ez = x(j, 2) - zi;
+                  // The same sums as the pair launch: (x_j + shift) - x_i.
+                  const real ex = (x(j, 0) + sh.x) - xi, ey = (x(j, 1) + sh.y) - yi,
+                             ez = (x(j, 2) + sh.z) - zi;
                   const real cut = ri + radius(j) + s;
                   if (ex * ex + ey * ey + ez * ez < cut * cut) {
                     if constexpr (Fill) {
                       int p = c;
                       while (p > 0 && nb(base + p - 1) > j) {
                         nb(base + p) = nb(base + p - 1);
+                        if (periodic)
+                          img(base + p) = img(base + p - 1);
                         --p;
                       }
                       nb(base + p) = j;
+                      if (periodic)
+                        img(base + p) = code;
                     }
                     ++c;
                   }
@@ -262,6 +304,18 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
           if constexpr (!Fill)
             cnt(i) = c;
         });
+  }
+
+  // Cell index c of an axis with `dims` cells: false if beyond a wall-bounded edge; along a
+  // periodic axis wrapped into range, with the partner's shift in w.
+  KOKKOS_INLINE_FUNCTION static bool wrap(int& c, int& w, const int dims, const bool periodic) {
+    if (c >= 0 && c < dims)
+      return true;
+    if (!periodic)
+      return false;
+    w = c < 0 ? -1 : 1;
+    c -= w * dims;
+    return true;
   }
 
   // After a reordering: pair (i, j) was pair (perm i, perm j), stored in the row of the smaller

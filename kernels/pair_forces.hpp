@@ -77,6 +77,7 @@ struct PairForceKernel {
     KOKKOS_FORCEINLINE_FUNCTION Vec3T<S> get3(int f) const {
       return {a[f * Stride], a[(f + 1) * Stride], a[(f + 2) * Stride]};
     }
+    KOKKOS_FORCEINLINE_FUNCTION Vec3T<S> position() const { return get3(pair_state::kX); }
     // In the law's scalar.
     KOKKOS_FORCEINLINE_FUNCTION F getf(int f) const { return static_cast<F>(get(f)); }
     KOKKOS_FORCEINLINE_FUNCTION Vec3 get3f(int f) const { return vec_cast<F>(get3(f)); }
@@ -135,14 +136,43 @@ struct PairForceKernel {
     if constexpr (Vector && kLanes > 1) {
       Staged st;
       stage(l, k0, k1, st);
+      if (s.box.any()) // the partners across a periodic face, as images
+        shift_images(k0, k1, st);
       ROLLDEM_SIMD_LOOP
       for (int k = k0; k < k1; ++k)
         slot<false>(l, k, Record<kLanes>{st.i + (k - k0)}, Record<kLanes>{st.j + (k - k0)},
                     pair_of(k));
-    } else { // scalar, or one slot per GPU thread (nothing to stage)
+    } else if (s.box.any()) { // scalar, or one slot per GPU thread (nothing to stage)
+      for (int k = k0; k < k1; ++k)
+        slot<!Vector>(l, k, Record<1>{row(l.state, l.owner[k])},
+                      ShiftedRecord{row(l.state, l.neighbor[k]), s.box.template shift<S>(s.nb.image(k))},
+                      pair_of(k));
+    } else {
       for (int k = k0; k < k1; ++k)
         slot<!Vector>(l, k, Record<1>{row(l.state, l.owner[k])},
                       Record<1>{row(l.state, l.neighbor[k])}, pair_of(k));
+    }
+  }
+
+  // A partner's row seen through its periodic image: the position shifted, the rest as is.
+  struct ShiftedRecord : Record<1> {
+    Vec3T<S> shift;
+    KOKKOS_FORCEINLINE_FUNCTION ShiftedRecord(const S* row, Vec3T<S> sh)
+        : Record<1>{row}, shift(sh) {}
+    KOKKOS_FORCEINLINE_FUNCTION Vec3T<S> position() const {
+      return Record<1>::get3(pair_state::kX) + shift;
+    }
+  };
+
+  // Staged partners of slots k0 .. k1 - 1 moved to their images: x_j + shift, the same sum the
+  // scalar path's ShiftedRecord makes (so both give the same bits).
+  KOKKOS_FORCEINLINE_FUNCTION void shift_images(const int k0, const int k1, Staged& st) const {
+    for (int k = k0; k < k1; ++k) {
+      const Vec3T<S> sh = s.box.template shift<S>(s.nb.image(k));
+      S* xj = st.j + (k - k0);
+      xj[(pair_state::kX + 0) * kLanes] = xj[(pair_state::kX + 0) * kLanes] + sh.x;
+      xj[(pair_state::kX + 1) * kLanes] = xj[(pair_state::kX + 1) * kLanes] + sh.y;
+      xj[(pair_state::kX + 2) * kLanes] = xj[(pair_state::kX + 2) * kLanes] + sh.z;
     }
   }
 
@@ -216,7 +246,7 @@ struct PairForceKernel {
   KOKKOS_FORCEINLINE_FUNCTION void slot(const Lanes& l, const int k, const Ri& bi, const Rj& bj,
                                         const PairParamsT<F>& pp) const {
     using namespace pair_state;
-    const Vec3T<S> d = bj.get3(kX) - bi.get3(kX);
+    const Vec3T<S> d = bj.position() - bi.position();
     const S ri_s = bi.get(kRadius), rj_s = bj.get(kRadius);
     const S rsum_s = ri_s + rj_s;
     const S d2 = dot(d, d);

@@ -10,7 +10,7 @@
 
 namespace rolldem {
 
-//! Particles: ParticleViews, or any struct with its members n, x, v, omega, radius, material, id
+//! Particles: ParticleViews, or any struct with its members n, x, v, omega, radius, material, id, image
 //! (the watchdog's copy of the last good state).
 template <class Particles>
 std::vector<ParticleState> particles_in_id_order(const Particles& p) {
@@ -20,6 +20,7 @@ std::vector<ParticleState> particles_in_id_order(const Particles& p) {
   auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
   auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+  auto image = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.image);
   std::vector<int> by_id(p.n);
   for (int i = 0; i < p.n; ++i)
     by_id[i] = i;
@@ -35,6 +36,7 @@ std::vector<ParticleState> particles_in_id_order(const Particles& p) {
       q.position[d] = x(i, d);
       q.velocity[d] = v(i, d);
       q.angular_velocity[d] = w(i, d);
+      q.image[d] = image(i, d);
     }
   }
   return out;

@@ -33,7 +33,8 @@ constexpr unsigned snapshot = 1; //!< read by particles_in_id_order (the watchdo
   X(S*, inv_mass, field::none)       /* [1/kg] */                                                  \
   X(S*, inv_inertia, field::none)    /* 1 / (2/5 m r^2) [1/(kg m^2)] */                            \
   X(int*, material, field::snapshot) /* index into the scene's material list */                    \
-  X(int*, id, field::snapshot)       /* stable id (input order); survives trim and sort */
+  X(int*, id, field::snapshot)       /* stable id (input order); survives trim and sort */         \
+  X(int* [3], image, field::snapshot) /* periodic images crossed: unwrapped x + image * L */
 
 //! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.
 template <template <class> class Member, class Precision>

@@ -131,6 +131,8 @@ public:
     return pair_state_;
   }
   const WallSet& walls() const { return walls_; }
+  //! The periodic axes (none: a walled scene); positions wrap into it at list builds.
+  const PeriodicBox& periodic_box() const { return box_; }
   const ContactTable& contact_table() const { return table_; }
   // The contact table on the device (what the force kernel reads), for the watchdog's scan.
   const Kokkos::View<PairParams*, device_type>& pair_params() const { return pairs_; }
@@ -234,6 +236,7 @@ private:
   Kokkos::View<PairParams*, device_type> pairs_;       // as the table has them (the watchdog's)
   Kokkos::View<PairParamsT<F>*, device_type> pairs_f_; // in the law's scalar (the kernels')
   WallSet walls_;
+  PeriodicBox box_;
   Kokkos::View<F**[3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
   Kokkos::View<unsigned*, device_type> wall_touch_;

@@ -29,7 +29,7 @@ constexpr const char* kSimulationMagic = "rolldem simulation state";
 // 2: CSR neighbour list, spatial sort; 3: predicted velocities instead of the previous force,
 // near-wall mask and the walls at the last build; 4: the precision; 5: no predicted velocities
 // (the step's opening lives in the pair_state rows, rebuilt from the particle fields on resume).
-constexpr std::uint32_t kSimulationVersion = 5;
+constexpr std::uint32_t kSimulationVersion = 6; // 6: periodic images (particles, slots)
 // The whole form (any rank count): bump when whole_fields or the particle field list changes.
 constexpr const char* kWholeMagic = "rolldem whole state";
 constexpr std::uint32_t kWholeVersion = 1;
@@ -97,6 +97,7 @@ void Simulation<ExecSpace, P>::checkpoint_fields(Self& s, Archive& ar) {
   ar("nb_neighbors", nb.cur.neighbors);
   ar("nb_shear", nb.cur.shear);
   ar("nb_spring", nb.cur.spring);
+  ar("nb_image", nb.cur.image);
   ar("nb_x_build", nb.x_build);
   ar("nb_skin", nb.skin);
   ar("nb_capacity", nb.capacity);

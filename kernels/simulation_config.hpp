@@ -3,6 +3,7 @@
 //! by hand.
 #pragma once
 #include "contact_table.hpp"
+#include "periodic_box.hpp"
 #include "types.hpp"
 #include "walls.hpp"
 
@@ -27,6 +28,7 @@ struct ParticleArrays {
   std::vector<Vec3d> velocity;         //!< [m/s]
   std::vector<Vec3d> angular_velocity; //!< [rad/s]
   std::vector<int> material;           //!< index into the contact table's materials
+  std::vector<std::array<int, 3>> image; //!< periodic image counters (empty: all zero)
   int size() const { return static_cast<int>(radius.size()); }
 };
 
@@ -45,6 +47,7 @@ struct SimulationConfig {
   double rayleigh_time = 0;    //!< of the smallest particle at the scene's moduli [s]
   double skin_fraction = 0.25; //!< Verlet skin as a fraction of the smallest radius
   ContactTable table;          //!< pair parameters
+  PeriodicBox box;             //!< periodic axes of the domain (none: walls bound the scene)
   WatchdogSettings watchdog;
   SimulationLabels labels;
 };
@@ -55,6 +58,7 @@ struct ParticleState {
   int material = 0;
   double radius = 0;
   Vec3d position{0, 0, 0}, velocity{0, 0, 0}, angular_velocity{0, 0, 0};
+  std::array<int, 3> image{0, 0, 0}; //!< periodic images crossed (kernels/periodic_box.hpp)
 };
 
 } // namespace rolldem

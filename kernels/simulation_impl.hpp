@@ -4,6 +4,7 @@
 #include "force_dispatch.hpp"
 #include "integrator.hpp"
 #include "particle_snapshot.hpp"
+#include "periodic_wrap.hpp"
 #include "simulation.hpp"
 #include "spatial_sort.hpp"
 
@@ -22,8 +23,13 @@ Simulation<ExecSpace, P>::Simulation(const SimulationConfig& config, ExecSpace s
       n_materials_(config.table.n_materials) {
   if (config.walls.n > kMaxWalls)
     throw std::invalid_argument("Simulation: at most " + std::to_string(kMaxWalls) + " walls");
+  if (link_ && config.box.any())
+    throw std::invalid_argument("Simulation: periodic boundaries on several MPI ranks are not "
+                                "supported yet: run periodic scenes on one rank");
   gravity_ = config.gravity;
   walls_ = config.walls;
+  box_ = config.box;
+  neighbors_.box = box_;
   walls_at_build_ = walls_;
   upload_particles(config.particles, config.density);
   rayleigh_ = config.rayleigh_time;
@@ -57,6 +63,11 @@ void Simulation<ExecSpace, P>::upload_particles(const ParticleArrays& list,
     h.inv_inertia(i) = 1 / (0.4 * mass * radius * radius);
     h.material(i) = mi;
     h.id(i) = i;
+    if (!list.image.empty())
+      for (int d = 0; d < 3; ++d) {
+        h.image(i, d) = list.image[i][d];
+        h.x_ref(i, d) = unwrapped(h, box_, i, d); // the reference is the unwrapped position
+      }
     r_max_ = std::max(r_max_, radius);
     r_min_ = std::min(r_min_, radius);
     particle_material_ = i == 0 || mi == particle_material_ ? mi : -2;
@@ -180,7 +191,8 @@ void Simulation<ExecSpace, P>::compute_forces(bool record, bool advance) {
       damping_rate_ > 0 ? std::exp(-damping_rate_ * dt_) : 1.0,
       advance && neighbors_.x_build.extent(0) == static_cast<size_t>(particles_.n),
       static_cast<typename P::state>(dt_),
-      neighbors_.x_build};
+      neighbors_.x_build,
+      box_};
   moved2_ = force_fn_[record ? 1 : 0](v, space_);
   pair_state_fresh_ = v.predict;
   loads_valid_ = record;
@@ -269,6 +281,8 @@ void Simulation<ExecSpace, P>::rebuild_neighbors(bool rows_hold_opening) {
     ++layout_version_;
     allocate_wall_history(); // wall_near_ for the new count (the histories came with the rows)
   }
+  if (box_.any()) // rows that hold the opening keep the same positions as the Views
+    wrap_into_box(particles_, pair_state_, box_, space_);
   if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_)
     sort_particles();
   if (link_) {
@@ -404,7 +418,18 @@ double Simulation<ExecSpace, P>::total_mass() const {
 
 template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::reset_reference() {
-  Kokkos::deep_copy(space_, particles_.x_ref, particles_.x);
+  if (!box_.any()) {
+    Kokkos::deep_copy(space_, particles_.x_ref, particles_.x);
+    return;
+  }
+  const auto p = particles_;
+  const PeriodicBox box = box_;
+  Kokkos::parallel_for(
+      "rolldem::reset_reference", Kokkos::RangePolicy<ExecSpace>(space_, 0, p.n),
+      KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; ++d)
+          p.x_ref(i, d) = static_cast<typename P::state>(unwrapped(p, box, i, d));
+      });
 }
 
 template <class ExecSpace, class P>

@@ -88,7 +88,8 @@ private:
     const auto& p = sim.particles();
     WatchdogScanFunctor<ExecSpace, P> f{
         p,           sim.neighbors().cur, sim.pair_params(),   sim.contact_table().n_materials,
-        sim.walls(), sim.gravity(),       settings_.domain_lo, settings_.domain_hi};
+        sim.walls(), sim.gravity(),       settings_.domain_lo, settings_.domain_hi,
+        sim.periodic_box()};
     WatchScan out;
     Kokkos::parallel_reduce("rolldem::watchdog", Kokkos::RangePolicy<ExecSpace>(0, p.n), f, out);
     return out;

@@ -5,6 +5,7 @@
 // Hertz elastic) with the normal force on each wall. The rules that judge it: watchdog.hpp.
 #pragma once
 #include "neighbor_list.hpp"
+#include "periodic_wrap.hpp"
 #include "pair_params.hpp"
 #include "particles.hpp"
 #include "walls.hpp"
@@ -50,6 +51,7 @@ template <class ExecSpace, class P = DoublePrecision>
 struct WatchdogScanFunctor {
   using device_type = Kokkos::Device<ExecSpace, typename ExecSpace::memory_space>;
   using value_type = WatchScan;
+  using S = typename P::state;
 
   ParticleViews<device_type, P> p; // read in double whatever the precision
   typename NeighborList<ExecSpace, P>::Buffers nb;
@@ -58,6 +60,7 @@ struct WatchdogScanFunctor {
   WallSet walls;
   Vec3 gravity;
   Vec3 lo, hi; // domain box
+  PeriodicBox box{}; // periodic axes: no domain faces along them; images in the list's slots
 
   KOKKOS_INLINE_FUNCTION static bool finite(real a) { return a - a == 0; } // false for nan, inf
 
@@ -93,12 +96,16 @@ struct WatchdogScanFunctor {
       s.fastest = i;
     }
     s.kinetic += real(0.5) * mi * speed2 + real(0.5) / p.inv_inertia(i) * dot(wi, wi);
-    s.potential -= mi * dot(gravity, xi);
+    // The unwrapped height: a wrap across a periodic face releases no potential energy.
+    const Vec3 xu{unwrapped(p, box, i, 0), unwrapped(p, box, i, 1), unwrapped(p, box, i, 2)};
+    s.potential -= mi * dot(gravity, xu);
     s.potential_scale +=
-        mi * (abs(gravity.x * xi.x) + abs(gravity.y * xi.y) + abs(gravity.z * xi.z));
+        mi * (abs(gravity.x * xu.x) + abs(gravity.y * xu.y) + abs(gravity.z * xu.z));
     real out = -1;
     const real lo3[3] = {lo.x, lo.y, lo.z}, hi3[3] = {hi.x, hi.y, hi.z}, x3[3] = {xi.x, xi.y, xi.z};
     for (int d = 0; d < 3; ++d) {
+      if (box.along(d))
+        continue; // between builds a particle may be up to skin/2 past a periodic face
       out = math::max(out, lo3[d] - x3[d]);
       out = math::max(out, x3[d] - hi3[d]);
     }
@@ -114,7 +121,8 @@ struct WatchdogScanFunctor {
     const int first = listed ? nb.offset(i) : 0, end = listed ? first + nb.count(i) : 0;
     for (int k = first; k < end; ++k) {
       const int j = nb.neighbors(k);
-      const Vec3 d = vec_cast<real>(load3(p.x, j)) - xi;
+      const Vec3 xj = vec_cast<real>(load3(p.x, j));
+      const Vec3 d = (box.any() ? xj + vec_cast<real>(box.shift<S>(nb.image(k))) : xj) - xi;
       const real rj = p.radius(j), rsum = ri + rj;
       const real d2 = dot(d, d);
       if (!(d2 < rsum * rsum))

@@ -2,6 +2,7 @@
 // particles live, and its min/max. Templated on the particles' DeviceType; stable Kokkos API only.
 #pragma once
 #include "kernels/particles.hpp"
+#include "kernels/periodic_wrap.hpp"
 #include "kernels/types.hpp"
 #include "render/field.hpp"
 
@@ -32,9 +33,10 @@ Kokkos::MinMaxScalar<real> reference_height_range(const ParticleViews<DeviceType
 }
 
 // value(i) for i < p.n; value must hold at least p.n entries. layers > 0 for Field::Layers.
+// Displacements are of the unwrapped positions along the periodic axes of `box`.
 template <class DeviceType, class P>
 void compute_field(const ParticleViews<DeviceType, P>& p, Field field, int layers,
-                   const FieldView<DeviceType>& value) {
+                   const FieldView<DeviceType>& value, const PeriodicBox& box = PeriodicBox()) {
   using exec = typename ParticleViews<DeviceType, P>::vec_view::execution_space;
   if (p.n <= 0)
     return;
@@ -59,17 +61,18 @@ void compute_field(const ParticleViews<DeviceType, P>& p, Field field, int layer
           break;
         }
         case Field::Ux:
-          f = x(i, 0) - x_ref(i, 0);
+          f = unwrapped(p, box, i, 0) - x_ref(i, 0);
           break;
         case Field::Uy:
-          f = x(i, 1) - x_ref(i, 1);
+          f = unwrapped(p, box, i, 1) - x_ref(i, 1);
           break;
         case Field::Uz:
-          f = x(i, 2) - x_ref(i, 2);
+          f = unwrapped(p, box, i, 2) - x_ref(i, 2);
           break;
         case Field::U: {
-          const real a = x(i, 0) - x_ref(i, 0), b = x(i, 1) - x_ref(i, 1),
-                     c = x(i, 2) - x_ref(i, 2);
+          const real a = unwrapped(p, box, i, 0) - x_ref(i, 0),
+                     b = unwrapped(p, box, i, 1) - x_ref(i, 1),
+                     c = unwrapped(p, box, i, 2) - x_ref(i, 2);
           f = math::sqrt(a * a + b * b + c * c);
           break;
         }

@@ -74,9 +74,11 @@ public:
   void set_range(const std::optional<std::array<double, 2>>& range);
 
   // Draws particles 0 .. p.n-1 at simulated time `time` [s]. The image is the renderer's own,
-  // valid until its next frame (copy it to keep it).
+  // valid until its next frame (copy it to keep it). Displacements are of the unwrapped
+  // positions along the periodic axes of `box` (a periodic scene's Simulation::periodic_box()).
   template <class DeviceType, class P>
-  const Image& render_frame(const ParticleViews<DeviceType, P>& p, double time);
+  const Image& render_frame(const ParticleViews<DeviceType, P>& p, double time,
+                            const PeriodicBox& box = PeriodicBox());
 
   // The same from arrays already in host memory (strides as in SphereArrays, values in SI).
   const Image& render_host_arrays(const SphereArrays& spheres, double time);
@@ -104,7 +106,8 @@ private:
 };
 
 template <class DeviceType, class P>
-const Image& Renderer::render_frame(const ParticleViews<DeviceType, P>& p, double time) {
+const Image& Renderer::render_frame(const ParticleViews<DeviceType, P>& p, double time,
+                                    const PeriodicBox& box) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = p.n;
   if (n < 0 ||
@@ -122,7 +125,7 @@ const Image& Renderer::render_frame(const ParticleViews<DeviceType, P>& p, doubl
 
   float vmin = 0, vmax = 0;
   if (n > 0) {
-    compute_field(p, field().field, layers(), scratch->value);
+    compute_field(p, field().field, layers(), scratch->value, box);
     const auto r = field_range(scratch->value, n);
     vmin = r.min_val;
     vmax = r.max_val;

@@ -139,6 +139,35 @@ void add_particle_sources(Scene& scene, SourceLocations& where) {
   }
 }
 
+// A periodic length below 2 x (d_max + skin) would let a pair meet two images of each other
+// within the list's cutoff (kernels/periodic_box.hpp): refused with the largest skin any stage
+// uses.
+static void check_periodic_lengths(const Scene& scene, const SourceLocations& where, const Reporter& rep) {
+  const auto& sim = scene.simulation;
+  if (!sim.any_periodic() || scene.particles.empty())
+    return;
+  double r_min = scene.particles[0].radius, r_max = r_min;
+  for (const Particle& p : scene.particles) {
+    r_min = std::min(r_min, p.radius);
+    r_max = std::max(r_max, p.radius);
+  }
+  double skin_fraction = sim.skin_fraction;
+  for (const Stage& st : scene.stages)
+    if (st.skin_fraction)
+      skin_fraction = std::max(skin_fraction, *st.skin_fraction);
+  const double need = 2 * (2 * r_max + skin_fraction * r_min);
+  for (int d = 0; d < 3; ++d) {
+    const double length = (*sim.domain_max)[d] - (*sim.domain_min)[d];
+    if (sim.periodic[d] && length < need)
+      rep.fail(where.periodic, "simulation.periodic",
+               std::string("the domain is ") + fmt_short(length) + " m along the periodic axis " +
+                   "xyz"[d] + ", thinner than 2 x (d_max + skin) = " + fmt_short(need) +
+                   " m (d_max " + fmt_short(2 * r_max) + " m, skin " +
+                   fmt_short(skin_fraction * r_min) +
+                   " m): a pair would meet two images of each other; widen the domain");
+  }
+}
+
 void check_geometry(const Scene& scene, const SourceLocations& where) {
   const Reporter rep(scene.source);
   const auto& ps = scene.particles;
@@ -160,6 +189,7 @@ void check_geometry(const Scene& scene, const SourceLocations& where) {
                    std::to_string(where.domain_max.line) + ")" + o.note);
     }
   }
+  check_periodic_lengths(scene, where, rep);
   if (const auto w = detail::find_wall_overlap(scene)) {
     const Particle& p = ps[w->particle];
     const Origin o = origin(scene, where, w->particle);

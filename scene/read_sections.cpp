@@ -71,7 +71,8 @@ private:
   void simulation(const Fields& top) {
     const Fields f(rep_, section(top, "simulation"), "simulation",
                    {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
-                    "max_overlap_fraction", "domain_min", "domain_max", "accuracy", "precision"});
+                    "max_overlap_fraction", "domain_min", "domain_max", "accuracy", "precision",
+                    "periodic"});
     Simulation& s = scene_.simulation;
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
@@ -133,6 +134,29 @@ private:
                    " <= " + fmt((*s.domain_min)[k]) + ")");
       where_.domain_max = where(hi->node);
     }
+    if (auto v = f.maybe("periodic"))
+      periodic(*v, lo.has_value() && hi.has_value());
+  }
+
+  // periodic = ["x", "z"]: distinct axis names; the domain box is what wraps, so it must be set.
+  void periodic(const Val& v, bool has_domain) {
+    Simulation& s = scene_.simulation;
+    if (!v.node.is_array())
+      v.fail("expected an array of axis names (\"x\", \"y\", \"z\"), got " + type_name(v.node));
+    const toml::array& axes = *v.node.as_array();
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const Val a = v.at(k, axes[k]);
+      const std::string name = Choice{{"x", "y", "z"}}(a);
+      const int d = name[0] - 'x';
+      if (s.periodic[d])
+        a.fail("axis " + quote(name) + " is listed twice");
+      s.periodic[d] = true;
+    }
+    where_.periodic = where(v.node);
+    s.periodic_where = source_ + ":" + std::to_string(where_.periodic.line) + ":" +
+                       std::to_string(where_.periodic.column) + ": simulation.periodic";
+    if (s.any_periodic() && !has_domain)
+      v.fail("a periodic axis needs simulation.domain_min and domain_max: the box that wraps");
   }
 
   // Without [output], every = duration / 1000, set once stages() has fixed the duration.
@@ -216,6 +240,13 @@ private:
       w.type = f.req("type", Choice{{"plane"}});
       w.point = f.req("point", Vec3{});
       w.normal = normalized(f.req("normal", Vec3{kAny, true}));
+      for (int d = 0; d < 3; ++d)
+        if (scene_.simulation.periodic[d] && w.normal[d] != 0)
+          f.need("normal").fail(
+              std::string("a plane wall crosses the periodic axis ") + "xyz"[d] +
+              " (its normal has a " + "xyz"[d] +
+              " component): along a periodic axis only walls parallel to it, with a normal "
+              "orthogonal to it, are allowed");
       const Val mat = f.need("material");
       w.material = kName(mat);
       material_names_.resolve(mat, w.material);

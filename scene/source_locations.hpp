@@ -32,6 +32,7 @@ struct SourceLocations {
   Location generate;                        //!< the [generate] table
   Location pack_file;                       //!< [pack] file's value
   Location domain_max;                      //!< simulation.domain_max's value
+  Location periodic;                        //!< simulation.periodic's value
   //! A probe whose particle is not in [[particles]]: resolved once the pack is loaded.
   struct ProbeParticle {
     std::size_t probe;

@@ -27,7 +27,16 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
   }
   for (const auto& m : scene.materials)
     c.density.push_back(m.density);
+  if (sim.any_periodic())
+    for (int d = 0; d < 3; ++d) {
+      c.box.lo[d] = (*sim.domain_min)[d];
+      c.box.length[d] = (*sim.domain_max)[d] - (*sim.domain_min)[d];
+      c.box.axes |= sim.periodic[d] ? 1u << d : 0u;
+    }
   auto& p = c.particles;
+  const bool images = std::any_of(scene.particles.begin(), scene.particles.end(), [](const auto& q) {
+    return q.image[0] != 0 || q.image[1] != 0 || q.image[2] != 0;
+  });
   for (const auto& sp : scene.particles) {
     const int mi = scene.material_index(sp.material);
     p.radius.push_back(sp.radius);
@@ -35,6 +44,8 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
     p.velocity.push_back(sp.velocity);
     p.angular_velocity.push_back(sp.angular_velocity);
     p.material.push_back(mi);
+    if (images)
+      p.image.push_back(sp.image);
     c.labels.particles.push_back(sp.name);
   }
   c.rayleigh_time = smallest_rayleigh_time(scene);

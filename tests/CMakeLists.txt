@@ -193,3 +193,6 @@ add_executable(test_pair_histories test_pair_histories.cpp kokkos_test_main.cpp)
 target_link_libraries(test_pair_histories PRIVATE rolldem_parallel GTest::gtest rolldem_warnings)
 add_test(NAME test_pair_histories COMMAND test_pair_histories)
 set_tests_properties(test_pair_histories PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# Periodic boundaries: pairs across faces bit for bit as inside, momentum, re-entry, checkpoints.
+rolldem_add_kernel_test(test_periodic test_periodic.cpp)
+target_link_libraries(test_periodic PRIVATE rolldem_render)

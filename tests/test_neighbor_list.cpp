@@ -372,7 +372,9 @@ TYPED_TEST(NeighborListTest, CellListBinsEveryParticleOnceInItsCell) {
     cells.build(d.x, n, min_size);
     const auto g = cells.grid;
     const int nc = cells.n_cells();
-    const double size = 1 / g.inv_size;
+    const double size = 1 / g.inv_size[0];
+    EXPECT_EQ(g.inv_size[1], g.inv_size[0]); // cubic cells without periodic axes
+    EXPECT_EQ(g.inv_size[2], g.inv_size[0]);
     EXPECT_GE(size, min_size * (1 - 1e-15));
     EXPECT_LE(nc, 4.0 * n + 64);
     auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cells.cell_offset);
