@@ -8,17 +8,36 @@
 set -euo pipefail
 dir=${1:-out/retaining_wall}
 wall=${2:-gamma}
-json() { sed -n "s/.*\"$1\": \([-0-9.eE+]*\).*/\1/p" "$dir/summary.json"; }
-rankine=$(json rankine_passive_eq6)
-phi=$(json rankine_friction_angle_deg)
+fail() { echo "plot_fig5.sh: $*" >&2; exit 1; }
+# What is missing is said here, before gnuplot would stumble on it.
+[ -d "$dir" ] || fail "$dir is not a folder (usage: scripts/plot_fig5.sh OUT_DIR [WALL])"
+shopt -s nullglob # no variant folder: an empty list, not the pattern itself
+variants=()
+for v in "$dir"/*/series.csv; do
+  case $(basename "$(dirname "$v")") in pack_[0-9]*) ;; *) variants+=("$v") ;; esac
+done
+[ ${#variants[@]} -gt 0 ] || fail "no variant series under $dir (no $dir/<variant>/series.csv:" \
+  "give the output folder of a scene with [[variants]], e.g. out/retaining_wall of" \
+  "rolldem run examples/retaining_wall.toml)"
+command -v gnuplot >/dev/null || fail "gnuplot not found (apt-get install gnuplot-nox)"
+# The Rankine mark: from the run's summary.json (written with the saved pack's report).
+json() { [ -f "$dir/summary.json" ] && sed -n "s/.*\"$1\": \([-0-9.eE+]*\).*/\1/p" "$dir/summary.json"; }
+rankine=$(json rankine_passive_eq6 || true)
+phi=$(json rankine_friction_angle_deg || true)
+rankine_mark=""
+if [ -n "$rankine" ] && [ -n "$phi" ]; then
+  rankine_mark="set arrow from graph 0, first $rankine to graph 1, first $rankine nohead dt 2 lw 2 lc rgb \"#555555\"
+set label sprintf(\"Rankine passive, phi = %g deg: %.2f N/m\", $phi, $rankine) at graph 0.55, first $rankine offset 0,0.8 tc rgb \"#555555\""
+else
+  echo "plot_fig5.sh: no rankine_passive_eq6 in $dir/summary.json: drawn without the Rankine mark" >&2
+fi
 plots=()
 i=0
 colors=("#1f77b4" "#d62728" "#2ca02c" "#9467bd")
 rm -f "$dir/fig5_ensemble.csv"
-for v in "$dir"/*/series.csv; do
+for v in "${variants[@]}"; do
   vdir=$(dirname "$v")
-  name=$(basename "$vdir")
-  case $name in pack_[0-9]*) continue ;; esac # ensemble members' own deposits, not pushes
+  name=$(basename "$vdir") # (pack_<k>: ensemble members' own deposits, not pushes, left out above)
   c=${colors[$((i % 4))]}
   if [ -f "$vdir/ensemble_series.csv" ] && [ -f "$vdir/ensemble.csv" ]; then
     # variant,model,psi_deg,wall_speed,packs,...: the legend says it in words.
@@ -35,7 +54,6 @@ for v in "$dir"/*/series.csv; do
   fi
   i=$((i + 1))
 done
-[ ${#plots[@]} -gt 0 ] || { echo "no variant series under $dir" >&2; exit 1; }
 plot_cmd=$(IFS=,; echo "${plots[*]}")
 gnuplot <<GP
 set terminal pngcairo size 1000,650 font "DejaVu Sans,12"
@@ -46,8 +64,7 @@ set grid
 set xlabel "wall displacement [m]"
 set ylabel "P = sum F_x / h_c  [N/m]  (eq. 6)"
 set title "Passive lateral pressure on the retaining wall"
-set arrow from graph 0, first $rankine to graph 1, first $rankine nohead dt 2 lw 2 lc rgb "#555555"
-set label sprintf("Rankine passive, phi = %g deg: %.2f N/m", $phi, $rankine) at graph 0.55, first $rankine offset 0,0.8 tc rgb "#555555"
+$rankine_mark
 plot $plot_cmd
 GP
 echo "wrote $dir/fig5_pressure.png"

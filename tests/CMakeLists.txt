@@ -87,6 +87,9 @@ add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.
 set_tests_properties(bad_input PROPERTIES LABELS slow TIMEOUT 600)
 # The wall-speed bias the main job prints, from hand-made study tables (a script, no binary).
 add_test(NAME wall_speed_bias COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_wall_speed_bias.sh ${PROJECT_SOURCE_DIR})
+# scripts/plot_fig5.sh on folders without variants: its own message and status 1, before
+# gnuplot (a script, no binary; under a second).
+add_test(NAME plot_fig5_no_variants COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_fig5.sh ${PROJECT_SOURCE_DIR})
 # A saved pack is reused when the packing stages are unchanged, made again when they changed or
 # with --repack (six small packs: ~7 s in Release; slow under the sanitizers, so labelled slow).
 add_test(NAME pack_reuse COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_pack_reuse.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
