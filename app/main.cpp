@@ -347,6 +347,14 @@ int main(int argc, char** argv) {
     out_dir = mpi->output_folder(out_dir, seeds);
   }
 #endif
+  // Implausible magnitudes (a unit slip?) are warnings, not errors: printed (by rank 0), then run.
+  bool print_warnings = true;
+#ifdef ROLLDEM_WITH_MPI
+  print_warnings = !mpi || mpi->rank() == 0;
+#endif
+  if (print_warnings)
+    for (const auto& w : scene.warnings)
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
   rolldem::KokkosSession kokkos(threads);
   rolldem::RunOptions options{out_dir, backend, threads, !quiet, shared_only, only_variant};
 #ifdef ROLLDEM_WITH_MPI

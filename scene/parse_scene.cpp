@@ -1,9 +1,10 @@
 //! Scene-file parser: TOML (toml++) -> validated Scene. The format is a public contract documented
 //! in docs/scene-file.md; every rejection is a SceneError "<source>:<line>:<col>: <key path>:
 //! <why>". A short pipeline: characters check -> TOML parse -> [quick] overlay -> section readers
-//! -> particle sources ([generate], [pack]) -> geometry checks.
+//! -> particle sources ([generate], [pack]) -> geometry checks -> plausibility warnings.
 #include "scene/packing_recipe.hpp"
 #include "scene/particle_sources.hpp"
+#include "scene/plausibility.hpp"
 #include "scene/quick_overlay.hpp"
 #include "scene/read_sections.hpp"
 #include "scene/scene.hpp"
@@ -31,6 +32,7 @@ Scene parse_scene_string(const std::string& text, const std::string& source_name
   d.scene.packing_recipe = std::move(recipe);
   add_particle_sources(d.scene, d.where);
   check_geometry(d.scene, d.where);
+  d.scene.warnings = plausibility_warnings(root, d.scene, d.where);
   return std::move(d.scene);
 }
 

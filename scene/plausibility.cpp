@@ -161,9 +161,9 @@ std::vector<std::string> plausibility_warnings(const toml::table& root, const Sc
     if (*bad < where.pack_rows.size())
       at = {static_cast<std::uint32_t>(where.pack_rows[*bad].line),
             static_cast<std::uint32_t>(where.pack_rows[*bad].column[3])};
-    out.push_back(Checker::place(scene.pack_file, at) + "pack particle " +
-                  std::to_string(*bad) + " radius: " + fmt(r) +
-                  " m is outside the plausible radii " + range_text(kPlausibleRadius, "m") +
+    out.push_back(Checker::place(scene.pack_file, at) + "pack particle " + std::to_string(*bad) +
+                  " radius: " + fmt(r) + " m is outside the plausible radii " +
+                  range_text(kPlausibleRadius, "m") +
                   (n_bad > 1 ? " (and " + std::to_string(n_bad - 1) + " more in this pack)" : "") +
                   "; " + radius_hint(r, r));
   }

@@ -217,6 +217,9 @@ struct Scene {
   // Everything that decides the saved pack, as canonical TOML (packing_recipe.hpp): an earlier
   // run's pack is reused when this and the particles it starts from are the same.
   std::string packing_recipe;
+  // Values that are valid but implausible (a unit slip?): "<source>:<line>:<col>: <key path>:
+  // <why>; <hint>?" (plausibility.hpp). Not errors: `rolldem run` prints them and runs.
+  std::vector<std::string> warnings;
 
   int material_index(const std::string& material_name) const; // -1 if absent
 };

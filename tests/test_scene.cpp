@@ -418,6 +418,59 @@ TEST(SceneParse, MessageFormat) {
   EXPECT_NE(syntax.find("TOML syntax error"), std::string::npos) << syntax;
 }
 
+// Valid but implausible magnitudes (a unit slip) are warnings with the key's position and a
+// hint, not errors (scene/plausibility.hpp): the scene still parses.
+TEST(SceneParse, ImplausibleMagnitudesAreWarnings) {
+  EXPECT_TRUE(parse_scene_string(kMinimal, "t.toml").warnings.empty());
+  EXPECT_TRUE(parse_scene_file(kScenes + "/good.toml").warnings.empty());
+  EXPECT_TRUE(parse_scene_file(kScenes + "/stages.toml").warnings.empty());
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string t = kMinimal;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  // 2.65 g/cm^3 typed for 2650 kg/m^3 (the time step then is sqrt(1000) ~ 30x smaller).
+  const Scene g = parse_scene_string(with("density = 2500", "density = 2.65"), "t.toml");
+  EXPECT_DOUBLE_EQ(g.materials[0].density, 2.65);
+  ASSERT_EQ(g.warnings.size(), 1u);
+  EXPECT_EQ(g.warnings[0], "t.toml:6:11: materials[0].density: 2.65 kg/m^3 is outside the "
+                           "plausible densities [100, 25000] kg/m^3 (the time step scales with "
+                           "its square root); 2.65 looks like g/cm^3: 2650 kg/m^3?");
+  EXPECT_TRUE(
+      parse_scene_string(with("density = 2500", "density = 2650"), "t.toml").warnings.empty());
+  EXPECT_EQ(parse_scene_string(with("density = 2500", "density = 3e5"), "t.toml").warnings.size(),
+            1u);
+  // Young's modulus in GPa, a radius in mm, a [generate] diameter in mm.
+  const Scene e = parse_scene_string(with("youngs_modulus = 3e9", "youngs_modulus = 70"), "t.toml");
+  ASSERT_EQ(e.warnings.size(), 1u);
+  EXPECT_EQ(e.warnings[0].rfind("t.toml:7:18: materials[0].youngs_modulus: 70 Pa is outside", 0),
+            0u)
+      << e.warnings[0];
+  EXPECT_NE(e.warnings[0].find("70 looks like GPa: 7e+10 Pa?"), std::string::npos) << e.warnings[0];
+  EXPECT_TRUE(parse_scene_string(with("youngs_modulus = 3e9", "youngs_modulus = 2e4"), "t.toml")
+                  .warnings.empty());
+  const Scene r = parse_scene_string(
+      with("radius = 0.01\nposition = [0, 0, 0.01]", "radius = 15\nposition = [0, 0, 15]"),
+      "t.toml");
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0].rfind("t.toml:12:10: particles[0].radius: 15 m is outside", 0), 0u)
+      << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("15 looks like mm: 0.015 m?"), std::string::npos) << r.warnings[0];
+  const Scene d = parse_scene_string(std::string(kMinimal) + R"(
+[generate]
+material = "glass"
+count = 2
+diameter = [10, 30]
+region_min = [-100, -100, 1]
+region_max = [100, 100, 200]
+)",
+                                     "t.toml");
+  ASSERT_EQ(d.warnings.size(), 1u);
+  EXPECT_EQ(d.warnings[0],
+            "t.toml:19:17: generate.diameter[1]: a diameter of 30 m (radius 15 m) is "
+            "outside the plausible radii [1e-07, 10] m; 30 looks like mm: 0.03 m?");
+}
+
 // Non-ASCII text stays legal where TOML allows it (strings, comments, a byte-order mark), and is
 // refused with its position where toml++ 3.3 would reach undefined behaviour (toml_characters.hpp).
 TEST(SceneParse, NonAsciiCharactersOnlyWhereTomlAllowsThem) {
