@@ -15,6 +15,7 @@
 #include "app/stage_plan.hpp"
 #include "app/vtk_output.hpp"
 #include "kernels/checkpoint.hpp"
+#include "kernels/force_dispatch.hpp"
 #include "kernels/simulation.hpp"
 #include "parallel/sub_domain_run.hpp"
 #include "scene/generate_particles.hpp"
@@ -219,8 +220,13 @@ private:
     const StagePlan plan(scene_, st, sim_.time(), Vec3{0, 0, 0});
     const Vec3 wall_start = plan.wall >= 0 ? sim_.walls().w[plan.wall].point : Vec3{0, 0, 0};
 
+    // The kernel the stage's steps use: a stage that moves a wall switches to the moving-wall
+    // instantiation at its first step (Simulation::set_wall_velocity), after this line.
+    SceneFeatures features = sim_.features();
+    features.moving_walls |= plan.wall >= 0 && plan.speed > 0;
     std::fprintf(stderr, "[%s] stage %d: until %s, dt = %.4g s, kernel %s\n", st.name.c_str(),
-                 index, until_name(st.until), sim_.dt(), sim_.kernel_name().c_str());
+                 index, until_name(st.until), sim_.dt(),
+                 force_kernel_name(features, P::tag).c_str());
     if (plan.wall >= 0 && plan.speed > 0) {
       const double inertial = inertial_number(stats, plan.speed, g, scene_);
       std::fprintf(stderr, "[%s] wall %s at %.4g m/s (ramp %.3g s): inertial number I = %.2e\n",

@@ -130,6 +130,11 @@ set_tests_properties(vtk_write_time PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passi
 # slow: the sanitizers see the same code in the other run tests).
 add_test(NAME first_scene COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_first_scene.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(first_scene PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=passive)
+# What `rolldem run` prints against what it writes: each stage's kernel line (a push's is the
+# moving-wall kernel summary.json names), finished folders' checkpoint.bin, plausibility
+# warnings (5 s in Release; labelled slow like first_scene).
+add_test(NAME run_messages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_messages.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(run_messages PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=passive)
 # A pack written by hand from docs/outputs.md's description loads and runs (seconds).
 add_test(NAME hand_pack COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hand_pack.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hand_pack PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
