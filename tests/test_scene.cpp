@@ -1293,6 +1293,17 @@ TEST(ScenePack, SceneRefusalsNameThePackFilesLineAndColumn) {
   EXPECT_NE(overlap.find("(pack file " + pack_path + ":5:15)"), std::string::npos) << overlap;
   dir.file("data/pack.csv", head + "1,,glass,0.01,0.31995,0,0.02,0,0,0,0,0,0\n");
   EXPECT_EQ(error(), "parsed"); // 5e-5 m = 0.5% of r: within the limit
+  EXPECT_TRUE(parse_scene_file(scene_path).warnings.empty());
+  // Implausible radii are a warning at the first one's field, with the count of the others.
+  dir.file("data/pack.csv", "# rolldem pack v1\n# particles 2\n"
+                            "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz\n"
+                            "0,,glass,5e-8,0.3,0,0.02,0,0,0,0,0,0\n"
+                            "1,,glass,5e-8,0.5,0,0.02,0,0,0,0,0,0\n");
+  const Scene tiny = parse_scene_file(scene_path);
+  ASSERT_EQ(tiny.warnings.size(), 1u);
+  EXPECT_EQ(tiny.warnings[0], pack_path +
+                                  ":4:10: pack particle 0 radius: 5e-08 m is outside the plausible "
+                                  "radii [1e-07, 10] m (and 1 more in this pack); is it in m?");
 }
 
 // read_pack parses with std::strtod: std::stod would throw std::out_of_range for subnormal
