@@ -28,7 +28,7 @@ cmp -s "$out/doc_script.py" "$src/examples/read_series.py" ||
 
 cd "$out"
 "$rolldem" run "$scene" --out run --quiet 2> run.log || { cat run.log >&2; fail "the run failed"; }
-for f in series.csv summary.json pack.csv final_ux.png frames/ux_00000.png particles.pvd walls.pvd; do
+for f in series.csv summary.json pack.csv final_ux.png frames/ux_00000.png particles.pvd walls.pvd checkpoint.bin; do
   [ -s "run/$f" ] || fail "missing run/$f"
 done
 python3 "$src/examples/read_series.py" run > read.txt || fail "read_series.py failed"
