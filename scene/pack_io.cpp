@@ -2,12 +2,14 @@
 
 #include "checksum.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
 
@@ -16,9 +18,18 @@ namespace {
 
 constexpr const char* kMagic = "# rolldem pack v1";
 constexpr const char* kHeader = "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz";
+// With periodic image counters (written only when one is non-zero): three columns more.
+constexpr const char* kHeaderImages = "id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz,ix,iy,iz";
 constexpr const char* kChecksum = "# checksum rolldem-hash64 ";
-constexpr const char* kColumns[13] = {"id", "name", "material", "radius", "x",  "y", "z",
-                                      "vx", "vy",   "vz",       "wx",     "wy", "wz"};
+constexpr const char* kColumns[16] = {"id", "name", "material", "radius", "x",  "y",  "z",  "vx",
+                                      "vy", "vz",   "wx",       "wy",     "wz", "ix", "iy", "iz"};
+
+bool any_image(const std::vector<Particle>& particles) {
+  for (const auto& p : particles)
+    if (p.image[0] != 0 || p.image[1] != 0 || p.image[2] != 0)
+      return true;
+  return false;
+}
 
 std::string field(const std::string& s) {
   // Names are written as given; commas would break the CSV, so they are refused.
@@ -47,7 +58,8 @@ void write_pack(const std::string& path, const Pack& pack) {
   if (!pack.recipe.empty())
     out << "# recipe " << field(pack.recipe) << "\n";
   out << "# particles " << pack.particles.size() << "\n";
-  out << kHeader << "\n";
+  const bool images = any_image(pack.particles);
+  out << (images ? kHeaderImages : kHeader) << "\n";
   for (size_t i = 0; i < pack.particles.size(); ++i) {
     const auto& p = pack.particles[i];
     out << i << ',' << field(p.name) << ',' << field(p.material);
@@ -62,6 +74,9 @@ void write_pack(const std::string& path, const Pack& pack) {
       num(v);
     for (double v : p.angular_velocity)
       num(v);
+    if (images)
+      for (int n : p.image)
+        out << ',' << n;
     out << '\n';
   }
   const std::string body = out.str();
@@ -120,6 +135,7 @@ Pack read_pack(const std::string& path) {
   auto fail = [&](const std::string& what) { fail_at(1, what); };
   size_t expected = 0;
   bool header = false, checksum = false, counted = false;
+  std::size_t ncols = 13;                     // 16 with the image counters' header
   std::unordered_map<long long, int> id_line; // id -> line of its row
   std::size_t at = 0;
   while (at < text.size()) {
@@ -171,15 +187,16 @@ Pack read_pack(const std::string& path) {
           if (!std::isfinite(v))
             fail("wall " + w.first + ": a coordinate that is not a finite number");
         pack.walls.push_back(w);
-      } else if (line == kHeader) {
+      } else if (line == kHeader || line == kHeaderImages) {
         if (!counted)
           fail("the column header comes before a \"# particles N\" line (N = the number of rows)");
         header = true;
+        ncols = line == kHeader ? 13 : 16;
       } else
         fail("unexpected header line \"" + line + "\"");
       continue;
     }
-    // The 13 fields and where each starts.
+    // The 13 (or 16) fields and where each starts.
     std::vector<std::string> cols;
     PackRow row;
     row.line = lineno;
@@ -193,10 +210,11 @@ Pack read_pack(const std::string& path) {
         break;
       start = comma + 1;
     }
-    if (cols.size() != 13)
-      fail_at(cols.size() > 13 ? static_cast<std::size_t>(row.column[12]) + cols[12].size() + 1
-                               : line.size() + 1,
-              "expected 13 columns, got " + std::to_string(cols.size()));
+    if (cols.size() != ncols)
+      fail_at(cols.size() > ncols
+                  ? static_cast<std::size_t>(row.column[ncols - 1]) + cols[ncols - 1].size() + 1
+                  : line.size() + 1,
+              "expected " + std::to_string(ncols) + " columns, got " + std::to_string(cols.size()));
     Particle p;
     p.name = cols[1];
     p.material = cols[2];
@@ -230,11 +248,23 @@ Pack read_pack(const std::string& path) {
     }
     if (!(p.radius > 0))
       fail_at(row.column[3], "radius: must be > 0 (got " + cols[3] + ")");
+    for (std::size_t c = 13; c < ncols; ++c) {
+      const std::string& s = cols[c];
+      char* end = nullptr;
+      errno = 0;
+      const long n = std::strtol(s.c_str(), &end, 10);
+      if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE ||
+          n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max())
+        fail_at(row.column[c], std::string(kColumns[c]) + ": \"" + s +
+                                   "\" is not a whole number (an image counter)");
+      p.image[c - 13] = static_cast<int>(n);
+    }
     pack.particles.push_back(std::move(p));
     pack.rows.push_back(row);
   }
   if (!header)
-    fail("missing column header \"" + std::string(kHeader) + "\"");
+    fail("missing column header \"" + std::string(kHeader) + "\" (or \"" +
+         std::string(kHeaderImages) + "\")");
   if (pack.particles.size() != expected)
     throw SceneError(path + ":" + std::to_string(lineno + 1) + ":1: header says " +
                      std::to_string(expected) + " particles, file has " +

@@ -18,11 +18,11 @@ struct Location {
 };
 
 //! Where a pack particle's row is in its pack file (scene/pack_io.hpp): line, and the column
-//! where each of its 13 fields starts (id, name, material, radius, x, y, z, vx, vy, vz, wx, wy,
-//! wz), all from 1.
+//! where each of its fields starts (id, name, material, radius, x, y, z, vx, vy, vz, wx, wy, wz,
+//! and, in a pack with image counters, ix, iy, iz), all from 1 (0: a field the row lacks).
 struct PackRow {
   int line = 0;
-  std::array<int, 13> column{};
+  std::array<int, 16> column{};
 };
 
 //! The nodes that messages after the section readers point at.
