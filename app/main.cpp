@@ -1,12 +1,14 @@
 // rolldem command line: `rolldem run SCENE.toml [--out DIR] [--backend B] [--threads N]
 // [--resume DIR]`, `rolldem render PACK`, `rolldem validate`, `rolldem bench error-vs-time`,
-// `rolldem bench backends SCENE` (docs/running.md; how long each takes: docs/timings.md).
+// `rolldem bench backends SCENE`, `rolldem import lammps-data FILE --out PACK` (docs/running.md;
+// how long each takes: docs/timings.md).
 // Exit status: 0 done, 1 run-time error, 2 bad input (scene, pack, a damaged or foreign
 // checkpoint, series.csv or .pvd file on --resume), 3 stopped by the run-time watchdog (the last
 // good state in failure_state.csv), 128 + signal when stopped by SIGINT (130) or SIGTERM (143)
 // after writing a checkpoint; `rolldem validate` exits 1 when a case is out of its tolerance.
 #include "backends_command.hpp"
 #include "error_vs_time_command.hpp"
+#include "import_command.hpp"
 #include "interrupt.hpp"
 #include "kernels/checkpoint.hpp"
 #include "kernels/kokkos_session.hpp"
@@ -245,12 +247,53 @@ int main(int argc, char** argv) {
   bw->add_option("--pack", bc.pack);
   bw->add_option("--variant", bc.variant);
 
+  rolldem::ImportLammpsCommand ic;
+  auto* import_cmd =
+      app.add_subcommand("import", "Convert another code's particle file into a pack");
+  import_cmd->require_subcommand(1);
+  auto* lammps = import_cmd->add_subcommand(
+      "lammps-data", "A LAMMPS data file (write_data) of atom_style sphere or granular into a "
+                     "pack, and on stdout the scene TOML that loads it (docs/running.md)");
+  lammps->add_option("file", ic.file, "LAMMPS data file")->required()->check(CLI::ExistingFile);
+  lammps->add_option("--out", ic.out, "Pack file to write (e.g. pack.csv)")->required();
+  lammps
+      ->add_option("--atom-style", ic.atom_style,
+                   "sphere or granular (the same columns): needed when the Atoms line does not "
+                   "say it ('Atoms # sphere')")
+      ->check(CLI::IsMember({"sphere", "granular"}));
+  lammps
+      ->add_option("--material-names", ic.material_names,
+                   "Material names of atom types 1..N, e.g. glass,steel (default: the Atom Type "
+                   "Labels, else type1, type2, ...)")
+      ->delimiter(',');
+  auto* scale = lammps
+                    ->add_option("--scale", ic.scale,
+                                 "Length of the file's distance unit in m: positions, diameters, "
+                                 "the box and velocities are multiplied by it (default 1)")
+                    ->check(CLI::PositiveNumber);
+  lammps
+      ->add_option("--density-scale", ic.density_scale,
+                   "Density of the file's density unit in kg/m^3 (default 1; 1000 for g/cm^3)")
+      ->check(CLI::PositiveNumber);
+  lammps
+      ->add_option("--periodic", ic.periodic,
+                   "Periodic axes, e.g. x,y (default: those along which an atom has a non-zero "
+                   "image flag)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  lammps->footer("Exit status: 0 pack written; 2 bad file or options (FILE:LINE: what), nothing "
+                 "written; 1 any other error.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  if (*lammps) {
+    ic.scale_given = scale->count() > 0;
+    return exit_status_of([&] { return rolldem::run_import_lammps_command(ic); });
+  }
   if (*info) {
     for (const auto& b : backends)
       std::printf("%s\n", b.c_str());

@@ -28,6 +28,9 @@ target_compile_definitions(test_scene PRIVATE ROLLDEM_TEST_SCENES="${CMAKE_CURRE
 # LAMMPS data files into particles, and packs with image counters (host, seconds).
 rolldem_add_host_test(test_lammps_data test_lammps_data.cpp)
 target_link_libraries(test_lammps_data PRIVATE rolldem_scene)
+# `rolldem import lammps-data` end to end: packs written and loaded, bad files refused with exit
+# status 2 and nothing written (a few seconds).
+add_test(NAME import_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_import_lammps.sh $<TARGET_FILE:rolldem>)
 rolldem_add_kernel_test(test_render test_render.cpp)
 target_link_libraries(test_render PRIVATE rolldem_render)
 rolldem_add_kernel_test(test_contact_law test_contact_law.cpp)
