@@ -438,3 +438,30 @@ TEST(PackImages, RefusalsNameFileLineAndColumn) {
   EXPECT_EQ(refusal("0,,glass,0.01,0,0,0,0,0,0,0,0,0,1,2,3,4\n"),
             ":4:39: expected 16 columns, got 17");
 }
+
+// A scene's [pack] carries the counters into its particles.
+TEST(PackImages, ASceneLoadsThem) {
+  const TempDir dir;
+  Pack pack;
+  pack.particles = parse_lammps_data(kData, "t.data").particles;
+  for (auto& p : pack.particles)
+    p.material = "glass";
+  write_pack(dir.path("pack.csv"), pack);
+  const std::string scene = dir.file("scene.toml", R"([simulation]
+duration = 1.0
+[[materials]]
+name = "glass"
+density = 2500
+youngs_modulus = 3e9
+poisson_ratio = 0.25
+restitution = 0.75
+friction_angle_deg = 30
+[pack]
+file = "pack.csv"
+)");
+  const Scene s = parse_scene_file(scene);
+  ASSERT_EQ(s.particles.size(), 4u);
+  EXPECT_EQ(s.particles[0].image, (std::array<int, 3>{1, 0, 0}));
+  EXPECT_EQ(s.particles[1].image, (std::array<int, 3>{0, -1, 0}));
+  EXPECT_EQ(s.particles[3].image, (std::array<int, 3>{-2, 0, 3}));
+}
