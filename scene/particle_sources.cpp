@@ -11,6 +11,7 @@
 #include <cmath>
 #include <iterator>
 #include <new>
+#include <optional>
 #include <string_view>
 
 namespace rolldem::scene {
@@ -168,6 +169,50 @@ static void check_periodic_lengths(const Scene& scene, const SourceLocations& wh
   }
 }
 
+// The first overlapping pair, across the periodic faces too: spheres within a diameter of a
+// periodic face get images beyond the opposite one (indices mapped back to the particles).
+static std::optional<detail::PairOverlap> pair_overlap(const Scene& scene) {
+  const auto& ps = scene.particles;
+  const auto& sim = scene.simulation;
+  if (!sim.any_periodic())
+    return detail::find_pair_overlap(ps);
+  double r_max = 0;
+  for (const Particle& p : ps)
+    r_max = std::max(r_max, p.radius);
+  std::vector<Particle> all = ps;
+  std::vector<std::size_t> source(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    source[i] = i;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (int code = 0; code < 27; ++code) {
+      const int shift[3] = {code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1};
+      bool useful = code != 13; // 13: no shift
+      Particle image = ps[i];
+      for (int d = 0; d < 3 && useful; ++d) {
+        if (shift[d] == 0)
+          continue;
+        const double lo = (*sim.domain_min)[d], hi = (*sim.domain_max)[d];
+        const double x = ps[i].position[d];
+        // An image one length up is near the upper face only if x is near the lower one.
+        useful = sim.periodic[d] && (shift[d] > 0 ? x - lo : hi - x) < 2 * r_max;
+        image.position[d] = x + shift[d] * (hi - lo);
+      }
+      if (useful) {
+        all.push_back(image);
+        source.push_back(i);
+      }
+    }
+  if (all.size() == ps.size())
+    return detail::find_pair_overlap(ps);
+  auto o = detail::find_pair_overlap(all);
+  if (!o)
+    return o;
+  const std::size_t a = source[o->first], b = source[o->second];
+  o->first = std::min(a, b);
+  o->second = std::max(a, b);
+  return o;
+}
+
 void check_geometry(const Scene& scene, const SourceLocations& where) {
   const Reporter rep(scene.source);
   const auto& ps = scene.particles;
@@ -199,7 +244,7 @@ void check_geometry(const Scene& scene, const SourceLocations& where) {
                  " m from the plane, less than 0.99 * radius " + fmt_short(p.radius) + " m" +
                  o.note);
   }
-  if (const auto o = detail::find_pair_overlap(ps)) {
+  if (const auto o = pair_overlap(scene)) {
     const Particle &a = ps[o->first], &b = ps[o->second];
     const Origin later = origin(scene, where, o->second);
     rep.fail(later.where, later.path,

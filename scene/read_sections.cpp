@@ -244,9 +244,9 @@ private:
         if (scene_.simulation.periodic[d] && w.normal[d] != 0)
           f.need("normal").fail(
               std::string("a plane wall crosses the periodic axis ") + "xyz"[d] +
-              " (its normal has a " + "xyz"[d] +
-              " component): along a periodic axis only walls parallel to it, with a normal "
-              "orthogonal to it, are allowed");
+              " (its normal has a component along " + "xyz"[d] +
+              "): along a periodic axis only walls parallel to it, with a normal orthogonal to "
+              "it, are allowed");
       const Val mat = f.need("material");
       w.material = kName(mat);
       material_names_.resolve(mat, w.material);

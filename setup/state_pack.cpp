@@ -14,6 +14,7 @@ std::vector<scene::Particle> scene_particles(const std::vector<ParticleState>& s
     q.position = s.position;
     q.velocity = s.velocity;
     q.angular_velocity = s.angular_velocity;
+    q.image = s.image; // a periodic run's image counters (packs carry them when non-zero)
   }
   return out;
 }

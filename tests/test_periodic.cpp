@@ -40,6 +40,11 @@ bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
+// The same bits, or both zero (a history negated for the other orientation may be -0).
+bool same_value(double a, double b) {
+  return same_bits(a, b) || (a == 0 && b == 0);
+}
+
 constexpr double kLo = 0.5, kLength = 0.125, kR = 1.0 / 64;
 
 scene::Scene rough_scene() {
@@ -152,8 +157,8 @@ TYPED_TEST(Periodic, PairAcrossEachFaceHasTheBitsOfThePairInside) {
           const auto spa = host(a.neighbors().cur.spring), spb = host(b.neighbors().cur.spring);
           for (int d = 0; d < 3; ++d) {
             const double sign = same_owner ? 1 : -1;
-            ASSERT_TRUE(same_bits(sha(sa, d), sign * shb(sb, d))) << "step " << step;
-            ASSERT_TRUE(same_bits(spa(sa, d), sign * spb(sb, d))) << "step " << step;
+            ASSERT_TRUE(same_value(sha(sa, d), sign * shb(sb, d))) << "step " << step;
+            ASSERT_TRUE(same_value(spa(sa, d), sign * spb(sb, d))) << "step " << step;
           }
           touched |= fa(ia[id_a], axis) != 0 && sha(sa, 0) * sha(sa, 0) + sha(sa, 1) * sha(sa, 1) +
                                                         sha(sa, 2) * sha(sa, 2) >
@@ -251,8 +256,9 @@ TYPED_TEST(Periodic, LeavingParticleReentersWithItsVelocity) {
     prev = unwrapped;
     if (img(0, 0) > 0 && wrapped_at < 0)
       wrapped_at = step;
-    if (sim.neighbors().builds > 1) // wrapped at a list build, inside the box up to skin/2
+    if (sim.neighbors().builds > 1) { // wrapped at a list build, inside the box up to skin/2
       ASSERT_LE(x(0, 0), 0.01 + sim.neighbors().skin);
+    }
   }
   const auto img = host(sim.particles().image);
   const auto x = host(sim.particles().x);

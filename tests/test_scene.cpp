@@ -1392,3 +1392,20 @@ TEST(SceneParse, ParallelRanksGrid) {
   EXPECT_EQ(*parse_scene_string(quick, "q.toml", true).parallel.ranks_grid,
             (std::array<int, 3>{1, 1, 4}));
 }
+
+TEST(SceneParse, PeriodicAxesNeedTheDomainAndAllowParallelWalls) {
+  std::string text = kMinimal;
+  text.replace(text.find("duration = 2.0"), 14,
+               "duration = 2.0\ndomain_min = [-0.1, -0.1, 0]\ndomain_max = [0.1, 0.1, 1]\n"
+               "periodic = [\"y\", \"x\"]");
+  text += "[[walls]]\nname = \"floor\"\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+          "material = \"glass\"\n";
+  const Scene s = parse_scene_string(text, "p.toml");
+  EXPECT_TRUE(s.simulation.periodic[0]);
+  EXPECT_TRUE(s.simulation.periodic[1]);
+  EXPECT_FALSE(s.simulation.periodic[2]);
+  EXPECT_TRUE(s.simulation.any_periodic());
+  EXPECT_EQ(s.simulation.periodic_where, "p.toml:6:12: simulation.periodic");
+  const Scene plain = parse_scene_string(kMinimal, "m.toml");
+  EXPECT_FALSE(plain.simulation.any_periodic());
+}
