@@ -99,9 +99,15 @@ public:
       case 'f':
         row.push_back(view_element(p.force, i, pc.component));
         break;
-      default:
-        row.push_back(view_element(p.x, i, pc.component));
+      default: { // the unwrapped position along a periodic axis (no jump at the faces)
+        const PeriodicBox& box = sim.periodic_box();
+        double x = view_element(p.x, i, pc.component);
+        if (box.along(pc.component))
+          x += view_element(p.image, i, pc.component) *
+               static_cast<double>(static_cast<typename P::state>(box.length[pc.component]));
+        row.push_back(x);
         break;
+      }
       }
     }
     writer_->write_row(row);

@@ -10,6 +10,9 @@
 //   (c) the scene's walls against the same plus 10 walls no sphere touches (1 m away)
 //   (d) a step that writes nothing against a recording step + kinetic energy + wall loads (what
 //       an output row needs); the Kokkos Tools callbacks count what each launches and copies
+//   (e) the pack periodic along x and y (its four side walls removed, the box between them
+//       wrapping) against the walled pack: the per-slot images, the wrap and the cells that tile
+//       the box against four wall contacts (issue 34's target: within 5 %)
 //
 //   bench_skip SCENE PACK [--steps 400] [--chunk 50] [--warmup 50] [--backend serial|openmp]
 //              [--threads N]
@@ -22,10 +25,12 @@
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -210,6 +215,45 @@ int run(const Options& o) {
     print_counts("recording", record_counts, o.steps);
     std::printf("  ratio recording / plain = %.3f (wall) / %.3f (CPU)\n", record / plain,
                 record_cpu / plain_cpu);
+  }
+  std::printf("(e) periodic x, y instead of the four side walls\n");
+  {
+    PushScene periodic = p30;
+    scene::Scene& sc = periodic.scene;
+    scene::Vec3d lo{0, 0, 0}, hi{0, 0, 0};
+    std::vector<scene::Wall> kept;
+    for (const auto& w : sc.walls) {
+      int axis = -1;
+      for (int d = 0; d < 2; ++d)
+        if (std::fabs(std::fabs(w.normal[d]) - 1) < 1e-12)
+          axis = d;
+      if (axis < 0) {
+        kept.push_back(w);
+        continue;
+      }
+      (w.normal[axis] > 0 ? lo : hi)[axis] = w.point[axis];
+    }
+    double z_lo = 1e300, z_hi = -1e300;
+    for (const auto& q : sc.particles) {
+      z_lo = std::min(z_lo, q.position[2]);
+      z_hi = std::max(z_hi, q.position[2]);
+    }
+    lo[2] = z_lo - 1, hi[2] = z_hi + 1;
+    sc.walls = kept;
+    sc.simulation.periodic = {true, true, false};
+    sc.simulation.domain_min = lo;
+    sc.simulation.domain_max = hi;
+    for (auto& q : sc.particles) // centres on a face (a wall's contact) into [lo, hi)
+      for (int d = 0; d < 2; ++d)
+        if (q.position[d] >= hi[d])
+          q.position[d] -= hi[d] - lo[d];
+    periodic.wall = -1;
+    auto a = make<Exec>("walled (5 walls, fixed)", p30, p30.table, false);
+    auto b = make<Exec>("periodic x, y (floor only)", periodic, p30.table, false);
+    std::printf("    box %.4g x %.4g m periodic, %zu walls kept\n", hi[0] - lo[0], hi[1] - lo[1],
+                kept.size());
+    const auto [ta, tb] = costs(a, b, o);
+    print_ratio("periodic / walled", tb, ta);
   }
   return 0;
 }

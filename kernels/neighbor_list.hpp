@@ -52,6 +52,9 @@ public:
   long builds = 0;
   bool rolling_history = false; // allocate/transfer the rolling spring (CDT, EPSD)
   PeriodicBox box;              // periodic axes: pairs across their faces get image codes
+  // Fixed particles have inverse mass 0: with this View set (the particles' inverse masses), a
+  // pair of two fixed particles gets no slot (they exert nothing on each other). Empty: none.
+  Kokkos::View<const S*, Kokkos::LayoutStride, device_type> fixed_test;
 
   // The rows of one sub-domain of several (sub_domain_link.hpp): rows from `owned` on are
   // ghosts. A pair of an owned and a ghost row lives in the row of the lower key (global id), so
@@ -224,6 +227,8 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
                    const Keys& keys) {
     auto nb = cur.neighbors;
     auto img = cur.image;
+    const auto im = fixed_test;
+    const bool any_fixed = fixed_test.extent(0) > 0;
     const PeriodicBox pb = box;
     const bool periodic = box.any();
     auto cnt = cur.count;
@@ -240,6 +245,7 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
           // nvcc: an extended lambda may not first capture a variable inside `if constexpr`.
           (void)nb;
           (void)img;
+          (void)im;
           (void)cnt;
           (void)key;
           (void)owned;
@@ -278,7 +284,9 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
                   } else if (j <= i) {
                     continue; // half list: the pair lives in the lower index's row
                   }
-                  // The same sums as the pair launch: (x_j + shift) - x_i.
+                  if (any_fixed && im(i) == 0 && im(j) == 0)
+                    continue; // two fixed particles: nothing to evaluate
+                  // As the pair launch sees the partner: (x_j + shift) - x_i.
                   const real ex = (x(j, 0) + sh.x) - xi, ey = (x(j, 1) + sh.y) - yi,
                              ez = (x(j, 2) + sh.z) - zi;
                   const real cut = ri + radius(j) + s;

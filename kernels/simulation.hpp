@@ -133,6 +133,8 @@ public:
   const WallSet& walls() const { return walls_; }
   //! The periodic axes (none: a walled scene); positions wrap into it at list builds.
   const PeriodicBox& periodic_box() const { return box_; }
+  //! Some particle is fixed (held in place: inverse mass and inertia 0).
+  bool any_fixed() const { return any_fixed_; }
   const ContactTable& contact_table() const { return table_; }
   // The contact table on the device (what the force kernel reads), for the watchdog's scan.
   const Kokkos::View<PairParams*, device_type>& pair_params() const { return pairs_; }
@@ -237,6 +239,7 @@ private:
   Kokkos::View<PairParamsT<F>*, device_type> pairs_f_; // in the law's scalar (the kernels')
   WallSet walls_;
   PeriodicBox box_;
+  bool any_fixed_ = false; // some particle is fixed (inverse mass 0)
   Kokkos::View<F**[3], device_type> wall_shear_, wall_spring_;
   Kokkos::View<real** [4], device_type> wall_load_;
   Kokkos::View<unsigned*, device_type> wall_touch_;

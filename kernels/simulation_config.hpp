@@ -29,6 +29,8 @@ struct ParticleArrays {
   std::vector<Vec3d> angular_velocity; //!< [rad/s]
   std::vector<int> material;           //!< index into the contact table's materials
   std::vector<std::array<int, 3>> image; //!< periodic image counters (empty: all zero)
+  //! Held in place (empty: none): inverse mass and inertia 0, at rest, no pair with another.
+  std::vector<unsigned char> fixed;
   int size() const { return static_cast<int>(radius.size()); }
 };
 

@@ -23,9 +23,6 @@ Simulation<ExecSpace, P>::Simulation(const SimulationConfig& config, ExecSpace s
       n_materials_(config.table.n_materials) {
   if (config.walls.n > kMaxWalls)
     throw std::invalid_argument("Simulation: at most " + std::to_string(kMaxWalls) + " walls");
-  if (link_ && config.box.any())
-    throw std::invalid_argument("Simulation: periodic boundaries on several MPI ranks are not "
-                                "supported yet: run periodic scenes on one rank");
   gravity_ = config.gravity;
   walls_ = config.walls;
   box_ = config.box;
@@ -59,8 +56,12 @@ void Simulation<ExecSpace, P>::upload_particles(const ParticleArrays& list,
     }
     h.radius(i) = radius;
     h.mass(i) = mass;
-    h.inv_mass(i) = 1 / mass;
-    h.inv_inertia(i) = 1 / (0.4 * mass * radius * radius);
+    // A fixed particle: infinite mass and inertia, so the kicks leave it at rest and a pair
+    // with it sees the other body's mass alone (as a wall); the list skips fixed-fixed pairs.
+    const bool fixed = !list.fixed.empty() && list.fixed[i];
+    h.inv_mass(i) = fixed ? 0 : 1 / mass;
+    h.inv_inertia(i) = fixed ? 0 : 1 / (0.4 * mass * radius * radius);
+    any_fixed_ |= fixed;
     h.material(i) = mi;
     h.id(i) = i;
     if (!list.image.empty())
@@ -266,6 +267,10 @@ bool Simulation<ExecSpace, P>::walls_moved_half_skin() const {
 
 template <class ExecSpace, class P>
 void Simulation<ExecSpace, P>::rebuild_neighbors(bool rows_hold_opening) {
+  // Periodic: wrap first, so that the migration sends a sphere that left through a face to the
+  // rank across it (rows that hold the opening keep the same positions as the Views).
+  if (box_.any())
+    wrap_into_box(particles_, pair_state_, box_, space_);
   if (link_) {
     // The rows travel with their particles and become the ghosts: outside a step, make them
     // the current state first (in a step they hold its opening, committed to the Views).
@@ -281,8 +286,6 @@ void Simulation<ExecSpace, P>::rebuild_neighbors(bool rows_hold_opening) {
     ++layout_version_;
     allocate_wall_history(); // wall_near_ for the new count (the histories came with the rows)
   }
-  if (box_.any()) // rows that hold the opening keep the same positions as the Views
-    wrap_into_box(particles_, pair_state_, box_, space_);
   if (sort_interval_ > 0 && steps_ - last_sort_step_ >= sort_interval_)
     sort_particles();
   if (link_) {
@@ -291,9 +294,15 @@ void Simulation<ExecSpace, P>::rebuild_neighbors(bool rows_hold_opening) {
     const int total = particles_.n + n_ghost_;
     const auto x = Kokkos::subview(pair_state_, Kokkos::ALL, Kokkos::make_pair(0, 3));
     const auto radius = Kokkos::subview(pair_state_, Kokkos::ALL, pair_state::kRadius);
+    neighbors_.fixed_test = {};
+    if (any_fixed_) // the rows' inverse masses: ghosts' too
+      neighbors_.fixed_test = Kokkos::subview(pair_state_, Kokkos::ALL, pair_state::kInvMass);
     neighbors_.build(x, radius, total, r_max_, space_, {row_key_, particles_.n});
     link_->attach_histories(neighbors_, r);
   } else {
+    neighbors_.fixed_test = {};
+    if (any_fixed_)
+      neighbors_.fixed_test = particles_.inv_mass;
     neighbors_.build(particles_.x, particles_.radius, particles_.n, r_max_, space_);
   }
   mark_near_walls(particles_, walls_, neighbors_.skin, wall_near_, space_);

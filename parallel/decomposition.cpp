@@ -122,6 +122,7 @@ Decomposition Decomposition::make(const DecompositionRequest& r) {
   d.lo_ = r.lo;
   d.hi_ = r.hi;
   d.range_ = r.range;
+  d.periodic_ = r.periodic;
   if (r.grid) {
     const Int3& g = *r.grid;
     for (int a = 0; a < 3; ++a)
@@ -221,6 +222,19 @@ SubDomain Decomposition::bounds(int rank) const {
   return s;
 }
 
+SubDomain Decomposition::periodic_bounds(int rank) const {
+  SubDomain s = bounds(rank);
+  const Int3 c = coords(rank);
+  for (int a = 0; a < 3; ++a)
+    if (periodic_[a]) {
+      if (c[a] == 0)
+        s.lo[a] = lo_[a];
+      if (c[a] == grid_[a] - 1)
+        s.hi[a] = hi_[a];
+    }
+  return s;
+}
+
 int Decomposition::owner(const Vec3d& x) const {
   Int3 c{};
   for (int a = 0; a < 3; ++a) // the number of cut planes at or below x: its slab
@@ -235,16 +249,20 @@ std::vector<int> Decomposition::neighbors(int rank) const {
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
-        const Int3 n{c[0] + dx, c[1] + dy, c[2] + dz};
+        Int3 n{c[0] + dx, c[1] + dy, c[2] + dz};
         if ((dx | dy | dz) == 0)
           continue;
         bool inside = true;
-        for (int a = 0; a < 3; ++a)
+        for (int a = 0; a < 3; ++a) {
+          if (periodic_[a]) // the far slab across the periodic face
+            n[a] = (n[a] + grid_[a]) % grid_[a];
           inside &= n[a] >= 0 && n[a] < grid_[a];
-        if (inside)
+        }
+        if (inside && rank_of(n) != rank)
           out.push_back(rank_of(n));
       }
   std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end()); // 2 slabs: one neighbour, both sides
   return out;
 }
 

@@ -35,6 +35,9 @@ struct DecompositionRequest {
   //! sub-domain may be thinner, so ghosts only ever come from the 26 adjacent sub-domains.
   double range = 0;
   Vec3d gravity{0, 0, 0}; //!< the axis along gravity is cut only if no other grid fits
+  //! Periodic axes: lo..hi is then the periodic box along them (its faces wrap), and the
+  //! first and last slabs along the axis are adjacent.
+  std::array<bool, 3> periodic{false, false, false};
 };
 
 //! One sub-domain: [lo, hi) in every axis (outer faces at -inf / +inf).
@@ -84,7 +87,14 @@ public:
   //! the upper sub-domain); any finite point has one owner.
   int owner(const Vec3d& x) const;
   //! The ranks adjacent to `rank` (sharing a face, an edge or a corner), ascending: at most 26.
+  //! Along a periodic axis the first and last slabs are adjacent (never the rank itself: one
+  //! rank along a periodic axis wraps its own pairs, kernels/periodic_box.hpp).
   std::vector<int> neighbors(int rank) const;
+  //! The sub-domain with its faces on the periodic box along the periodic axes (bounds() keeps
+  //! them open): what the ghost plan measures minimum-image distances to.
+  SubDomain periodic_bounds(int rank) const;
+  //! The periodic length along an axis, or 0 where it is not periodic.
+  double period(int axis) const { return periodic_[axis] ? hi_[axis] - lo_[axis] : 0.0; }
   //! The same grid with the cut planes moved toward the weighted quantiles k / n of `h` along
   //! each cut axis (rebalancing: every slab then holds about as many particles). Each cut stays
   //! at least the interaction range inside the two slabs it divides now, so a particle within
@@ -102,6 +112,7 @@ private:
   Vec3d lo_{0, 0, 0}, hi_{0, 0, 0};
   double range_ = 0;
   std::array<std::vector<double>, 3> cuts_;
+  std::array<bool, 3> periodic_{false, false, false};
 };
 
 //! "2 x 2 x 1"

@@ -39,14 +39,23 @@ namespace detail {
 //! A sub-domain in a form a kernel captures by value.
 struct Box {
   double lo[3], hi[3];
+  double period[3] = {0, 0, 0}; // periodic length along an axis (0: not periodic)
   KOKKOS_INLINE_FUNCTION double distance2(const double x, const double y, const double z) const {
     const double p[3] = {x, y, z};
     double d2 = 0;
     for (int a = 0; a < 3; ++a) {
-      const double d = p[a] < lo[a] ? lo[a] - p[a] : (p[a] > hi[a] ? p[a] - hi[a] : 0.0);
+      double d = gap(p[a], a);
+      if (period[a] > 0) { // the nearest image of the point (the first and last slabs meet)
+        const double below = gap(p[a] - period[a], a), above = gap(p[a] + period[a], a);
+        d = below < d ? below : d;
+        d = above < d ? above : d;
+      }
       d2 += d * d;
     }
     return d2;
+  }
+  KOKKOS_INLINE_FUNCTION double gap(const double v, const int a) const {
+    return v < lo[a] ? lo[a] - v : (v > hi[a] ? v - hi[a] : 0.0);
   }
 };
 } // namespace detail
@@ -63,8 +72,10 @@ GhostPlan<typename XView::device_type> make_ghost_plan(const Decomposition& d, i
   const double range2 = d.range() * d.range();
   std::vector<detail::Box> boxes;
   for (int r : plan.neighbors) {
-    const SubDomain s = d.bounds(r);
-    boxes.push_back({{s.lo[0], s.lo[1], s.lo[2]}, {s.hi[0], s.hi[1], s.hi[2]}});
+    const SubDomain s = d.periodic_bounds(r);
+    boxes.push_back({{s.lo[0], s.lo[1], s.lo[2]},
+                     {s.hi[0], s.hi[1], s.hi[2]},
+                     {d.period(0), d.period(1), d.period(2)}});
   }
   plan.offset.assign(plan.neighbors.size() + 1, 0);
   for (std::size_t k = 0; k < boxes.size(); ++k) {

@@ -45,6 +45,12 @@ inline Decomposition decompose(const SimulationConfig& c, int ranks, std::option
       q.hi[a] = i == 0 ? x : std::max(q.hi[a], x);
     }
   }
+  for (int a = 0; a < 3; ++a) // a periodic axis: the periodic box, whose faces wrap
+    if (c.box.along(a)) {
+      q.periodic[a] = true;
+      q.lo[a] = c.box.lo[a];
+      q.hi[a] = c.box.lo[a] + c.box.length[a];
+    }
   q.range = c.particles.size() > 0 ? 2 * r_max + skin_fraction * r_min : 0;
   q.gravity = {c.gravity.x, c.gravity.y, c.gravity.z};
   return Decomposition::make(q);

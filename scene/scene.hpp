@@ -60,6 +60,15 @@ struct Particle {
   std::array<int, 3> image{0, 0, 0};
 };
 
+// [[groups]]: particles chosen by material and/or a box around their centres at the run's
+// start; a fixed group is held in place (LAMMPS's fix freeze: a rough base made of spheres).
+struct Group {
+  std::string name;
+  std::string material;                       // empty: any material
+  std::optional<Vec3d> region_min, region_max; // both or neither
+  bool fixed = false;
+};
+
 struct Probe {
   std::string name;
   std::string particle;            // name of a [[particles]] entry
@@ -208,6 +217,7 @@ struct Scene {
   std::vector<Wall> walls;
   std::vector<Particle> particles;
   std::vector<Probe> probes;
+  std::vector<Group> groups;
   RenderSection render;
   Generate generate;
   std::string pack_file; // [pack] file: initial particles from a saved pack (resolved path)

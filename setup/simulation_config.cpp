@@ -3,6 +3,8 @@
 #include "setup/mixing_rules.hpp"
 #include "setup/stage_physics.hpp"
 
+#include "scene/read_groups.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -37,12 +39,20 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
   const bool images = std::any_of(scene.particles.begin(), scene.particles.end(), [](const auto& q) {
     return q.image[0] != 0 || q.image[1] != 0 || q.image[2] != 0;
   });
+  const bool any_fixed = std::any_of(scene.groups.begin(), scene.groups.end(),
+                                     [](const scene::Group& g) { return g.fixed; });
   for (const auto& sp : scene.particles) {
     const int mi = scene.material_index(sp.material);
+    bool fixed = false;
+    for (const auto& g : scene.groups)
+      fixed |= g.fixed && scene::in_group(g, sp);
+    if (any_fixed)
+      p.fixed.push_back(fixed ? 1 : 0);
     p.radius.push_back(sp.radius);
     p.position.push_back(sp.position);
-    p.velocity.push_back(sp.velocity);
-    p.angular_velocity.push_back(sp.angular_velocity);
+    // A fixed particle is held at rest (docs/scene-file.md, "Groups and fixed particles").
+    p.velocity.push_back(fixed ? Vec3d{0, 0, 0} : sp.velocity);
+    p.angular_velocity.push_back(fixed ? Vec3d{0, 0, 0} : sp.angular_velocity);
     p.material.push_back(mi);
     if (images)
       p.image.push_back(sp.image);

@@ -210,3 +210,5 @@ set_tests_properties(test_pair_histories PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=
 # Periodic boundaries: pairs across faces bit for bit as inside, momentum, re-entry, checkpoints.
 rolldem_add_kernel_test(test_periodic test_periodic.cpp)
 target_link_libraries(test_periodic PRIVATE rolldem_render)
+# Fixed particles ([[groups]] fixed = true): held in place, carrying the others, no slots between them.
+rolldem_add_kernel_test(test_fixed test_fixed.cpp)

@@ -16,7 +16,7 @@
 // run drifts from the reference: the scene's own sensitivity to round-off, to compare with.
 // At the end it writes a checkpoint on the N ranks and reads it back on one rank and on N
 // (tests/test_mpi_simulation.sh says what is checked). --no-reference skips the one-rank run.
-//   mpi_simulation box|pile STEPS [--grid NX NY NZ] [--skin FRACTION] [--ulp] [--no-reference]
+//   mpi_simulation box|pile|periodic STEPS [--grid NX NY NZ] [--skin FRACTION] [--ulp] [--no-reference]
 #include "kernels/simulation.hpp"
 #include "parallel/mpi_context.hpp"
 #include "parallel/sub_domain_run.hpp"
@@ -53,6 +53,19 @@ scene::Scene make_scene(const std::string& name) {
   // "pile": 1,500 spheres (CDT, friction 30 deg, psi 30 deg) dropped into a 40 x 20 mm box.
   auto s = validation::pack_scene(scene::RollingModel::Cdt, 0.2, 0);
   const scene::Vec3d lo{0, 0, 0}, hi{0.04, 0.02, 0.06};
+  if (name == "periodic") {
+    // The same pile periodic along x and y over a floor, thrown sideways: spheres wrap across
+    // the faces (to the far rank, or to themselves with one rank along an axis) and touch there.
+    s.walls = {validation::plane_wall("floor", lo, {0, 0, 1}, "glass")};
+    s.particles = validation::cloud(1500, 1.5e-3, 2.5e-3, lo, hi, "glass", 7);
+    validation::randomise_velocities(s.particles, 0.5, 9);
+    for (auto& p : s.particles)
+      p.velocity[0] += 0.5;
+    s.simulation.periodic = {true, true, false};
+    s.simulation.domain_min = scene::Vec3d{0, 0, -0.01};
+    s.simulation.domain_max = scene::Vec3d{0.04, 0.02, 0.2};
+    return s;
+  }
   s.walls = validation::box_walls(lo, hi, "glass", false);
   s.particles = validation::cloud(1500, 1.5e-3, 2.5e-3, lo, hi, "glass", 7);
   return s;
@@ -158,7 +171,7 @@ int main(int argc, char** argv) {
   parallel::MpiSession mpi(argc, argv);
   Kokkos::ScopeGuard kokkos(argc, argv);
   if (argc < 3) {
-    std::fprintf(stderr, "usage: mpi_simulation box|pile STEPS [--grid NX NY NZ] [--skin F] "
+    std::fprintf(stderr, "usage: mpi_simulation box|pile|periodic STEPS [--grid NX NY NZ] [--skin F] "
                          "[--ulp] [--no-reference]\n");
     return 2;
   }
@@ -303,6 +316,13 @@ int main(int argc, char** argv) {
     std::printf("builds %ld (each checked), migrated %ld, cross-rank pairs up to %ld (each held "
                 "twice, the copies bit for bit)\n",
                 checked_builds, moved, cross_max);
+    if (config.box.any()) {
+      long wraps = 0;
+      for (const auto& q : got)
+        for (int a = 0; a < 3; ++a)
+          wraps += std::abs(q.image[a]);
+      std::printf("periodic: %ld face crossings counted in the image counters\n", wraps);
+    }
     if (rebalance > 0) {
       long most = 0;
       for (const auto& l : load)
@@ -328,7 +348,11 @@ int main(int argc, char** argv) {
       id_mismatch += got[k].id != ref[k].id || got[k].radius != ref[k].radius ||
                      got[k].material != ref[k].material;
       for (int a = 0; a < 3; ++a) {
-        dx = std::max(dx, std::abs(got[k].position[a] - ref[k].position[a]));
+        // Unwrapped along a periodic axis (both wrap at their builds, which may differ).
+        const double period = config.box.along(a) ? config.box.length[a] : 0;
+        const double xg = got[k].position[a] + got[k].image[a] * period;
+        const double xr = ref[k].position[a] + ref[k].image[a] * period;
+        dx = std::max(dx, std::abs(xg - xr));
         dv = std::max(dv, std::abs(got[k].velocity[a] - ref[k].velocity[a]));
         dw = std::max(dw, std::abs(got[k].angular_velocity[a] - ref[k].angular_velocity[a]));
       }
