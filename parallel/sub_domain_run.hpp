@@ -102,7 +102,7 @@ public:
   long sum_over_ranks(long local) override { return comm_.sum(local); }
 
   std::vector<ParticleState> gather(const std::vector<ParticleState>& local) override {
-    constexpr int w = 12; // id, material, radius, x[3], v[3], omega[3]: all exact in a double
+    constexpr int w = 15; // id, material, radius, x[3], v[3], omega[3], image[3]: exact in a double
     std::vector<double> mine;
     mine.reserve(local.size() * w);
     for (const auto& q : local) {
@@ -110,6 +110,8 @@ public:
                   {static_cast<double>(q.id), static_cast<double>(q.material), q.radius});
       for (const auto* a : {&q.position, &q.velocity, &q.angular_velocity})
         mine.insert(mine.end(), a->begin(), a->end());
+      for (int d = 0; d < 3; ++d)
+        mine.push_back(q.image[d]);
     }
     const std::vector<double> all = comm_.all_rows(mine, w);
     std::vector<ParticleState> out(all.size() / w);
@@ -123,6 +125,7 @@ public:
         q.position[d] = a[3 + d];
         q.velocity[d] = a[6 + d];
         q.angular_velocity[d] = a[9 + d];
+        q.image[d] = static_cast<int>(a[12 + d]);
       }
     }
     std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });

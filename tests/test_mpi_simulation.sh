@@ -34,7 +34,8 @@ check 2 "2 x 1 x 1" 1 pile 3000
 check 4 "4 x 1 x 1" 1 pile 3000 --skin 0.1
 # Periodic along x and y (issue 34): 2 ranks along x (the far rank is the neighbour on both
 # sides) with one along y (its own pairs wrap), 4 along x, and 2 x 2: spheres cross the faces
-# and change rank there; within round-off of one rank, unwrapped.
+# and change rank there; within round-off of one rank, unwrapped, over 1,000 steps (the thrown
+# gas is chaotic: by 3,000 steps one ulp moved on one rank drifts 5e-6 r_min, as N ranks do).
 periodic() { # ranks, grid text, arguments...
   local ranks=$1 grid=$2 wraps
   shift 2
@@ -42,9 +43,9 @@ periodic() { # ranks, grid text, arguments...
   wraps=$(sed -n 's/^periodic: \([0-9]*\) face crossings.*/\1/p' <<< "$out")
   [ "${wraps:-0}" -ge 10 ] || fail "-np $ranks periodic $*: only ${wraps:-0} face crossings"
 }
-periodic 2 "2 x 1 x 1" 3000 --grid 2 1 1
-periodic 4 "4 x 1 x 1" 3000 --grid 4 1 1 --skin 0.1
-periodic 4 "2 x 2 x 1" 3000 --grid 2 2 1
+periodic 2 "2 x 1 x 1" 1000 --grid 2 1 1
+periodic 4 "4 x 1 x 1" 1000 --grid 4 1 1 --skin 0.1
+periodic 4 "2 x 2 x 1" 1000 --grid 2 2 1
 # Past the pile's collapse (chaotic: no reference), where most spheres touch: the checkpoint
 # check with about a thousand contact histories.
 check 2 "2 x 1 x 1" 1 pile 9000 --no-reference
