@@ -126,6 +126,10 @@ public:
     return link_ ? link_->gather_particles(particles_) : particles_;
   }
   const NeighborList<ExecSpace, Precision>& neighbors() const { return neighbors_; }
+  //! The per-slot results of the last force evaluation (a step, the construction or a trim;
+  //! not a checkpoint's restore, which leaves them to the next step): the slots of
+  //! neighbors().cur at the particle Views' positions.
+  const SlotResults<ExecSpace, typename Precision::force>& slot_results() const { return slot_; }
   //! The packed rows the pair launch reads (pair_state.hpp): owned, then ghost rows.
   const PairStateView<device_type, typename Precision::state>& pair_state_rows() const {
     return pair_state_;
