@@ -49,7 +49,7 @@ void write_node(std::ostream& out, const toml::node& n) {
 
 std::string packing_recipe(const toml::table& root) {
   toml::table t = root;
-  for (const char* key : {"render", "probes", "variants"})
+  for (const char* key : {"render", "probes", "variants", "profiles"})
     t.erase(key);
   // [output] every stays: "settled" is tested on the series rows it spaces.
   if (toml::table* out = t["output"].as_table())

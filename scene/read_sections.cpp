@@ -5,6 +5,7 @@
 #include "scene/memory_check.hpp"
 #include "scene/particle_sources.hpp"
 #include "scene/read_parallel.hpp"
+#include "scene/read_profiles.hpp"
 #include "scene/size_distribution.hpp"
 #include "scene/toml_reader.hpp"
 
@@ -37,7 +38,7 @@ public:
     const Fields top(rep_, root_, "",
                      {"simulation", "output", "materials", "interactions", "walls", "particles",
                       "generate", "pack", "probes", "render", "stages", "variants", "quick",
-                      "parallel"});
+                      "parallel", "profiles"});
     scene_.source = source_;
     scene_.name = std::filesystem::path(source_).stem().string();
     simulation(top);
@@ -54,7 +55,8 @@ public:
     render(top);
     stages(top);
     variants(top);
-    read_parallel(rep_, source_, top, scene_.parallel); // scene/read_parallel.cpp
+    read_parallel(rep_, source_, top, scene_.parallel);           // scene/read_parallel.cpp
+    read_profiles(rep_, top, scene_.simulation, scene_.profiles); // scene/read_profiles.cpp
     if (!top.has("output"))
       scene_.output.every = scene_.simulation.duration / 1000;
     return {std::move(scene_), std::move(where_)};

@@ -198,6 +198,17 @@ struct ParallelSection {
   double rebalance_above = 0;
 };
 
+// [profiles] (docs/scene-file.md): binned averages along an axis written to profiles.csv at
+// every series row (kernels/profiles.hpp). Absent: nothing is computed.
+struct ProfilesSection {
+  bool enabled = false;
+  int axis = 2;             // 0, 1, 2: x, y, z
+  int bins = 0;             // equal bins of [lo, hi]
+  std::optional<double> lo; // m; default: simulation.domain_min, else the particles' extent
+  std::optional<double> hi; // m; at the run's start (app/profiles_output.hpp)
+  double cross_section = 0; // m^2: given, or the domain's extent across the axis
+};
+
 struct Scene {
   std::string name;   // from the file name (stem) unless [simulation].name is set
   std::string source; // file path, for messages
@@ -214,6 +225,7 @@ struct Scene {
   std::vector<Stage> stages;
   std::vector<Variant> variants;
   ParallelSection parallel;
+  ProfilesSection profiles;
   // Everything that decides the saved pack, as canonical TOML (packing_recipe.hpp): an earlier
   // run's pack is reused when this and the particles it starts from are the same.
   std::string packing_recipe;

@@ -3,4 +3,4 @@
 set(ROLLDEM_SCENE_SOURCES parse_scene.cpp toml_reader.cpp quick_overlay.cpp read_sections.cpp
   particle_sources.cpp validate_geometry.cpp pack_io.cpp generate_particles.cpp memory_check.cpp
   toml_characters.cpp packing_recipe.cpp pack_jitter.cpp size_distribution.cpp
-  read_parallel.cpp plausibility.cpp lammps_data.cpp)
+  read_parallel.cpp read_profiles.cpp plausibility.cpp lammps_data.cpp)
