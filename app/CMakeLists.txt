@@ -2,7 +2,7 @@ add_library(rolldem_app STATIC run_driver.cpp run_report.cpp series_writer.cpp a
   interrupt.cpp run_checkpoint.cpp wait_policy.cpp
   render_command.cpp validate_command.cpp error_vs_time_command.cpp accuracy_report.cpp
   version_info.cpp backends_command.cpp pressure_series.cpp ensemble_output.cpp
-  vtk_polydata.cpp vtk_collection.cpp import_command.cpp)
+  vtk_polydata.cpp vtk_collection.cpp import_command.cpp profiles_output.cpp)
 # The benchmark's default wall scene lives in the source tree (examples/validation/).
 set_source_files_properties(error_vs_time_command.cpp PROPERTIES COMPILE_DEFINITIONS
   ROLLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,8 +20,8 @@ namespace {
 
 constexpr const char* kMagic = "rolldem checkpoint";
 // 2: watchdog counters; 3: VTK frames; 4: the checksum trailer, the state's time and step in the
-// header, series.csv's hash.
-constexpr std::uint32_t kVersion = 4;
+// header, series.csv's hash; 5: profiles.csv's length, rows and hash.
+constexpr std::uint32_t kVersion = 5;
 constexpr std::uint32_t kByteOrder = 0x01020304; // reads back differently on another byte order
 constexpr char kTrailerTag[8] = {'R', 'D', 'H', 'A', 'S', 'H', '6', '4'};
 constexpr std::size_t kTrailerSize = sizeof kTrailerTag + sizeof(std::uint64_t);
@@ -230,6 +230,9 @@ void RunState::fields(Self& s, Archive& ar) {
   ar("stage_max_overlap", s.stage_max_overlap);
   ar("next_vtk", s.next_vtk);
   ar("vtk_times", s.vtk_times);
+  ar("profiles_bytes", s.profiles_bytes);
+  ar("profiles_rows", s.profiles_rows);
+  ar("profiles_hash", s.profiles_hash);
 }
 
 std::uint64_t scene_file_hash(const std::string& path, bool quick) {

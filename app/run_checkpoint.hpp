@@ -53,10 +53,13 @@ struct RunState {
   double summary_peak_pressure = 0, summary_peak_displacement = 0;
   std::vector<std::string> extra_keys, extra_values; // summary.json entries so far
   std::string pack_path;
-  std::uint64_t series_bytes = 0; // length of series.csv at the checkpoint ...
-  long series_rows = 0;           // ... its rows (header excluded) ...
-  std::uint64_t series_hash = 0;  // ... and the rolldem-hash64 of those bytes
-  long particle_steps = 0;        // work and wall time of the run so far (for summary.json)
+  std::uint64_t series_bytes = 0;   // length of series.csv at the checkpoint ...
+  long series_rows = 0;             // ... its rows (header excluded) ...
+  std::uint64_t series_hash = 0;    // ... and the rolldem-hash64 of those bytes
+  std::uint64_t profiles_bytes = 0; // profiles.csv likewise ([profiles]; 0 without)
+  long profiles_rows = 0;
+  std::uint64_t profiles_hash = 0;
+  long particle_steps = 0; // work and wall time of the run so far (for summary.json)
   double wall_seconds = 0;
   // The run-time watchdog's counters (summary.json, stage report): checks done, deepest overlap
   // fraction seen in the run and in the current stage, and checks done in the current stage.

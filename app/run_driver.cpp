@@ -6,6 +6,7 @@
 #include "app/ensemble_output.hpp"
 #include "app/frame_writer.hpp"
 #include "app/interrupt.hpp"
+#include "app/profiles_output.hpp"
 #include "app/profiling_region.hpp"
 #include "app/progress_meter.hpp"
 #include "app/run_checkpoint.hpp"
@@ -86,7 +87,7 @@ public:
       : scene_(scene), dir_(dir), options_(options),
         link_(sub_domain_of<ExecSpace, P>(scene, options)),
         sim_(simulation_config(scene), ExecSpace(), link_),
-        guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene),
+        guard_(sim_, scene, dir, options.watchdog), series_(sim_, scene), profiles_(sim_, scene),
         vtk_(sim_, scene, dir, options.draws),
         checkpoints_(scene.output.checkpoint_every, scene.output.checkpoint_wall_seconds),
         fingerprint_(run_fingerprint(options.scene_hash, scene)),
@@ -117,6 +118,7 @@ public:
     if (!resumed) {
       remove_run_checkpoints(checkpoint_path()); // a stale one must not be resumed later
       series_.create(dir_ + "/series.csv");
+      profiles_.create(dir_ + "/profiles.csv"); // with [profiles] only
       checkpoints_.start(sim_.time());
     }
     std::fprintf(stderr, "rolldem: scene %s -> %s: %d particles, backend %s, %d thread(s)\n",
@@ -179,6 +181,7 @@ private:
         vtk_.write(sim_);
       if (row) {
         const double ke = series_.write_row(sim_, run.index);
+        profiles_.write_rows(sim_);
         if (plan.settles() && ke < run.settle_energy)
           settled_ = done = true;
       }
@@ -234,8 +237,10 @@ private:
       summary_entries_["inertial_number"] = num("%.4e", inertial);
       series_.track_wall(plan.wall);
     }
-    if (series_.due_now(sim_))
+    if (series_.due_now(sim_)) {
       series_.write_row(sim_, index); // row at the stage's start
+      profiles_.write_rows(sim_);
+    }
     if (frames_->due(sim_.time()))
       frames_->write(sim_);
     if (vtk_.due(sim_.time()))
@@ -340,6 +345,7 @@ private:
     s.wall_start = run.wall_start;
     s.settle_energy = run.settle_energy;
     series_.save(s);
+    profiles_.save(s);
     s.next_checkpoint = checkpoints_.next_time();
     s.next_frame = frames_->next_time();
     s.frame_index = frames_->frames();
@@ -418,7 +424,8 @@ private:
     if (s.stage < 0 || static_cast<size_t>(s.stage) >= stages.size())
       throw checkpoint::Error(path + ": stage " + std::to_string(s.stage) + " does not exist");
     vtk_.check_resumable(sim_, s.vtk_times);
-    series_.restore(s, dir_ + "/series.csv"); // checks, then cuts the rows after the checkpoint
+    series_.restore(s, dir_ + "/series.csv");     // checks, then cuts the rows after the checkpoint
+    profiles_.restore(s, dir_ + "/profiles.csv"); // likewise, with [profiles]
     if (path != checkpoint_path()) {
       // The damaged checkpoint is kept aside; the previous one, copied, is the current one now.
       const std::string cur = checkpoint_path();
@@ -567,6 +574,7 @@ private:
   Simulation<ExecSpace, P> sim_;
   RunGuard<ExecSpace, P> guard_;
   SeriesOutput<ExecSpace, P> series_;
+  ProfilesOutput<ExecSpace, P> profiles_; // profiles.csv, with [profiles]
   VtkOutput<decltype(sim_)> vtk_; // templated on the simulation type, whatever its parameters
   std::unique_ptr<FrameWriter<ExecSpace, P>> frames_;
   CheckpointPolicy checkpoints_;

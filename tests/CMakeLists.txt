@@ -210,3 +210,11 @@ set_tests_properties(test_pair_histories PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=
 # Periodic boundaries: pairs across faces bit for bit as inside, momentum, re-entry, checkpoints.
 rolldem_add_kernel_test(test_periodic test_periodic.cpp)
 target_link_libraries(test_periodic PRIVATE rolldem_render)
+# Binned profiles (kernels/profiles.hpp): hand computation, sum rules, periodic faces.
+rolldem_add_kernel_test(test_profiles test_profiles.cpp)
+# The [profiles] section's keys and errors (host).
+rolldem_add_host_test(test_profiles_scene test_profiles_scene.cpp)
+target_link_libraries(test_profiles_scene PRIVATE rolldem_scene)
+# A scene with [profiles] writes profiles.csv with the documented header (one without: none),
+# and a resumed run continues it byte for byte.
+add_test(NAME profiles_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_profiles_run.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})

@@ -276,7 +276,7 @@ TEST_F(RunCheckpoint, ForeignAndTruncatedFilesAreRefused) {
     ADD_FAILURE() << "read";
   } catch (const checkpoint::Error& e) {
     EXPECT_NE(std::string(e.what()).find("checkpoint format version 3, this rolldem reads "
-                                         "version 4"),
+                                         "version 5"),
               std::string::npos)
         << e.what();
   }
