@@ -9,9 +9,14 @@
 // - periodic boxes: a pair across a face (along the profile's axis and across it, and with a
 //   sphere past the face as between list builds) gives the contact stress of the same pair
 //   inside; a sphere cut by a periodic face counts its cap on the other side;
+// - through Simulation (its list's image codes and slot forces, as app/profiles_output.hpp reads
+//   them): a touching pair straddling a periodic face has the profiles of the same pair inside;
 // - Serial and the other backends give the same bits.
 #include "backends.hpp"
 #include "kernels/profiles.hpp"
+#include "kernels/simulation.hpp"
+#include "setup/simulation_config.hpp"
+#include "validate/scene_builders.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -312,6 +317,70 @@ TYPED_TEST(Profiles, ASphereCutByAPeriodicFaceCountsItsCapOnTheOtherSide) {
     EXPECT_NEAR(sums[0].solid_volume, whole - upper, 1e-16) << "z " << z;
     EXPECT_NEAR(sums[0].solid_volume + sums[1].solid_volume, whole, 1e-17) << "z " << z;
     EXPECT_NEAR(sums[0].momentum[2] + sums[1].momentum[2], 6.0, 1e-14) << "z " << z;
+  }
+}
+
+// The profiles of a simulation's current state, as app/profiles_output.hpp computes them.
+template <class Sim>
+std::vector<ProfileRow> rows_of(const ProfileBins& bins, const Sim& sim) {
+  const auto& p = sim.particles();
+  const auto& nb = sim.neighbors();
+  const auto sums =
+      profile_sums(bins, p.x, p.v, p.mass, p.radius, sim.n(), nb.index.owner, nb.cur.neighbors,
+                   nb.cur.image, sim.slot_results().force, nb.pairs);
+  std::vector<ProfileRow> rows;
+  for (int b = 0; b < bins.bins; ++b)
+    rows.push_back(profile_row(bins, b, sums[b]));
+  return rows;
+}
+
+TYPED_TEST(Profiles, ASimulatedPairAcrossAPeriodicFaceHasTheProfilesOfThePairInside) {
+  using namespace rolldem::validation;
+  constexpr double r = 1.0 / 64, lo = 0.5, length = 0.125; // the box of tests/test_periodic.cpp
+  auto scene_of = [&](double za, double zb, bool periodic) {
+    scene::Scene s = empty_scene({glass_material("g", 0.75, 30, 0)});
+    // Touching (overlap 0.037 r), sliding past each other along x: normal and tangential force.
+    s.particles = {ball(r, {0.56, 0.5625, za}, {0.01, 0, 0}, "g"),
+                   ball(r, {0.57, 0.5625, zb}, {-0.01, 0, 0.001}, "g")};
+    if (periodic) {
+      s.simulation.periodic = {false, false, true};
+      s.simulation.domain_min = scene::Vec3d{-10, -10, lo};
+      s.simulation.domain_max = scene::Vec3d{10, 10, lo + length};
+    }
+    return s;
+  };
+  // Inside: z 0.55 -> 0.579 across the bins' face at 0.5625. Periodic: the same pair two bins
+  // (0.0625) up, straddling the face at 0.625: b at 0.6415 - 0.125 = 0.5165.
+  Simulation<TypeParam> in(simulation_config(scene_of(0.55, 0.579, false)));
+  Simulation<TypeParam> per(simulation_config(scene_of(0.6125, 0.5165, true)));
+  for (int step = 0; step < 3; ++step) { // the overlap pushes them apart within some 20 steps
+    in.step();
+    per.step();
+  }
+  ProfileBins bins;
+  bins.axis = 2;
+  bins.bins = 4;
+  bins.lo = lo;
+  bins.hi = lo + length;
+  bins.cross_section = 0.01;
+  const auto a = rows_of(bins, in);
+  bins.box = per.periodic_box();
+  ASSERT_TRUE(bins.periodic());
+  const auto b = rows_of(bins, per);
+  double scale = 0;
+  for (const auto& row : a)
+    for (double c : row.contact)
+      scale = std::max(scale, std::abs(c));
+  ASSERT_GT(a[1].contact[2], 0) << "the pair is in contact, compressed";
+  ASSERT_GT(a[2].contact[2], 0) << "its branch vector crosses into bin 2";
+  ASSERT_NE(a[1].contact[4], 0) << "an oblique pair";
+  for (int k = 0; k < 4; ++k) {
+    const ProfileRow &x = a[k], &y = b[(k + 2) % 4];
+    EXPECT_NEAR(x.solid_fraction, y.solid_fraction, 1e-12) << "bin " << k;
+    for (int d = 0; d < 3; ++d)
+      EXPECT_NEAR(x.velocity[d], y.velocity[d], 1e-12) << "bin " << k;
+    for (int q = 0; q < 9; ++q)
+      EXPECT_NEAR(x.contact[q], y.contact[q], 1e-9 * scale) << "bin " << k << " contact " << q;
   }
 }
 
