@@ -90,6 +90,13 @@ public:
     s.profiles_rows = writer_->rows();
     s.profiles_hash = writer_->hash();
   }
+  //! Throws checkpoint::Error, the file unchanged, if `path` does not hold what the checkpoint
+  //! recorded (a resumed run checks every file before it cuts any).
+  void check_resumable(const RunState& s, const std::string& path) const {
+    if (enabled_)
+      SeriesWriter::check_resumable(path, columns_, s.profiles_bytes, s.profiles_rows,
+                                    s.profiles_hash);
+  }
   //! Continues `path` after the rows the checkpoint recorded (checked, then cut back).
   void restore(const RunState& s, const std::string& path) {
     if (enabled_)

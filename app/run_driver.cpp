@@ -424,6 +424,7 @@ private:
     if (s.stage < 0 || static_cast<size_t>(s.stage) >= stages.size())
       throw checkpoint::Error(path + ": stage " + std::to_string(s.stage) + " does not exist");
     vtk_.check_resumable(sim_, s.vtk_times);
+    profiles_.check_resumable(s, dir_ + "/profiles.csv"); // before series.csv is cut
     series_.restore(s, dir_ + "/series.csv");     // checks, then cuts the rows after the checkpoint
     profiles_.restore(s, dir_ + "/profiles.csv"); // likewise, with [profiles]
     if (path != checkpoint_path()) {

@@ -73,10 +73,12 @@ void check_rows(const std::string& path, const std::string& text, std::size_t he
 
 } // namespace
 
-SeriesWriter::SeriesWriter(const std::string& path, const std::vector<std::string>& columns,
-                           std::uint64_t keep_bytes, long rows, std::uint64_t hash)
-    : n_columns_(columns.size()), bytes_(keep_bytes), rows_(rows) {
-  const std::string h = header(columns);
+namespace {
+
+// The recorded part of `path` (header and rows, as a checkpoint recorded them), checked; its
+// bytes are returned.
+std::string recorded_part(const std::string& path, const std::string& h, std::size_t n_columns,
+                          std::uint64_t keep_bytes, long rows, std::uint64_t hash) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec)
@@ -99,14 +101,29 @@ SeriesWriter::SeriesWriter(const std::string& path, const std::vector<std::strin
                             ": its column header differs from the scene's (" +
                             h.substr(0, h.size() - 1) + "); run without --resume to start again");
   }
-  check_rows(path, kept, h.size(), n_columns_, rows);
-  hash_.add(kept);
-  if (hash_.value() != hash)
+  check_rows(path, kept, h.size(), n_columns, rows);
+  Hash64 sum;
+  sum.add(kept);
+  if (sum.value() != hash)
     throw checkpoint::Error(path + " is damaged: its first " + std::to_string(keep_bytes) +
                             " bytes (header and " + std::to_string(rows) +
                             " rows) are not those the checkpoint recorded (checksum " +
-                            Hash64::to_hex(hash_.value()) + ", recorded " + Hash64::to_hex(hash) +
+                            Hash64::to_hex(sum.value()) + ", recorded " + Hash64::to_hex(hash) +
                             "); run without --resume to start again");
+  return kept;
+}
+
+} // namespace
+
+void SeriesWriter::check_resumable(const std::string& path, const std::vector<std::string>& columns,
+                                   std::uint64_t keep_bytes, long rows, std::uint64_t hash) {
+  recorded_part(path, header(columns), columns.size(), keep_bytes, rows, hash);
+}
+
+SeriesWriter::SeriesWriter(const std::string& path, const std::vector<std::string>& columns,
+                           std::uint64_t keep_bytes, long rows, std::uint64_t hash)
+    : n_columns_(columns.size()), bytes_(keep_bytes), rows_(rows) {
+  hash_.add(recorded_part(path, header(columns), n_columns_, keep_bytes, rows, hash));
   std::filesystem::resize_file(path, keep_bytes);
   out_.open(path, std::ios::binary | std::ios::app);
   if (!out_)

@@ -23,6 +23,10 @@ public:
   // "PATH:LINE:COLUMN: ..." where a row is malformed, else naming the file as damaged.
   SeriesWriter(const std::string& path, const std::vector<std::string>& columns,
                std::uint64_t keep_bytes, long rows, std::uint64_t hash);
+  //! The checks of the continuing constructor alone (the file unchanged): a resumed run checks
+  //! every file it continues before it cuts any.
+  static void check_resumable(const std::string& path, const std::vector<std::string>& columns,
+                              std::uint64_t keep_bytes, long rows, std::uint64_t hash);
   void write_row(const std::vector<double>& values);
   size_t columns() const { return n_columns_; }
   std::uint64_t bytes() const { return bytes_; } // written so far, header included

@@ -4,7 +4,9 @@
 #   - the file has the documented header and one row per (series row, bin), every row complete;
 #     the same scene without [profiles] writes none (and removes an older run's);
 #   - a run stopped by SIGTERM, and one killed by SIGKILL after a checkpoint with a row cut off
-#     in mid-write, resume to profiles.csv and series.csv byte-identical to the uninterrupted run.
+#     in mid-write, resume to profiles.csv and series.csv byte-identical to the uninterrupted run;
+#   - a resume whose profiles.csv was changed in its recorded part is refused (exit 2) before
+#     series.csv is cut.
 set -euo pipefail
 rolldem=$1
 src=$2
@@ -81,4 +83,17 @@ printf '0.0123,3,0.004,0.006,0.5' >> "$out/b/profiles.csv"
 run "$scene" --resume "$out/b" 2>"$out/b2.log" || { cat "$out/b2.log" >&2; fail "resume after SIGKILL failed"; }
 grep -q "resumed profiles from" "$out/b2.log" || { cat "$out/b2.log" >&2; fail "B: the run did not resume"; }
 same "$out/b"
+# A damaged profiles.csv is refused before anything is changed (exit 2): series.csv is not cut.
+"$rolldem" run "$scene" --backend serial --quiet --out "$out/c" 2>/dev/null &
+pid=$!
+wait_for "$pid" "$out/c/series.csv" 8 "$out/c/checkpoint.bin"
+kill -KILL "$pid"
+set +e; wait "$pid" 2>/dev/null; set -e
+sed -i '3s/^0,1,/0,2,/' "$out/c/profiles.csv" # a recorded row changed
+cp "$out/c/series.csv" "$out/c/series.before"
+set +e; run "$scene" --resume "$out/c" 2>"$out/c2.log"; rc=$?; set -e
+[ "$rc" = 2 ] || { cat "$out/c2.log" >&2; fail "a damaged profiles.csv: exit status $rc, not 2"; }
+grep -q "profiles.csv" "$out/c2.log" || { cat "$out/c2.log" >&2; fail "the refusal does not name profiles.csv"; }
+cmp -s "$out/c/series.csv" "$out/c/series.before" || fail "the refused resume changed series.csv"
+echo "a damaged profiles.csv: refused ($(grep -o 'profiles.csv[^;]*' "$out/c2.log" | head -1))"
 echo "profiles_run: 1 passed, 0 failed"
