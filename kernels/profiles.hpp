@@ -131,6 +131,19 @@ KOKKOS_INLINE_FUNCTION real segment_in_bin(const ProfileBins& bins, real a, real
   return w;
 }
 
+//! out += body(k, out) for k < count over the team: on CPUs, where a team is one thread, a plain
+//! loop in index order; on GPUs the team's reduction.
+template <bool Host, class Member, class Body, class T>
+KOKKOS_INLINE_FUNCTION void team_sum(const Member& team, int count, const Body& body, T& out) {
+  if constexpr (Host) {
+    (void)team;
+    for (int k = 0; k < count; ++k)
+      body(k, out);
+  } else {
+    Kokkos::parallel_reduce(Kokkos::TeamThreadRange(team, count), body, out);
+  }
+}
+
 //! The raw sums of one bin, as the launch returns them.
 struct ProfileBinSums {
   double solid_volume = 0; // m^3 of sphere inside the bin
@@ -173,6 +186,33 @@ profile_sums(const ProfileBins& bins, const XView& x, const VView& v, const Scal
   constexpr bool host =
       Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename XView::memory_space>::accessible;
   const policy teams = host ? policy(bins.bins, 1) : policy(bins.bins, Kokkos::AUTO);
+  // Each slot once: where its branch vector starts along the axis and its length there (a pair
+  // apart: a point far beyond every bin), and its nine products f_ji,a l_b; the teams then stream
+  // these instead of gathering both particles' positions for every bin.
+  using mem = typename XView::memory_space;
+  Kokkos::View<real* [2], Kokkos::LayoutRight, mem> seg(
+      Kokkos::view_alloc("profile_segments", Kokkos::WithoutInitializing), n_slots);
+  Kokkos::View<real* [9], Kokkos::LayoutRight, mem> prod(
+      Kokkos::view_alloc("profile_products", Kokkos::WithoutInitializing), n_slots);
+  Kokkos::parallel_for(
+      "rolldem::profile_slots", Kokkos::RangePolicy<exec>(0, n_slots), KOKKOS_LAMBDA(const int s) {
+        const real f[3] = {-static_cast<real>(force(s, 0)), -static_cast<real>(force(s, 1)),
+                           -static_cast<real>(force(s, 2))};
+        if (f[0] == 0 && f[1] == 0 && f[2] == 0) { // apart
+          seg(s, 0) = real(1e300);                 // a point beyond every bin: in none
+          seg(s, 1) = 0;
+          return;
+        }
+        const int i = owner(s), j = neighbors(s);
+        const Vec3 sh = periodic_list ? pb.box.shift<real>(image(s)) : Vec3{0, 0, 0};
+        const real l[3] = {(static_cast<real>(x(j, 0)) + sh.x) - static_cast<real>(x(i, 0)),
+                           (static_cast<real>(x(j, 1)) + sh.y) - static_cast<real>(x(i, 1)),
+                           (static_cast<real>(x(j, 2)) + sh.z) - static_cast<real>(x(i, 2))};
+        seg(s, 0) = pb.wrapped(x(i, a));
+        seg(s, 1) = l[a];
+        for (int q = 0; q < 9; ++q)
+          prod(s, q) = f[tensor_a(q)] * l[tensor_b(q)];
+      });
   Kokkos::parallel_for(
       "rolldem::profiles", teams, KOKKOS_LAMBDA(const member& team) {
         const int b = team.league_rank();
@@ -180,8 +220,8 @@ profile_sums(const ProfileBins& bins, const XView& x, const VView& v, const Scal
         const bool last = b == pb.bins - 1;
         // Volume, mass and momentum.
         ProfileSums<5> m;
-        Kokkos::parallel_reduce(
-            Kokkos::TeamThreadRange(team, n),
+        team_sum<host>(
+            team, n,
             [&](const int i, ProfileSums<5>& acc) {
               const real r = radius(i);
               const real w = sphere_in_bin(pb, pb.wrapped(x(i, a)), r, e0, e1);
@@ -199,8 +239,8 @@ profile_sums(const ProfileBins& bins, const XView& x, const VView& v, const Scal
           u[d] = m.s[1] > 0 ? m.s[2 + d] / m.s[1] : real(0);
         // Fluctuations about the bin's mean velocity.
         ProfileSums<6> k;
-        Kokkos::parallel_reduce(
-            Kokkos::TeamThreadRange(team, n),
+        team_sum<host>(
+            team, n,
             [&](const int i, ProfileSums<6>& acc) {
               const real w = sphere_in_bin(pb, pb.wrapped(x(i, a)), radius(i), e0, e1);
               if (w == 0)
@@ -213,23 +253,14 @@ profile_sums(const ProfileBins& bins, const XView& x, const VView& v, const Scal
             k);
         // Contacts: the part of each branch vector inside the bin.
         ProfileSums<9> c;
-        Kokkos::parallel_reduce(
-            Kokkos::TeamThreadRange(team, n_slots),
+        team_sum<host>(
+            team, n_slots,
             [&](const int s, ProfileSums<9>& acc) {
-              const real f[3] = {-static_cast<real>(force(s, 0)), -static_cast<real>(force(s, 1)),
-                                 -static_cast<real>(force(s, 2))};
-              if (f[0] == 0 && f[1] == 0 && f[2] == 0)
-                return; // apart
-              const int i = owner(s), j = neighbors(s);
-              const Vec3 sh = periodic_list ? pb.box.shift<real>(image(s)) : Vec3{0, 0, 0};
-              const real l[3] = {(static_cast<real>(x(j, 0)) + sh.x) - static_cast<real>(x(i, 0)),
-                                 (static_cast<real>(x(j, 1)) + sh.y) - static_cast<real>(x(i, 1)),
-                                 (static_cast<real>(x(j, 2)) + sh.z) - static_cast<real>(x(i, 2))};
-              const real w = segment_in_bin(pb, pb.wrapped(x(i, a)), l[a], e0, e1, last);
+              const real w = segment_in_bin(pb, seg(s, 0), seg(s, 1), e0, e1, last);
               if (w == 0)
                 return;
               for (int q = 0; q < 9; ++q)
-                acc.s[q] += w * f[tensor_a(q)] * l[tensor_b(q)];
+                acc.s[q] += w * prod(s, q);
             },
             c);
         Kokkos::single(Kokkos::PerTeam(team), [&]() {
