@@ -182,7 +182,9 @@ void mark_near_walls(const ParticleViews<Device, P>& p, const WallSet& walls, re
         unsigned bits = 0;
         for (int w = 0; w < walls.n; ++w)
           bits |= dot(xi - walls.w[w].point, walls.w[w].normal) < reach ? 1u << w : 0u;
-        near(i) = bits;
+        // A fixed particle (inverse mass 0) meets no wall: it would move nothing, and its
+        // infinite inertia has no place in the wall law.
+        near(i) = p.inv_mass(i) == 0 ? 0u : bits;
       });
 }
 

@@ -365,7 +365,9 @@ double Simulation<ExecSpace, P>::kinetic_energy() const {
       "rolldem::kinetic_energy", Kokkos::RangePolicy<ExecSpace>(space_, 0, p.n),
       KOKKOS_LAMBDA(const int i, double& sum) {
         const Vec3 v = vec_cast<real>(load3(p.v, i)), w = vec_cast<real>(load3(p.omega, i));
-        sum += 0.5 * p.mass(i) * dot(v, v) + 0.5 / p.inv_inertia(i) * dot(w, w);
+        // A fixed particle's inverse inertia is 0 (it is at rest: no rotational energy).
+        const real rot = p.inv_inertia(i) > 0 ? 0.5 / p.inv_inertia(i) * dot(w, w) : 0.0;
+        sum += 0.5 * p.mass(i) * dot(v, v) + rot;
       },
       ke);
   return link_ ? link_->sum_over_ranks(ke) : ke;

@@ -95,7 +95,9 @@ struct WatchdogScanFunctor {
       s.max_speed = speed;
       s.fastest = i;
     }
-    s.kinetic += real(0.5) * mi * speed2 + real(0.5) / p.inv_inertia(i) * dot(wi, wi);
+    // A fixed particle's inverse inertia is 0 (it is at rest: no rotational energy).
+    const real ii = p.inv_inertia(i);
+    s.kinetic += real(0.5) * mi * speed2 + (ii > 0 ? real(0.5) / ii * dot(wi, wi) : real(0));
     // The unwrapped height: a wrap across a periodic face releases no potential energy.
     const Vec3 xu{unwrapped(p, box, i, 0), unwrapped(p, box, i, 1), unwrapped(p, box, i, 2)};
     s.potential -= mi * dot(gravity, xu);

@@ -220,3 +220,6 @@ target_link_libraries(test_profiles_scene PRIVATE rolldem_scene)
 # A scene with [profiles] writes profiles.csv with the documented header (one without: none),
 # and a resumed run continues it byte for byte.
 add_test(NAME profiles_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_profiles_run.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+# examples/periodic_chute.toml --quick: the fixed base held, the flow wrapped across the faces.
+add_test(NAME periodic_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_periodic_chute.sh $<TARGET_FILE:rolldem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(periodic_chute PROPERTIES LABELS slow TIMEOUT 600)

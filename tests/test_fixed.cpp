@@ -2,9 +2,12 @@
 // every backend: a square of four touching fixed spheres holds a fifth one dropped into its
 // hollow. The fixed ones keep their positions bit for bit and stay at rest; the free one comes
 // to rest at the hollow's height (the neighbours feel the fixed spheres, as walls of infinite
-// mass); the list has no slot between two fixed spheres although they touch.
+// mass); the list has no slot between two fixed spheres although they touch; the fixed spheres
+// press into a floor but meet no wall (no infinite inertia in the wall law); the energies and
+// the watchdog stay finite.
 #include "backends.hpp"
 #include "kernels/simulation.hpp"
+#include "kernels/watchdog.hpp"
 #include "scene/read_groups.hpp"
 #include "setup/simulation_config.hpp"
 #include "validate/scene_builders.hpp"
@@ -37,6 +40,8 @@ TYPED_TEST(Fixed, FixedSquareHoldsASphereInItsHollow) {
     for (double y : {-r, r})
       s.particles.push_back(ball(r, {x, y, 0}, {0.1, 0, 0}, "base")); // held at rest anyway
   s.particles.push_back(ball(r, {0, 0, 1.6 * r}, {0, 0, 0}, "g"));
+  // A rough floor the fixed spheres press into (a base lying on a plane): they meet no wall.
+  s.walls = {plane_wall("floor", {0, 0, -0.995 * r}, {0, 0, 1}, "base")};
   scene::Group g;
   g.name = "base";
   g.material = "base";
@@ -68,6 +73,11 @@ TYPED_TEST(Fixed, FixedSquareHoldsASphereInItsHollow) {
         ASSERT_EQ(w(at[id], d), 0.0);
       }
   }
+  sim.step(true); // a recording step: wall loads and the energies, all finite
+  EXPECT_TRUE(std::isfinite(sim.kinetic_energy()));
+  EXPECT_EQ(sim.wall_loads()[0].contacts, 0) << "a fixed sphere met the wall";
+  Watchdog<TypeParam> dog(sim);
+  EXPECT_FALSE(dog.check(sim).has_value()) << "the watchdog refused the state";
   const auto at = sim.index_of_ids();
   const auto x = host(sim.particles().x), v = host(sim.particles().v);
   const auto f = host(sim.particles().force);
