@@ -1,5 +1,6 @@
 # The engine: kernels templated on the execution space and the precision, instantiated once per
-# backend and precision in its own translation unit (generated from simulation_instance.cpp.in).
+# backend and precision in its own translation unit (generated from simulation_instance.cpp.in),
+# and the Hooke law's force kernels per backend and precision in another (hooke_instance.cpp.in).
 # Depends on Kokkos only: no scene/, setup/, app/ or render/ header is included here (setup/
 # turns a scene into a SimulationConfig).
 set(ROLLDEM_PRECISIONS "double;mixed;float" CACHE STRING
@@ -38,6 +39,10 @@ foreach(backend IN LISTS backends)
     set(ROLLDEM_POLICY ${policy_${p}})
     set(out ${CMAKE_CURRENT_BINARY_DIR}/simulation_${backend}_${p}.cpp)
     configure_file(simulation_instance.cpp.in ${out} @ONLY)
+    list(APPEND instances ${out})
+    # The Hooke law's force kernels: a unit of their own (force_dispatch.hpp), compiled beside it.
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/simulation_${backend}_${p}_hooke.cpp)
+    configure_file(hooke_instance.cpp.in ${out} @ONLY)
     list(APPEND instances ${out})
   endforeach()
 endforeach()

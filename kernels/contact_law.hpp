@@ -1,5 +1,6 @@
-// The contact law of one contact: Hertz normal force with restitution-calibrated damping,
-// Mindlin-type tangential history spring capped by Coulomb friction, and rolling resistance
+// The contact law of one contact: Hertz normal force with restitution-calibrated damping and a
+// Mindlin-type tangential history spring (HertzLaw), or LAMMPS's linear spring-dashpot with
+// history (HookeLaw), either capped by Coulomb friction, and rolling resistance
 // (none / CDT = paper eq. (5) / EPSD = Ai et al. 2011 model C). Compile-time switches remove
 // the code a scene does not need; the same function serves particle pairs and walls.
 #pragma once
@@ -33,7 +34,7 @@ struct ContactResultT {
   Vec3 force;      // on i
   Vec3 n_cross_ft; // n x (tangential force on i): torque on i = lever n x f_t
   Vec3 rolling;    // rolling resistance moment on i (on j: its opposite)
-  T fn;            // magnitude of the normal force (>= 0)
+  T fn;            // the normal force (>= 0; Hooke without limit_damping: < 0 when it pulls)
   // Total torque on i about its centre.
   KOKKOS_FORCEINLINE_FUNCTION Vec3 torque(T lever) const { return lever * n_cross_ft + rolling; }
 };
@@ -117,47 +118,101 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3T<T> epsd_moment(const PairParamsT<T>& p,
   return capped_rolling_moment(spring, (-c_r) * w_roll, p.mu_r * c.r_eff * fn);
 }
 
+// What a law's normal part gives the shared tangential and rolling parts of one contact.
+template <class T>
+struct NormalPartT {
+  T fn;  // the normal force on the pair, along -n on i (Hooke without limit_damping: may be < 0)
+  T cap; // |fn|: what the Coulomb and rolling limits scale with
+  T s_n; // the normal stiffness dF_n/d(delta): EPSD's rolling stiffness scales with it
+  T k_t; // tangential spring stiffness (Friction)
+  T c_t; // tangential dashpot coefficient, f = -c_t u_t (Friction and Damping)
+};
+
+//! Hertz: F = 4/3 E* sqrt(R*) delta^{3/2} + gamma_n sqrt(m* S_n) delta-dot, S_n = 2 E* sqrt(R*
+//! delta), F >= 0; tangential S_t = 8 G* sqrt(R* delta), dashpot gamma_n sqrt(m* S_t).
+struct HertzLaw {
+  static constexpr ContactLaw kind = ContactLaw::Hertz;
+  template <bool Damping, class T>
+  KOKKOS_FORCEINLINE_FUNCTION static NormalPartT<T> normal(const PairParamsT<T>& p,
+                                                           const ContactKinematicsT<T>& c) {
+    NormalPartT<T> out;
+    const T sqrt_rd = math::sqrt(c.r_eff * c.delta);
+    out.s_n = 2 * p.e_star * sqrt_rd;        // normal tangent stiffness dF_n/d(delta)
+    T fn = T(2.0 / 3.0) * out.s_n * c.delta; // 4/3 E* sqrt(R*) delta^{3/2}
+    out.c_t = 0;
+    if constexpr (Damping) {
+      const T damp_n = math::sqrt(c.m_eff * out.s_n); // sqrt(m* S_n)
+      fn += p.gamma_n * damp_n * dot(c.dv_pred, c.n);
+      // sqrt(m* S_t) = sqrt(m* S_n) sqrt(4 G*/E*): the second factor is a pair constant.
+      out.c_t = p.gamma_n * damp_n * p.sqrt_st_over_sn;
+    }
+    fn = math::max(fn, T(0)); // no attraction
+    out.fn = fn;
+    out.cap = fn;
+    out.k_t = 8 * p.g_star * sqrt_rd;
+    return out;
+  }
+};
+
+//! Hooke (LAMMPS gran/hooke/history): F = kn delta + m* gamma_n delta-dot, floored at 0 with
+//! limit_damping (per pair, a select); tangential spring kt, dashpot m* gamma_t. gamma_n and
+//! gamma_t are per unit effective mass [1/s], as LAMMPS's.
+struct HookeLaw {
+  static constexpr ContactLaw kind = ContactLaw::Hooke;
+  template <bool Damping, class T>
+  KOKKOS_FORCEINLINE_FUNCTION static NormalPartT<T> normal(const PairParamsT<T>& p,
+                                                           const ContactKinematicsT<T>& c) {
+    NormalPartT<T> out;
+    T fn = p.kn() * c.delta;
+    out.c_t = 0;
+    if constexpr (Damping) {
+      fn += c.m_eff * p.hooke_gamma_n() * dot(c.dv_pred, c.n);
+      out.c_t = c.m_eff * p.hooke_gamma_t();
+    }
+    fn = p.limit_damping ? math::max(fn, T(0)) : fn;
+    out.fn = fn;
+    out.cap = fn < 0 ? -fn : fn;
+    out.s_n = p.kn();
+    out.k_t = p.kt();
+    return out;
+  }
+};
+
 // The law itself, branch-free (selects only), so that a loop over contacts vectorises.
+// Law: HertzLaw or HookeLaw (its normal part; tangential and rolling parts are shared).
 // shear: tangential spring displacement of this contact (history, updated in place);
 // spring: the rolling spring moment of CDT or EPSD (history, updated in place; unused otherwise).
 // The overlap must be >= 0 (a pair kernel passes 0 for pairs apart and discards the result).
-template <bool Friction, bool Damping, RollingModels Rolling, class T>
+template <bool Friction, bool Damping, RollingModels Rolling, class Law = HertzLaw, class T>
 KOKKOS_FORCEINLINE_FUNCTION ContactResultT<T>
 contact_force(const PairParamsT<T>& p, const ContactKinematicsT<T>& c, const StepConstantsT<T>& k,
               Vec3T<T>& shear, Vec3T<T>& spring) {
   using Vec3 = Vec3T<T>;
   ContactResultT<T> out;
-  const T sqrt_rd = math::sqrt(c.r_eff * c.delta);
-  const T s_n = 2 * p.e_star * sqrt_rd; // normal tangent stiffness dF_n/d(delta)
-  T fn = T(2.0 / 3.0) * s_n * c.delta;  // 4/3 E* sqrt(R*) delta^{3/2}
-  T damp_n = 0;                         // sqrt(m* S_n)
-  if constexpr (Damping) {
-    damp_n = math::sqrt(c.m_eff * s_n);
-    fn += p.gamma_n * damp_n * dot(c.dv_pred, c.n);
-  }
-  fn = math::max(fn, T(0)); // no attraction
-  out.fn = fn;
-  out.force = (-fn) * c.n;
+  const NormalPartT<T> nrm = Law::template normal<Damping>(p, c);
+  const T fn = nrm.cap;
+  out.fn = nrm.fn;
+  out.force = (-nrm.fn) * c.n;
   out.n_cross_ft = {0, 0, 0};
   out.rolling = {0, 0, 0};
 
   if constexpr (Friction) {
-    const T s_t = 8 * p.g_star * sqrt_rd;
+    const T s_t = nrm.k_t;
     const Vec3 v_c = c.dv + cross(c.w_lever, c.n);
     const Vec3 v_t = v_c - dot(v_c, c.n) * c.n;
     shear = rotate_into_plane(shear, c.n);
     shear += k.dt_hist * v_t;
     Vec3 f_damp{0, 0, 0};
-    // sqrt(m* S_t) = sqrt(m* S_n) sqrt(4 G*/E*): the second factor is a pair constant.
     if constexpr (Damping) {
       const Vec3 u_c = c.dv_pred + cross(c.w_lever_pred, c.n);
       const Vec3 u_t = u_c - dot(u_c, c.n) * c.n;
-      f_damp = (-p.gamma_n * damp_n * p.sqrt_st_over_sn) * u_t;
+      f_damp = (-nrm.c_t) * u_t;
     }
     const Vec3 f_spring = (-s_t) * shear + f_damp;
     const T f_max = p.mu * fn;
     const T f_mag2 = dot(f_spring, f_spring);
-    // Sliding: cap at Coulomb and reset the spring so it holds the capped force.
+    // Sliding: cap at Coulomb and reset the spring so it holds the capped force (LAMMPS's
+    // rescaling: shear = (f_max/|f|) (shear + c_t u_t / k_t) - c_t u_t / k_t).
     const bool slide = f_mag2 > f_max * f_max;
     const Vec3 f_t = (slide ? f_max / math::sqrt(f_mag2) : T(1)) * f_spring;
     shear = select(slide, (T(-1) / s_t) * (f_t - f_damp), shear);
@@ -170,11 +225,11 @@ contact_force(const PairParamsT<T>& p, const ContactKinematicsT<T>& c, const Ste
   if constexpr (Rolling == kCdtBit) {
     out.rolling = cdt_moment(p, c, fn, k, spring);
   } else if constexpr (Rolling == kEpsdBit) {
-    out.rolling = epsd_moment(p, c, fn, s_n, k, spring);
+    out.rolling = epsd_moment(p, c, fn, nrm.s_n, k, spring);
   } else if constexpr (Rolling == kCdtAndEpsd) { // both: the pair's model decides
     Vec3 s_cdt = spring, s_epsd = spring;
     const Vec3 m_cdt = cdt_moment(p, c, fn, k, s_cdt);
-    const Vec3 m_epsd = epsd_moment(p, c, fn, s_n, k, s_epsd);
+    const Vec3 m_epsd = epsd_moment(p, c, fn, nrm.s_n, k, s_epsd);
     const bool cdt = p.rolling == RollingModel::Cdt, epsd = p.rolling == RollingModel::Epsd;
     out.rolling = select(cdt, m_cdt, select(epsd, m_epsd, Vec3{0, 0, 0}));
     spring = select(cdt, s_cdt, select(epsd, s_epsd, spring));
@@ -187,20 +242,20 @@ contact_force(const PairParamsT<T>& p, const ContactKinematicsT<T>& c, const Ste
 // dt: the step CDT's stick spring is sized for (Simulation::stick_dt); dt_hist: the time the
 // histories advance by, dt in a step and 0 when the forces of the current state are re-evaluated
 // (set-up, stage changes).
-template <bool Friction, bool Damping, RollingModels Rolling, class T>
+template <bool Friction, bool Damping, RollingModels Rolling, class Law = HertzLaw, class T>
 KOKKOS_FORCEINLINE_FUNCTION ContactResultT<T>
 contact_force(const PairParamsT<T>& p, const ContactKinematicsT<T>& c, real dt, real dt_hist,
               Vec3T<T>& shear, Vec3T<T>& spring) {
-  return contact_force<Friction, Damping, Rolling>(p, c, StepConstantsT<T>::of(dt, dt_hist), shear,
-                                                   spring);
+  return contact_force<Friction, Damping, Rolling, Law>(p, c, StepConstantsT<T>::of(dt, dt_hist),
+                                                        shear, spring);
 }
 
 // A step's evaluation: the histories advance by dt.
-template <bool Friction, bool Damping, RollingModels Rolling, class T>
+template <bool Friction, bool Damping, RollingModels Rolling, class Law = HertzLaw, class T>
 KOKKOS_FORCEINLINE_FUNCTION ContactResultT<T> contact_force(const PairParamsT<T>& p,
                                                             const ContactKinematicsT<T>& c, real dt,
                                                             Vec3T<T>& shear, Vec3T<T>& spring) {
-  return contact_force<Friction, Damping, Rolling>(p, c, dt, dt, shear, spring);
+  return contact_force<Friction, Damping, Rolling, Law>(p, c, dt, dt, shear, spring);
 }
 
 } // namespace rolldem

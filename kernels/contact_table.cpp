@@ -4,9 +4,12 @@ namespace rolldem {
 
 SceneFeatures features_of(const ContactTable& table) {
   SceneFeatures f;
+  f.law = table.law;
+  const bool hooke = table.law == ContactLaw::Hooke;
   for (const auto& p : table.pairs) {
     f.friction |= p.mu > 0;
-    f.damping |= p.gamma_n > 0;
+    // Hertz: sqrt_st_over_sn is a stiffness ratio; Hooke: gamma_t, a damping of its own.
+    f.damping |= p.gamma_n > 0 || (hooke && p.hooke_gamma_t() > 0);
     f.cdt |= p.rolling == RollingModel::Cdt;
     f.epsd |= p.rolling == RollingModel::Epsd;
   }

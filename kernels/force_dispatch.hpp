@@ -1,6 +1,7 @@
 // A step's contact forces as two launches (pair_forces.hpp, then particle_forces.hpp), and the
 // choice, once on the host, of the instantiation a scene's features need: no branch on
-// friction, damping, rolling model, moving walls or recording is left in device code.
+// the contact law, friction, damping, rolling model, moving walls or recording is left in device
+// code.
 #pragma once
 #include "pair_forces.hpp"
 #include "particle_forces.hpp"
@@ -27,11 +28,12 @@ namespace rolldem {
 // read only by the slots of rows up to i that reach it (half list: a row holds higher indices
 // only), and those have all run when i is summed, in its own stripe or, for a deferred particle,
 // in the first launch.
-template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec>
+template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec,
+          class Law = HertzLaw>
 struct BlockedForceKernel {
   static constexpr int kChunk = 256; // particles per chunk: ~1000 slots, their results in L2
-  using Pairs = PairForceKernel<ExecSpace, P, F, D, R>;
-  using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec>;
+  using Pairs = PairForceKernel<ExecSpace, P, F, D, R, Law>;
+  using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec, Law>;
   Pairs pairs;
   Particles particles;
   int n, stripes;
@@ -75,13 +77,14 @@ struct BlockedForceKernel {
 };
 
 // Returns the largest |x(t+2dt) - x_build|^2 of the next step's opening (v.predict), else 0.
-template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec>
+template <class ExecSpace, class P, bool F, bool D, RollingModels R, bool M, bool Rec,
+          class Law = HertzLaw>
 real run_force_kernel(const ForceViews<ExecSpace, P>& v, ExecSpace space) {
-  using Pairs = PairForceKernel<ExecSpace, P, F, D, R>;
-  using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec>;
+  using Pairs = PairForceKernel<ExecSpace, P, F, D, R, Law>;
+  using Particles = ParticleForceKernel<ExecSpace, P, F, D, R, M, Rec, Law>;
   real moved2 = 0, deferred2 = 0;
   if constexpr (kHostLanes<ExecSpace>) {
-    using Blocked = BlockedForceKernel<ExecSpace, P, F, D, R, M, Rec>;
+    using Blocked = BlockedForceKernel<ExecSpace, P, F, D, R, M, Rec, Law>;
     // A sub-domain's ghost rows: their slots reach owned particles from rows above every owned
     // one, so they are evaluated before the stripes sum anything.
     if (v.ghost_slots < v.n_slots) {
@@ -132,41 +135,56 @@ template <class ExecSpace, class P = DoublePrecision>
 using ForceFnPtr = real (*)(const ForceViews<ExecSpace, P>&, ExecSpace);
 
 namespace detail {
-template <class E, class P, bool F, bool D, RollingModels R, bool M>
+template <class E, class P, class L, bool F, bool D, RollingModels R, bool M>
 ForceFnPtr<E, P> pick_record(bool rec) {
-  return rec ? &run_force_kernel<E, P, F, D, R, M, true>
-             : &run_force_kernel<E, P, F, D, R, M, false>;
+  return rec ? &run_force_kernel<E, P, F, D, R, M, true, L>
+             : &run_force_kernel<E, P, F, D, R, M, false, L>;
 }
-template <class E, class P, bool F, bool D, RollingModels R>
+template <class E, class P, class L, bool F, bool D, RollingModels R>
 ForceFnPtr<E, P> pick_moving(bool moving, bool rec) {
-  return moving ? pick_record<E, P, F, D, R, true>(rec) : pick_record<E, P, F, D, R, false>(rec);
+  return moving ? pick_record<E, P, L, F, D, R, true>(rec)
+                : pick_record<E, P, L, F, D, R, false>(rec);
 }
-template <class E, class P, bool F, bool D>
+template <class E, class P, class L, bool F, bool D>
 ForceFnPtr<E, P> pick_rolling(RollingModels models, bool moving, bool rec) {
   switch (models) {
   case kCdtBit:
-    return pick_moving<E, P, F, D, kCdtBit>(moving, rec);
+    return pick_moving<E, P, L, F, D, kCdtBit>(moving, rec);
   case kEpsdBit:
-    return pick_moving<E, P, F, D, kEpsdBit>(moving, rec);
+    return pick_moving<E, P, L, F, D, kEpsdBit>(moving, rec);
   case kCdtAndEpsd:
-    return pick_moving<E, P, F, D, kCdtAndEpsd>(moving, rec);
+    return pick_moving<E, P, L, F, D, kCdtAndEpsd>(moving, rec);
   default:
-    return pick_moving<E, P, F, D, kNoRolling>(moving, rec);
+    return pick_moving<E, P, L, F, D, kNoRolling>(moving, rec);
   }
 }
-template <class E, class P, bool F>
+template <class E, class P, class L, bool F>
 ForceFnPtr<E, P> pick_damping(bool damping, RollingModels policy, bool moving, bool rec) {
-  return damping ? pick_rolling<E, P, F, true>(policy, moving, rec)
-                 : pick_rolling<E, P, F, false>(policy, moving, rec);
+  return damping ? pick_rolling<E, P, L, F, true>(policy, moving, rec)
+                 : pick_rolling<E, P, L, F, false>(policy, moving, rec);
 }
 } // namespace detail
 
+//! One law's 32 instantiations (friction x damping x rolling x moving walls x record).
+template <class ExecSpace, class P, class Law>
+ForceFnPtr<ExecSpace, P> pick_law_force_kernel(const SceneFeatures& f, bool record) {
+  const RollingModels policy = f.rolling();
+  return f.friction ? detail::pick_damping<ExecSpace, P, Law, true>(f.damping, policy,
+                                                                    f.moving_walls, record)
+                    : detail::pick_damping<ExecSpace, P, Law, false>(f.damping, policy,
+                                                                     f.moving_walls, record);
+}
+
+//! The Hooke law's instantiations: declared here, defined and explicitly instantiated in their
+//! own translation units (simulation_<backend>_<precision>_hooke.cpp, generated from
+//! hooke_instance.cpp.in), so the Hertz ones and they compile in parallel and no unit grows.
+template <class ExecSpace, class P>
+ForceFnPtr<ExecSpace, P> pick_hooke_force_kernel(const SceneFeatures& f, bool record);
+
 template <class ExecSpace, class P = DoublePrecision>
 ForceFnPtr<ExecSpace, P> pick_force_kernel(const SceneFeatures& f, bool record) {
-  const RollingModels policy = f.rolling();
-  return f.friction
-             ? detail::pick_damping<ExecSpace, P, true>(f.damping, policy, f.moving_walls, record)
-             : detail::pick_damping<ExecSpace, P, false>(f.damping, policy, f.moving_walls, record);
+  return f.law == ContactLaw::Hooke ? pick_hooke_force_kernel<ExecSpace, P>(f, record)
+                                    : pick_law_force_kernel<ExecSpace, P, HertzLaw>(f, record);
 }
 
 // Human-readable name of the instantiation, printed by runs and benchmarks.
@@ -177,9 +195,9 @@ inline std::string force_kernel_name(const SceneFeatures& f,
                         : r == kCdtBit   ? "cdt"
                         : r == kEpsdBit  ? "epsd"
                                          : "none";
-  return std::string("contact<friction=") + (f.friction ? "on" : "off") +
-         ",damping=" + (f.damping ? "on" : "off") + ",rolling=" + rolling +
-         ",walls=" + (f.moving_walls ? "moving" : "fixed") +
+  return std::string("contact<") + (f.law == ContactLaw::Hooke ? "law=hooke," : "") +
+         "friction=" + (f.friction ? "on" : "off") + ",damping=" + (f.damping ? "on" : "off") +
+         ",rolling=" + rolling + ",walls=" + (f.moving_walls ? "moving" : "fixed") +
          (precision == Precision::Double ? ""
                                          : std::string(",precision=") + precision_name(precision)) +
          ">";

@@ -2,7 +2,7 @@
 // lane on CPUs (blocks of kLanes slots per work item, the lane loop vectorised) and one per
 // thread on GPUs. Branch-free: a pair that is apart runs the same arithmetic with zero overlap
 // and its results and histories are selected to zero. Writes SlotResults; nothing is scattered.
-// Friction, damping and the rolling models are template parameters (force_dispatch.hpp).
+// The law, friction, damping and rolling models are template parameters (force_dispatch.hpp).
 #pragma once
 #include "force_views.hpp"
 
@@ -49,7 +49,9 @@ struct SlotColumns {
 // P: the precision. The pair's geometry (separation, distance, overlap, normal) is computed in
 // its state scalar S, where the overlap's cancellation r_i + r_j - |d| keeps its digits; the
 // law and everything after it in the force scalar F.
-template <class ExecSpace, class P, bool Friction, bool Damping, RollingModels Rolling>
+// Law: HertzLaw or HookeLaw (contact_law.hpp), one per scene.
+template <class ExecSpace, class P, bool Friction, bool Damping, RollingModels Rolling,
+          class Law = HertzLaw>
 struct PairForceKernel {
   using S = typename P::state;
   using F = typename P::force;
@@ -294,7 +296,7 @@ struct PairForceKernel {
     Vec3 shear = Friction ? l.shear.load(k) : zero;
     Vec3 spring = kSpring ? l.spring.load(k) : zero;
     const ContactResultT<F> r =
-        contact_force<Friction, Damping, Rolling>(pp, c, s.k, shear, spring);
+        contact_force<Friction, Damping, Rolling, Law>(pp, c, s.k, shear, spring);
     l.force.store(k, select(touch, r.force, zero));
     if constexpr (Friction) {
       l.shear.store(k, select(touch, shear, zero));

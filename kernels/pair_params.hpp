@@ -2,6 +2,7 @@
 //! whole code uses. Pure: depends on nothing but kernels/types.hpp (no scene, no std::string), so
 //! every device translation unit can include it; setup/mixing_rules.hpp builds it from a scene.
 #pragma once
+#include "contact_law_kind.hpp"
 #include "rolling_model.hpp"
 #include "types.hpp"
 
@@ -21,16 +22,31 @@ constexpr RollingModels kCdtAndEpsd = kCdtBit | kEpsdBit;
 //! One material pair (index material_i * n_materials + material_j); symmetric. In T, the
 //! contact law's scalar (PairParams: double, as the contact table builds it; the force
 //! kernels read a PairParamsT<force> copy, so a float law never promotes to double).
+//! The first four fields are the law's (the table's `law` says which): they keep the struct at
+//! 64 bytes for either law. Hertz (the names): E*, G*, gamma_n, sqrt(S_t/S_n). Hooke (LAMMPS
+//! gran/hooke/history, per unit effective mass): kn [N/m], kt [N/m], gamma_n [1/s], gamma_t
+//! [1/s], read through the accessors below.
 template <class T>
 struct PairParamsT {
-  T e_star = 0;          //!< 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
-  T g_star = 0;          //!< 1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2
-  T gamma_n = 0;         //!< dimensionless damping giving the pair's restitution (restitution.hpp)
-  T sqrt_st_over_sn = 0; //!< sqrt(S_t / S_n) = sqrt(4 G* / E*), for the tangential damping
+  T e_star = 0;          //!< Hertz: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2. Hooke: kn
+  T g_star = 0;          //!< Hertz: 1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2. Hooke: kt
+  T gamma_n = 0;         //!< Hertz: dimensionless damping giving the pair's restitution
+                         //!< (restitution.hpp). Hooke: gamma_n [1/s], F = -m* gamma_n v_n
+  T sqrt_st_over_sn = 0; //!< Hertz: sqrt(S_t / S_n) = sqrt(4 G* / E*), for the tangential
+                         //!< damping. Hooke: gamma_t [1/s], F = -m* gamma_t v_t
   T mu = 0;              //!< sliding friction coefficient tan(phi)
   T mu_r = 0;            //!< rolling resistance coefficient tan(psi)
   T rolling_damping = 0; //!< eta_r, fraction of critical rolling damping
   RollingModel rolling = RollingModel::None;
+  //! Hooke: 1 = limit_damping, F_n >= 0 (rolldem's default); 0 = LAMMPS's default, the
+  //! dashpot may pull as the pair separates. Hertz: unused (its force is never below 0).
+  //! An int in the struct's padding: 64 bytes in double.
+  int limit_damping = 1;
+
+  KOKKOS_INLINE_FUNCTION T kn() const { return e_star; }
+  KOKKOS_INLINE_FUNCTION T kt() const { return g_star; }
+  KOKKOS_INLINE_FUNCTION T hooke_gamma_n() const { return gamma_n; }
+  KOKKOS_INLINE_FUNCTION T hooke_gamma_t() const { return sqrt_st_over_sn; }
 
   template <class U>
   PairParamsT<U> as() const {
@@ -41,7 +57,8 @@ struct PairParamsT {
             static_cast<U>(mu),
             static_cast<U>(mu_r),
             static_cast<U>(rolling_damping),
-            rolling};
+            rolling,
+            limit_damping};
   }
 };
 using PairParams = PairParamsT<real>;
@@ -53,6 +70,7 @@ struct SceneFeatures {
   bool cdt = false;      //!< some pair uses CDT with mu_r > 0
   bool epsd = false;     //!< some pair uses EPSD with mu_r > 0
   bool moving_walls = false;
+  ContactLaw law = ContactLaw::Hertz; //!< the scene's law (one per scene: a kernel family)
   RollingModels rolling() const { return (cdt ? kCdtBit : 0u) | (epsd ? kEpsdBit : 0u); }
 };
 

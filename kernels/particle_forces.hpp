@@ -15,7 +15,7 @@ namespace rolldem {
 // P: the precision; sums and wall contacts in its force scalar F, the wall geometry in double
 // (walls are a few contacts; their planes are double on every precision).
 template <class ExecSpace, class P, bool Friction, bool Damping, RollingModels Rolling,
-          bool MovingWalls, bool Record>
+          bool MovingWalls, bool Record, class Law = HertzLaw>
 struct ParticleForceKernel {
   using F = typename P::force;
   using Vec3 = Vec3T<F>;
@@ -133,14 +133,14 @@ private:
         const bool had = touched & bit;
         Vec3 shear = Friction && had ? load3_hist(s.wall_shear, i, w) : none;
         Vec3 spring = kSpring && had ? load3_hist(s.wall_spring, i, w) : none;
-        r = contact_force<Friction, Damping, Rolling>(pp, c, s.k, shear, spring);
+        r = contact_force<Friction, Damping, Rolling, Law>(pp, c, s.k, shear, spring);
         if constexpr (Friction)
           store3_hist(s.wall_shear, i, w, shear);
         if constexpr (kSpring)
           store3_hist(s.wall_spring, i, w, spring);
       } else { // frictionless, rolling-free wall: normal force only, no history
         Vec3 shear = none, spring = none;
-        r = contact_force<false, Damping, kNoRolling>(pp, c, s.k, shear, spring);
+        r = contact_force<false, Damping, kNoRolling, Law>(pp, c, s.k, shear, spring);
       }
       f += r.force;
       t += ri_f * r.n_cross_ft + r.rolling;

@@ -86,10 +86,16 @@ public:
 private:
   WatchScan scan(const Simulation<ExecSpace, P>& sim) const {
     const auto& p = sim.particles();
-    WatchdogScanFunctor<ExecSpace, P> f{
-        p,           sim.neighbors().cur, sim.pair_params(),   sim.contact_table().n_materials,
-        sim.walls(), sim.gravity(),       settings_.domain_lo, settings_.domain_hi,
-        sim.periodic_box()};
+    WatchdogScanFunctor<ExecSpace, P> f{p,
+                                        sim.neighbors().cur,
+                                        sim.pair_params(),
+                                        sim.contact_table().n_materials,
+                                        sim.walls(),
+                                        sim.gravity(),
+                                        settings_.domain_lo,
+                                        settings_.domain_hi,
+                                        sim.periodic_box(),
+                                        sim.contact_table().law == ContactLaw::Hooke};
     WatchScan out;
     Kokkos::parallel_reduce("rolldem::watchdog", Kokkos::RangePolicy<ExecSpace>(0, p.n), f, out);
     return out;

@@ -5,9 +5,9 @@
 // Hertz elastic) with the normal force on each wall. The rules that judge it: watchdog.hpp.
 #pragma once
 #include "neighbor_list.hpp"
-#include "periodic_wrap.hpp"
 #include "pair_params.hpp"
 #include "particles.hpp"
+#include "periodic_wrap.hpp"
 #include "walls.hpp"
 
 namespace rolldem {
@@ -59,8 +59,9 @@ struct WatchdogScanFunctor {
   int n_materials;
   WallSet walls;
   Vec3 gravity;
-  Vec3 lo, hi; // domain box
-  PeriodicBox box{}; // periodic axes: no domain faces along them; images in the list's slots
+  Vec3 lo, hi;        // domain box
+  PeriodicBox box{};  // periodic axes: no domain faces along them; images in the list's slots
+  bool hooke = false; // the table's law: Hooke's elastic energy 1/2 kn delta^2, not Hertz's
 
   KOKKOS_INLINE_FUNCTION static bool finite(real a) { return a - a == 0; } // false for nan, inf
 
@@ -131,8 +132,8 @@ struct WatchdogScanFunctor {
       const real delta = rsum - dist;
       const real r_eff = ri * rj / rsum;
       const PairParams& pp = pairs(mat_i * n_materials + p.material(j));
-      // Hertz energy 2/5 F delta.
-      s.elastic += real(0.4) * hertz(pp.e_star, r_eff, delta) * delta;
+      // Hertz energy 2/5 F delta, Hooke 1/2 F delta (the undamped spring force F).
+      s.elastic += energy_per_force() * spring(pp.e_star, r_eff, delta) * delta;
       const real frac = delta / math::min(ri, rj);
       const real approach = dist > 0 ? dot(vi - vec_cast<real>(load3(p.v, j)), d) / dist : real(0);
       note_overlap(s, frac, delta, approach, i, j);
@@ -144,8 +145,8 @@ struct WatchdogScanFunctor {
         continue;
       const real delta = ri - dist;
       const PairParams& pp = pairs(mat_i * n_materials + wall.material);
-      const real f = hertz(pp.e_star, ri, delta);
-      s.elastic += real(0.4) * f * delta;
+      const real f = spring(pp.e_star, ri, delta);
+      s.elastic += energy_per_force() * f * delta;
       s.wall_force[w] += f;
       note_overlap(s, delta / ri, delta, -dot(vi - wall.velocity, wall.normal), i, -1 - w);
     }
@@ -168,10 +169,11 @@ private:
   }
   KOKKOS_INLINE_FUNCTION static real abs(real a) { return a < 0 ? -a : a; }
 
-  // Hertz normal force 4/3 E* sqrt(R*) delta^(3/2) (undamped).
-  KOKKOS_INLINE_FUNCTION static real hertz(real e_star, real r_eff, real delta) {
-    return real(4.0 / 3.0) * e_star * math::sqrt(r_eff * delta) * delta;
+  // Hertz normal force 4/3 E* sqrt(R*) delta^(3/2) (undamped); Hooke kn delta (e_star holds kn).
+  KOKKOS_INLINE_FUNCTION real spring(real e_star, real r_eff, real delta) const {
+    return hooke ? e_star * delta : real(4.0 / 3.0) * e_star * math::sqrt(r_eff * delta) * delta;
   }
+  KOKKOS_INLINE_FUNCTION real energy_per_force() const { return hooke ? real(0.5) : real(0.4); }
 
   KOKKOS_INLINE_FUNCTION static void note_overlap(value_type& s, real frac, real delta,
                                                   real approach, int i, int j) {

@@ -1,0 +1,16 @@
+//! The normal/tangential contact law a scene uses (`[simulation] contact_law`), one enum for the
+//! whole code (scene files, the pair table, the kernel choice). Depends on nothing, so the scene
+//! library includes it too.
+#pragma once
+
+namespace rolldem {
+
+//! Hertz: Hertz-Mindlin with restitution-calibrated damping (the default). Hooke: the linear
+//! spring-dashpot with history of LAMMPS `gran/hooke/history` (docs/design.md, "Contact law").
+enum class ContactLaw : int { Hertz = 0, Hooke = 1 };
+
+inline const char* contact_law_name(ContactLaw law) {
+  return law == ContactLaw::Hooke ? "hooke" : "hertz";
+}
+
+} // namespace rolldem
