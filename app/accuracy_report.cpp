@@ -11,6 +11,18 @@ std::string accuracy_line(const scene::Simulation& s) {
   if (!p)
     return "rolldem: unknown accuracy preset \"" + s.accuracy + "\"";
   char buf[512];
+  if (s.contact_law == scene::ContactLaw::Hooke) { // the presets were measured with Hertz
+    if (s.dt)
+      std::snprintf(buf, sizeof buf, "dt = %g s", *s.dt);
+    else
+      std::snprintf(buf, sizeof buf,
+                    "dt = %g x the lightest pair's collision time pi / sqrt(kn/m* - "
+                    "(gamma_n/2)^2) (dt_fraction)",
+                    s.dt_collision_fraction);
+    return std::string("rolldem: contact_law \"hooke\": ") + buf +
+           "; the accuracy presets' measured errors (docs/validation.md) are Hertz's and do not "
+           "apply";
+  }
   std::string own;
   if (s.dt) {
     std::snprintf(buf, sizeof buf, "dt = %g s", *s.dt);

@@ -72,8 +72,19 @@ private:
     const Fields f(rep_, section(top, "simulation"), "simulation",
                    {"name", "duration", "dt", "dt_fraction", "gravity", "skin_fraction",
                     "max_overlap_fraction", "domain_min", "domain_max", "accuracy", "precision",
-                    "periodic"});
+                    "periodic", "contact_law", "limit_damping"});
     Simulation& s = scene_.simulation;
+    // The law first: it decides the materials' keys and what dt_fraction is a fraction of.
+    if (auto v = f.maybe("contact_law"))
+      s.contact_law =
+          Choice{{"hertz", "hooke"}}(*v) == "hooke" ? ContactLaw::Hooke : ContactLaw::Hertz;
+    const bool hooke = s.contact_law == ContactLaw::Hooke;
+    if (auto v = f.maybe("limit_damping")) {
+      if (!hooke)
+        v->fail("limit_damping is a key of contact_law = \"hooke\" (the Hertz force is never "
+                "attractive)");
+      s.limit_damping = Bool{}(*v);
+    }
     if (auto v = f.maybe("name")) {
       scene_.name = kName(*v);
       check_path_safe(*v, scene_.name, "folder"); // the app's default output folder is out/<name>/
@@ -114,7 +125,9 @@ private:
     }
     s.dt_fraction_given = f.has("dt_fraction");
     s.skin_fraction_given = f.has("skin_fraction");
-    f.opt("dt_fraction", s.dt_rayleigh_fraction, Number{kFraction});
+    // hooke: a fraction of the collision time t_c (default 1/50), never of the Rayleigh time.
+    f.opt("dt_fraction", hooke ? s.dt_collision_fraction : s.dt_rayleigh_fraction,
+          Number{kFraction});
     f.opt("gravity", s.gravity, Vec3{});
     f.opt("skin_fraction", s.skin_fraction, Number{kSkin});
     f.opt("max_overlap_fraction", s.max_overlap_fraction, Number{kFraction});
@@ -182,15 +195,28 @@ private:
       const Fields f(rep_, *table, path,
                      {"name", "density", "youngs_modulus", "poisson_ratio", "restitution",
                       "friction_angle_deg", "rolling_angle_deg", "rolling_model",
-                      "rolling_damping_ratio"});
+                      "rolling_damping_ratio", "kn", "kt", "gamma_n", "gamma_t"});
       Material m;
       const Val name = f.need("name");
       m.name = kName(name);
       material_names_.add(name, m.name, scene_.materials.size(), path);
       m.density = f.req("density", Number{kPositive});
-      m.youngs_modulus = f.req("youngs_modulus", Number{kPositive});
-      m.poisson_ratio = f.req("poisson_ratio", Number{kPoisson});
-      m.restitution = f.req("restitution", Number{kFraction});
+      if (scene_.simulation.contact_law == ContactLaw::Hooke) {
+        refuse_other_law(f, {"youngs_modulus", "poisson_ratio", "restitution"}, "hertz",
+                         "kn, kt, gamma_n, gamma_t");
+        m.kn = f.req("kn", Number{kPositive});
+        m.kt = 2.0 / 7.0 * m.kn; // LAMMPS's kt = NULL
+        f.opt("kt", m.kt, Number{kPositive});
+        f.opt("gamma_n", m.gamma_n, Number{kNonNegative});
+        m.gamma_t = 0.5 * m.gamma_n; // LAMMPS's gamma_t = NULL
+        f.opt("gamma_t", m.gamma_t, Number{kNonNegative});
+      } else {
+        refuse_other_law(f, {"kn", "kt", "gamma_n", "gamma_t"}, "hooke",
+                         "youngs_modulus, poisson_ratio, restitution");
+        m.youngs_modulus = f.req("youngs_modulus", Number{kPositive});
+        m.poisson_ratio = f.req("poisson_ratio", Number{kPoisson});
+        m.restitution = f.req("restitution", Number{kFraction});
+      }
       m.friction_angle_deg = f.req("friction_angle_deg", Number{kAngle});
       f.opt("rolling_angle_deg", m.rolling_angle_deg, Number{kAngle});
       f.opt("rolling_model", m.rolling_model, RollingModelReader{});
@@ -202,9 +228,9 @@ private:
   void interactions(const Fields& top) {
     std::map<std::pair<std::size_t, std::size_t>, std::string> seen; // pair -> first entry's path
     for (const auto& [table, path] : table_array(top, "interactions")) {
-      const Fields f(
-          rep_, *table, path,
-          {"materials", "friction_angle_deg", "rolling_angle_deg", "restitution", "rolling_model"});
+      const Fields f(rep_, *table, path,
+                     {"materials", "friction_angle_deg", "rolling_angle_deg", "restitution",
+                      "rolling_model", "kn", "kt", "gamma_n", "gamma_t"});
       Interaction in;
       const Val mats = f.need("materials");
       const toml::array& a = array_of(mats, 2, "material names");
@@ -221,10 +247,30 @@ private:
                   ") is already given in " + it->second);
       f.opt("friction_angle_deg", in.friction_angle_deg, Number{kAngle});
       f.opt("rolling_angle_deg", in.rolling_angle_deg, Number{kAngle});
-      f.opt("restitution", in.restitution, Number{kFraction});
+      if (scene_.simulation.contact_law == ContactLaw::Hooke) {
+        refuse_other_law(f, {"restitution"}, "hertz", "kn, kt, gamma_n, gamma_t");
+        f.opt("kn", in.kn, Number{kPositive});
+        f.opt("kt", in.kt, Number{kPositive});
+        f.opt("gamma_n", in.gamma_n, Number{kNonNegative});
+        f.opt("gamma_t", in.gamma_t, Number{kNonNegative});
+      } else {
+        refuse_other_law(f, {"kn", "kt", "gamma_n", "gamma_t"}, "hooke", "restitution");
+        f.opt("restitution", in.restitution, Number{kFraction});
+      }
       f.opt("rolling_model", in.rolling_model, RollingModelReader{});
       scene_.interactions.push_back(std::move(in));
     }
+  }
+
+  // A key of the other contact law, at its line: which law it belongs to and what this one takes.
+  void refuse_other_law(const Fields& f, std::initializer_list<std::string_view> keys,
+                        const char* law, const char* instead) const {
+    const bool hooke = scene_.simulation.contact_law == ContactLaw::Hooke;
+    for (auto key : keys)
+      if (auto v = f.maybe(key))
+        v->fail(std::string(key) + " is a key of contact_law = \"" + law +
+                "\"; this scene's law is \"" + (hooke ? "hooke" : "hertz") +
+                "\" ([simulation] contact_law), which takes " + instead);
   }
 
   void walls(const Fields& top) {
@@ -519,6 +565,10 @@ private:
       seen.add(name, o.name, out.size(), path);
       f.opt("friction_angle_deg", o.friction_angle_deg, Number{kAngle});
       f.opt("rolling_angle_deg", o.rolling_angle_deg, Number{kAngle});
+      if (scene_.simulation.contact_law == ContactLaw::Hooke)
+        refuse_other_law(f, {"restitution"}, "hertz",
+                         "friction_angle_deg, rolling_angle_deg, "
+                         "rolling_model here");
       f.opt("restitution", o.restitution, Number{kFraction});
       f.opt("rolling_model", o.rolling_model, RollingModelReader{});
       if (!o.friction_angle_deg && !o.rolling_angle_deg && !o.restitution && !o.rolling_model)

@@ -1,6 +1,7 @@
 // A parsed and validated scene: plain host data, independent of Kokkos.
 // The TOML format is documented in docs/scene-file.md (a public contract).
 #pragma once
+#include "kernels/contact_law_kind.hpp"
 #include "kernels/precision.hpp"
 #include "kernels/rolling_model.hpp"
 #include "render/render_settings.hpp"
@@ -17,13 +18,17 @@ namespace rolldem::scene {
 using Vec3d = std::array<double, 3>;
 
 using RollingModel = rolldem::RollingModel; // one enum: kernels/rolling_model.hpp
+using ContactLaw = rolldem::ContactLaw;     // one enum: kernels/contact_law_kind.hpp
 
 struct Material {
   std::string name;
-  double density = 0;            // kg/m^3
-  double youngs_modulus = 0;     // Pa
-  double poisson_ratio = 0;      // -
-  double restitution = 1;        // (0, 1]
+  double density = 0;        // kg/m^3
+  double youngs_modulus = 0; // Pa (hertz)
+  double poisson_ratio = 0;  // - (hertz)
+  double restitution = 1;    // (0, 1] (hertz)
+  // contact_law = "hooke" (LAMMPS gran/hooke/history): springs [N/m] and dampings per unit
+  // effective mass [1/s]; kt defaults to 2/7 kn, gamma_t to gamma_n / 2.
+  double kn = 0, kt = 0, gamma_n = 0, gamma_t = 0;
   double friction_angle_deg = 0; // [0, 90)
   double rolling_angle_deg = 0;  // [0, 90)
   RollingModel rolling_model = RollingModel::None;
@@ -37,6 +42,8 @@ struct Interaction {
   std::optional<double> rolling_angle_deg;
   std::optional<double> restitution;
   std::optional<RollingModel> rolling_model;
+  // hooke: an omitted kt is 2/7 of a given kn, an omitted gamma_t half a given gamma_n.
+  std::optional<double> kn, kt, gamma_n, gamma_t;
 };
 
 struct Wall {
@@ -70,6 +77,12 @@ struct Simulation {
   double duration = 0;               // s
   std::optional<double> dt;          // s; empty = "auto"
   double dt_rayleigh_fraction = 0.2; // dt = fraction * Rayleigh time of the smallest particle
+  // The contact law (one per scene) and, for hooke, LAMMPS's limit_damping (F_n >= 0: the
+  // default here, not LAMMPS's) and dt = "auto"'s fraction of the lightest pair's collision
+  // time t_c = pi / sqrt(kn/m* - (gamma_n/2)^2) (the dt_fraction key in a hooke scene).
+  ContactLaw contact_law = ContactLaw::Hertz;
+  bool limit_damping = true;
+  double dt_collision_fraction = 0.02;
   Vec3d gravity{0, 0, -9.81};
   double skin_fraction = 0.25; // Verlet skin as a fraction of the smallest radius
   // The accuracy preset (accuracy_presets.hpp) that set dt_fraction and skin_fraction, and

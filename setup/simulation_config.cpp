@@ -34,9 +34,10 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
       c.box.axes |= sim.periodic[d] ? 1u << d : 0u;
     }
   auto& p = c.particles;
-  const bool images = std::any_of(scene.particles.begin(), scene.particles.end(), [](const auto& q) {
-    return q.image[0] != 0 || q.image[1] != 0 || q.image[2] != 0;
-  });
+  const bool images =
+      std::any_of(scene.particles.begin(), scene.particles.end(), [](const auto& q) {
+        return q.image[0] != 0 || q.image[1] != 0 || q.image[2] != 0;
+      });
   for (const auto& sp : scene.particles) {
     const int mi = scene.material_index(sp.material);
     p.radius.push_back(sp.radius);
@@ -48,8 +49,13 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
       p.image.push_back(sp.image);
     c.labels.particles.push_back(sp.name);
   }
-  c.rayleigh_time = smallest_rayleigh_time(scene);
-  c.dt = sim.dt ? *sim.dt : sim.dt_rayleigh_fraction * c.rayleigh_time;
+  c.rayleigh_time = smallest_rayleigh_time(scene); // 0 for hooke: no moduli
+  if (sim.dt)
+    c.dt = *sim.dt;
+  else if (sim.contact_law == scene::ContactLaw::Hooke) // never the Rayleigh time
+    c.dt = sim.dt_collision_fraction * smallest_collision_time(scene);
+  else
+    c.dt = sim.dt_rayleigh_fraction * c.rayleigh_time;
   c.skin_fraction = sim.skin_fraction;
   c.table = build_contact_table(scene);
   c.watchdog = watchdog_settings(scene);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace rolldem {
 
@@ -64,8 +66,11 @@ scene::Scene with_overrides(const scene::Scene& scene,
 
 ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& stage) {
   scene::Scene s = with_overrides(scene, stage.materials);
-  for (auto& m : s.materials)
+  for (auto& m : s.materials) { // hooke: the springs (an interaction's are not scaled)
     m.youngs_modulus *= stage.modulus_scale;
+    m.kn *= stage.modulus_scale;
+    m.kt *= stage.modulus_scale;
+  }
   ContactTable table = build_contact_table(s);
   if (stage.frictionless)
     for (auto& p : table.pairs) {
@@ -77,6 +82,8 @@ ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& 
 }
 
 double smallest_rayleigh_time(const scene::Scene& scene, double modulus_scale) {
+  if (scene.simulation.contact_law == scene::ContactLaw::Hooke)
+    return 0;
   double t = std::numeric_limits<double>::infinity();
   for (const auto& p : scene.particles) {
     const auto& m = scene.materials[scene.material_index(p.material)];
@@ -86,9 +93,54 @@ double smallest_rayleigh_time(const scene::Scene& scene, double modulus_scale) {
   return t;
 }
 
+double smallest_collision_time(const scene::Scene& scene, double modulus_scale) {
+  scene::Scene scaled = scene;
+  for (auto& m : scaled.materials) {
+    m.kn *= modulus_scale;
+    m.kt *= modulus_scale;
+  }
+  const ContactTable table = build_contact_table(scaled);
+  const int n = table.n_materials;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> lightest(n, inf); // per material, of its particles
+  for (const auto& p : scene.particles) {
+    const int m = scene.material_index(p.material);
+    lightest[m] = std::min(lightest[m], scene.materials[m].density * 4.0 / 3.0 * M_PI * p.radius *
+                                            p.radius * p.radius);
+  }
+  double t = inf;
+  auto consider = [&](int a, int b, double m_star) {
+    const PairParams& pp = table.at(a, b);
+    const double half_gamma = 0.5 * pp.hooke_gamma_n();
+    const double w2 = pp.kn() / m_star - half_gamma * half_gamma;
+    if (!(w2 > 0))
+      throw scene::SceneError(
+          scene.source + ": materials \"" + scene.materials[a].name + "\" and \"" +
+          scene.materials[b].name +
+          "\" are overdamped for their lightest particles (gamma_n / 2 = " +
+          std::to_string(half_gamma) +
+          " 1/s >= sqrt(kn / m*) = " + std::to_string(std::sqrt(pp.kn() / m_star)) +
+          " 1/s): no collision time for dt = \"auto\"; give [simulation] dt in seconds");
+    t = std::min(t, M_PI / std::sqrt(w2));
+  };
+  for (int a = 0; a < n; ++a) {
+    if (!(lightest[a] < inf))
+      continue;
+    for (int b = a; b < n; ++b)
+      if (lightest[b] < inf)
+        consider(a, b, lightest[a] * lightest[b] / (lightest[a] + lightest[b]));
+    for (const auto& w : scene.walls)
+      consider(a, scene.material_index(w.material), lightest[a]);
+  }
+  return t;
+}
+
 double stage_dt(const scene::Scene& scene, const scene::Stage& stage) {
   if (scene.simulation.dt)
     return *scene.simulation.dt;
+  if (scene.simulation.contact_law == scene::ContactLaw::Hooke)
+    return scene.simulation.dt_collision_fraction *
+           smallest_collision_time(scene, stage.modulus_scale);
   return scene.simulation.dt_rayleigh_fraction * smallest_rayleigh_time(scene, stage.modulus_scale);
 }
 

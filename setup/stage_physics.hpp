@@ -24,10 +24,18 @@ scene::Scene with_overrides(const scene::Scene& scene,
 // tan(phi) = tan(psi) = 0 for every pair.
 ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& stage);
 
-//! The smallest Rayleigh time of the scene's particles with every Young's modulus x scale.
+//! The smallest Rayleigh time of the scene's particles with every Young's modulus x scale;
+//! 0 for a hooke scene (it has no moduli: CDT's stick step is then dt itself).
 double smallest_rayleigh_time(const scene::Scene& scene, double modulus_scale = 1);
 
-// dt for a stage: explicit dt as given; "auto" = fraction x Rayleigh time at the stage's moduli.
+//! contact_law = "hooke": the shortest collision time t_c = pi / sqrt(kn/m* - (gamma_n/2)^2) of
+//! the scene's contacts, each material pair with the lightest particles of its two materials
+//! (m* = m_a m_b / (m_a + m_b); a wall: m* = m_a), kn x scale. Throws SceneError for an
+//! overdamped pair (gamma_n/2 >= sqrt(kn/m*): no collision time; give dt in seconds).
+double smallest_collision_time(const scene::Scene& scene, double modulus_scale = 1);
+
+// dt for a stage: explicit dt as given; "auto" = fraction x Rayleigh time at the stage's moduli
+// (hertz) or dt_fraction x the smallest collision time (hooke, default t_c / 50).
 double stage_dt(const scene::Scene& scene, const scene::Stage& stage);
 
 // The stages to run: the scene's [[stages]], or one implicit stage of simulation.duration.
