@@ -37,6 +37,7 @@ rolldem_add_kernel_test(test_contact_law test_contact_law.cpp)
 rolldem_add_kernel_test(test_stages test_stages.cpp)
 
 rolldem_add_kernel_test(test_collision test_collision.cpp)
+rolldem_add_kernel_test(test_hooke test_hooke.cpp)
 rolldem_add_kernel_test(test_neighbor_list test_neighbor_list.cpp)
 rolldem_add_kernel_test(test_integrator test_integrator.cpp)
 rolldem_add_kernel_test(test_rolling_sphere test_rolling_sphere.cpp)

@@ -97,6 +97,13 @@ void time_contact(Simulation<Space, P>& sim, bool damped, Measured& out, Sample 
   int after = 0;
   std::vector<int> at = sim.index_of_ids();
   long layout = sim.layout_version();
+  // The state before the first step: a contact that starts at t = 0 (a pair placed touching)
+  // is timed from there.
+  {
+    const auto [gap, force] =
+        sample(host_mirror(sim.particles().x), host_mirror(sim.particles().force), at);
+    clock.sample(sim.time(), gap, 0 * force);
+  }
   Stopwatch stopwatch;
   stopwatch.start();
   for (int k = 0; k < 100000 && after < 5; ++k) {

@@ -2,6 +2,7 @@
 #include "validation_suite.hpp"
 
 #include "cases.hpp"
+#include "hooke_collision.hpp"
 #include "kernels/restitution.hpp"
 
 #include <chrono>
@@ -79,6 +80,42 @@ std::vector<Record> run_validation(const ValidationOptions& options) {
         add(make_record(c, "contact duration [s]", m.duration, t_hertz, 2e-2));
         add(make_record(c, "restitution", m.restitution, e, 5e-3));
       }
+  }
+
+  // Hooke (LAMMPS gran/hooke/history) collisions against the linear spring-dashpot's exact
+  // solution (validate/hooke_collision.hpp): head on without limit_damping (t_c, exp(-gamma_n
+  // t_c / 2)), with it (the force's zero), and oblique in the sticking limit (u -> -e u0).
+  {
+    Group g(options.progress, "hooke collision");
+    const double tol = 2e-3; // second order at dt = t_c / 50; restitution: + its first-order bound
+    for (double ratio : {1.0, 2.0}) {
+      HookeCase c;
+      c.r2 = ratio * c.r1;
+      const double m_star = hooke_m_star(c);
+      c.gamma_n = 0.3 * std::sqrt(c.kn / m_star); // e = 0.62
+      const std::string name = fmt("hooke collision r2/r1=%g", ratio);
+      for (bool limit : {false, true}) {
+        c.limit_damping = limit;
+        const HookeExact ex =
+            limit ? hooke_limited(c.kn, c.gamma_n, m_star) : hooke_exact(c.kn, c.gamma_n, m_star);
+        const HookeMeasured m = hooke_collision<Space>(c, num);
+        const std::string n = limit ? name + " limit_damping" : name;
+        add(make_record(n, "contact duration [s]", m.duration, ex.duration, tol));
+        add(make_record(n, "restitution", m.restitution, ex.restitution,
+                        tol + restitution_bound(c, m.dt, ex.restitution) / ex.restitution));
+      }
+      HookeCase o = c;
+      o.limit_damping = false;
+      o.gamma_t = 2.0 / 7.0 * o.gamma_n; // with kt = 2/7 kn: the tangential motion is the normal
+      o.v_t = 0.1;
+      o.mu = 0.5;
+      const HookeMeasured mo = hooke_collision<Space>(o, num);
+      // Against the measured normal restitution: the discrete tangential motion follows the
+      // discrete normal one (the restitution's own error is the head-on record's).
+      add(make_record(fmt("hooke oblique sticking r2/r1=%g", ratio),
+                      "tangential rebound / -restitution", -mo.tangential_rebound / mo.restitution,
+                      1, tol));
+    }
   }
 
   // A sphere (psi = 10 deg) on slopes: rolls at g (sin t - tan psi cos t) / 1.4 on 13 deg, held
