@@ -11,7 +11,7 @@ std::string accuracy_line(const scene::Simulation& s) {
   if (!p)
     return "rolldem: unknown accuracy preset \"" + s.accuracy + "\"";
   char buf[512];
-  if (s.contact_law == scene::ContactLaw::Hooke) { // the presets were measured with Hertz
+  if (s.contact_law == scene::ContactLawKind::Hooke) { // the presets were measured with Hertz
     if (s.dt)
       std::snprintf(buf, sizeof buf, "dt = %g s", *s.dt);
     else

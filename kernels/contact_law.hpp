@@ -131,7 +131,7 @@ struct NormalPartT {
 //! Hertz: F = 4/3 E* sqrt(R*) delta^{3/2} + gamma_n sqrt(m* S_n) delta-dot, S_n = 2 E* sqrt(R*
 //! delta), F >= 0; tangential S_t = 8 G* sqrt(R* delta), dashpot gamma_n sqrt(m* S_t).
 struct HertzLaw {
-  static constexpr ContactLaw kind = ContactLaw::Hertz;
+  static constexpr ContactLawKind kind = ContactLawKind::Hertz;
   template <bool Damping, class T>
   KOKKOS_FORCEINLINE_FUNCTION static NormalPartT<T> normal(const PairParamsT<T>& p,
                                                            const ContactKinematicsT<T>& c) {
@@ -158,7 +158,7 @@ struct HertzLaw {
 //! limit_damping (per pair, a select); tangential spring kt, dashpot m* gamma_t. gamma_n and
 //! gamma_t are per unit effective mass [1/s], as LAMMPS's.
 struct HookeLaw {
-  static constexpr ContactLaw kind = ContactLaw::Hooke;
+  static constexpr ContactLawKind kind = ContactLawKind::Hooke;
   template <bool Damping, class T>
   KOKKOS_FORCEINLINE_FUNCTION static NormalPartT<T> normal(const PairParamsT<T>& p,
                                                            const ContactKinematicsT<T>& c) {

@@ -7,10 +7,10 @@ namespace rolldem {
 
 //! Hertz: Hertz-Mindlin with restitution-calibrated damping (the default). Hooke: the linear
 //! spring-dashpot with history of LAMMPS `gran/hooke/history` (docs/design.md, "Contact law").
-enum class ContactLaw : int { Hertz = 0, Hooke = 1 };
+enum class ContactLawKind : int { Hertz = 0, Hooke = 1 };
 
-inline const char* contact_law_name(ContactLaw law) {
-  return law == ContactLaw::Hooke ? "hooke" : "hertz";
+inline const char* contact_law_name(ContactLawKind law) {
+  return law == ContactLawKind::Hooke ? "hooke" : "hertz";
 }
 
 } // namespace rolldem

@@ -5,7 +5,7 @@ namespace rolldem {
 SceneFeatures features_of(const ContactTable& table) {
   SceneFeatures f;
   f.law = table.law;
-  const bool hooke = table.law == ContactLaw::Hooke;
+  const bool hooke = table.law == ContactLawKind::Hooke;
   for (const auto& p : table.pairs) {
     f.friction |= p.mu > 0;
     // Hertz: sqrt_st_over_sn is a stiffness ratio; Hooke: gamma_t, a damping of its own.

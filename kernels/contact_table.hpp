@@ -10,7 +10,8 @@ namespace rolldem {
 
 //! n_materials^2 entries, symmetric; copied to the device as a flat View.
 struct ContactTable {
-  ContactLaw law = ContactLaw::Hertz; //!< which law's reading of PairParams (pair_params.hpp)
+  ContactLawKind law =
+      ContactLawKind::Hertz; //!< which law's reading of PairParams (pair_params.hpp)
   int n_materials = 0;
   std::vector<PairParams> pairs;
   const PairParams& at(int a, int b) const { return pairs[a * n_materials + b]; }

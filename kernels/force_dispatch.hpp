@@ -183,8 +183,8 @@ ForceFnPtr<ExecSpace, P> pick_hooke_force_kernel(const SceneFeatures& f, bool re
 
 template <class ExecSpace, class P = DoublePrecision>
 ForceFnPtr<ExecSpace, P> pick_force_kernel(const SceneFeatures& f, bool record) {
-  return f.law == ContactLaw::Hooke ? pick_hooke_force_kernel<ExecSpace, P>(f, record)
-                                    : pick_law_force_kernel<ExecSpace, P, HertzLaw>(f, record);
+  return f.law == ContactLawKind::Hooke ? pick_hooke_force_kernel<ExecSpace, P>(f, record)
+                                        : pick_law_force_kernel<ExecSpace, P, HertzLaw>(f, record);
 }
 
 // Human-readable name of the instantiation, printed by runs and benchmarks.
@@ -195,7 +195,7 @@ inline std::string force_kernel_name(const SceneFeatures& f,
                         : r == kCdtBit   ? "cdt"
                         : r == kEpsdBit  ? "epsd"
                                          : "none";
-  return std::string("contact<") + (f.law == ContactLaw::Hooke ? "law=hooke," : "") +
+  return std::string("contact<") + (f.law == ContactLawKind::Hooke ? "law=hooke," : "") +
          "friction=" + (f.friction ? "on" : "off") + ",damping=" + (f.damping ? "on" : "off") +
          ",rolling=" + rolling + ",walls=" + (f.moving_walls ? "moving" : "fixed") +
          (precision == Precision::Double ? ""

@@ -70,7 +70,7 @@ struct SceneFeatures {
   bool cdt = false;      //!< some pair uses CDT with mu_r > 0
   bool epsd = false;     //!< some pair uses EPSD with mu_r > 0
   bool moving_walls = false;
-  ContactLaw law = ContactLaw::Hertz; //!< the scene's law (one per scene: a kernel family)
+  ContactLawKind law = ContactLawKind::Hertz; //!< the scene's law (one per scene: a kernel family)
   RollingModels rolling() const { return (cdt ? kCdtBit : 0u) | (epsd ? kEpsdBit : 0u); }
 };
 

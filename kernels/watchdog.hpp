@@ -95,7 +95,7 @@ private:
                                         settings_.domain_lo,
                                         settings_.domain_hi,
                                         sim.periodic_box(),
-                                        sim.contact_table().law == ContactLaw::Hooke};
+                                        sim.contact_table().law == ContactLawKind::Hooke};
     WatchScan out;
     Kokkos::parallel_reduce("rolldem::watchdog", Kokkos::RangePolicy<ExecSpace>(0, p.n), f, out);
     return out;

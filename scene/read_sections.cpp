@@ -77,8 +77,8 @@ private:
     // The law first: it decides the materials' keys and what dt_fraction is a fraction of.
     if (auto v = f.maybe("contact_law"))
       s.contact_law =
-          Choice{{"hertz", "hooke"}}(*v) == "hooke" ? ContactLaw::Hooke : ContactLaw::Hertz;
-    const bool hooke = s.contact_law == ContactLaw::Hooke;
+          Choice{{"hertz", "hooke"}}(*v) == "hooke" ? ContactLawKind::Hooke : ContactLawKind::Hertz;
+    const bool hooke = s.contact_law == ContactLawKind::Hooke;
     if (auto v = f.maybe("limit_damping")) {
       if (!hooke)
         v->fail("limit_damping is a key of contact_law = \"hooke\" (the Hertz force is never "
@@ -201,7 +201,7 @@ private:
       m.name = kName(name);
       material_names_.add(name, m.name, scene_.materials.size(), path);
       m.density = f.req("density", Number{kPositive});
-      if (scene_.simulation.contact_law == ContactLaw::Hooke) {
+      if (scene_.simulation.contact_law == ContactLawKind::Hooke) {
         refuse_other_law(f, {"youngs_modulus", "poisson_ratio", "restitution"}, "hertz",
                          "kn, kt, gamma_n, gamma_t");
         m.kn = f.req("kn", Number{kPositive});
@@ -247,7 +247,7 @@ private:
                   ") is already given in " + it->second);
       f.opt("friction_angle_deg", in.friction_angle_deg, Number{kAngle});
       f.opt("rolling_angle_deg", in.rolling_angle_deg, Number{kAngle});
-      if (scene_.simulation.contact_law == ContactLaw::Hooke) {
+      if (scene_.simulation.contact_law == ContactLawKind::Hooke) {
         refuse_other_law(f, {"restitution"}, "hertz", "kn, kt, gamma_n, gamma_t");
         f.opt("kn", in.kn, Number{kPositive});
         f.opt("kt", in.kt, Number{kPositive});
@@ -265,7 +265,7 @@ private:
   // A key of the other contact law, at its line: which law it belongs to and what this one takes.
   void refuse_other_law(const Fields& f, std::initializer_list<std::string_view> keys,
                         const char* law, const char* instead) const {
-    const bool hooke = scene_.simulation.contact_law == ContactLaw::Hooke;
+    const bool hooke = scene_.simulation.contact_law == ContactLawKind::Hooke;
     for (auto key : keys)
       if (auto v = f.maybe(key))
         v->fail(std::string(key) + " is a key of contact_law = \"" + law +
@@ -565,7 +565,7 @@ private:
       seen.add(name, o.name, out.size(), path);
       f.opt("friction_angle_deg", o.friction_angle_deg, Number{kAngle});
       f.opt("rolling_angle_deg", o.rolling_angle_deg, Number{kAngle});
-      if (scene_.simulation.contact_law == ContactLaw::Hooke)
+      if (scene_.simulation.contact_law == ContactLawKind::Hooke)
         refuse_other_law(f, {"restitution"}, "hertz",
                          "friction_angle_deg, rolling_angle_deg, "
                          "rolling_model here");

@@ -17,8 +17,8 @@ namespace rolldem::scene {
 
 using Vec3d = std::array<double, 3>;
 
-using RollingModel = rolldem::RollingModel; // one enum: kernels/rolling_model.hpp
-using ContactLaw = rolldem::ContactLaw;     // one enum: kernels/contact_law_kind.hpp
+using RollingModel = rolldem::RollingModel;     // one enum: kernels/rolling_model.hpp
+using ContactLawKind = rolldem::ContactLawKind; // one enum: kernels/contact_law_kind.hpp
 
 struct Material {
   std::string name;
@@ -80,7 +80,7 @@ struct Simulation {
   // The contact law (one per scene) and, for hooke, LAMMPS's limit_damping (F_n >= 0: the
   // default here, not LAMMPS's) and dt = "auto"'s fraction of the lightest pair's collision
   // time t_c = pi / sqrt(kn/m* - (gamma_n/2)^2) (the dt_fraction key in a hooke scene).
-  ContactLaw contact_law = ContactLaw::Hertz;
+  ContactLawKind contact_law = ContactLawKind::Hertz;
   bool limit_damping = true;
   double dt_collision_fraction = 0.02;
   Vec3d gravity{0, 0, -9.81};

@@ -17,8 +17,8 @@ double series(double ka, double kb) {
 
 ContactTable build_contact_table(const scene::Scene& scene) {
   ContactTable table;
-  const bool hooke = scene.simulation.contact_law == scene::ContactLaw::Hooke;
-  table.law = hooke ? ContactLaw::Hooke : ContactLaw::Hertz;
+  const bool hooke = scene.simulation.contact_law == scene::ContactLawKind::Hooke;
+  table.law = hooke ? ContactLawKind::Hooke : ContactLawKind::Hertz;
   const auto& mats = scene.materials;
   const int n = static_cast<int>(mats.size());
   table.n_materials = n;

@@ -52,7 +52,7 @@ SimulationConfig simulation_config(const scene::Scene& scene) {
   c.rayleigh_time = smallest_rayleigh_time(scene); // 0 for hooke: no moduli
   if (sim.dt)
     c.dt = *sim.dt;
-  else if (sim.contact_law == scene::ContactLaw::Hooke) // never the Rayleigh time
+  else if (sim.contact_law == scene::ContactLawKind::Hooke) // never the Rayleigh time
     c.dt = sim.dt_collision_fraction * smallest_collision_time(scene);
   else
     c.dt = sim.dt_rayleigh_fraction * c.rayleigh_time;

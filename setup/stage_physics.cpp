@@ -82,7 +82,7 @@ ContactTable stage_contact_table(const scene::Scene& scene, const scene::Stage& 
 }
 
 double smallest_rayleigh_time(const scene::Scene& scene, double modulus_scale) {
-  if (scene.simulation.contact_law == scene::ContactLaw::Hooke)
+  if (scene.simulation.contact_law == scene::ContactLawKind::Hooke)
     return 0;
   double t = std::numeric_limits<double>::infinity();
   for (const auto& p : scene.particles) {
@@ -138,7 +138,7 @@ double smallest_collision_time(const scene::Scene& scene, double modulus_scale) 
 double stage_dt(const scene::Scene& scene, const scene::Stage& stage) {
   if (scene.simulation.dt)
     return *scene.simulation.dt;
-  if (scene.simulation.contact_law == scene::ContactLaw::Hooke)
+  if (scene.simulation.contact_law == scene::ContactLawKind::Hooke)
     return scene.simulation.dt_collision_fraction *
            smallest_collision_time(scene, stage.modulus_scale);
   return scene.simulation.dt_rayleigh_fraction * smallest_rayleigh_time(scene, stage.modulus_scale);

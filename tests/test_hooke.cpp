@@ -168,7 +168,7 @@ TYPED_TEST(Hooke, EpsdRollingStiffnessIsKn) {
 TEST(HookeTable, MixingRuleAndInteractions) {
   scene::Scene s;
   s.source = "test";
-  s.simulation.contact_law = scene::ContactLaw::Hooke;
+  s.simulation.contact_law = scene::ContactLawKind::Hooke;
   scene::Material a, b;
   a.name = "a";
   a.density = b.density = 2500;
@@ -177,8 +177,8 @@ TEST(HookeTable, MixingRuleAndInteractions) {
   b.kn = 3e4, b.kt = 1e4, b.gamma_n = 300, b.gamma_t = 0, b.friction_angle_deg = 20;
   s.materials = {a, b};
   ContactTable t = build_contact_table(s);
-  EXPECT_EQ(t.law, ContactLaw::Hooke);
-  EXPECT_EQ(features_of(t).law, ContactLaw::Hooke);
+  EXPECT_EQ(t.law, ContactLawKind::Hooke);
+  EXPECT_EQ(features_of(t).law, ContactLawKind::Hooke);
   EXPECT_DOUBLE_EQ(t.at(0, 0).kn(), 1e4); // a material with itself: its own springs
   EXPECT_DOUBLE_EQ(t.at(0, 0).kt(), 2e4 / 7);
   EXPECT_DOUBLE_EQ(t.at(0, 1).kn(), 2 * 1e4 * 3e4 / 4e4); // in series
@@ -226,7 +226,7 @@ position = [0.01, 0, 0]
 material = "g"
 )";
   const scene::Scene s = scene::parse_scene_string(text, "hooke.toml");
-  EXPECT_EQ(s.simulation.contact_law, scene::ContactLaw::Hooke);
+  EXPECT_EQ(s.simulation.contact_law, scene::ContactLawKind::Hooke);
   EXPECT_FALSE(s.simulation.limit_damping);
   EXPECT_DOUBLE_EQ(s.materials[0].kt, 2e4 / 7);
   EXPECT_DOUBLE_EQ(s.materials[0].gamma_t, 1000);

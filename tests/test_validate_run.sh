@@ -20,7 +20,8 @@ for r in recs:
     assert abs(r["rel_error"] - abs(r["value"] - r["reference"]) / r["scale"]) <= 1e-12 * max(1, r["rel_error"]), r
     assert r["rel_error"] <= r["tolerance"], r
 cases = {r["case"].split(" psi=")[0].split(" r2/r1")[0] for r in recs}
-for c in ["rolling sphere cdt", "rolling sphere epsd", "hertz collision", "elastic gas 64 spheres 1e5 steps",
+for c in ["rolling sphere cdt", "rolling sphere epsd", "hertz collision", "hooke collision",
+          "hooke oblique sticking", "elastic gas 64 spheres 1e5 steps",
           "sphere at rest cdt", "settled pack epsd"]:
     assert c in cases, (c, cases)
 PY

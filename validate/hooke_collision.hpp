@@ -90,7 +90,7 @@ inline scene::Scene hooke_scene(const HookeCase& c, const Numerics& numerics) {
   m.friction_angle_deg = std::atan(c.mu) * 180 / kPi;
   scene::Scene s = empty_scene({m}, {0, 0, 0});
   apply(numerics, s);
-  s.simulation.contact_law = scene::ContactLaw::Hooke;
+  s.simulation.contact_law = scene::ContactLawKind::Hooke;
   s.simulation.limit_damping = c.limit_damping;
   // The numerics' dt fraction is of the Rayleigh time; the hooke step scales with it from its
   // default t_c / 50.
