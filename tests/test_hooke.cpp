@@ -373,3 +373,49 @@ TYPED_TEST(Hooke, SlidingCollisionKeepsTheCoulombRatio) {
   EXPECT_NEAR(m.max_force_ratio, c.mu, 1e-9);
   EXPECT_NEAR(m.tangential_rebound, rebound, kCollisionTol);
 }
+
+// The falling box (validate/scene_builders.hpp: walls, friction, CDT and EPSD, three materials)
+// under the Hooke law: Serial and OpenMP agree as they do for Hertz (test_backends_agree), and
+// the run is not trivial (contacts, walls, dissipation).
+TEST(HookeBackends, SerialAndOpenMPAgreeOnTheFallingBox) {
+#ifdef KOKKOS_ENABLE_OPENMP
+  scene::Scene s = falling_box();
+  s.simulation.contact_law = scene::ContactLawKind::Hooke;
+  for (auto& m : s.materials) {
+    m.kn = m.name == "wall" ? 3e4 : 1e4;
+    m.kt = 2.0 / 7.0 * m.kn;
+    m.gamma_n = 1e4;
+    m.gamma_t = 0.5 * m.gamma_n;
+  }
+  auto run = [&](auto space, std::vector<double>& x, double& ke, std::string& kernel) {
+    using Space = decltype(space);
+    Simulation<Space> sim(simulation_config(s));
+    kernel = sim.kernel_name();
+    for (int k = 0; k < 4000; ++k)
+      sim.step(k % 50 == 0);
+    auto xh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().x);
+    for (const int i : sim.index_of_ids())
+      for (int d = 0; d < 3; ++d)
+        x.push_back(xh(i, d));
+    ke = sim.kinetic_energy();
+  };
+  std::vector<double> xa, xb;
+  double ka = 0, kb = 0;
+  std::string na, nb;
+  run(Kokkos::Serial(), xa, ka, na);
+  run(Kokkos::OpenMP(), xb, kb, nb);
+  EXPECT_EQ(na, "contact<law=hooke,friction=on,damping=on,rolling=mixed,walls=fixed>");
+  EXPECT_EQ(na, nb);
+  double dx = 0;
+  for (size_t i = 0; i < xa.size(); ++i)
+    dx = std::max(dx, std::fabs(xa[i] - xb[i]));
+  Simulation<Kokkos::Serial> fresh(simulation_config(s));
+  printf("[ measured ] hooke falling box: max |dx| Serial vs OpenMP %.3e m, KE %.6e -> %.6e J\n",
+         dx, fresh.kinetic_energy(), ka);
+  EXPECT_LE(dx, 1e-12);
+  EXPECT_NEAR(ka, kb, 1e-12 * ka);
+  EXPECT_LT(ka, 0.9 * fresh.kinetic_energy());
+#else
+  GTEST_SKIP() << "OpenMP is not enabled in this Kokkos";
+#endif
+}
