@@ -107,10 +107,12 @@ public:
         vel[3 * k + c] = v(i, c);
         omega[3 * k + c] = w(i, c);
         // In double in any precision; of the unwrapped position along a periodic axis.
-        const double xu = static_cast<double>(x(i, c)) +
-                          (box.along(c) ? image(i, c) * static_cast<double>(static_cast<
-                                              std::decay_t<decltype(x(i, c))>>(box.length[c]))
-                                        : 0.0);
+        const double xu =
+            static_cast<double>(x(i, c)) +
+            (box.along(c)
+                 ? image(i, c) * static_cast<double>(
+                                     static_cast<std::decay_t<decltype(x(i, c))>>(box.length[c]))
+                 : 0.0);
         disp[3 * k + c] = xu - x_ref(i, c);
       }
       radius[k] = r(i);

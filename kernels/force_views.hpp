@@ -7,8 +7,8 @@
 #include "contact_law.hpp"
 #include "neighbor_list.hpp"
 #include "pair_state.hpp"
-#include "periodic_box.hpp"
 #include "particles.hpp"
+#include "periodic_box.hpp"
 #include "walls.hpp"
 
 #include <string>

@@ -131,8 +131,8 @@ public:
     capacity = static_cast<int>(cur.neighbors.extent(0));
     const int image_slots = box.any() ? capacity : 0;
     if (static_cast<int>(cur.image.extent(0)) != image_slots)
-      cur.image = decltype(cur.image)(
-          Kokkos::view_alloc("nb_image", Kokkos::WithoutInitializing), image_slots);
+      cur.image = decltype(cur.image)(Kokkos::view_alloc("nb_image", Kokkos::WithoutInitializing),
+                                      image_slots);
     if (keyed)
       visit_pairs<true, true>(x, radius, n, space, keys); // sorted rows
     else
@@ -271,8 +271,7 @@ public: // the launches below: nvcc refuses a KOKKOS_LAMBDA in a private member 
                   continue;
                 const int cell = g.index(xx, y, z);
                 const unsigned char code = PeriodicBox::code(wx, wy, wz);
-                const Vec3T<S> sh =
-                    periodic ? pb.shift<S>(code) : Vec3T<S>{S(0), S(0), S(0)};
+                const Vec3T<S> sh = periodic ? pb.shift<S>(code) : Vec3T<S>{S(0), S(0), S(0)};
                 for (int k = off(cell); k < off(cell + 1); ++k) {
                   const int j = parts(k);
                   if constexpr (Keyed) {

@@ -146,9 +146,10 @@ struct PairForceKernel {
                     pair_of(k));
     } else if (s.box.any()) { // scalar, or one slot per GPU thread (nothing to stage)
       for (int k = k0; k < k1; ++k)
-        slot<!Vector>(l, k, Record<1>{row(l.state, l.owner[k])},
-                      ShiftedRecord{row(l.state, l.neighbor[k]), s.box.template shift<S>(s.nb.image(k))},
-                      pair_of(k));
+        slot<!Vector>(
+            l, k, Record<1>{row(l.state, l.owner[k])},
+            ShiftedRecord{row(l.state, l.neighbor[k]), s.box.template shift<S>(s.nb.image(k))},
+            pair_of(k));
     } else {
       for (int k = k0; k < k1; ++k)
         slot<!Vector>(l, k, Record<1>{row(l.state, l.owner[k])},

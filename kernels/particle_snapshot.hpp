@@ -10,8 +10,8 @@
 
 namespace rolldem {
 
-//! Particles: ParticleViews, or any struct with its members n, x, v, omega, radius, material, id, image
-//! (the watchdog's copy of the last good state).
+//! Particles: ParticleViews, or any struct with its members n, x, v, omega, radius, material, id,
+//! image (the watchdog's copy of the last good state).
 template <class Particles>
 std::vector<ParticleState> particles_in_id_order(const Particles& p) {
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);

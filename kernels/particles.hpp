@@ -22,18 +22,18 @@ constexpr unsigned snapshot = 1; //!< read by particles_in_id_order (the watchdo
 //! Every field has one row per particle (extent 0 = n) and is permuted, trimmed, mirrored and
 //! checkpointed with its particle; any rank and value type a View and the archive support.
 #define ROLLDEM_PARTICLE_FIELDS(X)                                                                 \
-  X(S* [3], x, field::snapshot)      /* centre position [m] */                                     \
-  X(S* [3], v, field::snapshot)      /* velocity [m/s] */                                          \
-  X(S* [3], omega, field::snapshot)  /* angular velocity [rad/s] */                                \
-  X(F* [3], force, field::none)      /* total force of the current step [N] */                     \
-  X(F* [3], torque, field::none)     /* total torque of the current step [N m] */                  \
-  X(S* [3], x_ref, field::none)      /* reference for displacements (stage/run start) */           \
-  X(S*, radius, field::snapshot)     /* [m] */                                                     \
-  X(S*, mass, field::none)           /* [kg] */                                                    \
-  X(S*, inv_mass, field::none)       /* [1/kg] */                                                  \
-  X(S*, inv_inertia, field::none)    /* 1 / (2/5 m r^2) [1/(kg m^2)] */                            \
-  X(int*, material, field::snapshot) /* index into the scene's material list */                    \
-  X(int*, id, field::snapshot)       /* stable id (input order); survives trim and sort */         \
+  X(S* [3], x, field::snapshot)       /* centre position [m] */                                    \
+  X(S* [3], v, field::snapshot)       /* velocity [m/s] */                                         \
+  X(S* [3], omega, field::snapshot)   /* angular velocity [rad/s] */                               \
+  X(F* [3], force, field::none)       /* total force of the current step [N] */                    \
+  X(F* [3], torque, field::none)      /* total torque of the current step [N m] */                 \
+  X(S* [3], x_ref, field::none)       /* reference for displacements (stage/run start) */          \
+  X(S*, radius, field::snapshot)      /* [m] */                                                    \
+  X(S*, mass, field::none)            /* [kg] */                                                   \
+  X(S*, inv_mass, field::none)        /* [1/kg] */                                                 \
+  X(S*, inv_inertia, field::none)     /* 1 / (2/5 m r^2) [1/(kg m^2)] */                           \
+  X(int*, material, field::snapshot)  /* index into the scene's material list */                   \
+  X(int*, id, field::snapshot)        /* stable id (input order); survives trim and sort */        \
   X(int* [3], image, field::snapshot) /* periodic images crossed: unwrapped x + image * L */
 
 //! The list's members as Member<data type>, plus the count n: ParticleViews and its host mirror.

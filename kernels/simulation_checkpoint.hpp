@@ -29,7 +29,7 @@ constexpr const char* kSimulationMagic = "rolldem simulation state";
 // 2: CSR neighbour list, spatial sort; 3: predicted velocities instead of the previous force,
 // near-wall mask and the walls at the last build; 4: the precision; 5: no predicted velocities
 // (the step's opening lives in the pair_state rows, rebuilt from the particle fields on resume).
-constexpr std::uint32_t kSimulationVersion = 7; // 6: periodic images (particles, slots)
+constexpr std::uint32_t kSimulationVersion = 7; // 6: periodic images (particles, slots); 7: the law
                                                 // 7: the contact law (table_law), fn floor
 // The whole form (any rank count): bump when whole_fields or the particle field list changes.
 constexpr const char* kWholeMagic = "rolldem whole state";

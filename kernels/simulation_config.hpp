@@ -23,11 +23,11 @@ struct WatchdogSettings {
 
 //! Initial particles in id order (id = index here), structure of arrays.
 struct ParticleArrays {
-  std::vector<double> radius;          //!< [m]
-  std::vector<Vec3d> position;         //!< centre [m]
-  std::vector<Vec3d> velocity;         //!< [m/s]
-  std::vector<Vec3d> angular_velocity; //!< [rad/s]
-  std::vector<int> material;           //!< index into the contact table's materials
+  std::vector<double> radius;            //!< [m]
+  std::vector<Vec3d> position;           //!< centre [m]
+  std::vector<Vec3d> velocity;           //!< [m/s]
+  std::vector<Vec3d> angular_velocity;   //!< [rad/s]
+  std::vector<int> material;             //!< index into the contact table's materials
   std::vector<std::array<int, 3>> image; //!< periodic image counters (empty: all zero)
   //! Held in place (empty: none): inverse mass and inertia 0, at rest, no pair with another.
   std::vector<unsigned char> fixed;

@@ -143,7 +143,8 @@ void add_particle_sources(Scene& scene, SourceLocations& where) {
 // A periodic length below 2 x (d_max + skin) would let a pair meet two images of each other
 // within the list's cutoff (kernels/periodic_box.hpp): refused with the largest skin any stage
 // uses.
-static void check_periodic_lengths(const Scene& scene, const SourceLocations& where, const Reporter& rep) {
+static void check_periodic_lengths(const Scene& scene, const SourceLocations& where,
+                                   const Reporter& rep) {
   const auto& sim = scene.simulation;
   if (!sim.any_periodic() || scene.particles.empty())
     return;

@@ -29,8 +29,7 @@ void read_groups(const Reporter& rep, const Fields& top, Scene& scene) {
       g.region_max = Vec3{}(*hi);
       for (int k = 0; k < 3; ++k)
         if (!((*g.region_max)[k] > (*g.region_min)[k]))
-          hi->fail("must be > region_min in every component (component " + std::to_string(k) +
-                   ")");
+          hi->fail("must be > region_min in every component (component " + std::to_string(k) + ")");
     }
     if (g.material.empty() && !g.region_min)
       name.fail("a group needs a selector: material, or region_min and region_max (or both)");

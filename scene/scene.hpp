@@ -71,7 +71,7 @@ struct Particle {
 // start; a fixed group is held in place (LAMMPS's fix freeze: a rough base made of spheres).
 struct Group {
   std::string name;
-  std::string material;                       // empty: any material
+  std::string material;                        // empty: any material
   std::optional<Vec3d> region_min, region_max; // both or neither
   bool fixed = false;
 };

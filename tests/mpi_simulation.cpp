@@ -16,7 +16,8 @@
 // run drifts from the reference: the scene's own sensitivity to round-off, to compare with.
 // At the end it writes a checkpoint on the N ranks and reads it back on one rank and on N
 // (tests/test_mpi_simulation.sh says what is checked). --no-reference skips the one-rank run.
-//   mpi_simulation box|pile|periodic STEPS [--grid NX NY NZ] [--skin FRACTION] [--ulp] [--no-reference]
+//   mpi_simulation box|pile|periodic STEPS [--grid NX NY NZ] [--skin FRACTION] [--ulp]
+//   [--no-reference]
 #include "kernels/simulation.hpp"
 #include "parallel/mpi_context.hpp"
 #include "parallel/sub_domain_run.hpp"
@@ -171,8 +172,9 @@ int main(int argc, char** argv) {
   parallel::MpiSession mpi(argc, argv);
   Kokkos::ScopeGuard kokkos(argc, argv);
   if (argc < 3) {
-    std::fprintf(stderr, "usage: mpi_simulation box|pile|periodic STEPS [--grid NX NY NZ] [--skin F] "
-                         "[--ulp] [--no-reference]\n");
+    std::fprintf(stderr,
+                 "usage: mpi_simulation box|pile|periodic STEPS [--grid NX NY NZ] [--skin F] "
+                 "[--ulp] [--no-reference]\n");
     return 2;
   }
   const std::string name = argv[1];

@@ -34,8 +34,8 @@ auto host(const View& v) {
 
 TYPED_TEST(Fixed, FixedSquareHoldsASphereInItsHollow) {
   const double r = 1e-3;
-  scene::Scene s = empty_scene({glass_material("base", 0.5, 30, 0), glass_material("g", 0.5, 30, 0)},
-                               {0, 0, -9.81});
+  scene::Scene s = empty_scene(
+      {glass_material("base", 0.5, 30, 0), glass_material("g", 0.5, 30, 0)}, {0, 0, -9.81});
   for (double x : {-r, r})
     for (double y : {-r, r})
       s.particles.push_back(ball(r, {x, y, 0}, {0.1, 0, 0}, "base")); // held at rest anyway

@@ -109,8 +109,8 @@ TYPED_TEST(Periodic, PairAcrossEachFaceHasTheBitsOfThePairInside) {
   for (int bystanders : {0, 10000}) // the scalar loop, then the SIMD lanes
     for (int axis = 0; axis < 3; ++axis)
       for (bool b_first : {false, true}) {
-        SCOPED_TRACE("axis " + std::to_string(axis) + (b_first ? ", b first" : ", a first") +
-                     ", " + std::to_string(bystanders) + " bystanders");
+        SCOPED_TRACE("axis " + std::to_string(axis) + (b_first ? ", b first" : ", a first") + ", " +
+                     std::to_string(bystanders) + " bystanders");
         scene::Scene in = rough_scene(), per = rough_scene();
         in.particles = face_pair(axis, b_first, bystanders, false);
         per.particles = face_pair(axis, b_first, bystanders, true);
@@ -160,9 +160,9 @@ TYPED_TEST(Periodic, PairAcrossEachFaceHasTheBitsOfThePairInside) {
             ASSERT_TRUE(same_value(sha(sa, d), sign * shb(sb, d))) << "step " << step;
             ASSERT_TRUE(same_value(spa(sa, d), sign * spb(sb, d))) << "step " << step;
           }
-          touched |= fa(ia[id_a], axis) != 0 && sha(sa, 0) * sha(sa, 0) + sha(sa, 1) * sha(sa, 1) +
-                                                        sha(sa, 2) * sha(sa, 2) >
-                                                    0;
+          touched |=
+              fa(ia[id_a], axis) != 0 &&
+              sha(sa, 0) * sha(sa, 0) + sha(sa, 1) * sha(sa, 1) + sha(sa, 2) * sha(sa, 2) > 0;
           const auto code = host(b.neighbors().cur.image)(sb);
           crossed_image |= code != PeriodicBox::kNoShift;
         }
