@@ -7,7 +7,9 @@ namespace rolldem {
 
 //! Hertz: Hertz-Mindlin with restitution-calibrated damping (the default). Hooke: the linear
 //! spring-dashpot with history of LAMMPS `gran/hooke/history` (docs/design.md, "Contact law").
-enum class ContactLawKind : int { Hertz = 0, Hooke = 1 };
+// One byte: SceneFeatures (bools and this) is checkpointed as its bytes, so it must have no
+// padding (an int here left three uninitialised bytes: the ranks' checkpoints differed).
+enum class ContactLawKind : unsigned char { Hertz = 0, Hooke = 1 };
 
 inline const char* contact_law_name(ContactLawKind law) {
   return law == ContactLawKind::Hooke ? "hooke" : "hertz";

@@ -73,5 +73,7 @@ struct SceneFeatures {
   ContactLawKind law = ContactLawKind::Hertz; //!< the scene's law (one per scene: a kernel family)
   RollingModels rolling() const { return (cdt ? kCdtBit : 0u) | (epsd ? kEpsdBit : 0u); }
 };
+// Checkpoints store SceneFeatures as its bytes: no padding may hold uninitialised bytes.
+static_assert(sizeof(SceneFeatures) == 6, "SceneFeatures: keep it free of padding");
 
 } // namespace rolldem
