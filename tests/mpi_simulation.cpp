@@ -31,7 +31,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <optional>
@@ -390,7 +389,6 @@ int main(int argc, char** argv) {
     std::stringstream ck;
     sim.write_checkpoint(ck);
     const std::string bytes = ck.str();
-    if (std::getenv("DUMPCK")) { std::ofstream("/tmp/ck_" + std::to_string(rank) + ".bin", std::ios::binary) << bytes; }
     const auto hashes = comm.all_values(static_cast<long>(std::hash<std::string>{}(bytes) >> 1));
     f.check(std::all_of(hashes.begin(), hashes.end(), [&](long h) { return h == hashes[0]; }),
             "the ranks' checkpoints differ");

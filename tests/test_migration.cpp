@@ -174,7 +174,8 @@ TYPED_TEST(MigrationTest, ARowHoldsEveryFieldOfTheList) {
       },
       p);
   EXPECT_EQ(particle_row_width(p), expect);
-  EXPECT_EQ(particle_row_width(p), 24); // x v omega force torque x_ref, 6 scalars (today's list)
+  EXPECT_EQ(particle_row_width(p),
+            27); // x v omega force torque x_ref image, 6 scalars (today's list)
 }
 
 TYPED_TEST(MigrationTest, AParticleBeyondTheAdjacentSubDomainsIsAnError) {

@@ -18,8 +18,10 @@ poured=$out/run/poured.csv flowed=$out/run/flowed.csv
 [ -f "$poured" ] && [ -f "$flowed" ] || fail "packs missing"
 head -n 20 "$flowed" | grep -q '^id,name,material,radius,x,y,z,vx,vy,vz,wx,wy,wz,ix,iy,iz$' ||
   fail "the flowed pack has no image columns"
-# Rows: id,name,material,radius,x,y,z,vx,... ; the base: centres below 1.6 mm in the poured pack.
-awk -F, 'NR == FNR { if ($1 ~ /^[0-9]+$/ && $7 + 0 < 0.0016) base[$1] = $5 "," $6 "," $7; next }
+# Rows: id,name,material,radius,x,y,z,vx,... ; the base: centres below 1.6 mm at exact rest in
+# the poured pack (a free sphere may also have come to lie that low, but never at exact rest).
+awk -F, 'NR == FNR { if ($1 ~ /^[0-9]+$/ && $7 + 0 < 0.0016 && $8 == 0 && $9 == 0 && $10 == 0 && $11 == 0 && $12 == 0 && $13 == 0)
+    base[$1] = $5 "," $6 "," $7; next }
   $1 ~ /^[0-9]+$/ && ($1 in base) {
     n++
     if ($5 "," $6 "," $7 != base[$1]) { print "base sphere " $1 " moved"; bad = 1 }
@@ -34,6 +36,6 @@ awk -F, '$1 ~ /^[0-9]+$/ { rows++; if ($14 != 0) crossed++
 ls "$out/run/frames/"ux_*.png > /dev/null || fail "no frames"
 last=$(tail -n 1 "$out/run/profiles.csv" | cut -d, -f1)
 awk -F, -v t="$last" '$1 == t && $5 > 0.3 { if (!seen) { low = $7; seen = 1 }; high = $7 }
-  END { if (!(high > low + 0.05)) { print "vx bottom " low " top " high; exit 1 } }' \
+  END { if (!(high > 0.01 && high > 10 * low)) { print "vx bottom " low " top " high; exit 1 } }' \
   "$out/run/profiles.csv" || fail "the velocity profile"
 echo "periodic chute: fixed base held, the flow wrapped and sheared"
