@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# examples/periodic_chute.toml end to end (--quick): 600 spheres poured over a base of fixed
+# examples/periodic_chute.toml and examples/chute.toml end to end (--quick): 600 spheres poured over a base of fixed
 # spheres in a box periodic along x and y, then flowing downhill. Checks: the run succeeds; the
 # fixed base's rows are the same in the poured and the flowed packs (held in place, bit for bit
 # in the pack's 17 digits) and at rest; the flow crossed the x faces (non-zero ix in the flowed
@@ -38,4 +38,11 @@ last=$(tail -n 1 "$out/run/profiles.csv" | cut -d, -f1)
 awk -F, -v t="$last" '$1 == t && $5 > 0.3 { if (!seen) { low = $7; seen = 1 }; high = $7 }
   END { if (!(high > 0.01 && high > 10 * low)) { print "vx bottom " low " top " high; exit 1 } }' \
   "$out/run/profiles.csv" || fail "the velocity profile"
-echo "periodic chute: fixed base held, the flow wrapped and sheared"
+# examples/chute.toml --quick: LAMMPS's chute deck (Hooke law, gamma_t = 0, limit_damping off)
+# over its frozen base: runs, and the flow has started downhill at the surface.
+"$rolldem" run "$src/examples/chute.toml" --quick --out "$out/chute" --backend serial --quiet 2>/dev/null \
+  || fail "examples/chute.toml failed"
+last=$(tail -n 1 "$out/chute/profiles.csv" | cut -d, -f1)
+awk -F, -v t="$last" '$1 == t && $5 > 0.2 { top = $7 } END { if (!(top > 0.01)) { print "surface vx " top; exit 1 } }' \
+  "$out/chute/profiles.csv" || fail "chute.toml: no flow"
+echo "periodic chute: fixed base held, the flow wrapped and sheared; chute.toml (Hooke) flows"
